@@ -1,0 +1,162 @@
+//! Collapse and wrinkling moments of a pressurised tube in bending (Sec. 2.3.1,
+//! Eqs. 2.3–2.14, 2.35).
+//!
+//! Every formulation of the thesis gives the **collapse** moment M_c; the wrinkling
+//! moment (onset of the first wrinkle) is M_w = M_c / 2 for all of them: exactly so for the
+//! membrane beam theory (Eq. 2.3 is half of Stein's Eq. 2.4) and for Veldman (Eq. 2.35),
+//! and by the convention the thesis adopts from [73] for the others ("it is common to
+//! consider M_c = 2 M_w independently from the approach used").
+//!
+//! Isotropic formulas (Brazier 2.6, Wood 2.7, Zender 2.10) take E = `wall.e_x` and
+//! ν = `wall.nu_xtheta`. Orthotropic ones use ν_θx = ν_xθ E_θ / E_x. `pressure` is the
+//! internal pressure relative to the outside, Pa.
+
+use std::f64::consts::{PI, SQRT_2};
+
+use super::formulation::Formulation;
+use super::tube::Tube;
+
+/// The Brazier coefficient 2√2/9 of Eqs. (2.6)–(2.9), (2.14).
+pub const BRAZIER_COEFFICIENT: f64 = 2.0 * SQRT_2 / 9.0;
+
+/// Default Δγ for NASA SP-8007 (Eqs. 2.11–2.13) when no reading of Fig. 2.8 is at hand:
+/// 0, i.e. the pressure increase of the buckling coefficient is ignored. The curve of
+/// Fig. 2.8 is non-negative, so this is the conservative (lower) value of M_c.
+pub const NASA_DEFAULT_DELTA_GAMMA: f64 = 0.0;
+
+/// Wrinkling moment of the membrane beam theory, Eq. (2.3): M_w = π p r³ / 2 (σ_x,min = 0
+/// at the root).
+pub fn wrinkling_moment_beam_theory(tube: &Tube, pressure: f64) -> f64 {
+    0.5 * PI * pressure * tube.radius.powi(3)
+}
+
+/// Stein (1961), true membrane, Eq. (2.4): M_c = π p r³.
+pub fn collapse_stein(tube: &Tube, pressure: f64) -> f64 {
+    PI * pressure * tube.radius.powi(3)
+}
+
+/// Wielgosz (2002), Eq. (2.5): M_c = (π/4) π p r³ (design factor π/4 ≈ 0.785 on Stein).
+pub fn collapse_wielgosz(tube: &Tube, pressure: f64) -> f64 {
+    0.25 * PI * collapse_stein(tube, pressure)
+}
+
+/// Brazier (1927), unpressurised isotropic shell, Eq. (2.6):
+/// M_c = (2√2/9) E π r t² / √(1 − ν²).
+pub fn collapse_brazier(tube: &Tube) -> f64 {
+    let w = &tube.wall;
+    BRAZIER_COEFFICIENT * w.e_x * PI * tube.radius * tube.thickness.powi(2)
+        / (1.0 - w.nu_xtheta * w.nu_xtheta).sqrt()
+}
+
+/// Wood (1958), Brazier with internal pressure, Eq. (2.7):
+/// M_c = (2√2/9) E π r t² √(1/(1 − ν²) + 4 (p/E) (r/t)³). Note the cube of r/t, as printed
+/// (Veldman's Eq. 2.14 uses the square).
+pub fn collapse_wood(tube: &Tube, pressure: f64) -> f64 {
+    let w = &tube.wall;
+    let rt = tube.radius / tube.thickness;
+    BRAZIER_COEFFICIENT
+        * w.e_x
+        * PI
+        * tube.radius
+        * tube.thickness.powi(2)
+        * (1.0 / (1.0 - w.nu_xtheta * w.nu_xtheta) + 4.0 * pressure / w.e_x * rt.powi(3)).sqrt()
+}
+
+/// Baruch, Brazier for an orthotropic shell, Eq. (2.8):
+/// M_c = (2√2/9) π r t² √(E_x E_θ / (1 − ν_xθ ν_θx)).
+pub fn collapse_baruch(tube: &Tube) -> f64 {
+    let w = &tube.wall;
+    BRAZIER_COEFFICIENT
+        * PI
+        * tube.radius
+        * tube.thickness.powi(2)
+        * (w.e_x * w.e_theta / w.poisson_determinant()).sqrt()
+}
+
+/// Wood & Baruch combined, Eq. (2.9):
+/// M_c = (2√2/9) E_x π r t² √(E_θ/E_x) √(1/(1 − ν_xθ ν_θx) + 4 (p/E_θ) (r/t)²).
+///
+/// The printed Eq. (2.9) closes the second root before the pressure term; we read it, as
+/// Eqs. (2.7), (2.14) and (2.33) are written, with the pressure term under the root. This
+/// is exactly the shell term of Veldman's Eq. (2.14), see [`veldman_shell_term`].
+pub fn collapse_wood_baruch(tube: &Tube, pressure: f64) -> f64 {
+    veldman_shell_term(tube, pressure)
+}
+
+/// Zender (1962), Eq. (2.10): M_c = π p r³ + π E r t² / (2 √(3 (1 − ν²))).
+pub fn collapse_zender(tube: &Tube, pressure: f64) -> f64 {
+    let w = &tube.wall;
+    collapse_stein(tube, pressure)
+        + PI * w.e_x * tube.radius * tube.thickness.powi(2)
+            / (2.0 * (3.0 * (1.0 - w.nu_xtheta * w.nu_xtheta)).sqrt())
+}
+
+/// NASA SP-8007 knock-down factor γ = 1 − 0.731 (1 − e^(−φ)), φ = √(r/t) / 16, Eq. (2.12).
+/// The thesis states it for r/t < 1500; it is evaluated as is beyond.
+pub fn nasa_gamma(tube: &Tube) -> f64 {
+    let phi = (tube.radius / tube.thickness).sqrt() / 16.0;
+    1.0 - 0.731 * (1.0 - (-phi).exp())
+}
+
+/// NASA SP-8007 pressure parameter (p/E) (r/t)², the abscissa of Fig. 2.8 (Eq. 2.12), with
+/// E = E_x.
+pub fn nasa_pressure_parameter(tube: &Tube, pressure: f64) -> f64 {
+    pressure / tube.wall.e_x * (tube.radius / tube.thickness).powi(2)
+}
+
+/// NASA SP-8007 for an orthotropic wall, Eq. (2.13) (reduces to Eq. 2.11 when isotropic):
+/// M_c = 0.8 π p r³ + π r E_x t² (γ / √(3 (1 − ν_xθ ν_θx)) + Δγ), where `delta_gamma` is
+/// read from Fig. 2.8 at [`nasa_pressure_parameter`].
+pub fn collapse_nasa(tube: &Tube, pressure: f64, delta_gamma: f64) -> f64 {
+    let w = &tube.wall;
+    0.8 * collapse_stein(tube, pressure)
+        + PI * tube.radius
+            * w.e_x
+            * tube.thickness.powi(2)
+            * (nasa_gamma(tube) / (3.0 * w.poisson_determinant()).sqrt() + delta_gamma)
+}
+
+/// Shell term of Veldman's Eq. (2.14) (and Wood & Baruch, Eq. 2.9):
+/// (2√2/9) E_x π r t² √(E_θ/E_x) √(1/(1 − ν_xθ ν_θx) + 4 (p/E_θ) (r/t)²). Positive at p = 0.
+pub fn veldman_shell_term(tube: &Tube, pressure: f64) -> f64 {
+    let w = &tube.wall;
+    let rt = tube.radius / tube.thickness;
+    BRAZIER_COEFFICIENT
+        * w.e_x
+        * PI
+        * tube.radius
+        * tube.thickness.powi(2)
+        * (w.e_theta / w.e_x).sqrt()
+        * (1.0 / w.poisson_determinant() + 4.0 * pressure / w.e_theta * rt * rt).sqrt()
+}
+
+/// Veldman (2005), Eq. (2.14): Wielgosz membrane term (2.5) plus the Wood & Baruch shell term,
+/// M_c = (π/4) π p r³ + [`veldman_shell_term`]. Valid for moderately long cylinders
+/// (L/r > 20).
+pub fn collapse_veldman(tube: &Tube, pressure: f64) -> f64 {
+    collapse_wielgosz(tube, pressure) + veldman_shell_term(tube, pressure)
+}
+
+/// Collapse moment M_c of `tube` at internal pressure `pressure` (Pa) with formulation `f`,
+/// N·m. Eqs. (2.4)–(2.14); NASA uses Δγ = [`NASA_DEFAULT_DELTA_GAMMA`] (call
+/// [`collapse_nasa`] to give Δγ).
+pub fn collapse_moment(f: Formulation, tube: &Tube, pressure: f64) -> f64 {
+    match f {
+        Formulation::Stein => collapse_stein(tube, pressure),
+        Formulation::Wielgosz => collapse_wielgosz(tube, pressure),
+        Formulation::Brazier => collapse_brazier(tube),
+        Formulation::Wood => collapse_wood(tube, pressure),
+        Formulation::Baruch => collapse_baruch(tube),
+        Formulation::WoodBaruch => collapse_wood_baruch(tube, pressure),
+        Formulation::Zender => collapse_zender(tube, pressure),
+        Formulation::Nasa => collapse_nasa(tube, pressure, NASA_DEFAULT_DELTA_GAMMA),
+        Formulation::Veldman => collapse_veldman(tube, pressure),
+    }
+}
+
+/// Wrinkling moment M_w = M_c / 2 of `tube` at `pressure` with formulation `f`, N·m
+/// (Eq. 2.3 for the membrane theory, Eq. 2.35 for Veldman, the convention of [73] for the
+/// others; see the module doc).
+pub fn wrinkling_moment(f: Formulation, tube: &Tube, pressure: f64) -> f64 {
+    0.5 * collapse_moment(f, tube, pressure)
+}

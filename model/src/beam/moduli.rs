@@ -1,0 +1,28 @@
+//! Pressure-equivalent moduli of the inflated tube, Eqs. (2.18)–(2.19).
+//!
+//! The axial force of the pressure on the end caps, P = p A_0 with A_0 = π r_0², adds to
+//! the wall stiffness as if the moduli were raised by P / S_0 (S_0 = 2π r_0 t_0 the wall
+//! area). Pass the pre-stressed tube ([`prestressed_tube`](super::prestress::prestressed_tube))
+//! for the reference configuration, or the nominal tube where the change is negligible.
+
+use super::section::{enclosed_area, wall_area};
+use super::tube::Tube;
+
+/// Shear correction coefficient j of a thin circular tube, 0.5 (Sec. 2.3.2, from [78]).
+pub const SHEAR_CORRECTION_THIN_TUBE: f64 = 0.5;
+
+/// The pressure stress p A_0 / S_0 = p r / (2 t), Pa.
+pub fn pressure_stress(tube: &Tube, pressure: f64) -> f64 {
+    pressure * enclosed_area(tube) / wall_area(tube)
+}
+
+/// Equivalent Young's modulus E_p(p) = E_x + p A_0 / S_0, Eq. (2.18), Pa.
+pub fn equivalent_young_modulus(tube: &Tube, pressure: f64) -> f64 {
+    tube.wall.e_x + pressure_stress(tube, pressure)
+}
+
+/// Equivalent shear modulus G_p(p) = j G + p A_0 / S_0, Eq. (2.19), Pa, with shear
+/// correction `shear_correction` = j ([`SHEAR_CORRECTION_THIN_TUBE`] = 0.5 in the thesis).
+pub fn equivalent_shear_modulus(tube: &Tube, pressure: f64, shear_correction: f64) -> f64 {
+    shear_correction * tube.wall.shear_modulus + pressure_stress(tube, pressure)
+}

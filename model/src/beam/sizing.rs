@@ -1,0 +1,37 @@
+//! Sizing helpers: the loads a link carries without wrinkles (Secs. 1.2.1, 3.2.1, 4.3.2).
+
+use super::collapse::wrinkling_moment;
+use super::error::{positive, BeamError};
+use super::formulation::Formulation;
+use super::tube::Tube;
+
+/// Largest tip force of the tube as a cantilever without wrinkles, F = M_w / L, N
+/// (M_w = M_c/2 of formulation `f`; the thesis design rule is Wielgosz, Sec. 3.2.1).
+pub fn allowed_tip_force(f: Formulation, tube: &Tube, pressure: f64) -> f64 {
+    wrinkling_moment(f, tube, pressure) / tube.length
+}
+
+/// Largest force at distance `lever_arm` (m) from a section of wrinkling moment
+/// `wrinkling_moment` (N·m), F = M_w / l, N.
+pub fn allowed_force_at(wrinkling_moment: f64, lever_arm: f64) -> Result<f64, BeamError> {
+    positive("lever arm", lever_arm)?;
+    Ok(wrinkling_moment / lever_arm)
+}
+
+/// Largest payload mass accelerated at `acceleration` (m/s²) without wrinkles,
+/// m = M_w / (a · l), kg.
+///
+/// Lever-arm assumption: the payload's inertial force m·a acts at the end effector,
+/// perpendicular to the arm, at distance `lever_arm` from the critical section (the root
+/// of the first inflatable link); for the fully extended arm of the thesis
+/// (Secs. 1.2.1, 4.3.2) l = the sum of the inflatable link lengths, joints neglected. The
+/// inertia of the arm itself and gravity are neglected (free flyer in orbit).
+pub fn max_payload_mass(
+    wrinkling_moment: f64,
+    acceleration: f64,
+    lever_arm: f64,
+) -> Result<f64, BeamError> {
+    positive("acceleration", acceleration)?;
+    positive("lever arm", lever_arm)?;
+    Ok(wrinkling_moment / (acceleration * lever_arm))
+}
