@@ -5,7 +5,9 @@
 //! passed in: give the pre-stressed tube for the reference configuration (L_0, r_0, t_0).
 //! The shear correction is j = [`SHEAR_CORRECTION_THIN_TUBE`].
 
-use super::moduli::{equivalent_shear_modulus, equivalent_young_modulus, SHEAR_CORRECTION_THIN_TUBE};
+use super::moduli::{
+    equivalent_shear_modulus, equivalent_young_modulus, SHEAR_CORRECTION_THIN_TUBE,
+};
 use super::section::{second_moment, wall_area};
 use super::tube::Tube;
 

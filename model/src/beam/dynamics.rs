@@ -14,8 +14,11 @@ pub const CANTILEVER_FIRST_ROOT: f64 = 1.875_104_068_711_961;
 /// Effective tip mass fraction of the distributed mass used by
 /// [`cantilever_first_frequency`]: 3 / (β₁L)⁴ ≈ 0.2427 (exact for no tip mass; Rayleigh's
 /// static-shape value is 33/140 ≈ 0.2357).
-pub const EFFECTIVE_MASS_FRACTION: f64 =
-    3.0 / (CANTILEVER_FIRST_ROOT * CANTILEVER_FIRST_ROOT * CANTILEVER_FIRST_ROOT * CANTILEVER_FIRST_ROOT);
+pub const EFFECTIVE_MASS_FRACTION: f64 = 3.0
+    / (CANTILEVER_FIRST_ROOT
+        * CANTILEVER_FIRST_ROOT
+        * CANTILEVER_FIRST_ROOT
+        * CANTILEVER_FIRST_ROOT);
 
 /// First bending frequency of a uniform Euler–Bernoulli cantilever, Hz:
 /// f₁ = (β₁L)²/(2π) · √(EI/(μ L⁴)), from the rigidity `ei` (N·m²), mass per length `mu`

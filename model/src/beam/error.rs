@@ -47,7 +47,9 @@ pub enum BeamError {
         determinant: f64,
     },
     /// The wall is not thin: thickness must be smaller than the mid-surface radius.
-    #[error("beam: `tube.thickness` = {thickness} m must be smaller than `tube.radius` = {radius} m")]
+    #[error(
+        "beam: `tube.thickness` = {thickness} m must be smaller than `tube.radius` = {radius} m"
+    )]
     WallTooThick {
         /// Wall thickness, m.
         thickness: f64,

@@ -68,7 +68,8 @@ impl GasSupply {
 
     /// Pressure the tank keeps, max(p_residual, p + p_ambient), Pa.
     pub fn effective_residual_pressure(&self, pressure: f64) -> f64 {
-        self.residual_pressure.max(self.absolute_link_pressure(pressure))
+        self.residual_pressure
+            .max(self.absolute_link_pressure(pressure))
     }
 }
 
@@ -79,11 +80,17 @@ pub fn links_volume(tubes: &[Tube]) -> f64 {
 
 /// Mass of gas for one inflation of all `tubes` to `pressure` (relative), kg:
 /// m = (p + p_ambient) V / (R T).
-pub fn inflation_gas_mass(tubes: &[Tube], pressure: f64, supply: &GasSupply) -> Result<f64, BeamError> {
+pub fn inflation_gas_mass(
+    tubes: &[Tube],
+    pressure: f64,
+    supply: &GasSupply,
+) -> Result<f64, BeamError> {
     supply.validate()?;
     non_negative("link pressure", pressure)?;
-    Ok(supply.absolute_link_pressure(pressure) * links_volume(tubes)
-        / (supply.gas_constant * supply.temperature))
+    Ok(
+        supply.absolute_link_pressure(pressure) * links_volume(tubes)
+            / (supply.gas_constant * supply.temperature),
+    )
 }
 
 /// Tank volume used by one inflation of all `tubes` to `pressure`, m³: the volume of tank
@@ -104,7 +111,11 @@ pub fn tank_volume_per_inflation(
 /// Number of complete inflations of all `tubes` to `pressure` that the tank of `supply`
 /// gives: ⌊(p_tank − p_residual,eff) V_tank / ((p + p_ambient) V_links)⌋. Returns
 /// `u64::MAX` if the links need no gas (zero volume or vacuum at p = 0).
-pub fn inflations_per_tank(tubes: &[Tube], pressure: f64, supply: &GasSupply) -> Result<u64, BeamError> {
+pub fn inflations_per_tank(
+    tubes: &[Tube],
+    pressure: f64,
+    supply: &GasSupply,
+) -> Result<u64, BeamError> {
     supply.validate()?;
     non_negative("link pressure", pressure)?;
     let usable = usable_tank_pressure(pressure, supply)?;

@@ -37,7 +37,11 @@ pub fn lpm_single_tip_deflection(tube: &Tube, pressure: f64, force: f64) -> f64 
 
 /// Stiffness of one of `segments` LPM springs, k_n = E_p I_0 / ℓ_0 with ℓ_0 = L_0 / n,
 /// Eq. (2.42), N·m/rad.
-pub fn lpm_segment_stiffness(tube: &Tube, pressure: f64, segments: usize) -> Result<f64, BeamError> {
+pub fn lpm_segment_stiffness(
+    tube: &Tube,
+    pressure: f64,
+    segments: usize,
+) -> Result<f64, BeamError> {
     check_segments(segments)?;
     Ok(bending_rigidity(tube, pressure) * segments as f64 / tube.length)
 }
@@ -123,7 +127,11 @@ pub fn chain_first_frequency(
             + tip_mass * (length - x[i]) * (length - x[j])
     });
     let eigen = m.symmetric_eigen();
-    let lambda_max = eigen.eigenvalues.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lambda_max = eigen
+        .eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     if !(lambda_max.is_finite() && lambda_max > 0.0) {
         return Err(BeamError::Eigen { segments });
     }

@@ -299,14 +299,47 @@ mod tests {
     #[test]
     fn angle_inverts_ratio() {
         let m_c = 30.0;
-        for &theta in &[0.1, 0.5, 1.0, 2.0, 3.0, 3.1, 3.14] {
+        for &theta in &[0.1, 0.5, 1.0, 2.0, 3.0, 3.1, PI - 1e-3] {
             let m = wrinkle_moment_ratio(theta) * m_c / 2.0;
             let back = wrinkle_angle(m, m_c).unwrap();
             assert!((back - theta).abs() < 1e-7, "{theta} -> {back}");
         }
         assert_eq!(wrinkle_angle(14.0, m_c).unwrap(), 0.0);
-        assert!(matches!(wrinkle_angle(30.0, m_c), Err(BeamError::Collapsed { .. })));
-        assert!(matches!(wrinkle_angle(f64::NAN, m_c), Err(BeamError::NotFinite { .. })));
-        assert!(matches!(wrinkle_angle(1.0, 0.0), Err(BeamError::Collapsed { .. })));
+        assert!(matches!(
+            wrinkle_angle(30.0, m_c),
+            Err(BeamError::Collapsed { .. })
+        ));
+        assert!(matches!(
+            wrinkle_angle(f64::NAN, m_c),
+            Err(BeamError::NotFinite { .. })
+        ));
+        assert!(matches!(
+            wrinkle_angle(1.0, 0.0),
+            Err(BeamError::Collapsed { .. })
+        ));
+    }
+
+    /// The adaptive quadrature of the load–deflection curve agrees with a fine composite
+    /// Simpson rule of the same integral, also close to collapse.
+    #[test]
+    fn tip_deflection_matches_fine_quadrature() {
+        use crate::beam::tube::Wall;
+        let wall = Wall::isotropic(400e6, 0.2, 1400.0).unwrap();
+        let tube = Tube::new(0.055, 0.0005, 0.6, wall).unwrap();
+        let p = 50e3;
+        let m_c = collapse_veldman(&tube, p);
+        for frac in [0.6, 0.9, 0.99] {
+            let f = frac * m_c / tube.length;
+            let v = veldman_tip_deflection(&tube, p, f).unwrap();
+            let n = 20_000;
+            let h = tube.length / n as f64;
+            let g = |s: f64| veldman_curvature(&tube, p, f * s).unwrap() * s;
+            let mut sum = g(0.0) + g(tube.length);
+            for i in 1..n {
+                sum += if i % 2 == 1 { 4.0 } else { 2.0 } * g(i as f64 * h);
+            }
+            let fine = sum * h / 3.0;
+            assert!((v - fine).abs() < 1e-6 * fine, "F = {f}: {v} vs {fine}");
+        }
     }
 }
