@@ -13,6 +13,9 @@
 
 use std::f64::consts::{PI, SQRT_2};
 
+use serde::{Deserialize, Serialize};
+
+use super::error::{finite, BeamError};
 use super::formulation::Formulation;
 use super::tube::Tube;
 
@@ -159,4 +162,134 @@ pub fn collapse_moment(f: Formulation, tube: &Tube, pressure: f64) -> f64 {
 /// others; see the module doc).
 pub fn wrinkling_moment(f: Formulation, tube: &Tube, pressure: f64) -> f64 {
     0.5 * collapse_moment(f, tube, pressure)
+}
+
+/// Collapse-moment settings of a scene: the formulation and, for NASA SP-8007, the Δγ read
+/// from Fig. 2.8 (default [`NASA_DEFAULT_DELTA_GAMMA`] = 0, conservative).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CollapseSettings {
+    /// The formulation (default Wielgosz, the thesis design rule).
+    pub formulation: Formulation,
+    /// Δγ of Eqs. (2.11)–(2.13), used only by [`Formulation::Nasa`], -.
+    pub nasa_delta_gamma: f64,
+}
+
+impl Default for CollapseSettings {
+    fn default() -> Self {
+        Self {
+            formulation: Formulation::default(),
+            nasa_delta_gamma: NASA_DEFAULT_DELTA_GAMMA,
+        }
+    }
+}
+
+impl CollapseSettings {
+    /// Checks Δγ is finite.
+    pub fn validate(&self) -> Result<(), BeamError> {
+        finite("collapse.nasa_delta_gamma", self.nasa_delta_gamma)?;
+        Ok(())
+    }
+
+    /// Collapse moment M_c with these settings, N·m (as [`collapse_moment`], but NASA uses
+    /// `nasa_delta_gamma`).
+    pub fn collapse_moment(&self, tube: &Tube, pressure: f64) -> f64 {
+        match self.formulation {
+            Formulation::Nasa => collapse_nasa(tube, pressure, self.nasa_delta_gamma),
+            f => collapse_moment(f, tube, pressure),
+        }
+    }
+
+    /// Wrinkling moment M_w = M_c / 2 with these settings, N·m.
+    pub fn wrinkling_moment(&self, tube: &Tube, pressure: f64) -> f64 {
+        0.5 * self.collapse_moment(tube, pressure)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::tube::Wall;
+
+    fn tube() -> Tube {
+        Tube::new(
+            0.055,
+            0.0005,
+            0.6,
+            Wall::isotropic(400e6, 0.2, 1400.0).unwrap(),
+        )
+        .unwrap()
+    }
+
+    /// Eq. (2.13) reduces to the isotropic Eq. (2.11) (ν_xθ ν_θx = ν²) and is linear in Δγ.
+    #[test]
+    fn nasa_isotropic_and_delta_gamma() {
+        let t = tube();
+        let p = 30e3;
+        let (r, th, e, nu) = (0.055f64, 0.0005f64, 400e6, 0.2f64);
+        let phi = (r / th).sqrt() / 16.0;
+        let gamma = 1.0 - 0.731 * (1.0 - (-phi).exp());
+        assert!((nasa_gamma(&t) - gamma).abs() < 1e-15);
+        let eq_2_11 = 0.8 * PI * p * r.powi(3)
+            + PI * r * e * th * th * (gamma / (3.0 * (1.0 - nu * nu)).sqrt() + 0.1);
+        assert!((collapse_nasa(&t, p, 0.1) - eq_2_11).abs() < 1e-12 * eq_2_11);
+        let d = collapse_nasa(&t, p, 0.2) - collapse_nasa(&t, p, 0.1);
+        assert!((d - 0.1 * PI * r * e * th * th).abs() < 1e-9);
+        // settings: default Δγ = 0 is the enum dispatch; a given Δγ is used
+        let s = CollapseSettings {
+            formulation: Formulation::Nasa,
+            nasa_delta_gamma: 0.1,
+        };
+        assert!((s.collapse_moment(&t, p) - eq_2_11).abs() < 1e-12 * eq_2_11);
+        let s0 = CollapseSettings {
+            formulation: Formulation::Nasa,
+            ..CollapseSettings::default()
+        };
+        assert_eq!(
+            s0.collapse_moment(&t, p),
+            collapse_moment(Formulation::Nasa, &t, p)
+        );
+        assert!(CollapseSettings {
+            nasa_delta_gamma: f64::NAN,
+            ..CollapseSettings::default()
+        }
+        .validate()
+        .is_err());
+    }
+
+    /// Closed forms at r = 55 mm, t = 0.5 mm, E = 400 MPa, ν = 0.2, p = 20 kPa.
+    #[test]
+    fn closed_forms() {
+        let t = tube();
+        let p = 20e3;
+        let (r, th, e, nu) = (0.055f64, 0.0005f64, 400e6, 0.2f64);
+        let c = 2.0 * 2f64.sqrt() / 9.0;
+        let rel = |a: f64, b: f64| (a - b).abs() / b;
+        assert!(rel(collapse_wielgosz(&t, p), PI * PI / 4.0 * p * r.powi(3)) < 1e-14);
+        let wood = c
+            * e
+            * PI
+            * r
+            * th
+            * th
+            * (1.0 / (1.0 - nu * nu) + 4.0 * p / e * (r / th).powi(3)).sqrt();
+        assert!(rel(collapse_wood(&t, p), wood) < 1e-14);
+        let zender =
+            PI * p * r.powi(3) + PI * e * r * th * th / (2.0 * (3.0 * (1.0 - nu * nu)).sqrt());
+        assert!(rel(collapse_zender(&t, p), zender) < 1e-14);
+        // Wood (r/t)^3 is stiffer than Wood & Baruch (r/t)^2 under pressure
+        assert!(collapse_wood(&t, p) > collapse_wood_baruch(&t, p));
+        assert!(rel(nasa_pressure_parameter(&t, p), p / e * (r / th).powi(2)) < 1e-14);
+    }
+
+    /// Orthotropic wall: Baruch uses √(E_x E_θ), and ν_θx by reciprocity.
+    #[test]
+    fn orthotropic_baruch() {
+        let wall = Wall::new(400e6, 100e6, 0.3, 50e6, 1400.0).unwrap();
+        let t = Tube::new(0.055, 0.0005, 0.6, wall).unwrap();
+        let det: f64 = 1.0 - 0.3 * 0.3 * 100e6 / 400e6;
+        let expected =
+            BRAZIER_COEFFICIENT * PI * 0.055 * 0.0005f64.powi(2) * (400e6 * 100e6 / det).sqrt();
+        assert!((collapse_baruch(&t) - expected).abs() < 1e-12 * expected);
+    }
 }

@@ -96,3 +96,47 @@ impl std::fmt::Display for Formulation {
         f.write_str(self.name())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Serialize, Deserialize)]
+    struct Scene {
+        formulation: Formulation,
+    }
+
+    #[test]
+    fn names_serde_default() {
+        assert_eq!(Formulation::default(), Formulation::Wielgosz);
+        let mut names: Vec<&str> = Formulation::ALL.iter().map(|f| f.name()).collect();
+        assert_eq!(
+            names,
+            [
+                "stein",
+                "wielgosz",
+                "brazier",
+                "wood",
+                "baruch",
+                "wood_baruch",
+                "zender",
+                "nasa",
+                "veldman"
+            ]
+        );
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), 9);
+        for f in Formulation::ALL {
+            let text = toml::to_string(&Scene { formulation: f }).unwrap();
+            assert_eq!(text.trim(), format!("formulation = \"{}\"", f.name()));
+            let back: Scene = toml::from_str(&text).unwrap();
+            assert_eq!(back.formulation, f);
+            assert_eq!(Formulation::from_name(f.name()), Some(f));
+            assert_eq!(f.to_string(), f.name());
+        }
+        assert!(toml::from_str::<Scene>("formulation = \"WoodBaruch\"").is_err());
+        assert_eq!(Formulation::from_name("nope"), None);
+        assert!(Formulation::Stein.is_membrane() && !Formulation::Veldman.is_membrane());
+    }
+}

@@ -48,3 +48,28 @@ pub fn mass_per_length(tube: &Tube) -> f64 {
 pub fn enclosed_volume(tube: &Tube) -> f64 {
     enclosed_area(tube) * tube.length
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::tube::Wall;
+
+    #[test]
+    fn thin_wall_and_exact_annulus() {
+        let tube = Tube::new(
+            0.055,
+            0.0005,
+            0.6,
+            Wall::isotropic(400e6, 0.2, 1400.0).unwrap(),
+        )
+        .unwrap();
+        let (r, t) = (0.055f64, 0.0005f64);
+        let exact_area = PI * ((r + t / 2.0).powi(2) - (r - t / 2.0).powi(2));
+        assert!((wall_area(&tube) - exact_area).abs() < 1e-12 * exact_area);
+        let ratio = second_moment_exact(&tube) / second_moment(&tube);
+        assert!((ratio - (1.0 + t * t / (4.0 * r * r))).abs() < 1e-12);
+        assert_eq!(polar_moment(&tube), 2.0 * second_moment(&tube));
+        assert!((mass_per_length(&tube) - 1400.0 * 2.0 * PI * r * t).abs() < 1e-12);
+        assert!((enclosed_volume(&tube) - PI * r * r * 0.6).abs() < 1e-15);
+    }
+}

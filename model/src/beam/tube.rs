@@ -123,3 +123,74 @@ impl Tube {
         self.wall.validate()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wall() -> Wall {
+        Wall::isotropic(400e6, 0.2, 1400.0).unwrap()
+    }
+
+    #[test]
+    fn rejects_bad_values() {
+        assert!(matches!(
+            Tube::new(f64::NAN, 0.0005, 0.6, wall()),
+            Err(BeamError::NotPositive {
+                field: "tube.radius",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Tube::new(0.055, -1.0, 0.6, wall()),
+            Err(BeamError::NotPositive {
+                field: "tube.thickness",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Tube::new(0.055, 0.0005, 0.0, wall()),
+            Err(BeamError::NotPositive {
+                field: "tube.length",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Tube::new(0.055, 0.06, 0.6, wall()),
+            Err(BeamError::WallTooThick { .. })
+        ));
+        assert!(matches!(
+            Wall::new(400e6, 400e6, 0.2, 0.0, 1400.0),
+            Err(BeamError::NotPositive {
+                field: "wall.shear_modulus",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Wall::new(400e6, 400e6, f64::INFINITY, 1e8, 1400.0),
+            Err(BeamError::NotFinite {
+                field: "wall.nu_xtheta",
+                ..
+            })
+        ));
+        // ν_xθ² E_θ/E_x ≥ 1 is not a valid orthotropic sheet
+        assert!(matches!(
+            Wall::new(100e6, 400e6, 0.6, 1e8, 1400.0),
+            Err(BeamError::PoissonOutOfRange { .. })
+        ));
+        let err = Tube::new(0.055, 0.06, 0.6, wall()).unwrap_err().to_string();
+        assert!(
+            err.contains("tube.thickness") && err.contains("tube.radius"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn isotropic_wall() {
+        let w = wall();
+        assert_eq!(w.e_x, w.e_theta);
+        assert!((w.shear_modulus - 400e6 / 2.4).abs() < 1e-6);
+        assert!((w.nu_thetax() - 0.2).abs() < 1e-15);
+        assert!((w.poisson_determinant() - 0.96).abs() < 1e-15);
+    }
+}
