@@ -67,3 +67,54 @@ pub fn equivalent_stiffness(tube: &Tube, pressure: f64) -> f64 {
 pub fn minimum_pressure(tube: &Tube, force: f64) -> f64 {
     2.0 * force.abs() * tube.length / (std::f64::consts::PI * tube.radius.powi(3))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::collapse::wrinkling_moment_beam_theory;
+    use crate::beam::tube::Wall;
+    use std::f64::consts::PI;
+
+    fn tube() -> Tube {
+        Tube::new(
+            0.055,
+            0.0005,
+            0.6,
+            Wall::isotropic(400e6, 0.2, 1400.0).unwrap(),
+        )
+        .unwrap()
+    }
+
+    /// Eq. (2.25): v = F L³/(3 E_p I)(1 + 3/α) equals Eq. (2.22); the deflection and rotation
+    /// of Eqs. (2.20)–(2.21) vanish at the clamp; v and δ are linear in F.
+    #[test]
+    fn shear_split_and_linearity() {
+        let t = tube();
+        let (p, f) = (30e3, 4.0);
+        let alpha = shear_slenderness(&t, p);
+        let v = tip_deflection(&t, p, f);
+        let split = tip_deflection_euler_bernoulli(&t, p, f) * (1.0 + 3.0 / alpha);
+        assert!((v - split).abs() < 1e-12 * v);
+        assert_eq!(deflection_at(&t, p, f, 0.0), 0.0);
+        assert_eq!(rotation_at(&t, p, f, 0.0), 0.0);
+        assert!((tip_deflection(&t, p, 2.0 * f) - 2.0 * v).abs() < 1e-12 * v);
+        // closed-form E_p I: (E + p r/(2t)) π r³ t
+        let ei = (400e6 + p * 0.055 / 0.001) * PI * 0.055f64.powi(3) * 0.0005;
+        assert!((bending_rigidity(&t, p) - ei).abs() < 1e-9 * ei);
+        // thin wall: α = 2 G_p L² / (E_p r²) (S = 2πrt, I = πr³t); 3/α ≈ 6 % for this PVC
+        // link with j G = 83 MPa, so shear is not negligible for it
+        let g_p = 0.5 * 400e6 / 2.4 + p * 0.055 / 0.001;
+        let e_p = 400e6 + p * 0.055 / 0.001;
+        let a = 2.0 * g_p * 0.36 / (e_p * 0.055 * 0.055);
+        assert!((alpha - a).abs() < 1e-9 * a);
+    }
+
+    /// Eq. (2.17) is the pressure at which F L equals the beam-theory M_w of Eq. (2.3).
+    #[test]
+    fn minimum_pressure_inverts_wrinkling_moment() {
+        let t = tube();
+        let f = 15.0;
+        let p = minimum_pressure(&t, f);
+        assert!((wrinkling_moment_beam_theory(&t, p) - f * t.length).abs() < 1e-9);
+    }
+}

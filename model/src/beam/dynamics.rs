@@ -62,3 +62,21 @@ pub fn damping_ratio_from_log_decrement(delta: f64) -> f64 {
 pub fn undamped_frequency(damped_frequency: f64, zeta: f64) -> f64 {
     damped_frequency / (1.0 - zeta * zeta).sqrt()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn root_and_tip_mass_limits() {
+        let b = CANTILEVER_FIRST_ROOT;
+        assert!((1.0 + b.cos() * b.cosh()).abs() < 1e-12);
+        // heavy tip mass: the spring–mass limit √(3EI/L³/m)/(2π)
+        let (ei, mu, l, m) = (100.0, 0.2, 0.6, 1e4);
+        let f = cantilever_first_frequency(ei, mu, l, m);
+        let limit = (3.0 * ei / l.powi(3) / m).sqrt() / (2.0 * PI);
+        assert!((f - limit).abs() / limit < 1e-4);
+        assert!((undamped_frequency(10.0, 0.6) - 12.5).abs() < 1e-12);
+        assert_eq!(log_decrement(2.0, 1.0), 2f64.ln());
+    }
+}

@@ -139,3 +139,61 @@ fn usable_tank_pressure(pressure: f64, supply: &GasSupply) -> Result<f64, BeamEr
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::tube::Wall;
+    use std::f64::consts::PI;
+
+    fn link() -> Tube {
+        Tube::new(
+            0.055,
+            0.0005,
+            0.6,
+            Wall::isotropic(400e6, 0.2, 1400.0).unwrap(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn gas_mass_and_errors() {
+        let s = GasSupply::default();
+        let v = PI * 0.055 * 0.055 * 0.6;
+        let m = inflation_gas_mass(&[link()], 50e3, &s).unwrap();
+        assert!((m - 50e3 * v / (287.05 * 293.15)).abs() < 1e-15);
+        let lab = GasSupply {
+            ambient_pressure: 101_325.0,
+            ..s
+        };
+        let m_lab = inflation_gas_mass(&[link()], 50e3, &lab).unwrap();
+        assert!((m_lab / m - 151_325.0 / 50e3).abs() < 1e-12);
+        // volume per inflation times the number of inflations never exceeds the tank
+        let per = tank_volume_per_inflation(&[link()], 50e3, &s).unwrap();
+        let n = inflations_per_tank(&[link()], 50e3, &s).unwrap();
+        assert!(n as f64 * per <= s.tank_volume && (n + 1) as f64 * per > s.tank_volume);
+        // a tank at the link pressure delivers nothing
+        let empty = GasSupply {
+            tank_pressure: 50e3,
+            ..s
+        };
+        assert!(matches!(
+            inflations_per_tank(&[link()], 50e3, &empty),
+            Err(BeamError::TankExhausted { .. })
+        ));
+        let high_residual = GasSupply {
+            residual_pressure: 1e6,
+            ..s
+        };
+        let n_res = inflations_per_tank(&[link()], 50e3, &high_residual).unwrap();
+        assert!(n_res < n);
+        assert!(GasSupply {
+            temperature: 0.0,
+            ..s
+        }
+        .validate()
+        .is_err());
+        assert!(inflation_gas_mass(&[link()], -1.0, &s).is_err());
+        assert_eq!(inflations_per_tank(&[], 50e3, &s).unwrap(), u64::MAX);
+    }
+}

@@ -139,6 +139,25 @@ pub fn chain_first_frequency(
     Ok((k_n / lambda_max).sqrt() / (2.0 * std::f64::consts::PI))
 }
 
+/// Hinge moment of the PRBM with saturation at the collapse moment (Sec. 3.2.1,
+/// Fig. 3.15): M(δ) = sign(δ) · min(k |δ|, M_max), N·m — linear with stiffness `stiffness`
+/// (N·m/rad) up to `saturation` (N·m, the collapse moment), constant beyond.
+pub fn saturated_hinge_moment(stiffness: f64, saturation: f64, deflection: f64) -> f64 {
+    (stiffness * deflection.abs())
+        .min(saturation.abs())
+        .copysign(deflection)
+}
+
+/// Tangent stiffness dM/dδ of [`saturated_hinge_moment`], N·m/rad: k below saturation, 0
+/// beyond.
+pub fn saturated_hinge_tangent(stiffness: f64, saturation: f64, deflection: f64) -> f64 {
+    if stiffness * deflection.abs() < saturation.abs() {
+        stiffness
+    } else {
+        0.0
+    }
+}
+
 fn check_segments(segments: usize) -> Result<(), BeamError> {
     if segments == 0 {
         Err(BeamError::TooFew {
@@ -148,5 +167,29 @@ fn check_segments(segments: usize) -> Result<(), BeamError> {
         })
     } else {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saturation() {
+        let (k, m) = (388.0, 12.3);
+        assert_eq!(saturated_hinge_moment(k, m, 0.01), 3.88);
+        assert_eq!(saturated_hinge_moment(k, m, -0.01), -3.88);
+        assert_eq!(saturated_hinge_moment(k, m, 0.5), 12.3);
+        assert_eq!(saturated_hinge_moment(k, m, -0.5), -12.3);
+        assert_eq!(saturated_hinge_tangent(k, m, 0.01), k);
+        assert_eq!(saturated_hinge_tangent(k, m, 0.5), 0.0);
+    }
+
+    #[test]
+    fn hinge_positions_and_segment_stiffness() {
+        let x = chain_hinge_positions(1.0, 4);
+        assert_eq!(x, vec![0.125, 0.375, 0.625, 0.875]);
+        assert!(chain_first_frequency(1.0, 1.0, 1.0, 3, -1.0).is_err());
+        assert!(chain_first_frequency(1.0, 0.0, 1.0, 3, 0.0).is_err());
     }
 }

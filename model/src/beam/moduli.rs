@@ -26,3 +26,23 @@ pub fn equivalent_young_modulus(tube: &Tube, pressure: f64) -> f64 {
 pub fn equivalent_shear_modulus(tube: &Tube, pressure: f64, shear_correction: f64) -> f64 {
     shear_correction * tube.wall.shear_modulus + pressure_stress(tube, pressure)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::tube::Wall;
+
+    #[test]
+    fn equivalent_moduli() {
+        let wall = Wall::new(400e6, 300e6, 0.2, 150e6, 1400.0).unwrap();
+        let t = Tube::new(0.055, 0.0005, 0.6, wall).unwrap();
+        let p = 40e3;
+        let s = p * 0.055 / (2.0 * 0.0005);
+        assert!((pressure_stress(&t, p) - s).abs() < 1e-6);
+        assert!((equivalent_young_modulus(&t, p) - (400e6 + s)).abs() < 1e-3);
+        assert!(
+            (equivalent_shear_modulus(&t, p, SHEAR_CORRECTION_THIN_TUBE) - (75e6 + s)).abs() < 1e-3
+        );
+        assert_eq!(equivalent_young_modulus(&t, 0.0), 400e6);
+    }
+}

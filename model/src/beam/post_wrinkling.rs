@@ -231,6 +231,61 @@ pub fn veldman_load_deflection(
         .collect()
 }
 
+/// One point of the elastic curve of the cantilever (Fig. 2.11).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElasticCurvePoint {
+    /// Distance from the clamped end x, m.
+    pub x: f64,
+    /// Deflection y(x), m.
+    pub deflection: f64,
+    /// Bending moment M(x) = F (L − x), N·m.
+    pub moment: f64,
+    /// Wrinkle opening angle θ_w(x), rad.
+    pub wrinkle_angle: f64,
+}
+
+/// Elastic curve of the cantilever under tip force `force` with Veldman's curvature
+/// (Fig. 2.11): `points` ≥ 2 stations evenly spaced on [0, L]; d²y/dx² = κ(M(x)) (see the
+/// module doc on Eq. 2.38) integrated twice from y(0) = y'(0) = 0 by the trapezoidal rule
+/// (second order in the spacing). Errors: [`BeamError::Collapsed`] if |F| L ≥ M_c.
+pub fn veldman_elastic_curve(
+    tube: &Tube,
+    pressure: f64,
+    force: f64,
+    points: usize,
+) -> Result<Vec<ElasticCurvePoint>, BeamError> {
+    if points < 2 {
+        return Err(BeamError::TooFew {
+            field: "points",
+            value: points,
+            min: 2,
+        });
+    }
+    let l = tube.length;
+    let h = l / (points - 1) as f64;
+    let mut out = Vec::with_capacity(points);
+    let (mut slope, mut y, mut prev_kappa) = (0.0, 0.0, 0.0);
+    for i in 0..points {
+        let x = i as f64 * h;
+        let moment = force * (l - x);
+        let wrinkle_angle = veldman_wrinkle_angle(tube, pressure, moment)?;
+        let kappa = veldman_curvature(tube, pressure, moment)?;
+        if i > 0 {
+            let new_slope = slope + 0.5 * h * (prev_kappa + kappa);
+            y += 0.5 * h * (slope + new_slope);
+            slope = new_slope;
+        }
+        prev_kappa = kappa;
+        out.push(ElasticCurvePoint {
+            x,
+            deflection: y,
+            moment,
+            wrinkle_angle,
+        });
+    }
+    Ok(out)
+}
+
 /// Adaptive Simpson quadrature with an absolute tolerance and a depth limit (no panics;
 /// returns NaN if the integrand does).
 fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
@@ -341,5 +396,36 @@ mod tests {
             let fine = sum * h / 3.0;
             assert!((v - fine).abs() < 1e-6 * fine, "F = {f}: {v} vs {fine}");
         }
+    }
+
+    /// The elastic curve ends at the tip deflection of the load–deflection curve, and is
+    /// the Euler–Bernoulli curve F/(EI)(L x²/2 − x³/6) below wrinkling.
+    #[test]
+    fn elastic_curve_matches_closed_form_and_tip() {
+        use crate::beam::tube::Wall;
+        let wall = Wall::isotropic(400e6, 0.2, 1400.0).unwrap();
+        let tube = Tube::new(0.055, 0.0005, 0.6, wall).unwrap();
+        let p = 50e3;
+        let l = tube.length;
+        let m_c = collapse_veldman(&tube, p);
+        let ei = PI * 400e6 * 0.0005 * 0.055f64.powi(3);
+        let f = 0.4 * m_c / l;
+        let curve = veldman_elastic_curve(&tube, p, f, 401).unwrap();
+        for pt in &curve {
+            let exact = f / ei * (l * pt.x * pt.x / 2.0 - pt.x.powi(3) / 6.0);
+            assert!((pt.deflection - exact).abs() <= 1e-5 * (f * l.powi(3) / (3.0 * ei)));
+            assert_eq!(pt.wrinkle_angle, 0.0);
+        }
+        let f = 0.8 * m_c / l;
+        let curve = veldman_elastic_curve(&tube, p, f, 801).unwrap();
+        let tip = veldman_tip_deflection(&tube, p, f).unwrap();
+        let last = curve.last().unwrap();
+        assert!(
+            (last.deflection - tip).abs() < 1e-3 * tip,
+            "{} vs {tip}",
+            last.deflection
+        );
+        assert!(curve[0].wrinkle_angle > 0.0 && last.wrinkle_angle == 0.0);
+        assert!(veldman_elastic_curve(&tube, p, m_c / l, 11).is_err());
     }
 }

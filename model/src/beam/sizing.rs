@@ -35,3 +35,23 @@ pub fn max_payload_mass(
     positive("lever arm", lever_arm)?;
     Ok(wrinkling_moment / (acceleration * lever_arm))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn payload_and_errors() {
+        assert_eq!(max_payload_mass(40.0, 0.001, 8.0).unwrap(), 5000.0);
+        assert_eq!(allowed_force_at(40.0, 8.0).unwrap(), 5.0);
+        assert!(matches!(
+            max_payload_mass(40.0, 0.0, 8.0),
+            Err(BeamError::NotPositive {
+                field: "acceleration",
+                ..
+            })
+        ));
+        assert!(max_payload_mass(40.0, 0.001, f64::NAN).is_err());
+        assert!(allowed_force_at(40.0, -1.0).is_err());
+    }
+}
