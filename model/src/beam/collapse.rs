@@ -4,7 +4,7 @@
 //! Every formulation of the thesis gives the **collapse** moment M_c; the wrinkling
 //! moment (onset of the first wrinkle) is M_w = M_c / 2 for all of them: exactly so for the
 //! membrane beam theory (Eq. 2.3 is half of Stein's Eq. 2.4) and for Veldman (Eq. 2.35),
-//! and by the convention the thesis adopts from [73] for the others ("it is common to
+//! and by the convention the thesis adopts from ref. 73 of the thesis for the others ("it is common to
 //! consider M_c = 2 M_w independently from the approach used").
 //!
 //! Isotropic formulas (Brazier 2.6, Wood 2.7, Zender 2.10) take E = `wall.e_x` and
@@ -158,7 +158,7 @@ pub fn collapse_moment(f: Formulation, tube: &Tube, pressure: f64) -> f64 {
 }
 
 /// Wrinkling moment M_w = M_c / 2 of `tube` at `pressure` with formulation `f`, N·m
-/// (Eq. 2.3 for the membrane theory, Eq. 2.35 for Veldman, the convention of [73] for the
+/// (Eq. 2.3 for the membrane theory, Eq. 2.35 for Veldman, the convention of ref. 73 for the
 /// others; see the module doc).
 pub fn wrinkling_moment(f: Formulation, tube: &Tube, pressure: f64) -> f64 {
     0.5 * collapse_moment(f, tube, pressure)

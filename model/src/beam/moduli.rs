@@ -8,7 +8,7 @@
 use super::section::{enclosed_area, wall_area};
 use super::tube::Tube;
 
-/// Shear correction coefficient j of a thin circular tube, 0.5 (Sec. 2.3.2, from [78]).
+/// Shear correction coefficient j of a thin circular tube, 0.5 (Sec. 2.3.2, from ref. 78 of the thesis).
 pub const SHEAR_CORRECTION_THIN_TUBE: f64 = 0.5;
 
 /// The pressure stress p A_0 / S_0 = p r / (2 t), Pa.
