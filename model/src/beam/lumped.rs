@@ -191,5 +191,27 @@ mod tests {
         assert_eq!(x, vec![0.125, 0.375, 0.625, 0.875]);
         assert!(chain_first_frequency(1.0, 1.0, 1.0, 3, -1.0).is_err());
         assert!(chain_first_frequency(1.0, 0.0, 1.0, 3, 0.0).is_err());
+        let tube = Tube::new(
+            0.055,
+            0.0005,
+            0.6,
+            crate::beam::tube::Wall::isotropic(400e6, 0.2, 1400.0).unwrap(),
+        )
+        .unwrap();
+        let p = 30e3;
+        // Eq. (2.42) with n = 1 is Eq. (2.39); k_n grows linearly with n
+        let k1 = lpm_segment_stiffness(&tube, p, 1).unwrap();
+        assert!((k1 - lpm_single_stiffness(&tube, p)).abs() < 1e-12 * k1);
+        let k10 = lpm_segment_stiffness(&tube, p, 10).unwrap();
+        assert!((k10 - 10.0 * k1).abs() < 1e-12 * k10);
+        assert!(lpm_segment_stiffness(&tube, p, 0).is_err());
+        // single element: Eq. (2.39) k with the moment F L/2 at the hinge gives Eq. (2.40)
+        let f = 3.0;
+        assert!((f * tube.length / 2.0 / k1 - lpm_single_tip_rotation(&tube, p, f)).abs() < 1e-15);
+        assert!((prbm_third_hinge_position(&tube) - 0.2).abs() < 1e-15);
+        assert!(
+            (prbm_third_stiffness(&tube, p) - 4.0 / 3.0 * lpm_single_stiffness(&tube, p)).abs()
+                < 1e-9
+        );
     }
 }
