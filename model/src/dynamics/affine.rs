@@ -1,0 +1,67 @@
+//! Loads along a path, affine in `(a, b) = (s̈, ṡ²)` (DESIGN.md "Loads
+//! along a path").
+
+use nalgebra::{DVector, Vector3, Vector6};
+
+use crate::robot::{Data, Model};
+
+use super::rnea::rnea;
+
+/// Joint torques and section wrenches as `W_a·a + W_b·b + W_c` with
+/// `a = s̈`, `b = ṡ²`.
+///
+/// Index 0: coefficient of `a`; 1: coefficient of `b`; 2: constant.
+/// Section wrench vectors are `[moment(3); force(3)]` in the section frame
+/// (moment = `[torsion, bending_y, bending_z]`), sections in
+/// [`Model::sections`] order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AffineLoads {
+    /// `[τ_a, τ_b, τ_c]`.
+    pub tau: [DVector<f64>; 3],
+    /// Per section `[W_a, W_b, W_c]`.
+    pub sections: Vec<[Vector6<f64>; 3]>,
+}
+
+impl AffineLoads {
+    /// Torques at `(a, b)`.
+    pub fn tau_at(&self, a: f64, b: f64) -> DVector<f64> {
+        &self.tau[0] * a + &self.tau[1] * b + &self.tau[2]
+    }
+
+    /// Wrench `[moment; force]` of section `k` at `(a, b)`.
+    pub fn section_at(&self, k: usize, a: f64, b: f64) -> Vector6<f64> {
+        let w = &self.sections[k];
+        w[0] * a + w[1] * b + w[2]
+    }
+}
+
+/// Along `q(s)`: `q̇ = q′√b`, `q̈ = q′a + q″b`; RNEA is linear in `q̈` and
+/// quadratic in `q̇`, so `W_c = RNEA(q, 0, 0)`, `W_a = RNEA(q, 0, q′) − W_c`,
+/// `W_b = RNEA(q, q′, q″) − W_c`.
+pub fn affine_loads(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    dq_ds: &DVector<f64>,
+    ddq_ds: &DVector<f64>,
+    gravity: &Vector3<f64>,
+) -> AffineLoads {
+    let zero = DVector::zeros(model.nq());
+    let c = rnea(model, data, q, &zero, &zero, gravity).clone();
+    let a = rnea(model, data, q, &zero, dq_ds, gravity).clone();
+    let b = rnea(model, data, q, dq_ds, ddq_ds, gravity).clone();
+    let sections = (0..c.sections.len())
+        .map(|k| {
+            let wc = c.sections[k].to_vector();
+            [
+                a.sections[k].to_vector() - wc,
+                b.sections[k].to_vector() - wc,
+                wc,
+            ]
+        })
+        .collect();
+    AffineLoads {
+        tau: [&a.tau - &c.tau, &b.tau - &c.tau, c.tau],
+        sections,
+    }
+}

@@ -1,0 +1,19 @@
+//! Rigid-body dynamics with section wrenches.
+//!
+//! - [`section`]: [`SectionWrench`] and the [`Loads`] output of the RNEA.
+//! - [`rnea`]: inverse dynamics: joint torques and section wrenches.
+//! - [`crba`]: joint-space mass matrix.
+//! - [`nonlinear`]: `h(q, q̇)`.
+//! - [`affine`]: loads along a path, affine in `(s̈, ṡ²)`.
+
+pub mod affine;
+pub mod crba;
+pub mod nonlinear;
+pub mod rnea;
+pub mod section;
+
+pub use affine::{affine_loads, AffineLoads};
+pub use crba::crba;
+pub use nonlinear::nonlinear_effects;
+pub use rnea::rnea;
+pub use section::{Loads, SectionWrench};

@@ -1,0 +1,59 @@
+//! Recursive Newton–Euler inverse dynamics (Featherstone 2008, Table 5.1)
+//! with the transmitted wrench at every inflatable-link section.
+
+use nalgebra::{DVector, Vector3, Vector6};
+
+use crate::kinematics::motion::{motion_subspace, propagate};
+use crate::robot::{Data, Model};
+use crate::spatial::{cross_force, spatial, SpatialTransform};
+
+use super::section::{Loads, SectionWrench};
+
+/// Backward pass after [`propagate`]: body wrenches, joint torques, section
+/// wrenches.
+pub(crate) fn backward(model: &Model, data: &mut Data) {
+    for (b, body) in model.bodies().iter().enumerate() {
+        let v = data.v[b];
+        let h = body.inertia.apply(&v);
+        data.f[b] = body.inertia.apply(&data.a[b]) + cross_force(&v, &h);
+    }
+    for b in (0..model.nbodies()).rev() {
+        let body = &model.bodies()[b];
+        if let (Some(s), Some(i)) = (motion_subspace(&body.joint), body.joint.q_index) {
+            data.loads.tau[i] = s.dot(&data.f[b]);
+        }
+        if let Some(p) = body.parent {
+            let fp = data.x_parent[b].transpose_apply_force(&data.f[b]);
+            data.f[p] += fp;
+        }
+    }
+    for (k, sec) in model.sections().iter().enumerate() {
+        let x = SpatialTransform::from_pose(&sec.placement);
+        data.loads.sections[k] = SectionWrench::from_vector(&x.apply_force(&data.f[sec.body]));
+    }
+}
+
+/// Inverse dynamics `τ = M(q) q̈ + h(q, q̇)` for a fixed base under uniform
+/// `gravity` (base-frame vector, m/s²; zero in orbit), and the wrench
+/// transmitted through every section (see [`SectionWrench`] for the sign).
+///
+/// Gravity enters as the fictitious base acceleration `a₀ = −g`, so
+/// `data.f` and the section wrenches are the true transmitted wrenches.
+/// The whole body of a section's link is counted distal of the section
+/// (exact for a tube root section).
+///
+/// # Panics
+/// If a vector's length is not `model.nq()`.
+pub fn rnea<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+    gravity: &Vector3<f64>,
+) -> &'d Loads {
+    let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
+    propagate(model, data, q, qd, qdd, &a0);
+    backward(model, data);
+    &data.loads
+}

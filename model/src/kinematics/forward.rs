@@ -1,0 +1,66 @@
+//! Forward kinematics (position level).
+
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion};
+
+use crate::robot::{Body, Data, FrameId, JointKind, Model, RobotError};
+use crate::spatial::SpatialTransform;
+
+/// `parent_T_child(q) = origin · motion(axis, q)`: pose of the body frame in
+/// its parent's frame (URDF convention).
+pub fn joint_local_pose(body: &Body, q: &DVector<f64>) -> Isometry3<f64> {
+    let j = &body.joint;
+    match (j.kind, j.q_index) {
+        (JointKind::Revolute | JointKind::Continuous, Some(i)) => {
+            j.origin * UnitQuaternion::from_axis_angle(&j.axis, q[i])
+        }
+        (JointKind::Prismatic, Some(i)) => {
+            j.origin * Translation3::from(j.axis.into_inner() * q[i])
+        }
+        _ => j.origin,
+    }
+}
+
+pub(crate) fn check_len(what: &str, v: &DVector<f64>, n: usize) {
+    assert_eq!(
+        v.len(),
+        n,
+        "{what} has length {}, the model has nq = {n}",
+        v.len()
+    );
+}
+
+/// Compute the world pose of every body (`data.body_pose`) and section
+/// (`data.section_pose`), and the parent-to-body Plücker transforms
+/// (`data.x_parent`).
+///
+/// # Panics
+/// If `q.len() != model.nq()`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    check_len("q", q, model.nq());
+    for (b, body) in model.bodies().iter().enumerate() {
+        let local = match body.parent {
+            Some(_) => joint_local_pose(body, q),
+            None => Isometry3::identity(),
+        };
+        data.x_parent[b] = SpatialTransform::from_pose(&local);
+        data.body_pose[b] = match body.parent {
+            Some(p) => data.body_pose[p] * local,
+            None => local,
+        };
+    }
+    for (s, sec) in model.sections().iter().enumerate() {
+        data.section_pose[s] = data.body_pose[sec.body] * sec.placement;
+    }
+}
+
+/// World pose of a frame (after [`forward_kinematics`]).
+pub fn frame_pose_by_id(model: &Model, data: &Data, frame: FrameId) -> Isometry3<f64> {
+    let f = model.frame(frame);
+    data.body_pose[f.body] * f.placement
+}
+
+/// World pose of a named frame — a link, a section or a frame added with
+/// [`Model::add_frame`] — after [`forward_kinematics`].
+pub fn frame_pose(model: &Model, data: &Data, name: &str) -> Result<Isometry3<f64>, RobotError> {
+    Ok(frame_pose_by_id(model, data, model.require_frame(name)?))
+}

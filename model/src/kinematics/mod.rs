@@ -1,0 +1,16 @@
+//! Kinematics: forward kinematics of bodies, sections and named frames,
+//! spatial velocities/accelerations, geometric Jacobians, and the path
+//! derivatives of a frame.
+//!
+//! All world quantities are in the base frame (the root link's frame).
+//! Spatial vectors are `[angular; linear]` (see [`crate::spatial`]).
+
+pub mod forward;
+pub mod jacobian;
+pub mod motion;
+pub mod path;
+
+pub use forward::{forward_kinematics, frame_pose, frame_pose_by_id, joint_local_pose};
+pub use jacobian::{frame_jacobian, ReferenceFrame};
+pub use motion::{forward_motion, frame_classical_acceleration, frame_velocity, motion_subspace};
+pub use path::frame_path_derivatives;
