@@ -15,5 +15,5 @@ pub mod section;
 pub use affine::{affine_loads, AffineLoads};
 pub use crba::crba;
 pub use nonlinear::nonlinear_effects;
-pub use rnea::rnea;
+pub use rnea::{rnea, rnea_with_external, ExternalWrench};
 pub use section::{Loads, SectionWrench};

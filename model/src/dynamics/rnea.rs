@@ -4,18 +4,30 @@
 use nalgebra::{DVector, Vector3, Vector6};
 
 use crate::kinematics::motion::{motion_subspace, propagate};
-use crate::robot::{Data, Model};
-use crate::spatial::{cross_force, spatial, SpatialTransform};
+use crate::robot::{Data, FrameId, Model};
+use crate::spatial::{angular, cross_force, linear, spatial, SpatialTransform};
 
 use super::section::{Loads, SectionWrench};
 
 /// Backward pass after [`propagate`]: body wrenches, joint torques, section
 /// wrenches.
-pub(crate) fn backward(model: &Model, data: &mut Data) {
+pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrench]) {
     for (b, body) in model.bodies().iter().enumerate() {
         let v = data.v[b];
         let h = body.inertia.apply(&v);
         data.f[b] = body.inertia.apply(&data.a[b]) + cross_force(&v, &h);
+    }
+    for e in external {
+        let fr = model.frame(e.frame);
+        let pose = &data.body_pose[fr.body];
+        let p = (pose * fr.placement).translation.vector;
+        let f = linear(&e.wrench);
+        let n = angular(&e.wrench) + (p - pose.translation.vector).cross(&f);
+        let local = spatial(
+            &pose.rotation.inverse_transform_vector(&n),
+            &pose.rotation.inverse_transform_vector(&f),
+        );
+        data.f[fr.body] -= local;
     }
     for b in (0..model.nbodies()).rev() {
         let body = &model.bodies()[b];
@@ -54,6 +66,33 @@ pub fn rnea<'d>(
 ) -> &'d Loads {
     let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
     propagate(model, data, q, qd, qdd, &a0);
-    backward(model, data);
+    backward(model, data, &[]);
+    &data.loads
+}
+
+/// A wrench the environment applies on the robot at a frame: `[moment;
+/// force]` in base axes, the moment about the frame origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExternalWrench {
+    /// Where it acts.
+    pub frame: FrameId,
+    /// `[moment; force]`, base axes, moment about the frame origin.
+    pub wrench: Vector6<f64>,
+}
+
+/// [`rnea`] with external wrenches acting on the robot (contact, capture):
+/// `τ = M q̈ + h − Σ Jᵀ w_ext`.
+pub fn rnea_with_external<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+    gravity: &Vector3<f64>,
+    external: &[ExternalWrench],
+) -> &'d Loads {
+    let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
+    propagate(model, data, q, qd, qdd, &a0);
+    backward(model, data, external);
     &data.loads
 }
