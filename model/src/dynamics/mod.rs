@@ -1,10 +1,10 @@
 //! Rigid-body dynamics with section wrenches.
 //!
-//! - [`section`]: [`SectionWrench`] and the [`Loads`] output of the RNEA.
-//! - [`rnea`]: inverse dynamics: joint torques and section wrenches.
-//! - [`crba`]: joint-space mass matrix.
-//! - [`nonlinear`]: `h(q, q̇)`.
-//! - [`affine`]: loads along a path, affine in `(s̈, ṡ²)`.
+//! - [`section`] — [`SectionWrench`] and the [`Loads`] output of the RNEA.
+//! - [`rnea`] — inverse dynamics: joint torques and section wrenches.
+//! - [`crba`] — joint-space mass matrix.
+//! - [`nonlinear`] — `h(q, q̇)`.
+//! - [`affine`] — loads along a path, affine in `(s̈, ṡ²)`.
 
 pub mod affine;
 pub mod crba;

@@ -18,6 +18,9 @@ pub enum RobotError {
         #[source]
         source: std::io::Error,
     },
+    /// The sidecar `<stem>.toml` beside the URDF does not exist.
+    #[error("{}: sidecar not found; expected it beside the URDF {} (same file stem, extension .toml)", file.display(), urdf.display())]
+    SidecarNotFound { file: PathBuf, urdf: PathBuf },
     /// The URDF next to which the sidecar is looked up has no file stem.
     #[error("{}: expected a URDF path with a file name, to find the sidecar `<stem>.toml` beside it", file.display())]
     BadUrdfPath { file: PathBuf },

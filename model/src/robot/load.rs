@@ -30,6 +30,12 @@ pub fn load_robot(urdf_path: impl AsRef<Path>) -> Result<Model, RobotError> {
     }
     let sidecar_path = urdf_path.with_extension("toml");
     let urdf = read_urdf(urdf_path)?;
+    if !sidecar_path.is_file() {
+        return Err(RobotError::SidecarNotFound {
+            file: sidecar_path,
+            urdf: urdf_path.to_path_buf(),
+        });
+    }
     let sidecar = Sidecar::from_file(&sidecar_path)?;
     Model::from_parts(
         &urdf,

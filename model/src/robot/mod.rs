@@ -1,13 +1,13 @@
 //! Robot description: URDF + sidecar TOML → a fixed [`Model`], and its
 //! workspace [`Data`].
 //!
-//! - [`sidecar`]: the sidecar schema (INTERFACES.md).
-//! - [`model`]: bodies, joints, inflatable links, sections, frames.
-//! - [`build`]: strict conversion ([`Model::from_parts`]).
-//! - [`load`]: [`load_robot`] from files.
-//! - [`payload`]: payloads attached to links.
-//! - [`data`]: the algorithms' workspace.
-//! - [`error`]: [`RobotError`].
+//! - [`sidecar`] — the sidecar schema (INTERFACES.md).
+//! - [`model`] — bodies, joints, inflatable links, sections, frames.
+//! - [`build`] — strict conversion ([`Model::from_parts`]).
+//! - [`load`] — [`load_robot`] from files.
+//! - [`payload`] — payloads attached to links.
+//! - [`data`] — the algorithms' workspace.
+//! - [`error`] — [`RobotError`].
 
 pub mod build;
 mod check;

@@ -5,9 +5,9 @@
 //! A motion vector is `[ω; v]` (v: velocity of the point at the frame origin),
 //! a force vector is `[n; f]` (n: moment about the frame origin).
 //!
-//! - [`cross`]: the motion and force cross products `×` and `×*`.
-//! - [`transform`]: Plücker transforms between frames.
-//! - [`inertia`]: rigid-body spatial inertia.
+//! - [`cross`] — the motion and force cross products `×` and `×*`.
+//! - [`transform`] — Plücker transforms between frames.
+//! - [`inertia`] — rigid-body spatial inertia.
 
 pub mod cross;
 pub mod inertia;

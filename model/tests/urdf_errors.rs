@@ -1,0 +1,490 @@
+//! Every strict-conversion error: the variant, and that the message names
+//! the file and the offending element.
+
+use std::path::PathBuf;
+
+use popup_model::robot::{load_robot, Model, RobotError, Sidecar, SourceFiles};
+
+const URDF: &str = r#"<robot name="small">
+  <link name="base_link"/>
+  <link name="l1">
+    <inertial>
+      <origin xyz="0.2 0 0" rpy="0 0 0"/>
+      <mass value="1.0"/>
+      <inertia ixx="0.01" ixy="0.001" ixz="0" iyy="0.02" iyz="0" izz="0.02"/>
+    </inertial>
+  </link>
+  <link name="l2">
+    <inertial>
+      <mass value="0.5"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/>
+    </inertial>
+  </link>
+  <link name="tip"/>
+  <joint name="a" type="revolute">
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <parent link="base_link"/>
+    <child link="l1"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <joint name="b" type="revolute">
+    <origin xyz="0.4 0 0" rpy="0 0 0"/>
+    <parent link="l1"/>
+    <child link="l2"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <joint name="tip_mount" type="fixed">
+    <origin xyz="0.1 0 0"/>
+    <parent link="l2"/>
+    <child link="tip"/>
+  </joint>
+</robot>"#;
+
+const SIDECAR: &str = r#"
+[robot]
+name = "small"
+damping_beta = 0.05
+
+[[joint]]
+name = "a"
+rated_torque = 5.0
+peak_torque = 10.0
+gear_ratio = 50.0
+max_acceleration = 2.0
+
+[[joint]]
+name = "b"
+rated_torque = 5.0
+peak_torque = 10.0
+gear_ratio = 50.0
+max_acceleration = 2.0
+
+[[inflatable]]
+link = "l1"
+radius = 0.05
+thickness = 0.0005
+free_length = 0.4
+axis = [1.0, 0.0, 0.0]
+root = [0.0, 0.0, 0.0]
+e_x = 400e6
+e_theta = 400e6
+nu_xtheta = 0.2
+shear_modulus = 166.7e6
+density = 1400.0
+nominal_pressure = 60000.0
+"#;
+
+fn files() -> SourceFiles {
+    SourceFiles {
+        urdf: PathBuf::from("small.urdf"),
+        sidecar: PathBuf::from("small.toml"),
+    }
+}
+
+fn convert(urdf: &str, sidecar: &str) -> Result<Model, RobotError> {
+    let robot = urdf_rs::read_from_string(urdf).expect("test URDF is well-formed XML");
+    let sc = Sidecar::from_toml_str(sidecar, &files().sidecar)?;
+    Model::from_parts(&robot, &sc, &files())
+}
+
+fn edit(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "test edit: `{from}` not in text");
+    text.replacen(from, to, 1)
+}
+
+/// The message names the file and every listed element.
+fn assert_names(err: &RobotError, file: &str, elements: &[&str]) {
+    let msg = err.to_string();
+    assert!(
+        msg.contains(file),
+        "message `{msg}` should name file {file}"
+    );
+    for e in elements {
+        assert!(msg.contains(e), "message `{msg}` should name `{e}`");
+    }
+}
+
+#[test]
+fn baseline_converts() {
+    let m = convert(URDF, SIDECAR).expect("baseline is valid");
+    assert_eq!(m.joint_names(), vec!["a", "b"]);
+    assert_eq!(m.sections()[0].name, "l1_root");
+    assert_eq!(m.nbodies(), 4);
+}
+
+#[test]
+fn joint_order_is_urdf_document_order() {
+    // Joint `b` listed before `a`: q[0] is `b` although `a` is proximal.
+    let a_start = URDF.find("<joint name=\"a\"").expect("a");
+    let b_start = URDF.find("<joint name=\"b\"").expect("b");
+    let a = &URDF[a_start..b_start];
+    let swapped = URDF.replacen(a, "", 1).replacen(
+        "<joint name=\"tip_mount\"",
+        &format!("{a}<joint name=\"tip_mount\""),
+        1,
+    );
+    let m = convert(&swapped, SIDECAR).expect("valid");
+    assert_eq!(m.joint_names(), vec!["b", "a"]);
+    assert_eq!(m.joint_index("a"), Some(1));
+    assert_eq!(m.bodies()[1].name, "l1");
+}
+
+#[test]
+fn floating_joint_is_unsupported() {
+    let u = edit(
+        URDF,
+        r#"name="b" type="revolute""#,
+        r#"name="b" type="floating""#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("floating");
+    assert!(
+        matches!(&err, RobotError::UnsupportedJointType { joint, found, .. } if joint == "b" && found == "floating")
+    );
+    assert_names(&err, "small.urdf", &["`b`", "floating", "revolute"]);
+}
+
+#[test]
+fn planar_joint_is_unsupported() {
+    let u = edit(
+        URDF,
+        r#"name="a" type="revolute""#,
+        r#"name="a" type="planar""#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("planar");
+    assert!(matches!(&err, RobotError::UnsupportedJointType { joint, .. } if joint == "a"));
+    assert_names(&err, "small.urdf", &["`a`", "planar"]);
+}
+
+#[test]
+fn missing_parent_link() {
+    let u = edit(URDF, r#"<parent link="l1"/>"#, r#"<parent link="ghost"/>"#);
+    let err = convert(&u, SIDECAR).expect_err("missing parent");
+    assert!(
+        matches!(&err, RobotError::MissingLink { joint, role: "parent", link, .. } if joint == "b" && link == "ghost")
+    );
+    assert_names(&err, "small.urdf", &["`b`", "ghost", "parent"]);
+}
+
+#[test]
+fn cycle_is_rejected() {
+    let u = edit(
+        URDF,
+        "</robot>",
+        r#"<link name="c1"/><link name="c2"/>
+  <joint name="x1" type="fixed"><parent link="c1"/><child link="c2"/></joint>
+  <joint name="x2" type="fixed"><parent link="c2"/><child link="c1"/></joint>
+</robot>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("cycle");
+    assert!(matches!(&err, RobotError::Cycle { link, .. } if link == "c1"));
+    assert_names(&err, "small.urdf", &["c1", "cycle"]);
+}
+
+#[test]
+fn multiple_roots_are_rejected() {
+    let u = edit(URDF, "</robot>", r#"<link name="stray"/></robot>"#);
+    let err = convert(&u, SIDECAR).expect_err("two roots");
+    assert!(matches!(&err, RobotError::MultipleRoots { roots, .. } if roots.len() == 2));
+    assert_names(&err, "small.urdf", &["base_link", "stray"]);
+}
+
+#[test]
+fn link_with_two_parents_is_rejected() {
+    let u = edit(
+        URDF,
+        "</robot>",
+        r#"<joint name="extra" type="fixed"><parent link="base_link"/><child link="l2"/></joint></robot>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("two parents");
+    assert!(matches!(&err, RobotError::MultipleParents { link, .. } if link == "l2"));
+    assert_names(&err, "small.urdf", &["l2", "extra", "`b`"]);
+}
+
+#[test]
+fn duplicate_link_name_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"<link name="tip"/>"#,
+        r#"<link name="tip"/><link name="tip"/>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("duplicate");
+    assert!(matches!(&err, RobotError::DuplicateName { kind: "link", name, .. } if name == "tip"));
+    assert_names(&err, "small.urdf", &["tip"]);
+}
+
+#[test]
+fn missing_limit_element_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"<limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <joint name="tip_mount""#,
+        r#"</joint>
+  <joint name="tip_mount""#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("no limit");
+    assert!(
+        matches!(&err, RobotError::InvalidLimit { joint, field: "effort", .. } if joint == "b")
+    );
+    assert_names(&err, "small.urdf", &["`b`", "effort", "> 0"]);
+}
+
+#[test]
+fn non_positive_velocity_limit_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"<limit lower="-1" upper="1" effort="10" velocity="1"/>"#,
+        r#"<limit lower="-1" upper="1" effort="10" velocity="0"/>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("zero velocity");
+    assert!(
+        matches!(&err, RobotError::InvalidLimit { joint, field: "velocity", .. } if joint == "a")
+    );
+    assert_names(&err, "small.urdf", &["`a`", "velocity"]);
+}
+
+#[test]
+fn negative_effort_limit_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"<limit lower="-1" upper="1" effort="10" velocity="1"/>"#,
+        r#"<limit lower="-1" upper="1" effort="-3" velocity="1"/>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("negative effort");
+    assert!(
+        matches!(&err, RobotError::InvalidLimit { field: "effort", value, .. } if *value == -3.0)
+    );
+    assert_names(&err, "small.urdf", &["`a`", "effort"]);
+}
+
+#[test]
+fn lower_not_below_upper_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"<limit lower="-1" upper="1" effort="10" velocity="1"/>"#,
+        r#"<limit lower="1" upper="1" effort="10" velocity="1"/>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("lower == upper");
+    assert!(matches!(
+        &err,
+        RobotError::InvalidLimit { field: "upper", .. }
+    ));
+    assert_names(&err, "small.urdf", &["`a`", "upper > lower"]);
+}
+
+#[test]
+fn zero_axis_is_rejected() {
+    let u = edit(URDF, r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
+    let err = convert(&u, SIDECAR).expect_err("zero axis");
+    assert!(matches!(&err, RobotError::InvalidAxis { joint, .. } if joint == "b"));
+    assert_names(&err, "small.urdf", &["`b`", "non-zero"]);
+}
+
+#[test]
+fn negative_mass_is_rejected() {
+    let u = edit(URDF, r#"<mass value="0.5"/>"#, r#"<mass value="-0.5"/>"#);
+    let err = convert(&u, SIDECAR).expect_err("negative mass");
+    assert!(matches!(&err, RobotError::InvalidInertia { link, .. } if link == "l2"));
+    assert_names(&err, "small.urdf", &["`l2`", "negative"]);
+}
+
+#[test]
+fn indefinite_inertia_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"ixx="0.001" ixy="0" ixz="0" iyy="0.001""#,
+        r#"ixx="0.001" ixy="0.005" ixz="0" iyy="0.001""#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("indefinite");
+    assert!(
+        matches!(&err, RobotError::InvalidInertia { link, reason, .. } if link == "l2" && reason.contains("semi-definite"))
+    );
+    assert_names(&err, "small.urdf", &["`l2`", "positive semi-definite"]);
+}
+
+#[test]
+fn triangle_inequality_violation_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001""#,
+        r#"ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.003""#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("triangle");
+    assert!(
+        matches!(&err, RobotError::InvalidInertia { reason, .. } if reason.contains("triangle"))
+    );
+    assert_names(&err, "small.urdf", &["`l2`", "triangle inequality"]);
+}
+
+#[test]
+fn nan_in_urdf_origin_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"<origin xyz="0.4 0 0""#,
+        r#"<origin xyz="0.4 NaN 0""#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("NaN");
+    assert!(
+        matches!(&err, RobotError::NonFinite { element, field, .. } if element.contains("\"b\"") && field == "xyz[1]")
+    );
+    assert_names(
+        &err,
+        "small.urdf",
+        &["joint \"b\" <origin>", "xyz[1]", "finite"],
+    );
+}
+
+#[test]
+fn nan_in_urdf_mass_is_rejected() {
+    let u = edit(URDF, r#"<mass value="0.5"/>"#, r#"<mass value="NaN"/>"#);
+    let err = convert(&u, SIDECAR).expect_err("NaN");
+    assert!(matches!(&err, RobotError::NonFinite { field, .. } if field == "mass"));
+    assert_names(&err, "small.urdf", &["link \"l2\"", "mass"]);
+}
+
+#[test]
+fn nan_in_sidecar_is_rejected() {
+    let s = edit(SIDECAR, "radius = 0.05", "radius = nan");
+    let err = convert(URDF, &s).expect_err("NaN");
+    assert!(matches!(&err, RobotError::NonFinite { field, .. } if field == "radius"));
+    assert_names(&err, "small.toml", &["inflatable", "l1", "radius"]);
+}
+
+#[test]
+fn sidecar_naming_unknown_link_is_rejected() {
+    let s = edit(SIDECAR, r#"link = "l1""#, r#"link = "l9""#);
+    let err = convert(URDF, &s).expect_err("unknown link");
+    assert!(matches!(&err, RobotError::UnknownLink { link, .. } if link == "l9"));
+    assert_names(&err, "small.toml", &["inflatable.link", "l9"]);
+}
+
+#[test]
+fn sidecar_naming_unknown_joint_is_rejected() {
+    let s = edit(SIDECAR, r#"name = "b""#, r#"name = "zz""#);
+    let err = convert(URDF, &s).expect_err("unknown joint");
+    assert!(matches!(&err, RobotError::UnknownJoint { joint, .. } if joint == "zz"));
+    assert_names(&err, "small.toml", &["zz"]);
+}
+
+#[test]
+fn sidecar_naming_fixed_joint_is_rejected() {
+    let s = edit(SIDECAR, r#"name = "b""#, r#"name = "tip_mount""#);
+    let err = convert(URDF, &s).expect_err("fixed joint");
+    assert!(matches!(&err, RobotError::NotActuated { joint, .. } if joint == "tip_mount"));
+    assert_names(&err, "small.toml", &["tip_mount", "fixed"]);
+}
+
+#[test]
+fn sidecar_missing_actuated_joint_is_rejected() {
+    let start = SIDECAR.find("[[joint]]\nname = \"b\"").expect("b entry");
+    let end = SIDECAR.find("[[inflatable]]").expect("inflatable");
+    let s = format!("{}{}", &SIDECAR[..start], &SIDECAR[end..]);
+    let err = convert(URDF, &s).expect_err("missing actuator");
+    assert!(matches!(&err, RobotError::MissingActuator { joint, .. } if joint == "b"));
+    assert_names(&err, "small.toml", &["`b`", "[[joint]]"]);
+}
+
+#[test]
+fn sidecar_duplicate_joint_is_rejected() {
+    let s = edit(SIDECAR, r#"name = "b""#, r#"name = "a""#);
+    let err = convert(URDF, &s).expect_err("duplicate");
+    assert!(matches!(&err, RobotError::DuplicateEntry { key: "joint", name, .. } if name == "a"));
+    assert_names(&err, "small.toml", &["`a`", "twice"]);
+}
+
+#[test]
+fn sidecar_unknown_key_is_rejected() {
+    let s = edit(
+        SIDECAR,
+        "gear_ratio = 50.0",
+        "gear_ratio = 50.0\ngear_ration = 3.0",
+    );
+    let err = convert(URDF, &s).expect_err("unknown key");
+    assert!(matches!(&err, RobotError::SidecarParse { .. }));
+    assert_names(&err, "small.toml", &["gear_ration"]);
+}
+
+#[test]
+fn sidecar_out_of_range_value_is_rejected() {
+    let s = edit(SIDECAR, "thickness = 0.0005", "thickness = -0.0005");
+    let err = convert(URDF, &s).expect_err("negative thickness");
+    assert!(
+        matches!(&err, RobotError::InvalidValue { key, .. } if key == "inflatable.l1.thickness")
+    );
+    assert_names(&err, "small.toml", &["inflatable.l1.thickness", "> 0"]);
+}
+
+#[test]
+fn sidecar_section_beyond_free_length_is_rejected() {
+    let s = format!("{SIDECAR}\n[[inflatable.section]]\nname = \"far\"\noffset = 0.9\n");
+    let err = convert(URDF, &s).expect_err("offset");
+    assert!(matches!(&err, RobotError::InvalidValue { .. }));
+    assert_names(&err, "small.toml", &["far", "offset"]);
+}
+
+#[test]
+fn section_name_clashing_with_link_is_rejected() {
+    let s = format!("{SIDECAR}\n[[inflatable.section]]\nname = \"tip\"\noffset = 0.1\n");
+    let err = convert(URDF, &s).expect_err("clash");
+    assert!(matches!(&err, RobotError::DuplicateName { kind: "frame", name, .. } if name == "tip"));
+    assert_names(&err, "small.toml", &["tip"]);
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("popup-model-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+#[test]
+fn load_robot_reads_sidecar_beside_urdf() {
+    let dir = temp_dir("ok");
+    std::fs::write(dir.join("small.urdf"), URDF).expect("write");
+    std::fs::write(dir.join("small.toml"), SIDECAR).expect("write");
+    let m = load_robot(dir.join("small.urdf")).expect("loads");
+    assert_eq!(m.name(), "small");
+    // Errors name the real files.
+    std::fs::write(
+        dir.join("small.toml"),
+        edit(SIDECAR, r#"link = "l1""#, r#"link = "l7""#),
+    )
+    .expect("write");
+    let err = load_robot(dir.join("small.urdf")).expect_err("bad sidecar");
+    assert_names(&err, &dir.join("small.toml").display().to_string(), &["l7"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn load_robot_without_sidecar_names_the_expected_path() {
+    let dir = temp_dir("nosidecar");
+    std::fs::write(dir.join("lonely.urdf"), URDF).expect("write");
+    let err = load_robot(dir.join("lonely.urdf")).expect_err("no sidecar");
+    assert!(matches!(&err, RobotError::SidecarNotFound { .. }));
+    assert_names(
+        &err,
+        &dir.join("lonely.toml").display().to_string(),
+        &["lonely.urdf"],
+    );
+    // A missing URDF is an I/O error naming it.
+    let err = load_robot(dir.join("absent.urdf")).expect_err("no urdf");
+    assert!(matches!(&err, RobotError::Io { .. }));
+    assert_names(&err, &dir.join("absent.urdf").display().to_string(), &[]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn malformed_urdf_file_names_the_file() {
+    let dir = temp_dir("malformed");
+    std::fs::write(
+        dir.join("bad.urdf"),
+        edit(URDF, r#"type="revolute""#, r#"type="hinge""#),
+    )
+    .expect("write");
+    std::fs::write(dir.join("bad.toml"), SIDECAR).expect("write");
+    let err = load_robot(dir.join("bad.urdf")).expect_err("bad type");
+    assert!(matches!(&err, RobotError::UrdfParse { .. }));
+    assert_names(&err, &dir.join("bad.urdf").display().to_string(), &[]);
+    std::fs::remove_dir_all(&dir).ok();
+}
