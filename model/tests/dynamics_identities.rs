@@ -297,11 +297,20 @@ fn cantilever_root_bending_moment_is_m_g_l() {
         assert!((root.bending_magnitude() - expect.abs()).abs() < 1e-12);
         // Gravity about the vertical joint axis gives no torque.
         assert!(loads.tau[0].abs() < 1e-12);
-        // Quarter section: the tip mass arm is L − 0.125 (the link's own
-        // mass is counted distal of every section of its body).
+        // Quarter section at d: the tip arm is L − d, the link COM arm
+        // 0.25 − d, and the tube wall between root and cut (line density
+        // λ = 2πRtρ, COM at d/2) is proximal, so its weight is removed.
+        let d_cut = 0.125;
+        let lambda = 2.0 * std::f64::consts::PI * 0.05 * 0.0005 * 1400.0;
+        let wall = lambda * d_cut;
         let quarter = loads.sections[m.section_index("boom_quarter").expect("quarter")];
-        let expect_q = -(tip * G * (l - 0.125) + link * G * (0.25 - 0.125));
-        assert!((quarter.bending_y - expect_q).abs() < 1e-12);
+        let expect_q = -G * (tip * (l - d_cut) + link * (0.25 - d_cut) + wall * d_cut / 2.0);
+        assert!(
+            (quarter.bending_y - expect_q).abs() < 1e-12,
+            "{}",
+            quarter.bending_y
+        );
+        assert!((quarter.force.z - G * (tip + link - wall)).abs() < 1e-12);
     }
     // Spinning about the vertical axis at ω: centrifugal pull is axial
     // (tension: the support pulls the boom inwards, −x).

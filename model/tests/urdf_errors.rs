@@ -425,6 +425,21 @@ fn sidecar_section_beyond_free_length_is_rejected() {
 }
 
 #[test]
+fn section_whose_proximal_wall_outweighs_the_link_is_rejected() {
+    // Wall line density 2π·0.05·0.0005·ρ; with ρ = 1e6 kg/m³ the wall up to
+    // 0.3 m weighs 47 kg > the 1 kg link.
+    let s = edit(SIDECAR, "density = 1400.0", "density = 1.0e6");
+    let s = format!("{s}\n[[inflatable.section]]\nname = \"heavy\"\noffset = 0.3\n");
+    let err = convert(URDF, &s).expect_err("heavy wall");
+    assert!(matches!(&err, RobotError::InvalidValue { key, .. } if key.contains("heavy")));
+    assert_names(
+        &err,
+        "small.toml",
+        &["inflatable.l1.section.heavy.offset", "link mass"],
+    );
+}
+
+#[test]
 fn section_name_clashing_with_link_is_rejected() {
     let s = format!("{SIDECAR}\n[[inflatable.section]]\nname = \"tip\"\noffset = 0.1\n");
     let err = convert(URDF, &s).expect_err("clash");

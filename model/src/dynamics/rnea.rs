@@ -40,8 +40,16 @@ pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrenc
         }
     }
     for (k, sec) in model.sections().iter().enumerate() {
+        let b = sec.body;
+        let mut f = data.f[b];
+        if sec.proximal.mass > 0.0 {
+            // The wall between root and cut is proximal: remove its share.
+            let v = data.v[b];
+            let h = sec.proximal.apply(&v);
+            f -= sec.proximal.apply(&data.a[b]) + cross_force(&v, &h);
+        }
         let x = SpatialTransform::from_pose(&sec.placement);
-        data.loads.sections[k] = SectionWrench::from_vector(&x.apply_force(&data.f[sec.body]));
+        data.loads.sections[k] = SectionWrench::from_vector(&x.apply_force(&f));
     }
 }
 
@@ -51,8 +59,8 @@ pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrenc
 ///
 /// Gravity enters as the fictitious base acceleration `a₀ = −g`, so
 /// `data.f` and the section wrenches are the true transmitted wrenches.
-/// The whole body of a section's link is counted distal of the section
-/// (exact for a tube root section).
+/// Distal of a section: see [`Section`](crate::robot::Section) (the whole
+/// link body at the root section; minus the proximal tube wall otherwise).
 ///
 /// # Panics
 /// If a vector's length is not `model.nq()`.

@@ -172,6 +172,21 @@ pub(crate) fn x_onto(axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
     })
 }
 
+/// Inertia of a uniform hollow cylinder (tube wall) of mid-surface radius
+/// `r`, wall `t`, density `rho` and length `len`, in a frame with origin at
+/// one end and x along the axis: mass `ρ·2πrt·len`, axial moment
+/// `m (r² + t²/4)`, transverse `m ((r² + t²/4)/2 + len²/12)` about the COM.
+pub fn tube_segment_inertia(r: f64, t: f64, rho: f64, len: f64) -> SpatialInertia {
+    let m = rho * 2.0 * std::f64::consts::PI * r * t * len;
+    let rr = r * r + t * t / 4.0;
+    let transverse = m * (rr / 2.0 + len * len / 12.0);
+    SpatialInertia::new(
+        m,
+        Vector3::new(len / 2.0, 0.0, 0.0),
+        Matrix3::from_diagonal(&Vector3::new(m * rr, transverse, transverse)),
+    )
+}
+
 impl Model {
     /// Convert a parsed URDF and sidecar; `files` labels the error messages.
     ///
@@ -445,6 +460,16 @@ impl Model {
                     Translation3::from(root + s.offset * axis.into_inner()),
                     rot,
                 );
+                let proximal = tube_segment_inertia(e.radius, e.thickness, e.density, s.offset)
+                    .transformed(&Isometry3::from_parts(Translation3::from(root), rot));
+                if proximal.mass > inertias[l].mass * (1.0 + 1e-12) {
+                    return Err(RobotError::InvalidValue {
+                        file: sf.to_path_buf(),
+                        key: format!("inflatable.{}.section.{}.offset", e.link, s.name),
+                        value: s.offset,
+                        expected: "an offset whose proximal tube wall mass (2π·radius·thickness·density·offset) does not exceed the URDF link mass",
+                    });
+                }
                 ids.push(sections.len());
                 frames.push(Frame {
                     name: s.name.clone(),
@@ -458,6 +483,7 @@ impl Model {
                     body,
                     offset: s.offset,
                     placement,
+                    proximal,
                 });
             }
             inflatables.push(Inflatable {

@@ -18,7 +18,7 @@ pub mod model;
 pub mod payload;
 pub mod sidecar;
 
-pub use build::{pose_from_urdf, SourceFiles};
+pub use build::{pose_from_urdf, tube_segment_inertia, SourceFiles};
 pub use check::inertia_problem;
 pub use data::Data;
 pub use error::RobotError;

@@ -129,6 +129,11 @@ pub struct Inflatable {
 /// y and z complete a right-handed frame obtained by the shortest-arc
 /// rotation taking the link x-axis onto `axis` (a half-turn about the link z
 /// axis if `axis = −x`).
+///
+/// Distal of the cut: every descendant body, plus the link's own body minus
+/// the tube wall between the root and the section (`proximal`, a uniform
+/// hollow cylinder of the sidecar radius, thickness and density). At the
+/// root section (`offset = 0`) the whole link body is distal.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Section {
     /// Unique frame name.
@@ -141,6 +146,9 @@ pub struct Section {
     pub offset: f64,
     /// Pose of the section frame in the body frame.
     pub placement: Isometry3<f64>,
+    /// Inertia (body frame) of the tube wall between root and section,
+    /// which is proximal of the cut; zero at the root.
+    pub proximal: SpatialInertia,
 }
 
 /// What a named frame is.
