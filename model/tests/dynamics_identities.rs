@@ -331,6 +331,14 @@ fn cantilever_root_bending_moment_is_m_g_l() {
         "axial {}",
         root.force.x
     );
+    let quarter = loads.sections[1];
+    let wall = 2.0 * std::f64::consts::PI * 0.05 * 0.0005 * 1400.0 * 0.125;
+    let expect = -(tip * l + link * 0.25 - wall * 0.0625) * w * w;
+    assert!(
+        (quarter.force.x - expect).abs() < 1e-10,
+        "axial {}",
+        quarter.force.x
+    );
     // Payload removal restores the link-only moment.
     m.clear_payloads();
     let loads = rnea(&m, &mut d, &q, &zero, &zero, &gravity());
