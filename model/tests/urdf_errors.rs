@@ -158,6 +158,18 @@ fn planar_joint_is_unsupported() {
 }
 
 #[test]
+fn mimic_joint_is_unsupported() {
+    let u = edit(
+        URDF,
+        r#"<axis xyz="0 1 0"/>"#,
+        r#"<axis xyz="0 1 0"/><mimic joint="a"/>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("mimic");
+    assert!(matches!(&err, RobotError::UnsupportedMimic { joint, .. } if joint == "b"));
+    assert_names(&err, "small.urdf", &["`b`", "mimic"]);
+}
+
+#[test]
 fn missing_parent_link() {
     let u = edit(URDF, r#"<parent link="l1"/>"#, r#"<parent link="ghost"/>"#);
     let err = convert(&u, SIDECAR).expect_err("missing parent");

@@ -16,4 +16,4 @@ pub use affine::{affine_loads, AffineLoads};
 pub use crba::crba;
 pub use nonlinear::nonlinear_effects;
 pub use rnea::{rnea, rnea_with_external, ExternalWrench};
-pub use section::{Loads, SectionWrench};
+pub use section::{bending_components, Loads, SectionWrench};

@@ -1,6 +1,12 @@
 //! The wrench transmitted through an inflatable link's cross-section.
 
-use nalgebra::{DVector, Vector3, Vector6};
+use nalgebra::{DVector, Vector2, Vector3, Vector6};
+
+/// The bending selector `P` (2×6) of DESIGN.md applied to a section wrench
+/// vector `[moment; force]`: `(M_y, M_z)` = components 1 and 2.
+pub fn bending_components(w: &Vector6<f64>) -> Vector2<f64> {
+    Vector2::new(w[1], w[2])
+}
 
 /// The wrench the proximal side of a section exerts on everything distal
 /// of the cut, in the section frame (x along the tube axis).

@@ -230,6 +230,12 @@ impl Model {
                 });
             }
             let kind = joint_kind(uf, j)?;
+            if j.mimic.is_some() {
+                return Err(RobotError::UnsupportedMimic {
+                    file: uf.to_path_buf(),
+                    joint: j.name.clone(),
+                });
+            }
             let el = format!("joint \"{}\"", j.name);
             check_pose(uf, &format!("{el} <origin>"), &j.origin)?;
             for (i, v) in j.axis.xyz.iter().enumerate() {
@@ -504,5 +510,57 @@ impl Model {
             frames,
             payloads: Vec::new(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn x_onto_maps_x_to_the_axis() {
+        for a in [
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(-1.0, 0.0, 0.0),
+            Vector3::new(0.0, 0.0, 1.0),
+            Vector3::new(0.3, -0.4, 0.5),
+        ] {
+            let axis = Unit::new_normalize(a);
+            let r = x_onto(&axis);
+            assert!((r * Vector3::x() - axis.into_inner()).norm() < 1e-12);
+        }
+        // Axis z: section y stays in the link's x-y plane (shortest arc about -y).
+        let r = x_onto(&Vector3::z_axis());
+        assert!((r * Vector3::y() - Vector3::y()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn inertial_rpy_rotates_the_tensor_into_the_link_frame() {
+        let robot = urdf_rs::read_from_string(
+            r#"<robot name="r"><link name="a"><inertial>
+                <origin xyz="0.1 0.2 0.3" rpy="0 0 1.5707963267948966"/>
+                <mass value="2"/>
+                <inertia ixx="1" ixy="0" ixz="0" iyy="2" iyz="0" izz="2.5"/>
+              </inertial></link></robot>"#,
+        )
+        .expect("parses");
+        let i = link_inertia(Path::new("r.urdf"), &robot.links[0]).expect("valid");
+        assert_eq!(i.mass, 2.0);
+        assert!((i.com - Vector3::new(0.1, 0.2, 0.3)).norm() < 1e-15);
+        // A quarter turn about z swaps the x and y principal moments.
+        let expect = Matrix3::from_diagonal(&Vector3::new(2.0, 1.0, 2.5));
+        assert!((i.inertia_com - expect).norm() < 1e-12);
+    }
+
+    #[test]
+    fn tube_segment_mass_and_moments() {
+        let i = tube_segment_inertia(0.1, 0.002, 1000.0, 0.5);
+        let m = 1000.0 * 2.0 * std::f64::consts::PI * 0.1 * 0.002 * 0.5;
+        assert!((i.mass - m).abs() < 1e-12);
+        // Hollow cylinder, ro = 0.101, ri = 0.099: axial m (ro² + ri²)/2.
+        let axial = m * (0.101_f64.powi(2) + 0.099_f64.powi(2)) / 2.0;
+        assert!((i.inertia_com[(0, 0)] - axial).abs() < 1e-15);
+        assert!((i.inertia_com[(1, 1)] - (axial / 2.0 + m * 0.25 / 12.0)).abs() < 1e-15);
+        assert_eq!(i.com, Vector3::new(0.25, 0.0, 0.0));
     }
 }

@@ -41,6 +41,9 @@ pub enum RobotError {
         joint: String,
         found: String,
     },
+    /// A `<mimic>` joint (coupled coordinates are not modelled).
+    #[error("{}: joint `{joint}` has a <mimic> element; expected independent joints (mimic joints are not supported)", file.display())]
+    UnsupportedMimic { file: PathBuf, joint: String },
     /// A joint refers to a link that does not exist.
     #[error("{}: joint `{joint}` names {role} link `{link}`, which is not a <link> of the URDF", file.display())]
     MissingLink {
