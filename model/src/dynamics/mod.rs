@@ -1,8 +1,8 @@
 //! Rigid-body dynamics with section wrenches.
 //!
 //! - [`section`] — [`SectionWrench`] and the [`Loads`] output of the RNEA.
-//! - [`rnea`] — inverse dynamics: joint torques and section wrenches.
-//! - [`crba`] — joint-space mass matrix.
+//! - [`mod@rnea`] — inverse dynamics: joint torques and section wrenches.
+//! - [`mod@crba`] — joint-space mass matrix.
 //! - [`nonlinear`] — `h(q, q̇)`.
 //! - [`affine`] — loads along a path, affine in `(s̈, ṡ²)`.
 

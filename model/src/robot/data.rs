@@ -24,9 +24,9 @@ pub struct Data {
     pub a: Vec<Vector6<f64>>,
     /// Wrench transmitted from parent to body across its joint, body coordinates.
     pub f: Vec<Vector6<f64>>,
-    /// Output of the last [`rnea`](crate::dynamics::rnea).
+    /// Output of the last [`rnea`](crate::dynamics::rnea()).
     pub loads: Loads,
-    /// Output of the last [`crba`](crate::dynamics::crba) (joint-space mass matrix).
+    /// Output of the last [`crba`](crate::dynamics::crba()) (joint-space mass matrix).
     pub mass_matrix: DMatrix<f64>,
     pub(crate) composite: Vec<Matrix6<f64>>,
 }
