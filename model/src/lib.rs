@@ -1,5 +1,22 @@
 //! popup-model: robot model from URDF + inflatable-link data, kinematics,
 //! inverse dynamics with section wrenches.
+//!
+//! Conventions (robot part):
+//! - SI units, radians. Base frame = the root link's frame (fixed base);
+//!   gravity and all world quantities are given in it.
+//! - URDF: child frame = joint frame moved by the joint,
+//!   `parent_T_child = origin(xyz, rpy) · motion(axis, q)`, rpy fixed-axis
+//!   `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+//! - `q` order: actuated joints (revolute, continuous, prismatic) in URDF
+//!   document order of the `<joint>` elements ([`robot::Model::joint_names`]).
+//! - Spatial vectors and Jacobian rows: `[angular; linear]` (Featherstone).
+//! - Section wrench: the wrench the proximal side exerts on everything distal
+//!   of the cut, `[moment; force]` in the section frame (x along the tube;
+//!   torsion about x, bending about y and z). A horizontal cantilever along
+//!   +x under gravity −z has `bending_y = −m g L` at its root.
+//!
+//! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
+//! [`kinematics`], [`dynamics`].
 
 pub mod dynamics;
 pub mod kinematics;
