@@ -1,0 +1,19 @@
+//! Rigid-body dynamics with section wrenches.
+//!
+//! - [`section`] — [`SectionWrench`] and the [`Loads`] output of the RNEA.
+//! - [`mod@rnea`] — inverse dynamics: joint torques and section wrenches.
+//! - [`mod@crba`] — joint-space mass matrix.
+//! - [`nonlinear`] — `h(q, q̇)`.
+//! - [`affine`] — loads along a path, affine in `(s̈, ṡ²)`.
+
+pub mod affine;
+pub mod crba;
+pub mod nonlinear;
+pub mod rnea;
+pub mod section;
+
+pub use affine::{affine_loads, AffineLoads};
+pub use crba::crba;
+pub use nonlinear::nonlinear_effects;
+pub use rnea::{rnea, rnea_with_external, ExternalWrench};
+pub use section::{bending_components, Loads, SectionWrench};

@@ -1,0 +1,106 @@
+//! Recursive Newton–Euler inverse dynamics (Featherstone 2008, Table 5.1)
+//! with the transmitted wrench at every inflatable-link section.
+
+use nalgebra::{DVector, Vector3, Vector6};
+
+use crate::kinematics::motion::{motion_subspace, propagate};
+use crate::robot::{Data, FrameId, Model};
+use crate::spatial::{angular, cross_force, linear, spatial, SpatialTransform};
+
+use super::section::{Loads, SectionWrench};
+
+/// Backward pass after [`propagate`]: body wrenches, joint torques, section
+/// wrenches.
+pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrench]) {
+    for (b, body) in model.bodies().iter().enumerate() {
+        let v = data.v[b];
+        let h = body.inertia.apply(&v);
+        data.f[b] = body.inertia.apply(&data.a[b]) + cross_force(&v, &h);
+    }
+    for e in external {
+        let fr = model.frame(e.frame);
+        let pose = &data.body_pose[fr.body];
+        let p = (pose * fr.placement).translation.vector;
+        let f = linear(&e.wrench);
+        let n = angular(&e.wrench) + (p - pose.translation.vector).cross(&f);
+        let local = spatial(
+            &pose.rotation.inverse_transform_vector(&n),
+            &pose.rotation.inverse_transform_vector(&f),
+        );
+        data.f[fr.body] -= local;
+    }
+    for b in (0..model.nbodies()).rev() {
+        let body = &model.bodies()[b];
+        if let (Some(s), Some(i)) = (motion_subspace(&body.joint), body.joint.q_index) {
+            data.loads.tau[i] = s.dot(&data.f[b]);
+        }
+        if let Some(p) = body.parent {
+            let fp = data.x_parent[b].transpose_apply_force(&data.f[b]);
+            data.f[p] += fp;
+        }
+    }
+    for (k, sec) in model.sections().iter().enumerate() {
+        let b = sec.body;
+        let mut f = data.f[b];
+        if sec.proximal.mass > 0.0 {
+            // The wall between root and cut is proximal: remove its share.
+            let v = data.v[b];
+            let h = sec.proximal.apply(&v);
+            f -= sec.proximal.apply(&data.a[b]) + cross_force(&v, &h);
+        }
+        let x = SpatialTransform::from_pose(&sec.placement);
+        data.loads.sections[k] = SectionWrench::from_vector(&x.apply_force(&f));
+    }
+}
+
+/// Inverse dynamics `τ = M(q) q̈ + h(q, q̇)` for a fixed base under uniform
+/// `gravity` (base-frame vector, m/s²; zero in orbit), and the wrench
+/// transmitted through every section (see [`SectionWrench`] for the sign).
+///
+/// Gravity enters as the fictitious base acceleration `a₀ = −g`, so
+/// `data.f` and the section wrenches are the true transmitted wrenches.
+/// Distal of a section: see [`Section`](crate::robot::Section) (the whole
+/// link body at the root section; minus the proximal tube wall otherwise).
+///
+/// # Panics
+/// If a vector's length is not `model.nq()`.
+pub fn rnea<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+    gravity: &Vector3<f64>,
+) -> &'d Loads {
+    let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
+    propagate(model, data, q, qd, qdd, &a0);
+    backward(model, data, &[]);
+    &data.loads
+}
+
+/// A wrench the environment applies on the robot at a frame: `[moment;
+/// force]` in base axes, the moment about the frame origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExternalWrench {
+    /// Where it acts.
+    pub frame: FrameId,
+    /// `[moment; force]`, base axes, moment about the frame origin.
+    pub wrench: Vector6<f64>,
+}
+
+/// [`rnea`] with external wrenches acting on the robot (contact, capture):
+/// `τ = M q̈ + h − Σ Jᵀ w_ext`.
+pub fn rnea_with_external<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+    gravity: &Vector3<f64>,
+    external: &[ExternalWrench],
+) -> &'d Loads {
+    let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
+    propagate(model, data, q, qd, qdd, &a0);
+    backward(model, data, external);
+    &data.loads
+}
