@@ -125,7 +125,7 @@
   -->
   <joint name="joint2" type="revolute">
     <parent link="shoulder_link"/>
-    <child link="link1_root"/>
+    <child link="link1_mount"/>
     <origin xyz="0 0 0.1527" rpy="1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.698131700798" upper="2.87979326579" effort="144" velocity="0.5"/>
@@ -137,7 +137,7 @@
     axis. Cap between the motor radius (49 mm) and the tube root face at
     a_1 - l_1 = 94 - 30 = 64 mm (Table 3.4 a_1; l_1 = 30 mm, Sec. 3.1.1-3.1.2).
   -->
-  <link name="link1_root">
+  <link name="link1_mount">
     <inertial>
       <origin xyz="0.0565 0 0.0394" rpy="0 0 0"/>
       <mass value="0.08"/>
@@ -157,8 +157,8 @@
   <!--
     Tube 1 root face: 64 mm along link 1, d_1 = 39.4 mm along the joint-2 axis (Table 3.4 row 1).
   -->
-  <joint name="link1_root_to_tube" type="fixed">
-    <parent link="link1_root"/>
+  <joint name="link1_mount_to_tube" type="fixed">
+    <parent link="link1_mount"/>
     <child link="link1"/>
     <origin xyz="0.064 0 0.0394" rpy="0 0 0"/>
   </joint>
@@ -247,7 +247,7 @@
   -->
   <joint name="joint3" type="revolute">
     <parent link="elbow_link"/>
-    <child link="link2_root"/>
+    <child link="link2_mount"/>
     <origin xyz="0 0 0" rpy="0 0 1.57079632679"/>
     <axis xyz="0 0 1"/>
     <limit lower="-4.36332312999" upper="1.2217304764" effort="144" velocity="0.5"/>
@@ -258,7 +258,7 @@
     by theta_3: x along link 2, z = joint-3 axis. Link 2 lies at z = d_2 = 157.8 mm,
     tube root face at a_2 - l_1 = 94 - 30 = 64 mm (Table 3.4 row 2; Sec. 3.1.2).
   -->
-  <link name="link2_root">
+  <link name="link2_mount">
     <inertial>
       <origin xyz="0.0565 0 0.1578" rpy="0 0 0"/>
       <mass value="0.05"/>
@@ -275,8 +275,8 @@
     </collision>
   </link>
 
-  <joint name="link2_root_to_tube" type="fixed">
-    <parent link="link2_root"/>
+  <joint name="link2_mount_to_tube" type="fixed">
+    <parent link="link2_mount"/>
     <child link="link2"/>
     <origin xyz="0.064 0 0.1578" rpy="0 0 0"/>
   </joint>

@@ -127,7 +127,7 @@
   -->
   <joint name="joint3" type="revolute">
     <parent link="shoulder_pitch_link"/>
-    <child link="link1_root"/>
+    <child link="link1_mount"/>
     <origin xyz="0 0 0.25" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.96705972839" upper="2.96705972839" effort="180" velocity="0.05"/>
@@ -136,7 +136,7 @@
   <!--
     Joint-3 output flange + tube-1 root cap, 0.5 + 0.5 kg, r 100 mm, 100 mm long (ASSUMPTION).
   -->
-  <link name="link1_root">
+  <link name="link1_mount">
     <inertial>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
       <mass value="1"/>
@@ -154,10 +154,10 @@
   </link>
 
   <!--
-    Tube 1 frame: origin at the root face, x along the tube (= link1_root z).
+    Tube 1 frame: origin at the root face, x along the tube (= link1_mount z).
   -->
-  <joint name="link1_root_to_tube" type="fixed">
-    <parent link="link1_root"/>
+  <joint name="link1_mount_to_tube" type="fixed">
+    <parent link="link1_mount"/>
     <child link="link1"/>
     <origin xyz="0 0 0.1" rpy="0 -1.57079632679 0"/>
   </joint>
@@ -185,7 +185,7 @@
   </link>
 
   <!--
-    Elbow frame at the tube-1 tip, axes parallel to link1_root.
+    Elbow frame at the tube-1 tip, axes parallel to link1_mount.
   -->
   <joint name="link1_tube_to_elbow" type="fixed">
     <parent link="link1"/>
@@ -227,7 +227,7 @@
   -->
   <joint name="joint4" type="revolute">
     <parent link="elbow_link"/>
-    <child link="link2_root"/>
+    <child link="link2_mount"/>
     <origin xyz="0 0 0.25" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-2.96705972839" upper="2.96705972839" effort="180" velocity="0.05"/>
@@ -236,7 +236,7 @@
   <!--
     Joint-4 output + tube-2 root cap, 1 kg, r 100 mm, z 0.13..0.25 m (ASSUMPTION).
   -->
-  <link name="link2_root">
+  <link name="link2_mount">
     <inertial>
       <origin xyz="0 0 0.19" rpy="0 0 0"/>
       <mass value="1"/>
@@ -253,8 +253,8 @@
     </collision>
   </link>
 
-  <joint name="link2_root_to_tube" type="fixed">
-    <parent link="link2_root"/>
+  <joint name="link2_mount_to_tube" type="fixed">
+    <parent link="link2_mount"/>
     <child link="link2"/>
     <origin xyz="0 0 0.25" rpy="0 -1.57079632679 0"/>
   </joint>

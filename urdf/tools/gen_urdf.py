@@ -347,7 +347,7 @@ def prototype():
         "joint2",
         "revolute",
         "shoulder_link",
-        "link1_root",
+        "link1_mount",
         (0, 0, d1),
         (PI / 2, 0, 0),
         axis=(0, 0, 1),
@@ -360,7 +360,7 @@ def prototype():
     )
 
     u.link(
-        "link1_root",
+        "link1_mount",
         comment=[
             "Link-1 root cap (PLA ring glued to the tube, Sec. 3.2.1 / Fig. 3.17), 0.08 kg ASSUMPTION,",
             "on motor 2's output. Frame = D-H frame 1 turned by theta_2: x along link 1, z = joint-2",
@@ -372,9 +372,9 @@ def prototype():
         material="pla",
     )
     u.joint(
-        "link1_root_to_tube",
+        "link1_mount_to_tube",
         "fixed",
-        "link1_root",
+        "link1_mount",
         "link1",
         (root_x, 0, d2),
         (0, 0, 0),
@@ -431,7 +431,7 @@ def prototype():
         "joint3",
         "revolute",
         "elbow_link",
-        "link2_root",
+        "link2_mount",
         (0, 0, 0),
         (0, 0, PI / 2),
         axis=(0, 0, 1),
@@ -445,7 +445,7 @@ def prototype():
     )
 
     u.link(
-        "link2_root",
+        "link2_mount",
         comment=[
             "Link-2 root cap 0.05 kg (ASSUMPTION) on motor 3's output. Frame = D-H frame 1.2 turned",
             "by theta_3: x along link 2, z = joint-3 axis. Link 2 lies at z = d_2 = 157.8 mm,",
@@ -455,7 +455,7 @@ def prototype():
         shapes=[cyl(r2, r_motor, root_x, "x", (0.0, d3))],
         material="pla",
     )
-    u.joint("link2_root_to_tube", "fixed", "link2_root", "link2", (root_x, 0, d3), (0, 0, 0))
+    u.joint("link2_mount_to_tube", "fixed", "link2_mount", "link2", (root_x, 0, d3), (0, 0, 0))
     u.link(
         "link2",
         comment=[
@@ -616,17 +616,17 @@ def space7():
         shapes=[cyl(r_big, 0.13, z_j3, "z")],
         material="white",
     )
-    u.joint("joint3", "revolute", "shoulder_pitch_link", "link1_root", (0, 0, z_j3), (0, 0, 0), (0, 0, 1), lim_big,
+    u.joint("joint3", "revolute", "shoulder_pitch_link", "link1_mount", (0, 0, z_j3), (0, 0, 0), (0, 0, 1), lim_big,
             comment=["joint3: roll about the link-1 axis (the joint of the 4 deg defect, Sec. 4.3.2)."])
     u.link(
-        "link1_root",
+        "link1_mount",
         comment=["Joint-3 output flange + tube-1 root cap, 0.5 + 0.5 kg, r 100 mm, 100 mm long (ASSUMPTION)."],
         parts=[solid_cylinder(m_cap + 0.5, 0.1, cap_len, "z", (0, 0, cap_len / 2))],
         shapes=[cyl(0.1, 0.0, cap_len, "z")],
         material="grey",
     )
-    u.joint("link1_root_to_tube", "fixed", "link1_root", "link1", (0, 0, cap_len), (0, -PI / 2, 0),
-            comment=["Tube 1 frame: origin at the root face, x along the tube (= link1_root z)."])
+    u.joint("link1_mount_to_tube", "fixed", "link1_mount", "link1", (0, 0, cap_len), (0, -PI / 2, 0),
+            comment=["Tube 1 frame: origin at the root face, x along the tube (= link1_mount z)."])
     tube_comment = [
         "Inflatable link (tube wall only): L = 4 m, r = 85 mm, t = 2 mm (Sec. 4.3.2), Vectran",
         "rho = 1400 kg/m^3 (Sec. 2.2). m = 2 pi r t L rho = %.6f kg, thin shell, COM at mid-length" % m_tube,
@@ -635,7 +635,7 @@ def space7():
     u.link("link1", comment=tube_comment, parts=[thin_tube(m_tube, r, L, "x", (L / 2, 0, 0))],
            shapes=[cyl(r, 0.0, L, "x")], material="vectran")
     u.joint("link1_tube_to_elbow", "fixed", "link1", "elbow_link", (L, 0, 0), (0, PI / 2, 0),
-            comment=["Elbow frame at the tube-1 tip, axes parallel to link1_root."])
+            comment=["Elbow frame at the tube-1 tip, axes parallel to link1_mount."])
     u.link(
         "elbow_link",
         comment=["Tube-1 distal cap 0.5 kg + housing 1 kg + joint-4 actuator 5 kg (axis y, 250 mm past the tip) (ASSUMPTION)."],
@@ -647,16 +647,16 @@ def space7():
         shapes=[cyl(0.1, 0.0, 0.13, "z"), cyl(r_big, -0.12, 0.12, "y", (0.0, elbow_half))],
         material="white",
     )
-    u.joint("joint4", "revolute", "elbow_link", "link2_root", (0, 0, elbow_half), (0, 0, 0), (0, 1, 0), lim_big,
+    u.joint("joint4", "revolute", "elbow_link", "link2_mount", (0, 0, elbow_half), (0, 0, 0), (0, 1, 0), lim_big,
             comment=["joint4: elbow pitch about y."])
     u.link(
-        "link2_root",
+        "link2_mount",
         comment=["Joint-4 output + tube-2 root cap, 1 kg, r 100 mm, z 0.13..0.25 m (ASSUMPTION)."],
         parts=[solid_cylinder(m_cap + 0.5, 0.1, 0.12, "z", (0, 0, 0.19))],
         shapes=[cyl(0.1, 0.13, elbow_half, "z")],
         material="grey",
     )
-    u.joint("link2_root_to_tube", "fixed", "link2_root", "link2", (0, 0, elbow_half), (0, -PI / 2, 0))
+    u.joint("link2_mount_to_tube", "fixed", "link2_mount", "link2", (0, 0, elbow_half), (0, -PI / 2, 0))
     u.link("link2", comment=tube_comment, parts=[thin_tube(m_tube, r, L, "x", (L / 2, 0, 0))],
            shapes=[cyl(r, 0.0, L, "x")], material="vectran")
     u.joint("link2_tube_to_wrist", "fixed", "link2", "wrist_base_link", (L, 0, 0), (0, PI / 2, 0))

@@ -5,11 +5,13 @@
 //! All world quantities are in the base frame (the root link's frame).
 //! Spatial vectors are `[angular; linear]` (see [`crate::spatial`]).
 
+pub mod chain;
 pub mod forward;
 pub mod jacobian;
 pub mod motion;
 pub mod path;
 
+pub use chain::chain_length;
 pub use forward::{forward_kinematics, frame_pose, frame_pose_by_id, joint_local_pose};
 pub use jacobian::{frame_jacobian, ReferenceFrame};
 pub use motion::{forward_motion, frame_classical_acceleration, frame_velocity, motion_subspace};

@@ -17,6 +17,7 @@ pub mod load;
 pub mod model;
 pub mod payload;
 pub mod sidecar;
+mod tube;
 
 pub use build::{pose_from_urdf, tube_segment_inertia, SourceFiles};
 pub use check::inertia_problem;
