@@ -1,0 +1,148 @@
+//! The thesis' trapezoidal velocity law (Eqs. 4.11, 4.13, 4.15) and the
+//! duration of a straight-line Cartesian motion under it — the baseline that
+//! `popup plan` prints as the "thesis law duration".
+
+use serde::{Deserialize, Serialize};
+
+use super::error::PathError;
+
+/// Speed commanded by the trapezoidal law, Eq. (4.11) (and Eqs. 4.13, 4.15):
+/// `min(a₀t, v₀, √(2a₀‖d‖))`, with `t` the time since the start and
+/// `remaining = ‖d(t)‖` the distance (or angle) still to go.
+pub fn thesis_speed(t: f64, remaining: f64, v0: f64, a0: f64) -> f64 {
+    (a0 * t).min(v0).min((2.0 * a0 * remaining.max(0.0)).sqrt())
+}
+
+/// Duration and shape of one trapezoidal motion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Trapezoid {
+    /// Total duration, s.
+    pub duration: f64,
+    /// Peak speed reached (= v₀ unless triangular), per second.
+    pub peak_speed: f64,
+    /// `true` when the motion is too short to reach v₀ (no cruise phase).
+    pub triangular: bool,
+}
+
+fn check(name: &'static str, value: f64, allow_zero: bool) -> Result<(), PathError> {
+    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
+    if ok {
+        Ok(())
+    } else {
+        Err(PathError::InvalidArgument {
+            name,
+            value,
+            expected: if allow_zero {
+                "a finite value >= 0"
+            } else {
+                "a finite value > 0"
+            },
+        })
+    }
+}
+
+/// Closed-form duration of a rest-to-rest motion of length `distance` under
+/// Eq. (4.11): accelerate at `a0` to `v0`, cruise, decelerate at `a0` (the
+/// `√(2a₀‖d‖)` term). With `d ≥ v₀²/a₀`: `T = d/v₀ + v₀/a₀`; shorter motions
+/// are triangular, `T = 2√(d/a₀)`, peak speed `√(a₀d)`.
+pub fn trapezoid(distance: f64, v0: f64, a0: f64) -> Result<Trapezoid, PathError> {
+    check("distance", distance, true)?;
+    check("v0", v0, false)?;
+    check("a0", a0, false)?;
+    if distance >= v0 * v0 / a0 {
+        Ok(Trapezoid {
+            duration: distance / v0 + v0 / a0,
+            peak_speed: v0,
+            triangular: false,
+        })
+    } else {
+        Ok(Trapezoid {
+            duration: 2.0 * (distance / a0).sqrt(),
+            peak_speed: (a0 * distance).sqrt(),
+            triangular: true,
+        })
+    }
+}
+
+/// Limits of the thesis law. Defaults: the debris-capture values of
+/// Sec. 4.3.2 (a₀ = 0.001 m/s², v₀ = 0.01 m/s, α₀ = 0.001 rad/s²,
+/// ω₀ = 0.01 rad/s); the prototype of Sec. 4.2 used v₀ = 0.1 m/s, a₀ = 0.05 m/s².
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThesisLaw {
+    /// Maximum linear speed v₀, m/s (Eqs. 4.11, 4.13).
+    pub v0: f64,
+    /// Maximum linear acceleration a₀, m/s².
+    pub a0: f64,
+    /// Maximum angular speed ω₀, rad/s (Eq. 4.15).
+    pub omega0: f64,
+    /// Maximum angular acceleration α₀, rad/s².
+    pub alpha0: f64,
+}
+
+impl Default for ThesisLaw {
+    fn default() -> Self {
+        ThesisLaw {
+            v0: 0.01,
+            a0: 0.001,
+            omega0: 0.01,
+            alpha0: 0.001,
+        }
+    }
+}
+
+impl ThesisLaw {
+    /// Check every field's range.
+    pub fn validate(&self) -> Result<(), PathError> {
+        for (field, value) in [
+            ("thesis_law.v0", self.v0),
+            ("thesis_law.a0", self.a0),
+            ("thesis_law.omega0", self.omega0),
+            ("thesis_law.alpha0", self.alpha0),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(PathError::InvalidSettings {
+                    field,
+                    value,
+                    expected: "a finite value > 0",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Duration of a straight-line Cartesian motion under the thesis law.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ThesisLawDuration {
+    /// Translation of `distance` m under Eq. (4.13).
+    pub linear: Trapezoid,
+    /// Rotation of `angle` rad under Eq. (4.15).
+    pub angular: Trapezoid,
+    /// `max(linear, angular)`, s: position and orientation are controlled
+    /// separately and simultaneously (Sec. 4.3.2), the motion ends when both do.
+    pub duration: f64,
+}
+
+/// Duration of a straight-line motion of length `distance` (m) with a rotation
+/// of `angle` (rad) under Eqs. (4.13) and (4.15).
+///
+/// The angular law is evaluated on the rotation angle φ. Taken literally,
+/// Eq. (4.15) feeds `‖Δε‖ = sin(φ/2)` into the `√(2α₀‖Δε‖)` term, which brakes
+/// from a smaller "distance" and so lasts longer; the angle form used here is
+/// the ideal trapezoid the law aims at.
+pub fn thesis_law_duration(
+    distance: f64,
+    angle: f64,
+    law: &ThesisLaw,
+) -> Result<ThesisLawDuration, PathError> {
+    law.validate()?;
+    let linear = trapezoid(distance, law.v0, law.a0)?;
+    check("angle", angle, true)?;
+    let angular = trapezoid(angle, law.omega0, law.alpha0)?;
+    Ok(ThesisLawDuration {
+        linear,
+        angular,
+        duration: linear.duration.max(angular.duration),
+    })
+}
