@@ -1,0 +1,112 @@
+//! The thesis trapezoidal velocity law (Eqs. 4.11, 4.13, 4.15): closed forms
+//! against the numerically integrated law.
+
+use popup_planner::path::{PathError, ThesisLaw, thesis_law_duration, thesis_speed, trapezoid};
+
+/// Integrate ẋ = thesis_speed(t, d − x) (Eq. 4.11) with RK2 until at rest at d.
+fn integrate_law(d: f64, v0: f64, a0: f64, dt: f64) -> (f64, f64) {
+    let (mut x, mut t, mut vmax) = (0.0f64, 0.0f64, 0.0f64);
+    while d - x > 1e-12 * d.max(1.0) {
+        let k1 = thesis_speed(t, d - x, v0, a0);
+        let k2 = thesis_speed(t + dt, d - (x + dt * k1), v0, a0);
+        let step = 0.5 * dt * (k1 + k2);
+        if step <= 0.0 && t > 0.0 {
+            break;
+        }
+        vmax = vmax.max(k1);
+        if step >= d - x {
+            // last partial step, linear in time
+            t += dt * (d - x) / step;
+            x = d;
+            break;
+        }
+        x += step;
+        t += dt;
+        assert!(t < 1e6, "law never arrives");
+    }
+    (t, vmax)
+}
+
+#[test]
+fn trapezoidal_case_closed_form_prototype_values() {
+    // Sec. 4.2: v0 = 0.1 m/s, a0 = 0.05 m/s²; 1 m ≥ v0²/a0 = 0.2 m
+    let tr = trapezoid(1.0, 0.1, 0.05).unwrap();
+    assert!(!tr.triangular);
+    assert!((tr.duration - (1.0 / 0.1 + 0.1 / 0.05)).abs() < 1e-12); // 12 s
+    assert!((tr.duration - 12.0).abs() < 1e-12);
+    assert_eq!(tr.peak_speed, 0.1);
+}
+
+#[test]
+fn triangular_case_too_short_to_reach_v0() {
+    let tr = trapezoid(0.1, 0.1, 0.05).unwrap();
+    assert!(tr.triangular);
+    assert!((tr.duration - 2.0 * (0.1f64 / 0.05).sqrt()).abs() < 1e-12); // 2√2 s
+    assert!((tr.peak_speed - (0.05f64 * 0.1).sqrt()).abs() < 1e-15);
+    assert!(tr.peak_speed < 0.1);
+}
+
+#[test]
+fn both_branches_agree_at_the_switch_distance() {
+    let (v0, a0) = (0.01, 0.001);
+    let d = v0 * v0 / a0; // 0.1 m
+    let above = trapezoid(d * (1.0 + 1e-12), v0, a0).unwrap();
+    let below = trapezoid(d * (1.0 - 1e-12), v0, a0).unwrap();
+    assert!((above.duration - 2.0 * v0 / a0).abs() < 1e-9);
+    assert!((below.duration - 2.0 * v0 / a0).abs() < 1e-9);
+    assert!(!above.triangular && below.triangular);
+    assert_eq!(trapezoid(0.0, v0, a0).unwrap().duration, 0.0);
+}
+
+#[test]
+fn closed_form_matches_integrated_law() {
+    for &(d, v0, a0) in &[(1.0, 0.1, 0.05), (0.1, 0.1, 0.05), (0.35, 0.01, 0.001), (0.02, 0.01, 0.001)] {
+        let tr = trapezoid(d, v0, a0).unwrap();
+        let dt = tr.duration * 2e-5;
+        let (t, vmax) = integrate_law(d, v0, a0, dt);
+        assert!(
+            (t - tr.duration).abs() < 1e-3 * tr.duration,
+            "d = {d}: integrated {t} s vs closed form {} s",
+            tr.duration
+        );
+        assert!((vmax - tr.peak_speed).abs() < 1e-3 * tr.peak_speed, "peak {vmax} vs {}", tr.peak_speed);
+    }
+}
+
+#[test]
+fn thesis_space_law_linear_and_angular_run_in_parallel() {
+    // Sec. 4.3.2 defaults: a0 = 0.001, v0 = 0.01, α0 = 0.001, ω0 = 0.01
+    let law = ThesisLaw::default();
+    assert_eq!((law.v0, law.a0, law.omega0, law.alpha0), (0.01, 0.001, 0.01, 0.001));
+    // 1 m: 1/0.01 + 0.01/0.001 = 110 s; 0.5 rad: 50 + 10 = 60 s
+    let r = thesis_law_duration(1.0, 0.5, &law).unwrap();
+    assert!((r.linear.duration - 110.0).abs() < 1e-9);
+    assert!((r.angular.duration - 60.0).abs() < 1e-9);
+    assert_eq!(r.duration, 110.0);
+    // rotation dominated, triangular: 0.05 rad < ω0²/α0 = 0.1 rad → 2√(0.05/0.001) s
+    let r = thesis_law_duration(0.01, 0.05, &law).unwrap();
+    assert!(r.angular.triangular);
+    assert!((r.angular.duration - 2.0 * 50f64.sqrt()).abs() < 1e-9);
+    assert!((r.linear.duration - 2.0 * 10f64.sqrt()).abs() < 1e-9);
+    assert_eq!(r.duration, r.angular.duration);
+}
+
+#[test]
+fn bad_law_arguments_are_named() {
+    assert!(matches!(
+        trapezoid(-1.0, 0.1, 0.1),
+        Err(PathError::InvalidArgument { name: "distance", .. })
+    ));
+    assert!(matches!(trapezoid(1.0, 0.0, 0.1), Err(PathError::InvalidArgument { name: "v0", .. })));
+    let law = ThesisLaw {
+        alpha0: f64::NAN,
+        ..ThesisLaw::default()
+    };
+    assert!(matches!(
+        thesis_law_duration(1.0, 0.1, &law),
+        Err(PathError::InvalidSettings {
+            field: "thesis_law.alpha0",
+            ..
+        })
+    ));
+}
