@@ -1,7 +1,7 @@
 //! Cartesian paths: straight line + slerp, uniform in arc length and angle.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use popup_planner::path::{CartesianPath, PathError, displacement};
+use popup_planner::path::{displacement, CartesianPath, PathError};
 
 fn pose(p: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
     Isometry3::from_parts(
@@ -19,7 +19,10 @@ fn single_segment_is_a_line_and_a_slerp() {
         let s = k as f64 / 20.0;
         let x = path.pose(s);
         let p = a.translation.vector * (1.0 - s) + b.translation.vector * s;
-        assert!((x.translation.vector - p).norm() < 1e-14, "position at s = {s}");
+        assert!(
+            (x.translation.vector - p).norm() < 1e-14,
+            "position at s = {s}"
+        );
         // independent reference: nalgebra's slerp
         let r = a.rotation.slerp(&b.rotation, s);
         assert!(x.rotation.angle_to(&r) < 1e-12, "orientation at s = {s}");
@@ -50,9 +53,9 @@ fn waypoint_fractions_follow_weighted_segment_lengths() {
     let rho = 0.5;
     let w = [
         pose([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
-        pose([0.3, 0.0, 0.0], [0.0, 0.0, 0.0]),            // 0.3 m, no rotation
-        pose([0.3, 0.0, 0.0], [0.0, 0.0, 0.8]),            // pure rotation: ρφ = 0.4
-        pose([0.3, 0.4, 0.0], [0.0, 0.0, 0.8]),            // 0.4 m
+        pose([0.3, 0.0, 0.0], [0.0, 0.0, 0.0]), // 0.3 m, no rotation
+        pose([0.3, 0.0, 0.0], [0.0, 0.0, 0.8]), // pure rotation: ρφ = 0.4
+        pose([0.3, 0.4, 0.0], [0.0, 0.0, 0.8]), // 0.4 m
     ];
     let path = CartesianPath::through(&w, rho).unwrap();
     let f = path.waypoint_fractions();
@@ -100,7 +103,10 @@ fn step_fractions_bound_every_step_and_keep_waypoints() {
 fn bad_waypoints_are_reported_with_their_index() {
     let a = pose([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
     let b = pose([0.1, 0.0, 0.0], [0.0, 0.0, 0.0]);
-    assert_eq!(CartesianPath::through(&[a], 1.0), Err(PathError::TooFewWaypoints { found: 1 }));
+    assert_eq!(
+        CartesianPath::through(&[a], 1.0),
+        Err(PathError::TooFewWaypoints { found: 1 })
+    );
     assert_eq!(
         CartesianPath::through(&[a, b, b], 1.0),
         Err(PathError::CoincidentWaypoints { index: 1 })
@@ -113,5 +119,8 @@ fn bad_waypoints_are_reported_with_their_index() {
         })
     ));
     let nan = Isometry3::translation(f64::NAN, 0.0, 0.0);
-    assert!(matches!(CartesianPath::through(&[a, nan], 1.0), Err(PathError::NonFinite { .. })));
+    assert!(matches!(
+        CartesianPath::through(&[a, nan], 1.0),
+        Err(PathError::NonFinite { .. })
+    ));
 }

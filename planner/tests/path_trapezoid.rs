@@ -1,7 +1,7 @@
 //! The thesis trapezoidal velocity law (Eqs. 4.11, 4.13, 4.15): closed forms
 //! against the numerically integrated law.
 
-use popup_planner::path::{PathError, ThesisLaw, thesis_law_duration, thesis_speed, trapezoid};
+use popup_planner::path::{thesis_law_duration, thesis_speed, trapezoid, PathError, ThesisLaw};
 
 /// Integrate ẋ = thesis_speed(t, d − x) (Eq. 4.11) with RK2 until at rest at d.
 fn integrate_law(d: f64, v0: f64, a0: f64, dt: f64) -> (f64, f64) {
@@ -17,7 +17,6 @@ fn integrate_law(d: f64, v0: f64, a0: f64, dt: f64) -> (f64, f64) {
         if step >= d - x {
             // last partial step, linear in time
             t += dt * (d - x) / step;
-            x = d;
             break;
         }
         x += step;
@@ -60,7 +59,12 @@ fn both_branches_agree_at_the_switch_distance() {
 
 #[test]
 fn closed_form_matches_integrated_law() {
-    for &(d, v0, a0) in &[(1.0, 0.1, 0.05), (0.1, 0.1, 0.05), (0.35, 0.01, 0.001), (0.02, 0.01, 0.001)] {
+    for &(d, v0, a0) in &[
+        (1.0, 0.1, 0.05),
+        (0.1, 0.1, 0.05),
+        (0.35, 0.01, 0.001),
+        (0.02, 0.01, 0.001),
+    ] {
         let tr = trapezoid(d, v0, a0).unwrap();
         let dt = tr.duration * 2e-5;
         let (t, vmax) = integrate_law(d, v0, a0, dt);
@@ -69,7 +73,11 @@ fn closed_form_matches_integrated_law() {
             "d = {d}: integrated {t} s vs closed form {} s",
             tr.duration
         );
-        assert!((vmax - tr.peak_speed).abs() < 1e-3 * tr.peak_speed, "peak {vmax} vs {}", tr.peak_speed);
+        assert!(
+            (vmax - tr.peak_speed).abs() < 1e-3 * tr.peak_speed,
+            "peak {vmax} vs {}",
+            tr.peak_speed
+        );
     }
 }
 
@@ -77,7 +85,10 @@ fn closed_form_matches_integrated_law() {
 fn thesis_space_law_linear_and_angular_run_in_parallel() {
     // Sec. 4.3.2 defaults: a0 = 0.001, v0 = 0.01, α0 = 0.001, ω0 = 0.01
     let law = ThesisLaw::default();
-    assert_eq!((law.v0, law.a0, law.omega0, law.alpha0), (0.01, 0.001, 0.01, 0.001));
+    assert_eq!(
+        (law.v0, law.a0, law.omega0, law.alpha0),
+        (0.01, 0.001, 0.01, 0.001)
+    );
     // 1 m: 1/0.01 + 0.01/0.001 = 110 s; 0.5 rad: 50 + 10 = 60 s
     let r = thesis_law_duration(1.0, 0.5, &law).unwrap();
     assert!((r.linear.duration - 110.0).abs() < 1e-9);
@@ -95,9 +106,15 @@ fn thesis_space_law_linear_and_angular_run_in_parallel() {
 fn bad_law_arguments_are_named() {
     assert!(matches!(
         trapezoid(-1.0, 0.1, 0.1),
-        Err(PathError::InvalidArgument { name: "distance", .. })
+        Err(PathError::InvalidArgument {
+            name: "distance",
+            ..
+        })
     ));
-    assert!(matches!(trapezoid(1.0, 0.0, 0.1), Err(PathError::InvalidArgument { name: "v0", .. })));
+    assert!(matches!(
+        trapezoid(1.0, 0.0, 0.1),
+        Err(PathError::InvalidArgument { name: "v0", .. })
+    ));
     let law = ThesisLaw {
         alpha0: f64::NAN,
         ..ThesisLaw::default()

@@ -20,7 +20,11 @@ impl NotAKnotCubic {
     /// the same length). Returns `None` for bad input.
     pub fn new(x: &[f64], y: &[DVector<f64>]) -> Option<Self> {
         let n = x.len();
-        if n < 2 || y.len() != n || x.windows(2).any(|w| !(w[1] > w[0])) {
+        if n < 2
+            || y.len() != n
+            || x.windows(2)
+                .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             return None;
         }
         let dim = y[0].len();

@@ -53,7 +53,11 @@ pub fn decimate(
     if n < 2 || dense.q.len() != n {
         return Err(PathError::TooFewWaypoints { found: n });
     }
-    if dense.s.windows(2).any(|w| !(w[1] > w[0])) {
+    if dense
+        .s
+        .windows(2)
+        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    {
         return Err(PathError::InvalidArgument {
             name: "dense.s",
             value: f64::NAN,

@@ -182,7 +182,8 @@ pub(crate) fn converge<K: Kinematics + ?Sized>(
 ) -> Result<Result<usize, Failure>, PathError> {
     let mut e = PoseError::between(target, &kin.ee_pose(q));
     let mut best = (error_metric(&e, settings), q.clone(), e);
-    let mut since_best = 0;
+    // best metric after each iteration, for the stall window
+    let mut history: Vec<f64> = Vec::with_capacity(max_iterations.min(4096));
     for it in 0..max_iterations {
         if within_tolerance(&e, settings) {
             return Ok(Ok(it));
@@ -205,15 +206,15 @@ pub(crate) fn converge<K: Kinematics + ?Sized>(
         if !m.is_finite() {
             return Err(PathError::NonFinite { what: "EE pose" });
         }
-        if m < best.0 * (1.0 - 1e-3) {
+        if m < best.0 {
             best = (m, q.clone(), e);
-            since_best = 0;
-        } else {
-            if m < best.0 {
-                best = (m, q.clone(), e);
-            }
-            since_best += 1;
-            if since_best >= settings.stall_iterations {
+        }
+        history.push(best.0);
+        // stalled: the best error improved by less than 0.1 % over the window
+        let w = settings.stall_iterations;
+        if history.len() > w && !within_tolerance(&e, settings) {
+            let before = history[history.len() - 1 - w];
+            if before - best.0 <= 1e-3 * before {
                 return Ok(Err(Failure {
                     q: best.1,
                     position_error: best.2.distance(),

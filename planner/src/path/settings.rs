@@ -70,7 +70,7 @@ impl Default for IkSettings {
             max_iterations: 2000,
             stall_iterations: 40,
             max_joint_step: 0.1,
-            limit_gain: 1.0,
+            limit_gain: 20.0,
             objective_gain: 1.0,
         }
     }
