@@ -1,14 +1,28 @@
 //! The thesis trapezoidal velocity law (Eqs. 4.11, 4.13, 4.15): closed forms
 //! against the numerically integrated law.
 
-use popup_planner::path::{thesis_law_duration, thesis_speed, trapezoid, PathError, ThesisLaw};
+use popup_planner::path::{
+    quaternion_law, thesis_law_duration, thesis_speed, trapezoid, AngularMeasure, PathError,
+    ThesisLaw,
+};
 
 /// Integrate ẋ = thesis_speed(t, d − x) (Eq. 4.11) with RK2 until at rest at d.
 fn integrate_law(d: f64, v0: f64, a0: f64, dt: f64) -> (f64, f64) {
+    integrate_measured(d, v0, a0, dt, |r| r)
+}
+
+/// Same, braking on `measure(remaining)` instead of the remaining distance.
+fn integrate_measured(
+    d: f64,
+    v0: f64,
+    a0: f64,
+    dt: f64,
+    measure: impl Fn(f64) -> f64,
+) -> (f64, f64) {
     let (mut x, mut t, mut vmax) = (0.0f64, 0.0f64, 0.0f64);
     while d - x > 1e-12 * d.max(1.0) {
-        let k1 = thesis_speed(t, d - x, v0, a0);
-        let k2 = thesis_speed(t + dt, d - (x + dt * k1), v0, a0);
+        let k1 = thesis_speed(t, measure(d - x), v0, a0);
+        let k2 = thesis_speed(t + dt, measure(d - (x + dt * k1)), v0, a0);
         let step = 0.5 * dt * (k1 + k2);
         if step <= 0.0 && t > 0.0 {
             break;
@@ -125,5 +139,50 @@ fn bad_law_arguments_are_named() {
             field: "thesis_law.alpha0",
             ..
         })
+    ));
+}
+
+#[test]
+fn literal_quaternion_law_brakes_gentler() {
+    let (w0, a0) = (0.01, 0.001);
+    // small braking angle: sin(θ/2) ≈ θ/2, i.e. accelerate at α0, brake at α0/2:
+    // T = φ/ω0 + ω0/(2α0) + ω0/α0 (accel, brake) − 3ω0/(2α0)·… = φ/ω0 + 1.5 ω0/α0
+    let lit = quaternion_law(1.0, w0, a0).unwrap();
+    assert!(
+        (lit.duration - (1.0 / w0 + 1.5 * w0 / a0)).abs() < 0.05,
+        "{}",
+        lit.duration
+    );
+    let ideal = trapezoid(1.0, w0, a0).unwrap();
+    assert!(lit.duration > ideal.duration + 4.9);
+    // against the integrated law with ‖Δε‖ = sin(θ/2), also for large angles and
+    // for a triangular (short) rotation
+    for &(phi, w, a) in &[
+        (1.0, 0.01, 0.001),
+        (3.0, 0.5, 0.05),
+        (0.05, 0.01, 0.001),
+        (2.0, 2.0, 1.0),
+    ] {
+        let lit = quaternion_law(phi, w, a).unwrap();
+        let dt = lit.duration * 2e-5;
+        let (t, peak) = integrate_measured(phi, w, a, dt, |r: f64| (0.5 * r).sin());
+        assert!(
+            (t - lit.duration).abs() < 1e-3 * lit.duration,
+            "φ = {phi}: integrated {t} vs {}",
+            lit.duration
+        );
+        assert!((peak - lit.peak_speed).abs() < 1e-3 * lit.peak_speed.max(1e-9));
+        assert!(lit.duration >= trapezoid(phi, w, a).unwrap().duration);
+    }
+    // selected through the law settings
+    let law = ThesisLaw {
+        angular_measure: AngularMeasure::QuaternionVector,
+        ..ThesisLaw::default()
+    };
+    let r = thesis_law_duration(0.0, 1.0, &law).unwrap();
+    assert_eq!(r.angular, quaternion_law(1.0, 0.01, 0.001).unwrap());
+    assert!(matches!(
+        quaternion_law(3.5, w0, a0),
+        Err(PathError::InvalidArgument { name: "angle", .. })
     ));
 }

@@ -49,5 +49,6 @@ pub use pose_error::{quaternion_error, rotation_angle, PoseError};
 pub use resolve::{resolve_path, tracking_error};
 pub use settings::{DecimationSettings, IkSettings, PathSettings, TaskSpace};
 pub use trapezoid::{
-    thesis_law_duration, thesis_speed, trapezoid, ThesisLaw, ThesisLawDuration, Trapezoid,
+    quaternion_law, thesis_law_duration, thesis_speed, trapezoid, AngularMeasure, ThesisLaw,
+    ThesisLawDuration, Trapezoid,
 };

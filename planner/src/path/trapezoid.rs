@@ -64,6 +64,19 @@ pub fn trapezoid(distance: f64, v0: f64, a0: f64) -> Result<Trapezoid, PathError
     }
 }
 
+/// What "distance still to go" the angular law (Eq. 4.15) brakes on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AngularMeasure {
+    /// The remaining rotation angle θ: the ideal trapezoid, same closed form as
+    /// the linear law.
+    #[default]
+    Angle,
+    /// `‖Δε‖ = sin(θ/2)` of Eq. (4.14), as Eq. (4.15) is written: braking
+    /// starts earlier and is gentler (≈ α₀/2 near the end), so it lasts longer.
+    QuaternionVector,
+}
+
 /// Limits of the thesis law. Defaults: the debris-capture values of
 /// Sec. 4.3.2 (a₀ = 0.001 m/s², v₀ = 0.01 m/s, α₀ = 0.001 rad/s²,
 /// ω₀ = 0.01 rad/s); the prototype of Sec. 4.2 used v₀ = 0.1 m/s, a₀ = 0.05 m/s².
@@ -78,6 +91,8 @@ pub struct ThesisLaw {
     pub omega0: f64,
     /// Maximum angular acceleration α₀, rad/s².
     pub alpha0: f64,
+    /// Braking measure of the angular law.
+    pub angular_measure: AngularMeasure,
 }
 
 impl Default for ThesisLaw {
@@ -87,6 +102,7 @@ impl Default for ThesisLaw {
             a0: 0.001,
             omega0: 0.01,
             alpha0: 0.001,
+            angular_measure: AngularMeasure::Angle,
         }
     }
 }
@@ -127,10 +143,10 @@ pub struct ThesisLawDuration {
 /// Duration of a straight-line motion of length `distance` (m) with a rotation
 /// of `angle` (rad) under Eqs. (4.13) and (4.15).
 ///
-/// The angular law is evaluated on the rotation angle φ. Taken literally,
-/// Eq. (4.15) feeds `‖Δε‖ = sin(φ/2)` into the `√(2α₀‖Δε‖)` term, which brakes
-/// from a smaller "distance" and so lasts longer; the angle form used here is
-/// the ideal trapezoid the law aims at.
+/// The angular law brakes on the rotation angle φ by default
+/// ([`AngularMeasure::Angle`], the ideal trapezoid); with
+/// [`AngularMeasure::QuaternionVector`] it brakes on `‖Δε‖ = sin(φ/2)` exactly
+/// as Eq. (4.15) is written ([`quaternion_law`]).
 pub fn thesis_law_duration(
     distance: f64,
     angle: f64,
@@ -139,10 +155,83 @@ pub fn thesis_law_duration(
     law.validate()?;
     let linear = trapezoid(distance, law.v0, law.a0)?;
     check("angle", angle, true)?;
-    let angular = trapezoid(angle, law.omega0, law.alpha0)?;
+    let angular = match law.angular_measure {
+        AngularMeasure::Angle => trapezoid(angle, law.omega0, law.alpha0)?,
+        AngularMeasure::QuaternionVector => quaternion_law(angle, law.omega0, law.alpha0)?,
+    };
     Ok(ThesisLawDuration {
         linear,
         angular,
         duration: linear.duration.max(angular.duration),
+    })
+}
+
+/// Rest-to-rest rotation by `angle` ∈ [0, π] under Eq. (4.15) taken literally:
+/// `ω = min(α₀t, ω₀, √(2α₀ sin(θ/2)))`, θ the angle still to go.
+///
+/// The speed limit `g(θ) = min(ω₀, √(2α₀ sin(θ/2)))` is non-decreasing in θ
+/// on [0, π], so the motion accelerates at α₀ until `α₀t = g(θ(t))` (found by
+/// bisection), then follows `θ̇ = −g(θ)`: a cruise at ω₀ down to
+/// `θ_c = 2 asin(ω₀²/2α₀)` and the braking integral `∫₀^θc dθ/√(2α₀ sin(θ/2))`,
+/// evaluated with `θ = u²` (smooth integrand) by composite Simpson.
+pub fn quaternion_law(angle: f64, omega0: f64, alpha0: f64) -> Result<Trapezoid, PathError> {
+    check("angle", angle, true)?;
+    check("omega0", omega0, false)?;
+    check("alpha0", alpha0, false)?;
+    if angle > std::f64::consts::PI * (1.0 + 1e-12) {
+        return Err(PathError::InvalidArgument {
+            name: "angle",
+            value: angle,
+            expected: "a rotation angle in [0, π] (the quaternion error is defined on the shorter rotation)",
+        });
+    }
+    if angle == 0.0 {
+        return Ok(Trapezoid {
+            duration: 0.0,
+            peak_speed: 0.0,
+            triangular: true,
+        });
+    }
+    let g = |theta: f64| omega0.min((2.0 * alpha0 * (0.5 * theta.max(0.0)).sin()).sqrt());
+    // end of the acceleration phase
+    let (mut lo, mut hi) = (0.0, (2.0 * angle / alpha0).sqrt());
+    for _ in 0..200 {
+        let t = 0.5 * (lo + hi);
+        if alpha0 * t < g(angle - 0.5 * alpha0 * t * t) {
+            lo = t;
+        } else {
+            hi = t;
+        }
+    }
+    let ta = 0.5 * (lo + hi);
+    let theta_a = (angle - 0.5 * alpha0 * ta * ta).max(0.0);
+    let ratio = omega0 * omega0 / (2.0 * alpha0);
+    let theta_c = if ratio < 1.0 {
+        (2.0 * ratio.asin()).min(theta_a)
+    } else {
+        theta_a
+    };
+    let cruise = (theta_a - theta_c) / omega0;
+    // braking: ∫_0^θc dθ / √(2α₀ sin(θ/2)), θ = u²
+    let f = |u: f64| {
+        if u < 1e-9 {
+            2.0 / alpha0.sqrt()
+        } else {
+            2.0 * u / (2.0 * alpha0 * (0.5 * u * u).sin()).sqrt()
+        }
+    };
+    let b = theta_c.sqrt();
+    let n = 400;
+    let h = b / n as f64;
+    let mut sum = f(0.0) + f(b);
+    for k in 1..n {
+        sum += f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    let braking = sum * h / 3.0;
+    let peak = alpha0 * ta;
+    Ok(Trapezoid {
+        duration: ta + cruise + braking,
+        peak_speed: peak,
+        triangular: peak < omega0 * (1.0 - 1e-9),
     })
 }
