@@ -562,3 +562,38 @@ fn pose_goal_out_of_iterations_is_not_converged() {
     let ok = solve_pose(&arm, &target, &q7(), &IkSettings::default(), None).unwrap();
     assert!(ok.position_error < 1e-5 && ok.orientation_error < 1e-5);
 }
+
+#[test]
+fn tracks_to_the_edge_of_the_workspace_near_the_stretched_singularity() {
+    // radially out to 0.5 mm inside the 1.2 m reach of the planar arm, where the
+    // radial singular value goes to zero and the damping is active
+    let arm = Chain::planar();
+    let q = DVector::from_vec(vec![0.4, 0.5, 0.5]);
+    let start = arm.ee_pose(&q);
+    let p0 = start.translation.vector;
+    let end = Isometry3::from_parts(Translation3::from(p0.normalize() * 1.1995), start.rotation);
+    let path = CartesianPath::line(&start, &end).unwrap();
+    let settings = IkSettings {
+        task: TaskSpace::Position,
+        ..IkSettings::default()
+    };
+    let dense = resolve_path(&arm, &path, &q, &settings, None).unwrap();
+    let (ep, _) = tracking_error(&arm, &path, &dense);
+    assert!(ep < 1e-4, "tracking {ep:e} m");
+    // the end is next to the singularity: the two outer joints nearly straight
+    let last = dense.q.last().unwrap();
+    assert!(last[1].abs() < 0.08 && last[2].abs() < 0.08, "{last}");
+}
+
+#[test]
+fn inverted_joint_limits_are_reported_by_joint() {
+    let mut arm = Chain::planar();
+    arm.lower[2] = 1.0;
+    arm.upper[2] = -1.0;
+    let start = arm.ee_pose(&q3());
+    let target = moved(&start, [0.01, 0.0, 0.0], Vector3::zeros());
+    assert!(matches!(
+        solve_pose(&arm, &target, &q3(), &IkSettings::default(), None),
+        Err(PathError::InvalidLimits { joint: 2, .. })
+    ));
+}

@@ -60,6 +60,19 @@ pub enum PathError {
         index: usize,
     },
 
+    /// The robot's joint limits are inconsistent.
+    #[error(
+        "joint {joint}: limits [{lower}, {upper}] are invalid, expected lower <= upper and not NaN"
+    )]
+    InvalidLimits {
+        /// Joint index (0-based).
+        joint: usize,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+
     /// The start configuration violates a joint limit.
     #[error(
         "start configuration: joint {joint} = {value} is outside its limits [{lower}, {upper}]"

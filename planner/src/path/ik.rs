@@ -46,10 +46,10 @@ pub(crate) fn check_start<K: Kinematics + ?Sized>(
     let (l, u) = (kin.lower(), kin.upper());
     for i in 0..n {
         if l[i].is_nan() || u[i].is_nan() || l[i] > u[i] {
-            return Err(PathError::InvalidArgument {
-                name: "joint limits",
-                value: (u[i] - l[i]),
-                expected: "lower <= upper, not NaN, for every joint",
+            return Err(PathError::InvalidLimits {
+                joint: i,
+                lower: l[i],
+                upper: u[i],
             });
         }
         // a little slack for round-off in the caller's start configuration

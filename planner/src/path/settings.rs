@@ -241,4 +241,16 @@ mod tests {
         };
         assert!(g.validate().is_err());
     }
+
+    #[test]
+    fn settings_deserialize_with_defaults_and_reject_unknown_keys() {
+        let s: PathSettings =
+            serde_json::from_str(r#"{"ik": {"task": "position", "max_step_length": 0.002}}"#)
+                .unwrap();
+        assert_eq!(s.ik.task, TaskSpace::Position);
+        assert_eq!(s.ik.max_step_length, 0.002);
+        assert_eq!(s.ik.max_step_angle, IkSettings::default().max_step_angle);
+        assert_eq!(s.decimation, DecimationSettings::default());
+        assert!(serde_json::from_str::<PathSettings>(r#"{"ik": {"max_step": 0.1}}"#).is_err());
+    }
 }
