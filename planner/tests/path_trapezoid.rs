@@ -1,9 +1,10 @@
 //! The thesis trapezoidal velocity law (Eqs. 4.11, 4.13, 4.15): closed forms
 //! against the numerically integrated law.
 
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use popup_planner::path::{
-    quaternion_law, thesis_law_duration, thesis_speed, trapezoid, AngularMeasure, PathError,
-    ThesisLaw,
+    path_thesis_duration, quaternion_law, thesis_law_duration, thesis_speed, trapezoid,
+    AngularMeasure, CartesianPath, PathError, ThesisLaw,
 };
 
 /// Integrate ẋ = thesis_speed(t, d − x) (Eq. 4.11) with RK2 until at rest at d.
@@ -185,4 +186,18 @@ fn literal_quaternion_law_brakes_gentler() {
         quaternion_law(3.5, w0, a0),
         Err(PathError::InvalidArgument { name: "angle", .. })
     ));
+}
+
+#[test]
+fn path_duration_is_a_sum_of_rest_to_rest_segments() {
+    let law = ThesisLaw::default();
+    let a = Isometry3::identity();
+    let b = Isometry3::translation(1.0, 0.0, 0.0); // 110 s
+    let c = Isometry3::from_parts(
+        Translation3::new(1.0, 0.05, 0.0),
+        UnitQuaternion::from_scaled_axis(Vector3::z() * 0.5),
+    ); // linear: triangular 2√50 s; angular: 60 s
+    let path = CartesianPath::through(&[a, b, c], 1.0).unwrap();
+    let t = path_thesis_duration(&path, &law).unwrap();
+    assert!((t - (110.0 + 60.0)).abs() < 1e-9, "{t}");
 }

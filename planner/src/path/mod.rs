@@ -9,9 +9,9 @@
 //! - [`limits`]: joint-limit objective for the null space.
 //! - [`resolve`]: marching DLS differential IK along a path.
 //! - [`goal`]: IK to a single pose; the pre-grasp (standoff) pose.
-//! - [`cubic`], [`decimate`]: thinning the dense solution to spline knots.
+//! - [`cubic`], [`decimate`](mod@decimate): thinning the dense solution to spline knots.
 //! - [`plan`]: resolve + decimate in one call.
-//! - [`trapezoid`]: the trapezoidal velocity law (Eqs. 4.11, 4.13, 4.15) and
+//! - [`trapezoid`](mod@trapezoid): the trapezoidal velocity law (Eqs. 4.11, 4.13, 4.15) and
 //!   the "thesis law duration" baseline.
 //!
 //! Conventions: SI units, radians, all poses in the robot base frame; path
@@ -49,6 +49,6 @@ pub use pose_error::{quaternion_error, rotation_angle, PoseError};
 pub use resolve::{resolve_path, tracking_error};
 pub use settings::{DecimationSettings, IkSettings, PathSettings, TaskSpace};
 pub use trapezoid::{
-    quaternion_law, thesis_law_duration, thesis_speed, trapezoid, AngularMeasure, ThesisLaw,
-    ThesisLawDuration, Trapezoid,
+    path_thesis_duration, quaternion_law, thesis_law_duration, thesis_speed, trapezoid,
+    AngularMeasure, ThesisLaw, ThesisLawDuration, Trapezoid,
 };

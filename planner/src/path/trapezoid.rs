@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::cartesian::CartesianPath;
 use super::error::PathError;
 
 /// Speed commanded by the trapezoidal law, Eq. (4.11) (and Eqs. 4.13, 4.15):
@@ -234,4 +235,16 @@ pub fn quaternion_law(angle: f64, omega0: f64, alpha0: f64) -> Result<Trapezoid,
         peak_speed: peak,
         triangular: peak < omega0 * (1.0 - 1e-9),
     })
+}
+
+/// Thesis-law duration of a whole Cartesian path: the law of Eq. (4.11) drives
+/// the EE to one target and stops there, so a path through waypoints is a
+/// sequence of rest-to-rest motions, one per segment; the result is the sum of
+/// [`thesis_law_duration`] over the segments (length `d_i`, angle `φ_i`).
+pub fn path_thesis_duration(path: &CartesianPath, law: &ThesisLaw) -> Result<f64, PathError> {
+    let mut total = 0.0;
+    for i in 0..path.segment_count() {
+        total += thesis_law_duration(path.segment_length(i), path.segment_angle(i), law)?.duration;
+    }
+    Ok(total)
 }
