@@ -48,6 +48,35 @@ impl Chain {
         }
     }
 
+    /// The 7-DOF space arm layout of Sec. 4.3.2: a 3-axis shoulder, an elbow and
+    /// a 3-axis wrist, two 4 m links.
+    fn space() -> Self {
+        let deg = std::f64::consts::PI / 180.0;
+        Chain {
+            origin: vec![
+                Vector3::zeros(),
+                Vector3::zeros(),
+                Vector3::zeros(),
+                Vector3::new(0.0, 0.0, 4.0),
+                Vector3::new(0.0, 0.0, 4.0),
+                Vector3::zeros(),
+                Vector3::zeros(),
+            ],
+            axis: vec![
+                Vector3::z(),
+                Vector3::y(),
+                Vector3::z(),
+                Vector3::y(),
+                Vector3::z(),
+                Vector3::y(),
+                Vector3::z(),
+            ],
+            ee: Vector3::new(0.0, 0.0, 0.3),
+            lower: DVector::from_element(7, -170.0 * deg),
+            upper: DVector::from_element(7, 170.0 * deg),
+        }
+    }
+
     /// An SRS arm laid out like the KUKA iiwa (axes z y z y z y z), with its limits.
     fn seven() -> Self {
         let deg = std::f64::consts::PI / 180.0;
@@ -596,4 +625,25 @@ fn inverted_joint_limits_are_reported_by_joint() {
         solve_pose(&arm, &target, &q3(), &IkSettings::default(), None),
         Err(PathError::InvalidLimits { joint: 2, .. })
     ));
+}
+
+#[test]
+fn space_arm_scale_line_with_defaults_is_tracked_and_deterministic() {
+    let arm = Chain::space();
+    let q0 = DVector::from_vec(vec![0.1, 0.5, 0.2, 1.2, -0.3, 0.7, 0.2]);
+    let start = arm.ee_pose(&q0);
+    let end = moved(&start, [0.6, -0.5, 0.4], Vector3::new(0.0, 0.2, 0.3));
+    let path = CartesianPath::line(&start, &end).unwrap();
+    let plan = plan_cartesian(&arm, &path, &q0, &PathSettings::default(), None).unwrap();
+    let (ep, eo) = tracking_error(&arm, &path, &plan.dense);
+    assert!(ep < 1e-4 && eo < 1e-4, "{ep:e} m, {eo:e} rad");
+    assert!(plan.knots.len() <= PathSettings::default().decimation.max_knots);
+    // a joint tolerance of 1e-4 rad on 4 m links keeps the EE within about a millimetre
+    assert!(
+        plan.position_deviation < 2e-3,
+        "{:e} m",
+        plan.position_deviation
+    );
+    let again = plan_cartesian(&arm, &path, &q0, &PathSettings::default(), None).unwrap();
+    assert_eq!(plan, again);
 }
