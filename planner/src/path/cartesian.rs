@@ -120,12 +120,13 @@ impl CartesianPath {
         self.weighted_length
     }
 
-    /// Straight-line length of segment `i`, m.
+    /// Straight-line length of segment `i`, m. Panics if `i >= segment_count()`
+    /// (an index from this path, not user data).
     pub fn segment_length(&self, i: usize) -> f64 {
         (self.waypoints[i + 1].translation.vector - self.waypoints[i].translation.vector).norm()
     }
 
-    /// Rotation angle of segment `i`, rad.
+    /// Rotation angle of segment `i`, rad. Panics if `i >= segment_count()`.
     pub fn segment_angle(&self, i: usize) -> f64 {
         self.rotations[i].norm()
     }
