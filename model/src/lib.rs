@@ -16,10 +16,12 @@
 //!   +x under gravity −z has `bending_y = −m g L` at its root.
 //!
 //! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
-//! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics).
+//! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
+//! [`planfile`] (the plan file shared by planner and verifier).
 
 pub mod beam;
 pub mod dynamics;
 pub mod kinematics;
+pub mod planfile;
 pub mod robot;
 pub mod spatial;

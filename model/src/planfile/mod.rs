@@ -1,0 +1,243 @@
+//! The plan file (`plan.json`): what `popup plan` and `popup retime -o` write and
+//! `popup verify` / `popup export` read. Shared by the planner and the verifier
+//! as a file format only.
+//!
+//! - [`PlanFile`] — inputs (with their SHA-256), robot conditions, limits,
+//!   status, duration, binding constraints, margins and the samples.
+//! - [`hash`] — SHA-256 of input files, and the check `verify` runs.
+//!
+//! Paths inside a plan are relative to the directory of the plan file (so a
+//! plan and its inputs can move together); [`PlanFile::resolve`] makes them
+//! usable.
+
+pub mod hash;
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Schema version of [`PlanFile`]; bumped on any incompatible change.
+pub const PLAN_SCHEMA_VERSION: u32 = 1;
+
+/// An input file and its SHA-256 (lower-case hex) when the plan was made.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HashedFile {
+    /// Path relative to the plan file's directory (forward slashes).
+    pub path: String,
+    pub sha256: String,
+}
+
+/// The files a plan was made from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanInputs {
+    /// The scene (absent for `popup retime` plans).
+    pub scene: Option<HashedFile>,
+    pub urdf: HashedFile,
+    pub sidecar: HashedFile,
+    /// The joint path CSV of `popup retime`.
+    pub path: Option<HashedFile>,
+}
+
+/// A payload held by the EE link during the whole plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanPayload {
+    /// URDF link it is attached to.
+    pub link: String,
+    /// kg
+    pub mass: f64,
+    /// Centre of mass in the link frame, m.
+    pub com: [f64; 3],
+    /// Inertia about the COM in the link frame [ixx, iyy, izz, ixy, ixz, iyz], kg·m².
+    pub inertia: [f64; 6],
+}
+
+/// The physical conditions the plan assumes (what the verifier replays in).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanConditions {
+    /// Gravity in the robot base frame, m/s².
+    pub gravity: [f64; 3],
+    /// Base pose in the world: xyz (m), rpy (rad, URDF convention).
+    pub base_xyz: [f64; 3],
+    pub base_rpy: [f64; 3],
+    pub payload: Option<PlanPayload>,
+    /// Pressure of each inflatable link, Pa, by URDF link name.
+    pub pressures: Vec<LinkPressure>,
+    /// Wrinkling formulation (lower-case name) and the safety factor on M_w.
+    pub formulation: String,
+    pub safety_factor: f64,
+}
+
+/// Pressure of one inflatable link.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkPressure {
+    pub link: String,
+    pub pressure: f64,
+}
+
+/// A configured cross-section and its limits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanSection {
+    pub name: String,
+    /// The inflatable URDF link.
+    pub link: String,
+    /// N·m
+    pub wrinkling_moment: f64,
+    pub collapse_moment: f64,
+    /// M_w / safety factor, N·m: `ratio` = bending / allowed.
+    pub allowed_moment: f64,
+}
+
+/// A constraint that binds (is active within tolerance) somewhere on the path.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Binding {
+    /// Constraint name, e.g. `wrinkling link1_root`.
+    pub constraint: String,
+    /// Number of grid points where it binds.
+    pub points: usize,
+    /// First and last s, and times, where it binds.
+    pub s_first: f64,
+    pub s_last: f64,
+    pub t_first: f64,
+    pub t_last: f64,
+}
+
+/// A margin: its value and where.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Margin {
+    pub value: f64,
+    pub t: f64,
+    /// What (section name, or the pair of bodies).
+    pub at: String,
+}
+
+/// The worst margins of the sampled plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanMargins {
+    /// Largest bending / allowed moment ratio.
+    pub max_moment_ratio: Option<Margin>,
+    /// Smallest distance between robot and scene or robot and itself, m.
+    pub min_clearance: Option<Margin>,
+}
+
+/// One section's load in a sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionSample {
+    /// Bending moment magnitude ‖(M_y, M_z)‖ in the section frame, N·m.
+    pub moment: f64,
+    /// moment / allowed moment (1.0 = at the limit).
+    pub ratio: f64,
+}
+
+/// The EE in a sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EeSample {
+    /// Position in the base frame, m.
+    pub position: [f64; 3],
+    /// Orientation in the base frame, unit quaternion [x, y, z, w].
+    pub quaternion: [f64; 4],
+    /// ‖v‖ m/s, ‖ω‖ rad/s, ‖a‖ m/s², ‖α‖ rad/s².
+    pub speed: f64,
+    pub angular_speed: f64,
+    pub accel: f64,
+    pub angular_accel: f64,
+}
+
+/// One sample of the trajectory (joint order of [`PlanFile::joint_names`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanSample {
+    pub t: f64,
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+    pub tau: Vec<f64>,
+    /// In the order of [`PlanFile::sections`].
+    pub sections: Vec<SectionSample>,
+    pub ee: EeSample,
+}
+
+/// `plan.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanFile {
+    pub schema_version: u32,
+    /// `popup <version>`.
+    pub generator: String,
+    /// Scene name (file stem) or path name.
+    pub name: String,
+    pub inputs: PlanInputs,
+    pub robot: String,
+    pub joint_names: Vec<String>,
+    pub conditions: PlanConditions,
+    pub sections: Vec<PlanSection>,
+    /// The limits and settings used (as the planner resolved them).
+    pub limits: serde_json::Value,
+    pub settings: serde_json::Value,
+    /// `optimal`, or the outcome's status text.
+    pub status: String,
+    /// s
+    pub duration: f64,
+    /// Duration of the thesis' trapezoidal law (Eq. 4.11) on the same path, s.
+    pub thesis_law_duration: Option<f64>,
+    pub binding: Vec<Binding>,
+    pub margins: PlanMargins,
+    /// Sample rate, Hz.
+    pub rate: f64,
+    pub samples: Vec<PlanSample>,
+}
+
+/// Errors reading a plan file.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanFileError {
+    #[error("{}: cannot read plan: {source}", file.display())]
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: not a popup plan: {message}", file.display())]
+    Parse { file: PathBuf, message: String },
+    #[error("{}: schema_version {found}, expected {expected}", file.display())]
+    Version {
+        file: PathBuf,
+        found: u32,
+        expected: u32,
+    },
+}
+
+impl PlanFile {
+    /// Read and check the schema version.
+    pub fn load(file: &Path) -> Result<Self, PlanFileError> {
+        let text = std::fs::read_to_string(file).map_err(|source| PlanFileError::Io {
+            file: file.to_path_buf(),
+            source,
+        })?;
+        let plan: PlanFile = serde_json::from_str(&text).map_err(|e| PlanFileError::Parse {
+            file: file.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        if plan.schema_version != PLAN_SCHEMA_VERSION {
+            return Err(PlanFileError::Version {
+                file: file.to_path_buf(),
+                found: plan.schema_version,
+                expected: PLAN_SCHEMA_VERSION,
+            });
+        }
+        Ok(plan)
+    }
+
+    /// An input path of this plan, resolved against the plan file's directory.
+    pub fn resolve(plan_file: &Path, input: &HashedFile) -> PathBuf {
+        let dir = plan_file.parent().unwrap_or(Path::new("."));
+        dir.join(&input.path)
+    }
+}
