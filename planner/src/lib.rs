@@ -1,3 +1,4 @@
 //! popup-planner
 
 pub mod path;
+pub mod robot;
