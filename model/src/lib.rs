@@ -1,1 +1,3 @@
 //! popup-model
+
+pub mod scene;

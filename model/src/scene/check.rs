@@ -1,0 +1,134 @@
+//! Range checks that collect [`Issue`]s with key paths.
+
+use super::error::Issue;
+
+/// Collects validation issues; each check names the key and the expected range.
+#[derive(Debug, Default)]
+pub struct Checker {
+    pub(crate) issues: Vec<Issue>,
+}
+
+impl Checker {
+    /// A new, empty checker.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Issues found so far.
+    pub fn issues(&self) -> &[Issue] {
+        &self.issues
+    }
+
+    /// Record an issue.
+    pub fn fail(&mut self, key: &str, found: impl ToString, expected: impl ToString) {
+        self.issues.push(Issue {
+            key: key.to_string(),
+            found: found.to_string(),
+            expected: expected.to_string(),
+        });
+    }
+
+    /// `v` must be finite.
+    pub fn finite(&mut self, key: &str, v: f64, unit: &str) -> bool {
+        if v.is_finite() {
+            true
+        } else {
+            self.fail(key, v, format!("a finite number{}", unit_suffix(unit)));
+            false
+        }
+    }
+
+    /// Every component finite.
+    pub fn finite_all(&mut self, key: &str, v: &[f64], unit: &str) -> bool {
+        if v.iter().all(|x| x.is_finite()) {
+            true
+        } else {
+            self.fail(
+                key,
+                format!("{v:?}"),
+                format!("finite numbers{}", unit_suffix(unit)),
+            );
+            false
+        }
+    }
+
+    /// `v > 0` and finite.
+    pub fn positive(&mut self, key: &str, v: f64, unit: &str) -> bool {
+        if v.is_finite() && v > 0.0 {
+            true
+        } else {
+            self.fail(key, v, format!("a finite number > 0{}", unit_suffix(unit)));
+            false
+        }
+    }
+
+    /// `v >= 0` and finite.
+    pub fn non_negative(&mut self, key: &str, v: f64, unit: &str) -> bool {
+        if v.is_finite() && v >= 0.0 {
+            true
+        } else {
+            self.fail(key, v, format!("a finite number >= 0{}", unit_suffix(unit)));
+            false
+        }
+    }
+
+    /// `lo <= v <= hi` and finite.
+    pub fn within(&mut self, key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> bool {
+        if v.is_finite() && v >= lo && v <= hi {
+            true
+        } else {
+            self.fail(
+                key,
+                v,
+                format!("a finite number in [{lo}, {hi}]{}", unit_suffix(unit)),
+            );
+            false
+        }
+    }
+
+    /// `lo < v <= hi` and finite.
+    pub fn within_open_low(&mut self, key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> bool {
+        if v.is_finite() && v > lo && v <= hi {
+            true
+        } else {
+            self.fail(
+                key,
+                v,
+                format!("a finite number in ({lo}, {hi}]{}", unit_suffix(unit)),
+            );
+            false
+        }
+    }
+
+    /// `v >= lo` and finite.
+    pub fn at_least(&mut self, key: &str, v: f64, lo: f64, unit: &str) -> bool {
+        if v.is_finite() && v >= lo {
+            true
+        } else {
+            self.fail(
+                key,
+                v,
+                format!("a finite number >= {lo}{}", unit_suffix(unit)),
+            );
+            false
+        }
+    }
+
+    /// Non-empty identifier-like name.
+    pub fn name(&mut self, key: &str, v: &str) -> bool {
+        if !v.trim().is_empty() {
+            true
+        } else {
+            self.fail(key, format!("{v:?}"), "a non-empty name");
+            false
+        }
+    }
+}
+
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    }
+}

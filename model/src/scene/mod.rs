@@ -1,0 +1,198 @@
+//! Scene files (TOML): robot, environment, inflation, limits, payload, bodies, task and
+//! planner settings; validated on load.
+//!
+//! Conventions: SI units and radians; poses are URDF style `xyz` (m) + `rpy` (rad,
+//! `R = Rz(yaw) Ry(pitch) Rx(roll)`); all poses are in the world frame unless a key says
+//! otherwise. Paths are written relative to the scene file and resolved by
+//! [`Scene::load`]. Every error names the file, the key path and the expected range.
+//!
+//! - [`error`]: [`SceneError`], [`Issue`]
+//! - [`check`]: the range checker collecting issues
+//! - [`span`]: TOML error offsets -> line, column, key path
+//! - [`pose`]: [`Pose`]
+//! - [`robot`]: `[robot]`, `[environment]`, `[inflation]`, `[wrinkling]`
+//! - [`limits`]: `[limits]`
+//! - [`payload`]: `[payload]`
+//! - [`body`]: `[[body]]` and shapes
+//! - [`task`]: `[task]` and goals
+//! - [`settings`]: `[planner]`
+
+pub mod body;
+pub mod check;
+pub mod error;
+pub mod limits;
+pub mod payload;
+pub mod pose;
+pub mod robot;
+pub mod settings;
+pub mod span;
+pub mod task;
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+pub use body::{Body, BodyRole, ShapeSpec};
+pub use check::Checker;
+pub use error::{Issue, Issues, SceneError};
+pub use limits::{EeLimits, JointLimits, JointOverride, Limits, TorqueLimits, TorqueRating};
+pub use payload::{Payload, PayloadPhase};
+pub use pose::Pose;
+pub use robot::{Environment, FormulationName, Inflation, RobotSpec, Wrinkling};
+pub use settings::{PlannerSettings, SolverName};
+pub use task::{CameraView, CartesianWaypoint, Goal, GoalFrame, Task};
+
+/// A scene file. Field names are the TOML keys.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Short name of the scene.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// `[robot]`.
+    pub robot: RobotSpec,
+    /// `[environment]`.
+    pub environment: Environment,
+    /// `[inflation]`.
+    pub inflation: Inflation,
+    /// `[wrinkling]`.
+    #[serde(default)]
+    pub wrinkling: Wrinkling,
+    /// `[limits]`.
+    #[serde(default)]
+    pub limits: Limits,
+    /// `[payload]`, none if nothing is carried.
+    #[serde(default)]
+    pub payload: Option<Payload>,
+    /// `[[body]]`.
+    #[serde(default, rename = "body")]
+    pub bodies: Vec<Body>,
+    /// `[task]`.
+    pub task: Task,
+    /// `[planner]`.
+    #[serde(default)]
+    pub planner: PlannerSettings,
+    /// The file this scene was loaded from (empty when parsed from a string).
+    #[serde(skip)]
+    pub source: PathBuf,
+}
+
+impl Scene {
+    /// Read, parse, resolve paths and validate a scene file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Scene::parse(&text, path)
+    }
+
+    /// Parse and validate scene text as if read from `path` (relative paths in the scene
+    /// resolve against `path`'s directory).
+    pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+        let mut scene: Scene = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(0, |s| s.start);
+            let (line, column) = if e.span().is_some() {
+                span::line_column(text, offset)
+            } else {
+                (0, 0)
+            };
+            SceneError::Parse {
+                file: path.to_path_buf(),
+                line,
+                column,
+                key: span::key_path_at(text, offset),
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        scene.source = path.to_path_buf();
+        scene.resolve_paths();
+        let mut c = Checker::new();
+        scene.validate(&mut c);
+        if c.issues.is_empty() {
+            Ok(scene)
+        } else {
+            Err(SceneError::Invalid {
+                file: path.to_path_buf(),
+                issues: Issues(c.issues),
+            })
+        }
+    }
+
+    /// Directory that relative paths are resolved against.
+    pub fn base_dir(&self) -> &Path {
+        self.source.parent().unwrap_or_else(|| Path::new(""))
+    }
+
+    fn resolve_paths(&mut self) {
+        let dir = self.base_dir().to_path_buf();
+        self.robot.urdf = dir.join(&self.robot.urdf);
+        for b in &mut self.bodies {
+            if let ShapeSpec::Mesh { obj, .. } = &mut b.shape {
+                *obj = dir.join(&*obj);
+            }
+        }
+    }
+
+    /// Check every value; issues carry key paths. Called by [`Scene::load`].
+    pub fn validate(&self, c: &mut Checker) {
+        c.name("name", &self.name);
+        self.robot.validate(c);
+        self.environment.validate(c);
+        self.inflation.validate(c);
+        self.wrinkling.validate(c);
+        self.limits.validate(c);
+        if let Some(p) = &self.payload {
+            p.validate(c);
+        }
+        for (i, b) in self.bodies.iter().enumerate() {
+            let k = format!("body[{i}]");
+            c.name(&format!("{k}.name"), &b.name);
+            if self.bodies[..i].iter().any(|o| o.name == b.name) {
+                c.fail(&format!("{k}.name"), &b.name, "a name unique among the bodies");
+            }
+            b.pose.validate(&format!("{k}.pose"), c);
+            b.shape.validate(&format!("{k}.shape"), c);
+        }
+        let names: Vec<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
+        if let Some(m) = &self.robot.mounted_on {
+            if !names.contains(&m.as_str()) {
+                c.fail(
+                    "robot.mounted_on",
+                    format!("{m:?}"),
+                    format!("the name of a [[body]] ({names:?})"),
+                );
+            }
+        }
+        if let Some(p) = &self.payload {
+            for (i, b) in p.carried_bodies.iter().enumerate() {
+                if !names.contains(&b.as_str()) {
+                    c.fail(
+                        &format!("payload.carried_bodies[{i}]"),
+                        format!("{b:?}"),
+                        format!("the name of a [[body]] ({names:?})"),
+                    );
+                }
+            }
+        }
+        self.task.validate(&self.bodies, c);
+        self.planner.validate(c);
+    }
+
+    /// Bodies that are static during the plan (all bodies except those carried by a
+    /// payload held from the start).
+    pub fn static_bodies(&self) -> impl Iterator<Item = &Body> {
+        let carried: Vec<&str> = match &self.payload {
+            Some(p) if p.held_from == PayloadPhase::Start => {
+                p.carried_bodies.iter().map(String::as_str).collect()
+            }
+            _ => Vec::new(),
+        };
+        self.bodies
+            .iter()
+            .filter(move |b| !carried.contains(&b.name.as_str()))
+    }
+}

@@ -1,0 +1,228 @@
+//! `[task]`: start configuration and goal.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::body::{Body, BodyRole};
+use super::check::Checker;
+use super::pose::Pose;
+
+/// Frame in which Cartesian goal values are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GoalFrame {
+    /// The world frame of the scene.
+    #[default]
+    World,
+    /// The robot base frame (`robot.base` in the world).
+    Base,
+}
+
+/// `[task]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Task {
+    /// rad (m for prismatic), start configuration, one value per actuated joint in URDF
+    /// order (its length is checked against the robot by the integrator).
+    pub q0: Vec<f64>,
+    /// What to reach.
+    pub goal: Goal,
+}
+
+/// An EE camera that must see the handle at the end of the plan (pinhole model,
+/// Sec. 4.3.2: optical axis = camera frame z).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraView {
+    /// URDF frame of the camera (z = optical axis).
+    #[serde(default = "default_camera")]
+    pub frame: String,
+    /// rad, full horizontal field of view, in (0, π).
+    pub fov_x: f64,
+    /// rad, full vertical field of view, in (0, π).
+    pub fov_y: f64,
+    /// m, farthest distance at which the handle is detected, > 0.
+    pub max_range: f64,
+}
+
+fn default_camera() -> String {
+    "camera".to_string()
+}
+
+/// One Cartesian waypoint: a position, with an orientation or not.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CartesianWaypoint {
+    /// m, EE position.
+    pub xyz: [f64; 3],
+    /// rad, EE orientation (URDF rpy); None = position only.
+    #[serde(default)]
+    pub rpy: Option<[f64; 3]>,
+}
+
+/// `[task.goal]`, selected by `type`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Goal {
+    /// Reach an EE position (orientation free): the 3-DOF prototype task.
+    Position {
+        /// m, EE position.
+        xyz: [f64; 3],
+        #[serde(default)]
+        frame: GoalFrame,
+    },
+    /// Reach an EE pose.
+    Pose {
+        /// EE pose (xyz m, rpy rad).
+        pose: Pose,
+        #[serde(default)]
+        frame: GoalFrame,
+    },
+    /// End at a pre-grasp pose in front of a handle body. The grasp frame is the handle
+    /// body frame composed with `offset`; its z-axis is the outward normal. The EE
+    /// grasp pose has its z-axis along −normal (approaching) and its x-axis along the
+    /// grasp frame x; the plan ends `standoff` metres back along +normal.
+    Grasp {
+        /// Name of a body with role `handle`.
+        handle: String,
+        /// m, distance from the grasp pose back along the normal, >= 0.
+        standoff: f64,
+        /// Grasp frame in the handle frame.
+        #[serde(default)]
+        offset: Pose,
+        /// Camera that must see the handle at the end of the plan.
+        #[serde(default)]
+        camera: Option<CameraView>,
+    },
+    /// Pass through Cartesian waypoints in order (straight segments).
+    CartesianWaypoints {
+        waypoints: Vec<CartesianWaypoint>,
+        #[serde(default)]
+        frame: GoalFrame,
+    },
+    /// Follow a joint path: waypoints after q0, rad, each the length of q0; retimed as a
+    /// C² cubic spline.
+    JointPath { waypoints: Vec<Vec<f64>> },
+}
+
+/// Rotation taking the grasp frame to the EE frame at grasp: π about x
+/// (EE z = −normal, EE x = grasp x).
+fn approach_flip() -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+}
+
+impl Goal {
+    /// World poses of the EE at the grasp and at the pre-grasp standoff, for a `Grasp`
+    /// goal whose handle is among `bodies` (None otherwise).
+    pub fn grasp_poses(&self, bodies: &[Body]) -> Option<(Isometry3<f64>, Isometry3<f64>)> {
+        let Goal::Grasp {
+            handle,
+            standoff,
+            offset,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        let body = bodies.iter().find(|b| &b.name == handle)?;
+        let grasp_frame = body.pose.to_isometry() * offset.to_isometry();
+        let normal = grasp_frame.rotation * Vector3::z();
+        let grasp = Isometry3::from_parts(
+            grasp_frame.translation,
+            grasp_frame.rotation * approach_flip(),
+        );
+        let pre = Isometry3::from_parts(
+            Translation3::from(grasp.translation.vector + normal * *standoff),
+            grasp.rotation,
+        );
+        Some((grasp, pre))
+    }
+}
+
+impl Task {
+    pub(crate) fn validate(&self, bodies: &[Body], c: &mut Checker) {
+        if self.q0.is_empty() {
+            c.fail("task.q0", "[]", "one value per actuated joint (rad)");
+        }
+        c.finite_all("task.q0", &self.q0, "rad");
+        match &self.goal {
+            Goal::Position { xyz, .. } => {
+                c.finite_all("task.goal.xyz", xyz, "m");
+            }
+            Goal::Pose { pose, .. } => pose.validate("task.goal.pose", c),
+            Goal::Grasp {
+                handle,
+                standoff,
+                offset,
+                camera,
+            } => {
+                match bodies.iter().find(|b| &b.name == handle) {
+                    None => c.fail(
+                        "task.goal.handle",
+                        format!("{handle:?}"),
+                        format!(
+                            "the name of a [[body]] with role = \"handle\" (bodies: {:?})",
+                            bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>()
+                        ),
+                    ),
+                    Some(b) if b.role != BodyRole::Handle => c.fail(
+                        "task.goal.handle",
+                        format!("{handle:?} (role {:?})", b.role),
+                        "a body with role = \"handle\"",
+                    ),
+                    Some(_) => {}
+                }
+                c.non_negative("task.goal.standoff", *standoff, "m");
+                offset.validate("task.goal.offset", c);
+                if let Some(cam) = camera {
+                    c.name("task.goal.camera.frame", &cam.frame);
+                    for (k, v) in [("fov_x", cam.fov_x), ("fov_y", cam.fov_y)] {
+                        if !(v.is_finite() && v > 0.0 && v < std::f64::consts::PI) {
+                            c.fail(
+                                &format!("task.goal.camera.{k}"),
+                                v,
+                                "a finite angle in (0, π) (rad)",
+                            );
+                        }
+                    }
+                    c.positive("task.goal.camera.max_range", cam.max_range, "m");
+                }
+            }
+            Goal::CartesianWaypoints { waypoints, .. } => {
+                if waypoints.is_empty() {
+                    c.fail("task.goal.waypoints", "[]", "at least one waypoint");
+                }
+                let with_rpy = waypoints.iter().filter(|w| w.rpy.is_some()).count();
+                if with_rpy != 0 && with_rpy != waypoints.len() {
+                    c.fail(
+                        "task.goal.waypoints",
+                        format!("{with_rpy} of {} with rpy", waypoints.len()),
+                        "either every waypoint with `rpy` or none",
+                    );
+                }
+                for (i, w) in waypoints.iter().enumerate() {
+                    c.finite_all(&format!("task.goal.waypoints[{i}].xyz"), &w.xyz, "m");
+                    if let Some(rpy) = &w.rpy {
+                        c.finite_all(&format!("task.goal.waypoints[{i}].rpy"), rpy, "rad");
+                    }
+                }
+            }
+            Goal::JointPath { waypoints } => {
+                if waypoints.is_empty() {
+                    c.fail("task.goal.waypoints", "[]", "at least one joint waypoint");
+                }
+                for (i, w) in waypoints.iter().enumerate() {
+                    let k = format!("task.goal.waypoints[{i}]");
+                    if w.len() != self.q0.len() {
+                        c.fail(
+                            &k,
+                            format!("{} values", w.len()),
+                            format!("{} values, the length of task.q0", self.q0.len()),
+                        );
+                    }
+                    c.finite_all(&k, w, "rad");
+                }
+            }
+        }
+    }
+}
