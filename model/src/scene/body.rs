@@ -87,7 +87,11 @@ impl ShapeSpec {
                     c.positive(&format!("{key}.scale[{i}]"), *s, "-");
                 }
                 if obj.extension().and_then(|e| e.to_str()) != Some("obj") {
-                    c.fail(&format!("{key}.obj"), format!("{obj:?}"), "a path ending in `.obj`");
+                    c.fail(
+                        &format!("{key}.obj"),
+                        format!("{obj:?}"),
+                        "a path ending in `.obj`",
+                    );
                 } else if !obj.is_file() {
                     c.fail(
                         &format!("{key}.obj"),

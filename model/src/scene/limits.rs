@@ -122,7 +122,13 @@ pub struct EeLimits {
 impl Limits {
     pub(crate) fn validate(&self, c: &mut Checker) {
         let j = &self.joint;
-        c.within_open_low("limits.joint.velocity_scale", j.velocity_scale, 0.0, 1.0, "-");
+        c.within_open_low(
+            "limits.joint.velocity_scale",
+            j.velocity_scale,
+            0.0,
+            1.0,
+            "-",
+        );
         c.within_open_low(
             "limits.joint.acceleration_scale",
             j.acceleration_scale,
@@ -155,7 +161,11 @@ impl Limits {
                 c.positive(&format!("{k}.acceleration"), v, "rad/s^2");
             }
             if j.overrides[..i].iter().any(|p| p.name == o.name) {
-                c.fail(&format!("{k}.name"), &o.name, "each joint overridden at most once");
+                c.fail(
+                    &format!("{k}.name"),
+                    &o.name,
+                    "each joint overridden at most once",
+                );
             }
         }
         c.within_open_low("limits.torque.scale", self.torque.scale, 0.0, 1.0, "-");

@@ -6,16 +6,16 @@
 //! otherwise. Paths are written relative to the scene file and resolved by
 //! [`Scene::load`]. Every error names the file, the key path and the expected range.
 //!
-//! - [`error`]: [`SceneError`], [`Issue`]
+//! - [`error`]: the error types [`SceneError`] and [`Issue`]
 //! - [`check`]: the range checker collecting issues
-//! - [`span`]: TOML error offsets -> line, column, key path
-//! - [`pose`]: [`Pose`]
-//! - [`robot`]: `[robot]`, `[environment]`, `[inflation]`, `[wrinkling]`
-//! - [`limits`]: `[limits]`
-//! - [`payload`]: `[payload]`
-//! - [`body`]: `[[body]]` and shapes
-//! - [`task`]: `[task]` and goals
-//! - [`settings`]: `[planner]`
+//! - [`span`]: from TOML error offsets to line, column and key path
+//! - [`pose`]: the URDF-style [`Pose`]
+//! - [`robot`]: sections `robot`, `environment`, `inflation`, `wrinkling`
+//! - [`limits`]: section `limits`
+//! - [`payload`]: section `payload`
+//! - [`body`]: the `body` array and shapes
+//! - [`task`]: section `task` and goals
+//! - [`settings`]: section `planner`
 
 pub mod body;
 pub mod check;
@@ -152,7 +152,11 @@ impl Scene {
             let k = format!("body[{i}]");
             c.name(&format!("{k}.name"), &b.name);
             if self.bodies[..i].iter().any(|o| o.name == b.name) {
-                c.fail(&format!("{k}.name"), &b.name, "a name unique among the bodies");
+                c.fail(
+                    &format!("{k}.name"),
+                    &b.name,
+                    "a name unique among the bodies",
+                );
             }
             b.pose.validate(&format!("{k}.pose"), c);
             b.shape.validate(&format!("{k}.shape"), c);

@@ -82,7 +82,10 @@ pub fn check_inertia(m: &Matrix3<f64>) -> Result<(), String> {
     let eig = SymmetricEigen::new(*m).eigenvalues;
     let tol = INERTIA_TOL * scale;
     if eig.iter().any(|&l| l < -tol) {
-        return Err(format!("principal moments {:?} include a negative one", eig.as_slice()));
+        return Err(format!(
+            "principal moments {:?} include a negative one",
+            eig.as_slice()
+        ));
     }
     for k in 0..3 {
         let others = eig[(k + 1) % 3] + eig[(k + 2) % 3];

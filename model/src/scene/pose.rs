@@ -66,6 +66,9 @@ mod tests {
             * Rotation3::from_axis_angle(&Vector3::x_axis(), r);
         let got = pose.to_isometry().rotation.to_rotation_matrix();
         assert!((got.matrix() - expected.matrix()).norm() < 1e-12);
-        assert_eq!(pose.to_isometry().translation.vector, Vector3::new(1.0, 2.0, 3.0));
+        assert_eq!(
+            pose.to_isometry().translation.vector,
+            Vector3::new(1.0, 2.0, 3.0)
+        );
     }
 }

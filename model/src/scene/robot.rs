@@ -39,7 +39,11 @@ impl RobotSpec {
 
     pub(crate) fn validate(&self, c: &mut Checker) {
         if self.urdf.as_os_str().is_empty() {
-            c.fail("robot.urdf", "\"\"", "a path to a URDF file, relative to the scene file");
+            c.fail(
+                "robot.urdf",
+                "\"\"",
+                "a path to a URDF file, relative to the scene file",
+            );
         } else if self.urdf.extension().and_then(|e| e.to_str()) != Some("urdf") {
             c.fail(
                 "robot.urdf",

@@ -81,7 +81,11 @@ impl PlannerSettings {
         c.positive("planner.rate", self.rate, "Hz");
         c.non_negative("planner.clearance", self.clearance, "m");
         if self.max_iterations < 1 {
-            c.fail("planner.max_iterations", self.max_iterations, "an integer >= 1");
+            c.fail(
+                "planner.max_iterations",
+                self.max_iterations,
+                "an integer >= 1",
+            );
         }
         c.positive("planner.rrt_step", self.rrt_step, "rad");
     }

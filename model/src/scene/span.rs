@@ -53,10 +53,7 @@ pub fn key_path_at(src: &str, offset: usize) -> String {
 }
 
 /// `body.shape` after two `[[body]]` headers -> `body[1].shape`.
-fn indexed_header(
-    name: &str,
-    array_counts: &std::collections::BTreeMap<String, usize>,
-) -> String {
+fn indexed_header(name: &str, array_counts: &std::collections::BTreeMap<String, usize>) -> String {
     for (array, count) in array_counts.iter().rev() {
         if let Some(rest) = name.strip_prefix(array.as_str()) {
             if rest.starts_with('.') && *count > 0 {

@@ -1,0 +1,331 @@
+//! Bad scene files are rejected with errors naming the file, the key and the range.
+
+use std::path::{Path, PathBuf};
+
+use popup_model::scene::{Scene, SceneError, ShapeSpec};
+
+const MINIMAL: &str = r#"
+name = "t"
+[robot]
+urdf = "../urdf/r.urdf"
+[environment]
+gravity = [0.0, 0.0, -9.81]
+[inflation]
+pressure = 50000.0
+[task]
+q0 = [0.0, 0.5]
+[task.goal]
+type = "position"
+xyz = [0.5, 0.0, 0.5]
+"#;
+
+fn file() -> PathBuf {
+    PathBuf::from("/somewhere/scenes/test_scene.toml")
+}
+
+fn parse(text: &str) -> Result<Scene, SceneError> {
+    Scene::parse(text, &file())
+}
+
+/// Replace `from` in MINIMAL by `to` (panics if absent, so the test cannot silently pass).
+fn edit(from: &str, to: &str) -> String {
+    assert!(MINIMAL.contains(from), "{from}");
+    MINIMAL.replacen(from, to, 1)
+}
+
+/// The single validation issue of `text`: (key, expected).
+fn single_issue(text: &str) -> (String, String, String) {
+    match parse(text) {
+        Err(e @ SceneError::Invalid { .. }) => {
+            let msg = e.to_string();
+            assert!(msg.contains("test_scene.toml"), "file missing from: {msg}");
+            let issues = e.issues();
+            assert_eq!(issues.len(), 1, "{msg}");
+            assert!(msg.contains(&issues[0].key), "{msg}");
+            (
+                issues[0].key.clone(),
+                issues[0].expected.clone(),
+                issues[0].found.clone(),
+            )
+        }
+        other => panic!("expected an Invalid error, got {other:?}"),
+    }
+}
+
+#[test]
+fn minimal_scene_parses_with_defaults_and_resolves_relative_urdf() {
+    let s = parse(MINIMAL).expect("minimal scene");
+    assert_eq!(s.robot.urdf, Path::new("/somewhere/scenes/../urdf/r.urdf"));
+    assert_eq!(
+        s.robot.sidecar(),
+        Path::new("/somewhere/scenes/../urdf/r.toml")
+    );
+    assert_eq!(s.robot.ee_frame, "ee");
+    assert_eq!(s.wrinkling.safety_factor, 1.0);
+    assert_eq!(s.planner.grid, 200);
+    assert!(s.bodies.is_empty() && s.payload.is_none());
+}
+
+#[test]
+fn unknown_key_names_key_path_and_line() {
+    let text = edit("[inflation]\n", "[inflation]\npresure = 1.0\n");
+    match parse(&text) {
+        Err(SceneError::Parse {
+            line, key, message, ..
+        }) => {
+            assert_eq!(line, 8, "{message}");
+            assert_eq!(key, "inflation.presure");
+            assert!(message.contains("unknown field `presure`"), "{message}");
+            assert!(
+                message.contains("pressure"),
+                "expected keys listed: {message}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn unknown_formulation_lists_the_names() {
+    let text = format!("{MINIMAL}[wrinkling]\nformulation = \"bernoulli\"\n");
+    let err = parse(&text).unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.contains("test_scene.toml:"), "{msg}");
+    assert!(msg.contains("wrinkling.formulation"), "{msg}");
+    assert!(msg.contains("wielgosz") && msg.contains("veldman"), "{msg}");
+}
+
+#[test]
+fn unknown_solver_and_shape_type_are_parse_errors() {
+    let text = format!("{MINIMAL}[planner]\nsolver = \"lp\"\n");
+    assert!(matches!(parse(&text), Err(SceneError::Parse { .. })));
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"b\"\nrole = \"obstacle\"\nshape = {{ type = \"cone\", radius = 1.0 }}\n"
+    );
+    let msg = parse(&text).unwrap_err().to_string();
+    assert!(msg.contains("cone") && msg.contains("capsule"), "{msg}");
+}
+
+#[test]
+fn extra_field_in_a_shape_is_rejected() {
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"b\"\nrole = \"obstacle\"\nshape = {{ type = \"sphere\", radius = 1.0, height = 2.0 }}\n"
+    );
+    let msg = parse(&text).unwrap_err().to_string();
+    assert!(msg.contains("height"), "{msg}");
+}
+
+#[test]
+fn non_positive_pressure_is_invalid() {
+    let (key, expected, found) = single_issue(&edit("pressure = 50000.0", "pressure = 0.0"));
+    assert_eq!(key, "inflation.pressure");
+    assert!(
+        expected.contains("> 0") && expected.contains("Pa"),
+        "{expected}"
+    );
+    assert_eq!(found, "0");
+    let text = edit(
+        "[inflation]\n",
+        "[inflation]\npressure_by_link = { link1 = -5.0 }\n",
+    );
+    assert_eq!(single_issue(&text).0, "inflation.pressure_by_link.link1");
+}
+
+#[test]
+fn safety_factor_below_one_is_invalid() {
+    let text = format!("{MINIMAL}[wrinkling]\nsafety_factor = 0.5\n");
+    let (key, expected, _) = single_issue(&text);
+    assert_eq!(key, "wrinkling.safety_factor");
+    assert!(expected.contains(">= 1"), "{expected}");
+}
+
+#[test]
+fn planner_ranges_are_checked() {
+    for (line, key, range) in [
+        ("grid = 1", "planner.grid", ">= 2"),
+        ("rate = 0.0", "planner.rate", "> 0"),
+        ("clearance = -0.01", "planner.clearance", ">= 0"),
+        ("max_iterations = 0", "planner.max_iterations", ">= 1"),
+        ("rrt_step = -1.0", "planner.rrt_step", "> 0"),
+    ] {
+        let text = format!("{MINIMAL}[planner]\n{line}\n");
+        let (k, expected, _) = single_issue(&text);
+        assert_eq!(k, key);
+        assert!(expected.contains(range), "{key}: {expected}");
+    }
+}
+
+#[test]
+fn ee_limits_must_be_positive_and_finite() {
+    for (line, key) in [
+        ("v0 = -0.1", "limits.ee.v0"),
+        ("a0 = nan", "limits.ee.a0"),
+        ("omega0 = inf", "limits.ee.omega0"),
+        ("alpha0 = 0.0", "limits.ee.alpha0"),
+    ] {
+        let text = format!("{MINIMAL}[limits.ee]\n{line}\n");
+        let (k, expected, _) = single_issue(&text);
+        assert_eq!(k, key);
+        assert!(expected.contains("finite number > 0"), "{expected}");
+    }
+}
+
+#[test]
+fn payload_mass_and_inertia_are_checked() {
+    let text = format!("{MINIMAL}[payload]\nmass = 0.0\n");
+    assert_eq!(single_issue(&text).0, "payload.mass");
+    // principal moments (1, 1, 3) violate the triangle inequality
+    let text =
+        format!("{MINIMAL}[payload]\nmass = 1.0\ninertia = [1.0, 1.0, 3.0, 0.0, 0.0, 0.0]\n");
+    let (k, expected, _) = single_issue(&text);
+    assert_eq!(k, "payload.inertia");
+    assert!(
+        expected.contains("triangle") || expected.contains("sum"),
+        "{expected}"
+    );
+    // an off-diagonal term too large makes it indefinite
+    let text =
+        format!("{MINIMAL}[payload]\nmass = 1.0\ninertia = [1.0, 1.0, 1.0, 2.0, 0.0, 0.0]\n");
+    assert_eq!(single_issue(&text).0, "payload.inertia");
+    let text = format!("{MINIMAL}[payload]\nmass = 1.0\ncarried_bodies = [\"ghost\"]\n");
+    assert_eq!(single_issue(&text).0, "payload.carried_bodies[0]");
+}
+
+#[test]
+fn body_shape_values_have_indexed_key_paths() {
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"a\"\nrole = \"obstacle\"\nshape = {{ type = \"sphere\", radius = 0.1 }}\n\
+         [[body]]\nname = \"b\"\nrole = \"obstacle\"\npose = {{ xyz = [1.0, 0.0, 0.0] }}\nshape = {{ type = \"cylinder\", radius = -0.1, length = 1.0 }}\n"
+    );
+    let (k, expected, _) = single_issue(&text);
+    assert_eq!(k, "body[1].shape.radius");
+    assert!(expected.contains("> 0") && expected.contains('m'));
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"a\"\nrole = \"obstacle\"\nshape = {{ type = \"box\", size = [1.0, 0.0, 1.0] }}\n"
+    );
+    assert_eq!(single_issue(&text).0, "body[0].shape.size[1]");
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"a\"\nrole = \"obstacle\"\npose = {{ rpy = [0.0, nan, 0.0] }}\nshape = {{ type = \"sphere\", radius = 1.0 }}\n"
+    );
+    assert_eq!(single_issue(&text).0, "body[0].pose.rpy");
+}
+
+#[test]
+fn duplicate_body_names_and_bad_references_are_invalid() {
+    let body = "[[body]]\nname = \"a\"\nrole = \"obstacle\"\nshape = { type = \"sphere\", radius = 0.1 }\n";
+    let text = format!("{MINIMAL}{body}{body}");
+    assert_eq!(single_issue(&text).0, "body[1].name");
+    let text = edit("[robot]\n", "[robot]\nmounted_on = \"table\"\n");
+    assert_eq!(single_issue(&text).0, "robot.mounted_on");
+}
+
+#[test]
+fn grasp_goal_needs_a_handle_body() {
+    let goal = "[task.goal]\ntype = \"position\"\nxyz = [0.5, 0.0, 0.5]\n";
+    let text = edit(
+        goal,
+        "[task.goal]\ntype = \"grasp\"\nhandle = \"a\"\nstandoff = 0.3\n",
+    );
+    let body =
+        "[[body]]\nname = \"a\"\nrole = \"debris\"\nshape = { type = \"sphere\", radius = 0.1 }\n";
+    // not a handle
+    let (k, expected, _) = single_issue(&format!("{text}{body}"));
+    assert_eq!(k, "task.goal.handle");
+    assert!(expected.contains("handle"));
+    // no body at all
+    assert_eq!(single_issue(&text).0, "task.goal.handle");
+    // with a handle it parses
+    let ok = format!("{text}{}", body.replace("debris", "handle"));
+    assert!(parse(&ok).is_ok());
+}
+
+#[test]
+fn joint_path_waypoints_must_match_q0_length() {
+    let goal = "[task.goal]\ntype = \"position\"\nxyz = [0.5, 0.0, 0.5]\n";
+    let text = edit(
+        goal,
+        "[task.goal]\ntype = \"joint_path\"\nwaypoints = [[0.1, 0.2], [0.3, 0.4, 0.5]]\n",
+    );
+    let (k, expected, _) = single_issue(&text);
+    assert_eq!(k, "task.goal.waypoints[1]");
+    assert!(expected.contains("2 values"), "{expected}");
+}
+
+#[test]
+fn cartesian_waypoints_all_or_none_with_orientation() {
+    let goal = "[task.goal]\ntype = \"position\"\nxyz = [0.5, 0.0, 0.5]\n";
+    let ok = edit(
+        goal,
+        "[task.goal]\ntype = \"cartesian_waypoints\"\nwaypoints = [{ xyz = [0.5, 0.0, 0.5] }, { xyz = [0.6, 0.0, 0.5] }]\n",
+    );
+    assert!(parse(&ok).is_ok());
+    let mixed = edit(
+        goal,
+        "[task.goal]\ntype = \"cartesian_waypoints\"\nwaypoints = [{ xyz = [0.5, 0.0, 0.5], rpy = [0.0, 0.0, 0.0] }, { xyz = [0.6, 0.0, 0.5] }]\n",
+    );
+    assert_eq!(single_issue(&mixed).0, "task.goal.waypoints");
+}
+
+#[test]
+fn several_issues_are_all_reported() {
+    let text = edit("pressure = 50000.0", "pressure = -1.0")
+        .replace("gravity = [0.0, 0.0, -9.81]", "gravity = [0.0, 0.0, -98.1]");
+    let err = parse(&text).unwrap_err();
+    let keys: Vec<&str> = err.issues().iter().map(|i| i.key.as_str()).collect();
+    assert_eq!(keys, ["environment.gravity", "inflation.pressure"]);
+}
+
+#[test]
+fn missing_file_is_an_io_error_naming_it() {
+    let err = Scene::load("/nonexistent/dir/none.toml").unwrap_err();
+    assert!(matches!(err, SceneError::Io { .. }));
+    assert!(err.to_string().contains("/nonexistent/dir/none.toml"));
+}
+
+#[test]
+fn mesh_obj_resolves_relative_to_the_scene_and_must_exist() {
+    let dir = std::env::temp_dir().join(format!("popup_scene_mesh_{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::write(
+        dir.join("meshes/rock.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n",
+    )
+    .unwrap();
+    let body = "[[body]]\nname = \"rock\"\nrole = \"obstacle\"\nshape = { type = \"mesh\", obj = \"meshes/rock.obj\" }\n";
+    let path = dir.join("s.toml");
+    std::fs::write(&path, format!("{MINIMAL}{body}")).unwrap();
+    let s = Scene::load(&path).expect("mesh scene");
+    match &s.bodies[0].shape {
+        ShapeSpec::Mesh { obj, scale } => {
+            assert_eq!(obj, &dir.join("meshes/rock.obj"));
+            assert_eq!(*scale, [1.0; 3]);
+        }
+        other => panic!("{other:?}"),
+    }
+    std::fs::write(
+        &path,
+        format!("{MINIMAL}{}", body.replace("rock.obj", "gone.obj")),
+    )
+    .unwrap();
+    let err = Scene::load(&path).unwrap_err();
+    assert_eq!(err.issues()[0].key, "body[0].shape.obj");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn error_messages_read_well() {
+    let text = format!("{MINIMAL}[limits.ee]\nv0 = -0.1\n[planner]\ngrid = 1\n");
+    let msg = parse(&text).unwrap_err().to_string();
+    assert_eq!(
+        msg,
+        "/somewhere/scenes/test_scene.toml: 2 invalid value(s):\n  \
+         key `limits.ee.v0` = -0.1: expected a finite number > 0 (m/s)\n  \
+         key `planner.grid` = 1: expected an integer >= 2"
+    );
+    let text = format!("{MINIMAL}[limits.ee]\nv0 = \"fast\"\n");
+    let msg = parse(&text).unwrap_err().to_string();
+    assert!(
+        msg.starts_with("/somewhere/scenes/test_scene.toml:15:6: key `limits.ee.v0`:"),
+        "{msg}"
+    );
+}

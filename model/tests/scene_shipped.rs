@@ -1,0 +1,196 @@
+//! The shipped scenes load, validate and say what the thesis says.
+
+use std::path::PathBuf;
+
+use nalgebra::{Point3, Vector3};
+use popup_model::scene::{
+    BodyRole, FormulationName, Goal, GoalFrame, PayloadPhase, Scene, ShapeSpec, SolverName,
+};
+
+fn scene_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenes")
+        .join(name)
+}
+
+fn load(name: &str) -> Scene {
+    match Scene::load(scene_path(name)) {
+        Ok(s) => s,
+        Err(e) => panic!("{name} does not load:\n{e}"),
+    }
+}
+
+const SHIPPED: [&str; 5] = [
+    "lab_target_a.toml",
+    "lab_target_b.toml",
+    "debris_capture.toml",
+    "debris_capture_array.toml",
+    "debris_transport.toml",
+];
+
+#[test]
+fn every_shipped_scene_loads_and_resolves_the_urdf_beside_the_scenes_dir() {
+    for name in SHIPPED {
+        let s = load(name);
+        let urdf_dir = scene_path(name).parent().unwrap().join("../urdf");
+        assert_eq!(s.robot.urdf.parent().unwrap(), urdf_dir, "{name}");
+        assert_eq!(s.robot.sidecar().extension().unwrap(), "toml");
+        assert_eq!(s.robot.sidecar().file_stem(), s.robot.urdf.file_stem());
+        assert!(
+            s.name.len() > 3 && name.starts_with(&s.name),
+            "{name}: name {}",
+            s.name
+        );
+    }
+}
+
+#[test]
+fn lab_scenes_match_sec_4_2() {
+    for (name, target) in [
+        ("lab_target_a.toml", [-0.8, 0.8, 0.4]),
+        ("lab_target_b.toml", [-0.8, 0.8, 1.0]),
+    ] {
+        let s = load(name);
+        assert_eq!(
+            s.robot.urdf.file_name().unwrap(),
+            "popup_prototype.urdf",
+            "{name}"
+        );
+        assert_eq!(s.environment.gravity, [0.0, 0.0, -9.81]);
+        assert_eq!(s.inflation.pressure, 60_000.0);
+        assert_eq!(s.inflation.pressure_of("link2"), 60_000.0);
+        let deg: Vec<f64> = s.task.q0.iter().map(|q| q.to_degrees()).collect();
+        for (d, e) in deg.iter().zip([0.0, 60.0, -120.0]) {
+            assert!((d - e).abs() < 1e-9, "{name}: q0 {deg:?}");
+        }
+        match &s.task.goal {
+            Goal::Position { xyz, frame } => {
+                assert_eq!(*xyz, target);
+                assert_eq!(*frame, GoalFrame::Base);
+            }
+            g => panic!("{name}: goal {g:?}"),
+        }
+        let p = s.payload.as_ref().expect("2 kg payload");
+        assert_eq!(p.mass, 2.0);
+        assert_eq!(p.held_from, PayloadPhase::Start);
+        assert_eq!(s.limits.ee.v0, Some(0.1));
+        assert_eq!(s.limits.ee.a0, Some(0.05));
+        assert_eq!(s.wrinkling.formulation, FormulationName::Wielgosz);
+        assert_eq!(s.planner.solver, SolverName::Socp);
+    }
+}
+
+#[test]
+fn debris_capture_uses_thesis_limits_and_ends_in_front_of_the_handle() {
+    let s = load("debris_capture.toml");
+    assert_eq!(s.robot.urdf.file_name().unwrap(), "popup_space7.urdf");
+    assert_eq!(s.environment.gravity, [0.0; 3]);
+    assert_eq!(s.inflation.pressure, 50_000.0);
+    assert_eq!(s.task.q0.len(), 7);
+    let e = &s.limits.ee;
+    assert_eq!(
+        (e.a0, e.v0, e.alpha0, e.omega0),
+        (Some(0.001), Some(0.01), Some(0.001), Some(0.01))
+    );
+    assert!(s.payload.is_none());
+    let (grasp, pre) = s.task.goal.grasp_poses(&s.bodies).expect("grasp goal");
+    // the handle faces the chaser: approach along +x world, standoff 0.5 m
+    let z_ee = grasp.rotation * Vector3::z();
+    assert!((z_ee - Vector3::x()).norm() < 1e-12, "EE z at grasp {z_ee}");
+    assert!((grasp.translation.vector - Vector3::new(4.65, 0.0, 4.0)).norm() < 1e-12);
+    assert!((pre.translation.vector - Vector3::new(4.15, 0.0, 4.0)).norm() < 1e-12);
+    // the camera looks along EE z at the handle from 0.5 m: inside a 60 x 45 deg FOV
+    let Goal::Grasp {
+        camera: Some(cam), ..
+    } = &s.task.goal
+    else {
+        panic!("camera expected")
+    };
+    let half_bar = 0.2_f64; // m, half the handle length
+    assert!((half_bar / 0.5).atan() < cam.fov_x / 2.0);
+    assert!(cam.max_range > 0.5);
+    // the pre-grasp point is outside every body (with the planner clearance)
+    for b in &s.bodies {
+        let local = b.pose.to_isometry().inverse() * Point3::from(pre.translation.vector);
+        if let ShapeSpec::Box { size } = b.shape {
+            let outside = (0..3).any(|i| local[i].abs() > size[i] / 2.0 + s.planner.clearance);
+            assert!(outside, "pre-grasp inside {}", b.name);
+        }
+    }
+}
+
+/// Does the segment p0-p1 cross the (axis-aligned in its frame) box of `size`?
+fn segment_hits_box(p0: Point3<f64>, p1: Point3<f64>, size: [f64; 3]) -> bool {
+    (0..=1000).any(|i| {
+        let t = i as f64 / 1000.0;
+        let p = p0 + (p1 - p0) * t;
+        (0..3).all(|k| p[k].abs() <= size[k] / 2.0)
+    })
+}
+
+#[test]
+fn debris_capture_array_puts_a_solar_array_across_the_straight_approach() {
+    let s = load("debris_capture_array.toml");
+    let plain = load("debris_capture.toml");
+    assert_eq!(s.task, plain.task);
+    let array = s
+        .bodies
+        .iter()
+        .find(|b| b.name == "debris_array")
+        .expect("debris_array");
+    assert_eq!(array.role, BodyRole::SolarArray);
+    let ShapeSpec::Box { size } = array.shape else {
+        panic!("box expected")
+    };
+    // documented EE start (convention assumption) and the pre-grasp point
+    let (_, pre) = s.task.goal.grasp_poses(&s.bodies).unwrap();
+    let inv = array.pose.to_isometry().inverse();
+    let start = inv * Point3::new(2.6, 0.0, 3.0);
+    let goal = inv * Point3::from(pre.translation.vector);
+    assert!(segment_hits_box(start, goal, size));
+    // ... and the same approach is free in the plain capture scene
+    for b in &plain.bodies {
+        let ShapeSpec::Box { size } = b.shape else {
+            continue;
+        };
+        let inv = b.pose.to_isometry().inverse();
+        let (a, c) = (
+            inv * Point3::new(2.6, 0.0, 3.0),
+            inv * Point3::from(pre.translation.vector),
+        );
+        assert!(!segment_hits_box(a, c, size), "{} blocks", b.name);
+    }
+    // the array is the thinnest body
+    let thinnest = s
+        .bodies
+        .iter()
+        .filter_map(|b| b.shape.thickness().map(|t| (t, &b.name)))
+        .fold(
+            (f64::INFINITY, &s.name),
+            |a, b| if b.0 < a.0 { b } else { a },
+        );
+    assert_eq!(thinnest.1, "debris_array");
+}
+
+#[test]
+fn debris_transport_carries_1000_kg_with_wrinkling_binding_margin() {
+    let s = load("debris_transport.toml");
+    let p = s.payload.as_ref().expect("payload");
+    assert_eq!(p.mass, 1000.0);
+    assert_eq!(p.held_from, PayloadPhase::Start);
+    let carried: Vec<&str> = p.carried_bodies.iter().map(String::as_str).collect();
+    assert_eq!(carried, ["debris", "handle"]);
+    let statics: Vec<&str> = s.static_bodies().map(|b| b.name.as_str()).collect();
+    assert!(!statics.contains(&"debris") && statics.contains(&"chaser_bus"));
+    // m * a0 * (lever arm >= 4 m) exceeds M_w = 39 N*m at 50 kPa (Sec. 4.3.2): the
+    // EE acceleration limit alone does not protect the links
+    let a0 = s.limits.ee.a0.unwrap();
+    assert!(p.mass * a0 * 4.0 > 39.0);
+    // goal orientation equals the grasp orientation (pure translation of the debris)
+    let Goal::Pose { pose, .. } = &s.task.goal else {
+        panic!("pose goal")
+    };
+    let r = pose.to_isometry().rotation;
+    assert!((r * Vector3::z() - Vector3::x()).norm() < 1e-12);
+    assert!((r * Vector3::x() - Vector3::z()).norm() < 1e-12);
+}
