@@ -1,3 +1,4 @@
 //! popup-planner
 
 pub mod collision;
+pub mod rrt;
