@@ -328,3 +328,40 @@ fn shipped_debris_scene_world_leaves_the_pre_grasp_point_free() {
     let r = w.check(&[Isometry3::translation(p.x, p.y, p.z)]).unwrap();
     assert!(r.in_collision && r.closest.unwrap().b == "debris_array");
 }
+
+#[test]
+fn serial_radius_bounds_of_a_planar_2r_arm() {
+    let mut w = CollisionWorld::new(0.0).unwrap();
+    let link = Shape::Box {
+        size: [1.0, 0.05, 0.05],
+    };
+    for i in 0..2 {
+        w.add_link_shape(i, &format!("l{i}"), &link, at(0.5, 0.0, 0.0))
+            .unwrap();
+    }
+    let rz = |a: f64| {
+        Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a),
+        )
+    };
+    let fk = |q: &[f64]| {
+        let l0 = rz(q[0]);
+        vec![l0, l0 * at(1.0, 0.0, 0.0) * rz(q[1])]
+    };
+    // the box's bounding sphere: centre 0.5 from the origin, radius |(0.5, 0.025, 0.025)|
+    let extent = 0.5 + (0.25_f64 + 2.0 * 0.025 * 0.025).sqrt();
+    assert!((w.link_extent(0) - extent).abs() < 1e-12);
+    let r = w.serial_radius_bounds(&fk(&[0.3, -1.1]), &[0, 1]).unwrap();
+    assert!((r[0] - (1.0 + extent)).abs() < 1e-12, "{r:?}");
+    assert!((r[1] - extent).abs() < 1e-12, "{r:?}");
+    // the same at another configuration (only rigid distances enter)
+    let r2 = w.serial_radius_bounds(&fk(&[2.0, 0.4]), &[0, 1]).unwrap();
+    assert!((r2[0] - r[0]).abs() < 1e-12 && (r2[1] - r[1]).abs() < 1e-12);
+    // the bound holds: the far corner of link 1 moves no more than Σ r_j |Δq_j|
+    let corner = nalgebra::Point3::new(1.0, 0.025, 0.025);
+    let (qa, qb) = ([0.0, 0.0], [0.01, -0.02]);
+    let moved = (fk(&qb)[1] * corner - fk(&qa)[1] * corner).norm();
+    assert!(moved <= r[0] * 0.01 + r[1] * 0.02);
+    assert!(w.serial_radius_bounds(&fk(&[0.0, 0.0]), &[1, 0]).is_err());
+}

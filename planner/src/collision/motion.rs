@@ -44,6 +44,11 @@ pub enum MotionError {
     BadRadius { index: usize, value: f64 },
     #[error("motion check: configuration value {index} = {value} is not finite")]
     BadConfiguration { index: usize, value: f64 },
+    #[error("serial radius bounds: joint_child = {joint_child:?} with {links} link poses: expected strictly increasing link indices < {links}")]
+    Chain {
+        joint_child: Vec<usize>,
+        links: usize,
+    },
 }
 
 /// m, bound on the displacement of any link point for the joint step `qb − qa`.
@@ -56,6 +61,62 @@ pub fn displacement_bound(radius: &[f64], qa: &[f64], qb: &[f64]) -> f64 {
 }
 
 impl CollisionWorld {
+    /// m, radius of a ball about the frame origin of link `link` holding all its shapes
+    /// (0 for a link without shapes).
+    pub fn link_extent(&self, link: usize) -> f64 {
+        self.link_shapes()
+            .iter()
+            .filter(|l| l.link == link)
+            .map(|l| {
+                let placed = l.local * l.geometry.offset;
+                let bs = l.geometry.shape.compute_local_bounding_sphere();
+                let c = placed * nalgebra::Point3::new(bs.center.x, bs.center.y, bs.center.z);
+                c.coords.norm() + bs.radius
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Per-joint displacement bounds r_j (m/rad) for a serial chain of revolute joints,
+    /// from the link poses at any one configuration (the distances used are fixed by the
+    /// rigid links). `joint_child[j]` is the index of the link whose frame is that of
+    /// joint j (its origin lies on the axis, as a URDF child link frame), strictly
+    /// increasing along the chain. Links are in chain order: link i is moved by every
+    /// joint j with `joint_child[j] <= i` and rides rigidly on the child of the last such
+    /// joint g(i). Then for a point p of link i and joint j <= g(i),
+    /// `|p − c_j| <= Σ_{k=j}^{g(i)−1} |c_{k+1} − c_k| + |o_i − c_{g(i)}| + extent_i`,
+    /// with c_k the joint origins, o_i the link origin and extent_i its [`Self::link_extent`].
+    pub fn serial_radius_bounds(
+        &self,
+        link_poses: &[Isometry3<f64>],
+        joint_child: &[usize],
+    ) -> Result<Vec<f64>, MotionError> {
+        let n_links = link_poses.len();
+        let ok =
+            joint_child.windows(2).all(|w| w[0] < w[1]) && joint_child.iter().all(|&c| c < n_links);
+        if !ok {
+            return Err(MotionError::Chain {
+                joint_child: joint_child.to_vec(),
+                links: n_links,
+            });
+        }
+        let origin = |i: usize| link_poses[i].translation.vector;
+        let c: Vec<_> = joint_child.iter().map(|&i| origin(i)).collect();
+        // hop[k] = |c_{k+1} - c_k|
+        let hop: Vec<f64> = c.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+        let mut r = vec![0.0_f64; joint_child.len()];
+        for i in 0..n_links {
+            let Some(g) = joint_child.iter().rposition(|&cj| cj <= i) else {
+                continue; // a link before the first joint does not move
+            };
+            let tail = (origin(i) - c[g]).norm() + self.link_extent(i);
+            for (j, rj) in r.iter_mut().enumerate().take(g + 1) {
+                let reach = hop[j..g].iter().sum::<f64>() + tail;
+                *rj = f64::max(*rj, reach);
+            }
+        }
+        Ok(r)
+    }
+
     /// Check the straight joint-space motion `qa -> qb`. `fk(q)` returns the world pose of
     /// every link (indexed as in [`CollisionWorld::add_link_shape`]); `radius[j]` bounds
     /// the point displacement per unit of joint j (see the module doc). Stops at the
