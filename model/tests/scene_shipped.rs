@@ -67,6 +67,9 @@ fn lab_scenes_match_sec_4_2() {
             Goal::Position { xyz, frame } => {
                 assert_eq!(*xyz, target);
                 assert_eq!(*frame, GoalFrame::Base);
+                // base = world in the lab scenes
+                let w = s.world_from(*frame) * nalgebra::Point3::from(*xyz);
+                assert_eq!(w.coords.as_slice(), &target);
             }
             g => panic!("{name}: goal {g:?}"),
         }
@@ -182,6 +185,8 @@ fn debris_transport_carries_1000_kg_with_wrinkling_binding_margin() {
     assert_eq!(carried, ["debris", "handle"]);
     let statics: Vec<&str> = s.static_bodies().map(|b| b.name.as_str()).collect();
     assert!(!statics.contains(&"debris") && statics.contains(&"chaser_bus"));
+    let moving: Vec<&str> = s.carried_bodies().map(|b| b.name.as_str()).collect();
+    assert_eq!(moving, ["debris", "handle"]);
     // m * a0 * (lever arm >= 4 m) exceeds M_w = 39 N*m at 50 kPa (Sec. 4.3.2): the
     // EE acceleration limit alone does not protect the links
     let a0 = s.limits.ee.a0.unwrap();

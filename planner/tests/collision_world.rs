@@ -365,3 +365,33 @@ fn serial_radius_bounds_of_a_planar_2r_arm() {
     assert!(moved <= r[0] * 0.01 + r[1] * 0.02);
     assert!(w.serial_radius_bounds(&fk(&[0.0, 0.0]), &[1, 0]).is_err());
 }
+
+#[test]
+fn carried_debris_moves_with_the_ee_link() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/debris_transport.toml");
+    let scene = Scene::load(&path).unwrap();
+    let mut w =
+        CollisionWorld::from_bodies(scene.static_bodies(), scene.planner.clearance).unwrap();
+    assert!(w.statics().iter().all(|s| s.name != "debris"));
+    // EE link (index 0 here) at the grasp pose of debris_capture: on the handle, its z
+    // axis (approach) along +x world, i.e. the handle frame turned π about its x axis
+    let handle = scene.bodies.iter().find(|b| b.name == "handle").unwrap();
+    let grasp = handle.pose.to_isometry()
+        * Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
+        );
+    assert!((grasp.rotation * Vector3::z() - Vector3::x()).norm() < 1e-12);
+    for b in scene.carried_bodies() {
+        w.attach_body(0, b, &grasp).unwrap();
+    }
+    // at the start the debris is where the scene says: its centre 0.85 m ahead of the EE
+    let r = w.check(&[grasp]).unwrap();
+    assert!(!r.in_collision, "{r:?}");
+    // move the EE 4.5 m towards the bus along -x: the 1.5 m debris cube (centre now at
+    // x = 1.0) overlaps the 2 m bus (x <= 1), and the report names it
+    let moved = Isometry3::translation(-4.5, 0.0, -2.25) * grasp;
+    let r = w.check(&[moved]).unwrap();
+    assert!(r.in_collision, "{r:?}");
+    assert_eq!(r.closest.unwrap().a, "debris");
+}

@@ -30,6 +30,7 @@ pub mod task;
 
 use std::path::{Path, PathBuf};
 
+use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 pub use body::{Body, BodyRole, ShapeSpec};
@@ -184,6 +185,32 @@ impl Scene {
         }
         self.task.validate(&self.bodies, c);
         self.planner.validate(c);
+    }
+
+    /// World pose of the robot base (`robot.base`).
+    pub fn base_isometry(&self) -> Isometry3<f64> {
+        self.robot.base.to_isometry()
+    }
+
+    /// The transform taking coordinates in `frame` to world coordinates.
+    pub fn world_from(&self, frame: GoalFrame) -> Isometry3<f64> {
+        match frame {
+            GoalFrame::World => Isometry3::identity(),
+            GoalFrame::Base => self.base_isometry(),
+        }
+    }
+
+    /// Bodies carried by the payload from the start of the plan.
+    pub fn carried_bodies(&self) -> impl Iterator<Item = &Body> {
+        let carried: Vec<&str> = match &self.payload {
+            Some(p) if p.held_from == PayloadPhase::Start => {
+                p.carried_bodies.iter().map(String::as_str).collect()
+            }
+            _ => Vec::new(),
+        };
+        self.bodies
+            .iter()
+            .filter(move |b| carried.contains(&b.name.as_str()))
     }
 
     /// Bodies that are static during the plan (all bodies except those carried by a

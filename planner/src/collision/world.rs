@@ -164,6 +164,21 @@ impl CollisionWorld {
         Ok(())
     }
 
+    /// Attach a scene body carried by the robot (e.g. grasped debris) to link `link`:
+    /// it keeps the relative pose it has at the start, where the body is at its scene
+    /// pose and the link at `link_pose_at_start`. It is then checked like a link shape
+    /// (never against its own link).
+    pub fn attach_body(
+        &mut self,
+        link: usize,
+        body: &Body,
+        link_pose_at_start: &Isometry3<f64>,
+    ) -> Result<(), CollisionError> {
+        let shape = Shape::from_spec(&body.name, &body.shape)?;
+        let local = link_pose_at_start.inverse() * body.pose.to_isometry();
+        self.add_link_shape(link, &body.name, &shape, local)
+    }
+
     /// Do not check links `a` and `b` against each other (e.g. adjacent links).
     pub fn allow_link_pair(&mut self, a: usize, b: usize) {
         self.allowed_link_pairs.insert(ordered(a, b));
