@@ -199,3 +199,19 @@ fn debris_transport_carries_1000_kg_with_wrinkling_binding_margin() {
     assert!((r * Vector3::z() - Vector3::x()).norm() < 1e-12);
     assert!((r * Vector3::x() - Vector3::z()).norm() < 1e-12);
 }
+
+#[test]
+fn the_reference_block_of_scenes_readme_is_a_valid_scene() {
+    let readme = std::fs::read_to_string(scene_path("README.md")).unwrap();
+    let start = readme.find("```toml\n").expect("toml block") + "```toml\n".len();
+    let len = readme[start..].find("```").unwrap();
+    let block = &readme[start..start + len];
+    let s = match Scene::parse(block, &scene_path("README.md")) {
+        Ok(s) => s,
+        Err(e) => panic!("README reference block:\n{e}"),
+    };
+    assert_eq!(s.limits.joint.overrides.len(), 1);
+    assert_eq!(s.limits.pseudo_jerk, Some(5.0));
+    assert_eq!(s.inflation.pressure_of("link1"), 55000.0);
+    assert_eq!(s.inflation.pressure_of("link2"), 50000.0);
+}
