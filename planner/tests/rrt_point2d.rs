@@ -218,3 +218,20 @@ fn bad_inputs_are_errors() {
         Err(RrtError::Settings(_))
     ));
 }
+
+#[test]
+fn settings_from_a_scene_planner_section() {
+    let p = popup_model::scene::PlannerSettings {
+        max_iterations: 123,
+        rrt_step: 0.05,
+        seed: 9,
+        ..Default::default()
+    };
+    let s = RrtSettings::from_scene(&p);
+    assert_eq!((s.max_iterations, s.step, s.seed), (123, 0.05, 9));
+    assert!(s.validate().is_ok());
+    assert_eq!(
+        s.shortcut_attempts,
+        RrtSettings::default().shortcut_attempts
+    );
+}

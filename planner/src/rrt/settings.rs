@@ -41,6 +41,16 @@ pub enum RrtSettingsError {
 }
 
 impl RrtSettings {
+    /// The scene's `[planner]` budget, step and seed, with the default post-processing.
+    pub fn from_scene(p: &popup_model::scene::PlannerSettings) -> Self {
+        RrtSettings {
+            max_iterations: p.max_iterations,
+            step: p.rrt_step,
+            seed: p.seed,
+            ..RrtSettings::default()
+        }
+    }
+
     /// Check every value.
     pub fn validate(&self) -> Result<(), RrtSettingsError> {
         if self.max_iterations < 1 {
