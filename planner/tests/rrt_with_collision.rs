@@ -1,8 +1,8 @@
 //! RRT-Connect driven by the collision world: a planar 2R arm must fold past a thin plate.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use popup_planner::collision::{CollisionWorld, Shape};
-use popup_planner::rrt::{plan, JointBounds, RrtSettings};
+use popup_planner::collision::{CollisionWorld, MotionError, Shape};
+use popup_planner::rrt::{plan, try_plan, JointBounds, RrtError, RrtSettings};
 
 fn rot_z(a: f64) -> Isometry3<f64> {
     Isometry3::from_parts(
@@ -96,4 +96,60 @@ fn arm_folds_past_a_thin_plate_and_the_path_rechecks_free() {
         "{:?}",
         path.waypoints
     );
+}
+
+#[test]
+fn check_errors_surface_through_try_plan() {
+    let w = world();
+    let bounds = JointBounds {
+        lower: vec![-3.0, -2.8],
+        upper: vec![3.0, 2.8],
+    };
+    let settings = RrtSettings {
+        max_iterations: 50,
+        ..Default::default()
+    };
+    // a wrong radius vector (one value for two joints) is a motion-check error
+    let bad_radii = [2.03];
+    let r = try_plan(
+        &[-0.6, 0.0],
+        &[0.6, 0.0],
+        &bounds,
+        &settings,
+        |q| {
+            w.check(&fk(q))
+                .map(|r| !r.in_collision)
+                .map_err(|e| e.to_string())
+        },
+        |a, b| {
+            w.check_motion(fk, a, b, &bad_radii)
+                .map(|m| m.free)
+                .map_err(|e| e.to_string())
+        },
+    );
+    match r {
+        Err(RrtError::Check { message }) => {
+            assert!(message.contains("radius bounds 1"), "{message}")
+        }
+        other => panic!("{other:?}"),
+    }
+    // with the right radii the same call plans
+    let ok = try_plan(
+        &[-0.6, 0.0],
+        &[0.6, 0.0],
+        &bounds,
+        &RrtSettings {
+            max_iterations: 3000,
+            step: 0.2,
+            seed: 11,
+            ..Default::default()
+        },
+        |q| {
+            w.check(&fk(q))
+                .map(|r| !r.in_collision)
+                .map_err(MotionError::from)
+        },
+        |a, b| w.check_motion(fk, a, b, &RADII).map(|m| m.free),
+    );
+    assert!(ok.is_ok(), "{ok:?}");
 }

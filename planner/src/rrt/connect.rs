@@ -208,6 +208,46 @@ where
     })
 }
 
+/// [`plan`] with fallible checks (e.g. closures around
+/// [`crate::collision::CollisionWorld::check_motion`]): the first check error aborts the
+/// search (every later check answers "invalid") and is returned as [`RrtError::Check`].
+pub fn try_plan<V, M, E>(
+    start: &[f64],
+    goal: &[f64],
+    bounds: &JointBounds,
+    settings: &RrtSettings,
+    mut valid: V,
+    mut motion_valid: M,
+) -> Result<RrtPath, RrtError>
+where
+    V: FnMut(&[f64]) -> Result<bool, E>,
+    M: FnMut(&[f64], &[f64]) -> Result<bool, E>,
+    E: std::fmt::Display,
+{
+    let first_error: std::cell::RefCell<Option<String>> = std::cell::RefCell::new(None);
+    let record = |r: Result<bool, E>| match r {
+        Ok(b) => b,
+        Err(e) => {
+            first_error
+                .borrow_mut()
+                .get_or_insert_with(|| e.to_string());
+            false
+        }
+    };
+    let result = plan(
+        start,
+        goal,
+        bounds,
+        settings,
+        |q| first_error.borrow().is_none() && record(valid(q)),
+        |a, b| first_error.borrow().is_none() && record(motion_valid(a, b)),
+    );
+    match first_error.into_inner() {
+        Some(message) => Err(RrtError::Check { message }),
+        None => result,
+    }
+}
+
 fn finish<V, M>(
     raw: Vec<Vec<f64>>,
     iterations: usize,

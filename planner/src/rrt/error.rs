@@ -41,6 +41,8 @@ pub enum RrtError {
         /// rad, its Euclidean joint-space distance to the goal.
         distance: f64,
     },
+    #[error("rrt: a validity check failed: {message}")]
+    Check { message: String },
     #[error("rrt: the {stage} path failed its re-check at segment {segment}")]
     RecheckFailed { stage: &'static str, segment: usize },
 }
