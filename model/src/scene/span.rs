@@ -26,7 +26,6 @@ pub fn key_path_at(src: &str, offset: usize) -> String {
     let mut pos = 0usize;
     let mut key_on_line = String::new();
     for line in src.split_inclusive('\n') {
-        let start = pos;
         pos += line.len();
         let t = line.trim();
         if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
@@ -40,7 +39,7 @@ pub fn key_path_at(src: &str, offset: usize) -> String {
             header = indexed_header(name, &array_counts);
         }
         if offset < pos || pos == src.len() {
-            key_on_line = line_key(line, offset.saturating_sub(start));
+            key_on_line = line_key(line);
             break;
         }
     }
@@ -64,7 +63,7 @@ fn indexed_header(name: &str, array_counts: &std::collections::BTreeMap<String, 
     name.to_string()
 }
 
-fn line_key(line: &str, _col: usize) -> String {
+fn line_key(line: &str) -> String {
     let t = line.trim_start();
     if t.starts_with('[') || t.starts_with('#') {
         return String::new();
