@@ -17,11 +17,12 @@
 //!
 //! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
 //! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
-//! [`planfile`] (the plan file shared by planner and verifier).
+//! [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files).
 
 pub mod beam;
 pub mod dynamics;
 pub mod kinematics;
 pub mod planfile;
 pub mod robot;
+pub mod scene;
 pub mod spatial;
