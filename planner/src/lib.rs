@@ -1,1 +1,3 @@
 //! popup-planner
+pub mod spline;
+pub mod timescale;

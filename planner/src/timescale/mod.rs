@@ -1,0 +1,45 @@
+//! Time-optimal scaling of a joint path under velocity, acceleration, torque,
+//! end-effector and wrinkling constraints (DESIGN.md, "Time scaling").
+//!
+//! - [`dynamics`]: the planner-side dynamics interface ([`PathDynamics`]).
+//! - [`path`]: the path trait and the geometry at a point.
+//! - [`form`]: the canonical row form at a grid point.
+//! - [`constraint`], [`constraints`]: the constraint trait and its types.
+//! - [`settings`], [`outcome`], [`error`]: settings, results, errors.
+//! - [`prepared`]: stages shared by both solvers; [`time_scale`].
+//! - `stage`, `lp2`, `interval`, `inscribed`: stage form, 2-D LP, 1-D
+//!   intervals, polygonal cones (internal).
+//! - `ra`: reachability analysis; `socp`: the convex program.
+//! - [`sample`]: trajectories at a fixed rate; [`check`]: post-check and grid
+//!   refinement; [`search`]: minimum feasible parameter by bisection.
+pub mod check;
+pub mod constraint;
+pub mod constraints;
+pub mod dynamics;
+pub mod error;
+pub mod form;
+mod inscribed;
+mod interval;
+mod lp2;
+pub mod outcome;
+pub mod path;
+pub mod prepared;
+mod ra;
+pub mod sample;
+pub mod search;
+pub mod settings;
+mod socp;
+mod stage;
+
+pub use check::{check_trajectory, time_scale_checked, CheckReport, CheckedScaling};
+pub use constraint::Constraint;
+pub use constraints::*;
+pub use dynamics::{FrameDerivs, PathDynamics, StageLoads};
+pub use error::TimeScalingError;
+pub use form::{ConeRow, LinearRow, PointRows};
+pub use outcome::{duration_of, Status, TimeScalingOutcome};
+pub use path::{JointPath, Needs, PathPoint};
+pub use prepared::{emit_rows, time_scale, uniform_grid, PreparedProblem};
+pub use sample::{sample_trajectory, Sample, Trajectory};
+pub use search::{minimum_feasible_parameter, ParameterSearch, SearchError};
+pub use settings::{ConeHandling, Discretisation, SamplingSettings, SearchSettings, Solver, TimeScalingSettings};

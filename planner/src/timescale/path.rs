@@ -1,0 +1,86 @@
+//! The joint path seen by the time scaling, and its geometry at one point.
+use nalgebra::DVector;
+
+use super::dynamics::{FrameDerivs, PathDynamics, StageLoads};
+use crate::spline::CubicSpline;
+
+/// A geometric joint path q(s) with two derivatives.
+pub trait JointPath: Sync {
+    /// Length of q.
+    fn ndof(&self) -> usize;
+    /// (q, q′, q″) at s, written into the given vectors (of length `ndof`).
+    fn eval_into(&self, s: f64, q: &mut DVector<f64>, dq: &mut DVector<f64>, ddq: &mut DVector<f64>);
+}
+
+impl JointPath for CubicSpline {
+    fn ndof(&self) -> usize {
+        self.dim()
+    }
+    fn eval_into(&self, s: f64, q: &mut DVector<f64>, dq: &mut DVector<f64>, ddq: &mut DVector<f64>) {
+        CubicSpline::eval_into(self, s, q, dq, ddq)
+    }
+}
+
+/// What a constraint needs beyond q, q′, q″.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Needs {
+    /// Joint torques / section wrenches ([`StageLoads`]).
+    pub loads: bool,
+    /// End-effector derivatives ([`FrameDerivs`]).
+    pub ee: bool,
+}
+
+impl Needs {
+    /// Union of two needs.
+    pub fn or(self, other: Needs) -> Needs {
+        Needs {
+            loads: self.loads || other.loads,
+            ee: self.ee || other.ee,
+        }
+    }
+}
+
+/// Path geometry at one grid point (or sample).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathPoint {
+    pub s: f64,
+    pub q: DVector<f64>,
+    pub dq: DVector<f64>,
+    pub ddq: DVector<f64>,
+    /// Present when some constraint needs loads.
+    pub loads: Option<StageLoads>,
+    /// Present when some constraint needs end-effector derivatives.
+    pub ee: Option<FrameDerivs>,
+}
+
+impl PathPoint {
+    /// Evaluate the path (and the dynamics, as `needs` asks) at s.
+    pub fn evaluate(
+        path: &dyn JointPath,
+        dynamics: Option<&dyn PathDynamics>,
+        needs: Needs,
+        s: f64,
+    ) -> Self {
+        let n = path.ndof();
+        let mut q = DVector::zeros(n);
+        let mut dq = DVector::zeros(n);
+        let mut ddq = DVector::zeros(n);
+        path.eval_into(s, &mut q, &mut dq, &mut ddq);
+        let loads = match (needs.loads, dynamics) {
+            (true, Some(d)) => Some(d.loads(&q, &dq, &ddq)),
+            _ => None,
+        };
+        let ee = match (needs.ee, dynamics) {
+            (true, Some(d)) => Some(d.ee(&q, &dq, &ddq)),
+            _ => None,
+        };
+        Self {
+            s,
+            q,
+            dq,
+            ddq,
+            loads,
+            ee,
+        }
+    }
+}

@@ -1,0 +1,257 @@
+//! Reachability analysis (Pham & Pham 2018, TOPP-RA): backward controllable
+//! sets K_k = {x : ∃u, (u, x) ∈ Ω_k, x + 2Δ_k u ∈ K_{k+1}}, one pair of
+//! 2-variable LPs per stage, then the greedy forward pass u_k = max admissible.
+//!
+//! Cones are handled exactly (the LP over the linear rows brackets the
+//! x-interval, then bisection on the sign of the feasible u-interval at fixed
+//! x, which is exact for cones), or by an inscribed polygon (conservative).
+//! Pseudo-jerk couples stages and is ignored here (a warning is returned).
+use super::interval::u_interval;
+use super::lp2::{maximise, Lp};
+use super::outcome::{duration_of, Status, TimeScalingOutcome};
+use super::prepared::PreparedProblem;
+use super::settings::ConeHandling;
+use super::stage::{HalfPlane, Stage, StageCone, SRC_NEXT};
+use super::inscribed::inscribed_polygon;
+
+const FEAS_TOL: f64 = 1e-9;
+
+fn next_rows(delta: f64, k: (f64, f64), out: &mut Vec<HalfPlane>) {
+    let t = 2.0 * delta;
+    out.push(HalfPlane::new(t, 1.0, k.1, SRC_NEXT, 1));
+    out.push(HalfPlane::new(-t, -1.0, -k.0, SRC_NEXT, 0));
+}
+
+/// Largest `good`-side point of the feasible set between a feasible and an
+/// infeasible x.
+fn bisect(mut good: f64, mut bad: f64, feasible: &dyn Fn(f64) -> bool) -> f64 {
+    for _ in 0..200 {
+        if (bad - good).abs() <= 1e-14 * (1.0 + good.abs()) {
+            break;
+        }
+        let mid = 0.5 * (good + bad);
+        if feasible(mid) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    good
+}
+
+/// Exact x-interval of a stage with cones, inside the LP bracket [xmin, xmax].
+fn cone_interval(
+    rows: &[HalfPlane],
+    cones: &[StageCone],
+    xmin: f64,
+    xmax: f64,
+) -> Result<(f64, f64), (u32, u32)> {
+    let at = |x: f64| u_interval(rows, &[], cones, x);
+    let feasible = |x: f64| at(x).feasible(FEAS_TOL);
+    let (fmax, fmin) = (feasible(xmax), feasible(xmin));
+    if fmax && fmin {
+        return Ok((xmin, xmax));
+    }
+    let xf = if fmax {
+        xmax
+    } else if fmin {
+        xmin
+    } else {
+        // Golden-section search for the largest margin (concave in x).
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut a, mut b) = (xmin, xmax);
+        let mut c = b - g * (b - a);
+        let mut d = a + g * (b - a);
+        let (mut fc, mut fd) = (at(c).margin(), at(d).margin());
+        for _ in 0..120 {
+            if fc.max(fd) >= 0.0 && feasible(if fc >= fd { c } else { d }) {
+                break;
+            }
+            if (b - a).abs() <= 1e-14 * (1.0 + b.abs()) {
+                break;
+            }
+            if fc >= fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - g * (b - a);
+                fc = at(c).margin();
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + g * (b - a);
+                fd = at(d).margin();
+            }
+        }
+        let x = if fc >= fd { c } else { d };
+        if !feasible(x) {
+            let it = at(x);
+            let who = if it.x_slack < 0.0 { it.lo_src } else if it.hi_src.0 == u32::MAX { it.lo_src } else { it.hi_src };
+            return Err(who);
+        }
+        x
+    };
+    let hi = if fmax { xmax } else { bisect(xf, xmax, &feasible) };
+    let lo = if fmin { xmin } else { bisect(xf, xmin, &feasible) };
+    Ok((lo, hi))
+}
+
+fn infeasible(p: &PreparedProblem, k: usize, who: (u32, u32), detail: String) -> TimeScalingOutcome {
+    TimeScalingOutcome::failed(
+        Status::Infeasible {
+            stage: k,
+            s: p.stages[k].s,
+            constraint: p.name_of(who.0),
+            detail: format!("{} (item {}): {detail}", p.name_of(who.0), who.1),
+        },
+        p.grid.clone(),
+        p.warnings.clone(),
+    )
+}
+
+/// Rows of stage k as the solver sees them (cones linearised if asked).
+fn stage_rows<'a>(p: &PreparedProblem, st: &'a Stage, poly: &'a mut Vec<HalfPlane>) -> (&'a [HalfPlane], &'a [StageCone]) {
+    match p.settings.cones {
+        ConeHandling::Exact => (&st.half, &st.cones),
+        ConeHandling::InscribedPolygon => {
+            poly.clear();
+            poly.extend_from_slice(&st.half);
+            for c in &st.cones {
+                inscribed_polygon(c, p.settings.polygon_sides, poly);
+            }
+            (poly.as_slice(), &[])
+        }
+    }
+}
+
+/// The last stage has no u of its own: x = b_N must admit some u there.
+pub(crate) fn check_last(p: &PreparedProblem, poly: &mut Vec<HalfPlane>) -> Option<TimeScalingOutcome> {
+    let n = p.stages.len() - 1;
+    let bn = p.settings.sd_end.powi(2);
+    let st = &p.stages[n];
+    let (rows, cones) = stage_rows(p, st, poly);
+    let it = u_interval(rows, &[], cones, bn);
+    if !it.feasible(FEAS_TOL) || bn > st.x_hi * (1.0 + FEAS_TOL) || bn < st.x_lo * (1.0 - FEAS_TOL) {
+        let who = if it.feasible(FEAS_TOL) { st.x_hi_src.or(st.x_lo_src).unwrap_or((u32::MAX, 0)) } else { it.hi_src };
+        return Some(infeasible(
+            p,
+            n,
+            who,
+            format!("end ṡ² = {bn} not admissible: ṡ² ∈ [{}, {}], s̈ interval [{:.6e}, {:.6e}]", st.x_lo, st.x_hi, it.lo, it.hi),
+        ));
+    }
+    None
+}
+
+/// Solve by reachability analysis.
+pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
+    let n = p.stages.len() - 1;
+    let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
+    let mut warnings = p.warnings.clone();
+    if p.pseudo_jerk.is_some() {
+        warnings.push("reachability ignores the pseudo-jerk constraint".into());
+    }
+    let mut poly = Vec::new();
+    let mut buf: Vec<HalfPlane> = Vec::with_capacity(64);
+    if let Some(out) = check_last(p, &mut poly) {
+        return out;
+    }
+    let mut kset = vec![(0.0, 0.0); n + 1];
+    kset[n] = (bn, bn);
+    for k in (0..n).rev() {
+        let st = &p.stages[k];
+        let (rows, cones) = stage_rows(p, st, &mut poly);
+        buf.clear();
+        next_rows(st.delta, kset[k + 1], &mut buf);
+        buf.extend_from_slice(rows);
+        let lpx = |cx: f64| maximise(&buf, 0.0, cx, st.x_lo, st.x_hi);
+        let (xmax, xmin) = match (lpx(1.0), lpx(-1.0)) {
+            (Lp::Optimal { x: a, .. }, Lp::Optimal { x: b, .. }) => (a, b),
+            (Lp::Infeasible { row }, _) | (_, Lp::Infeasible { row }) => {
+                let who = if row == usize::MAX {
+                    st.x_lo_src.or(st.x_hi_src).unwrap_or((u32::MAX, 0))
+                } else {
+                    (buf[row].source, buf[row].item)
+                };
+                return infeasible(
+                    p,
+                    k,
+                    who,
+                    format!(
+                        "no (s̈, ṡ²) at this stage reaches the controllable set [{:.6e}, {:.6e}] of the next; ṡ² ∈ [{:.6e}, {:.6e}]",
+                        kset[k + 1].0, kset[k + 1].1, st.x_lo, st.x_hi
+                    ),
+                );
+            }
+        };
+        let (lo, hi) = if cones.is_empty() {
+            (xmin, xmax)
+        } else {
+            match cone_interval(&buf, cones, xmin, xmax) {
+                Ok(v) => v,
+                Err(who) => {
+                    return infeasible(
+                        p,
+                        k,
+                        who,
+                        format!("cone rows admit no ṡ² in [{xmin:.6e}, {xmax:.6e}] (the range the linear rows allow)"),
+                    )
+                }
+            }
+        };
+        kset[k] = (lo.max(0.0), hi.max(0.0));
+    }
+    if b0 > kset[0].1 * (1.0 + 1e-9) + 1e-12 || b0 < kset[0].0 * (1.0 - 1e-9) - 1e-12 {
+        let who = p.stages[0].x_hi_src.unwrap_or((u32::MAX, 0));
+        return infeasible(p, 0, who, format!("start ṡ² = {b0} outside the controllable set [{:.6e}, {:.6e}]", kset[0].0, kset[0].1));
+    }
+    // Forward greedy pass.
+    let mut b = vec![0.0; n + 1];
+    let mut a = vec![0.0; n];
+    b[0] = b0;
+    for k in 0..n {
+        let st = &p.stages[k];
+        let (rows, cones) = stage_rows(p, st, &mut poly);
+        buf.clear();
+        next_rows(st.delta, kset[k + 1], &mut buf);
+        let it = u_interval(rows, &buf, cones, b[k]);
+        if !it.feasible(1e-7) {
+            return infeasible(p, k, it.hi_src, format!("forward pass: s̈ interval [{:.6e}, {:.6e}] empty at ṡ² = {:.6e}", it.lo, it.hi, b[k]));
+        }
+        let u = if it.hi >= it.lo { it.hi } else { 0.5 * (it.lo + it.hi) };
+        let t = 2.0 * st.delta;
+        let xn = (b[k] + t * u).clamp(kset[k + 1].0, kset[k + 1].1);
+        a[k] = (xn - b[k]) / t;
+        b[k + 1] = xn;
+    }
+    b[n] = bn;
+    a[n - 1] = (b[n] - b[n - 1]) / (2.0 * p.stages[n - 1].delta);
+    finish(p, b, a, warnings)
+}
+
+/// Outcome from a profile b (with a on intervals).
+pub(crate) fn finish(p: &PreparedProblem, b: Vec<f64>, a: Vec<f64>, warnings: Vec<String>) -> TimeScalingOutcome {
+    let duration = duration_of(&p.grid, &b);
+    if !duration.is_finite() {
+        let k = b.windows(2).position(|w| w[0] <= 0.0 && w[1] <= 0.0).unwrap_or(0);
+        return TimeScalingOutcome::failed(
+            Status::Infeasible {
+                stage: k,
+                s: p.grid[k],
+                constraint: p.name_of(p.stages[k].x_hi_src.map_or(u32::MAX, |s| s.0)),
+                detail: format!("ṡ = 0 on both ends of interval {k}: the path cannot be traversed in finite time"),
+            },
+            p.grid.clone(),
+            warnings,
+        );
+    }
+    TimeScalingOutcome {
+        status: Status::Optimal,
+        grid: p.grid.clone(),
+        sd: b.iter().map(|v| v.max(0.0).sqrt()).collect(),
+        sdd: a,
+        duration,
+        warnings,
+    }
+}

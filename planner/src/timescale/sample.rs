@@ -1,0 +1,153 @@
+//! Trajectory at a fixed rate from a time scaling (grid, ṡ).
+//!
+//! Between grid points s̈ = a_k is constant, so with τ = t − t_k:
+//! ṡ = ṡ_k + a_k τ, s = s_k + ṡ_k τ + a_k τ²/2, and
+//! t_{k+1} − t_k = 2Δs_k/(ṡ_k + ṡ_{k+1}).
+use serde::{Deserialize, Serialize};
+
+use super::constraint::Constraint;
+use super::constraints::BENDING_COMPONENTS;
+use super::dynamics::PathDynamics;
+use super::outcome::TimeScalingOutcome;
+use super::path::{JointPath, Needs, PathPoint};
+
+/// One sample of a trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub t: f64,
+    pub s: f64,
+    pub sd: f64,
+    pub sdd: f64,
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+    /// Joint torques (with dynamics).
+    pub tau: Option<Vec<f64>>,
+    /// Bending moment ‖P·w‖ at each section (with dynamics), N·m.
+    pub bending: Vec<f64>,
+    /// bending / allowed moment (when a constraint gives section limits).
+    pub ratio: Vec<f64>,
+    /// ‖ṗ‖, ‖ω‖, ‖p̈‖, ‖ω̇‖ of the end effector (with dynamics).
+    pub ee_speed: Option<f64>,
+    pub ee_angular_speed: Option<f64>,
+    pub ee_accel: Option<f64>,
+    pub ee_angular_accel: Option<f64>,
+}
+
+/// Samples at `rate_hz` from t = 0, plus one at the final time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Trajectory {
+    pub rate_hz: f64,
+    pub duration: f64,
+    pub samples: Vec<Sample>,
+}
+
+/// Where a time falls: interval k, s, ṡ, s̈.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Located {
+    pub k: usize,
+    pub t: f64,
+    pub s: f64,
+    pub sd: f64,
+    pub sdd: f64,
+}
+
+/// Times i/rate (and the final time) located on the grid. Empty unless the
+/// outcome is optimal.
+pub(crate) fn locate_samples(out: &TimeScalingOutcome, rate_hz: f64) -> Vec<Located> {
+    if !out.is_optimal() || out.grid.len() < 2 {
+        return Vec::new();
+    }
+    let g = &out.grid;
+    let n = g.len() - 1;
+    let mut t0 = vec![0.0; n + 1];
+    for k in 0..n {
+        t0[k + 1] = t0[k] + 2.0 * (g[k + 1] - g[k]) / (out.sd[k] + out.sd[k + 1]);
+    }
+    let total = t0[n];
+    let count = (total * rate_hz).floor() as usize;
+    let mut res = Vec::with_capacity(count + 2);
+    let mut k = 0;
+    let mut push = |t: f64, k: &mut usize| {
+        while *k + 1 < n && t > t0[*k + 1] {
+            *k += 1;
+        }
+        let tau = (t - t0[*k]).max(0.0);
+        let a = out.sdd[*k];
+        let sd = (out.sd[*k] + a * tau).max(0.0);
+        let s = (g[*k] + out.sd[*k] * tau + 0.5 * a * tau * tau).clamp(g[*k], g[*k + 1]);
+        res.push(Located { k: *k, t, s, sd, sdd: a });
+    };
+    for i in 0..=count {
+        push(i as f64 / rate_hz, &mut k);
+    }
+    if total - count as f64 / rate_hz > 1e-12 {
+        push(total, &mut k);
+    }
+    res
+}
+
+/// Sample a time scaling at `rate_hz` (torques, section moments and their
+/// ratio to the allowed moment, end-effector speed and acceleration when
+/// `dynamics` is given).
+pub fn sample_trajectory(
+    path: &dyn JointPath,
+    dynamics: Option<&dyn PathDynamics>,
+    constraints: &[Box<dyn Constraint>],
+    outcome: &TimeScalingOutcome,
+    rate_hz: f64,
+) -> Trajectory {
+    let limits = constraints.iter().find_map(|c| c.section_limits());
+    let needs = Needs {
+        loads: dynamics.is_some(),
+        ee: dynamics.is_some(),
+    };
+    let samples = locate_samples(outcome, rate_hz)
+        .into_iter()
+        .map(|l| {
+            let pt = PathPoint::evaluate(path, dynamics, needs, l.s);
+            let (a, b) = (l.sdd, l.sd * l.sd);
+            let qd = &pt.dq * l.sd;
+            let qdd = &pt.dq * a + &pt.ddq * b;
+            let mut bending = Vec::new();
+            let mut tau = None;
+            if let Some(ld) = &pt.loads {
+                tau = Some((&ld.tau[0] * a + &ld.tau[1] * b + &ld.tau[2]).as_slice().to_vec());
+                bending = ld
+                    .sections
+                    .iter()
+                    .map(|w| {
+                        let v = w[0] * a + w[1] * b + w[2];
+                        v[BENDING_COMPONENTS[0]].hypot(v[BENDING_COMPONENTS[1]])
+                    })
+                    .collect();
+            }
+            let ratio = match limits {
+                Some(m) => bending.iter().zip(m).map(|(b, m)| b / m).collect(),
+                None => Vec::new(),
+            };
+            let ee = pt.ee;
+            Sample {
+                t: l.t,
+                s: l.s,
+                sd: l.sd,
+                sdd: l.sdd,
+                q: pt.q.as_slice().to_vec(),
+                qd: qd.as_slice().to_vec(),
+                qdd: qdd.as_slice().to_vec(),
+                tau,
+                bending,
+                ratio,
+                ee_speed: ee.map(|e| e.p1.norm() * l.sd),
+                ee_angular_speed: ee.map(|e| e.w1.norm() * l.sd),
+                ee_accel: ee.map(|e| (e.p1 * a + e.p2 * b).norm()),
+                ee_angular_accel: ee.map(|e| (e.w1 * a + e.w2 * b).norm()),
+            }
+        })
+        .collect();
+    Trajectory {
+        rate_hz,
+        duration: outcome.duration,
+        samples,
+    }
+}

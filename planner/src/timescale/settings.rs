@@ -1,0 +1,172 @@
+//! Settings of the time scaling, sampling and parameter search.
+use serde::{Deserialize, Serialize};
+
+use super::error::TimeScalingError;
+
+/// Which solver computes the time scaling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// Convex program (Verscheure et al. 2009), one Clarabel solve.
+    Socp,
+    /// Reachability analysis (Pham & Pham 2018, TOPP-RA); the default.
+    #[default]
+    Ra,
+}
+
+/// How constraints are attached to the stages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Discretisation {
+    /// Stage k carries the constraints at s_k only.
+    Collocation,
+    /// Stage k carries the constraints at s_k and those at s_{k+1} with
+    /// b_{k+1} = b_k + 2a_kΔs (TOPP-RA's "interpolation"); the default.
+    #[default]
+    Interpolation,
+}
+
+/// How reachability analysis treats second-order cones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConeHandling {
+    /// Exactly (bisection on the 1-D feasible interval); the default.
+    #[default]
+    Exact,
+    /// By an inscribed polygon with `polygon_sides` sides (conservative).
+    InscribedPolygon,
+}
+
+/// Settings of [`super::time_scale`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TimeScalingSettings {
+    pub solver: Solver,
+    pub discretisation: Discretisation,
+    pub cones: ConeHandling,
+    /// Sides of the inscribed polygon (≥ 3) for `ConeHandling::InscribedPolygon`.
+    pub polygon_sides: usize,
+    /// ṡ at the start (≥ 0; 0 = at rest).
+    pub sd_start: f64,
+    /// ṡ at the end (≥ 0; 0 = at rest).
+    pub sd_end: f64,
+    /// Drop linear rows that cannot bind within their own stage.
+    pub drop_redundant_rows: bool,
+    /// Clarabel iteration limit.
+    pub max_iter: u32,
+}
+
+impl Default for TimeScalingSettings {
+    fn default() -> Self {
+        Self {
+            solver: Solver::Ra,
+            discretisation: Discretisation::Interpolation,
+            cones: ConeHandling::Exact,
+            polygon_sides: 32,
+            sd_start: 0.0,
+            sd_end: 0.0,
+            drop_redundant_rows: true,
+            max_iter: 200,
+        }
+    }
+}
+
+fn bad(field: &'static str, value: String, expected: &'static str) -> TimeScalingError {
+    TimeScalingError::InvalidSettings {
+        field,
+        value,
+        expected,
+    }
+}
+
+impl TimeScalingSettings {
+    /// Check every field.
+    pub fn validate(&self) -> Result<(), TimeScalingError> {
+        if self.polygon_sides < 3 {
+            return Err(bad("polygon_sides", self.polygon_sides.to_string(), ">= 3"));
+        }
+        for (f, v) in [("sd_start", self.sd_start), ("sd_end", self.sd_end)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(bad(f, v.to_string(), "finite and >= 0"));
+            }
+        }
+        if self.max_iter == 0 {
+            return Err(bad("max_iter", "0".into(), ">= 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Settings of trajectory sampling and the post-check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SamplingSettings {
+    /// Sample rate (Hz), default 1000.
+    pub rate_hz: f64,
+    /// Allowed relative violation of any constraint between grid points.
+    pub tolerance: f64,
+    /// Maximum number of grid refinements (each inserts midpoints where the
+    /// post-check failed, then re-solves).
+    pub max_refinements: usize,
+}
+
+impl Default for SamplingSettings {
+    fn default() -> Self {
+        Self {
+            rate_hz: 1000.0,
+            tolerance: 1e-3,
+            max_refinements: 4,
+        }
+    }
+}
+
+impl SamplingSettings {
+    /// Check every field.
+    pub fn validate(&self) -> Result<(), TimeScalingError> {
+        if !(self.rate_hz > 0.0 && self.rate_hz.is_finite()) {
+            return Err(bad("rate_hz", self.rate_hz.to_string(), "finite and > 0"));
+        }
+        if !(self.tolerance >= 0.0 && self.tolerance.is_finite()) {
+            return Err(bad("tolerance", self.tolerance.to_string(), "finite and >= 0"));
+        }
+        Ok(())
+    }
+}
+
+/// Settings of [`super::minimum_feasible_parameter`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SearchSettings {
+    /// Stop when hi − lo ≤ rel_tol·|hi| + abs_tol.
+    pub rel_tol: f64,
+    pub abs_tol: f64,
+    /// Maximum number of bisection steps.
+    pub max_iter: usize,
+}
+
+impl Default for SearchSettings {
+    fn default() -> Self {
+        Self {
+            rel_tol: 1e-4,
+            abs_tol: 0.0,
+            max_iter: 60,
+        }
+    }
+}
+
+impl SearchSettings {
+    /// Check every field.
+    pub fn validate(&self) -> Result<(), TimeScalingError> {
+        if !(self.rel_tol >= 0.0 && self.abs_tol >= 0.0) || self.rel_tol + self.abs_tol <= 0.0 {
+            return Err(bad(
+                "rel_tol/abs_tol",
+                format!("{}/{}", self.rel_tol, self.abs_tol),
+                ">= 0 and not both 0",
+            ));
+        }
+        if self.max_iter == 0 {
+            return Err(bad("max_iter", "0".into(), ">= 1"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,218 @@
+//! The convex program (Verscheure et al. 2009) in one Clarabel solve.
+//!
+//! The only variables are b_1 … b_{N−1}: a_k = (b_{k+1} − b_k)/(2Δ_k) is
+//! substituted, so every stage row touches two neighbouring b's and there is
+//! no equality row; b_0 and b_N are fixed and eliminated (the end cones would
+//! otherwise have no interior, see notes/clarabel-topp.md). The objective
+//! Σ 2Δ_k/(√b_k + √b_{k+1}) uses the standard reformulation
+//! c_k² ≤ b_k  (‖(2c_k, b_k − 1)‖ ≤ b_k + 1) and
+//! d_k(c_k + c_{k+1}) ≥ 1  (‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k),
+//! minimising Σ 2Δ_k d_k. Rows that cannot bind in their stage were dropped
+//! when the problem was prepared.
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+
+use super::outcome::{Status, TimeScalingOutcome};
+use super::prepared::PreparedProblem;
+use super::ra::{check_last, finish, solve_ra};
+
+/// Clarabel form `A z + s = rhs`, s in the cones, assembled row by row.
+struct Form {
+    ii: Vec<usize>,
+    jj: Vec<usize>,
+    vv: Vec<f64>,
+    rhs: Vec<f64>,
+}
+
+/// A b variable: column index or fixed value.
+#[derive(Clone, Copy)]
+enum Var {
+    Col(usize),
+    Fixed(f64),
+}
+
+impl Form {
+    /// Row of s = rhs − A z where the row must satisfy Σ coef·var + constant:
+    /// `sign = 1` writes s = Σ coef·var + constant (cone component),
+    /// `sign = −1` writes s = constant − Σ coef·var (a "≤ constant" row).
+    fn row(&mut self, terms: &[(Var, f64)], constant: f64, sign: f64) {
+        let r = self.rhs.len();
+        let mut rhs = constant;
+        for &(v, c) in terms {
+            match v {
+                Var::Col(j) => {
+                    if c != 0.0 {
+                        self.ii.push(r);
+                        self.jj.push(j);
+                        self.vv.push(-sign * c);
+                    }
+                }
+                Var::Fixed(val) => rhs += sign * c * val,
+            }
+        }
+        self.rhs.push(rhs);
+    }
+}
+
+/// Solve by the convex program.
+pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
+    if let Some(out) = check_last(p, &mut Vec::new()) {
+        return out;
+    }
+    let n = p.stages.len() - 1;
+    let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
+    let nb = n - 1;
+    let bvar = |k: usize| {
+        if k == 0 {
+            Var::Fixed(b0)
+        } else if k == n {
+            Var::Fixed(bn)
+        } else {
+            Var::Col(k - 1)
+        }
+    };
+    let cvar = |k: usize| {
+        if k == 0 {
+            Var::Fixed(b0.sqrt())
+        } else if k == n {
+            Var::Fixed(bn.sqrt())
+        } else {
+            Var::Col(nb + k - 1)
+        }
+    };
+    let dcol = |k: usize| 2 * nb + k;
+    let nvar = 2 * nb + n;
+    let est = p.stages.iter().map(|s| s.half.len() + 2).sum::<usize>() + 6 * n;
+    let mut f = Form {
+        ii: Vec::with_capacity(3 * est),
+        jj: Vec::with_capacity(3 * est),
+        vv: Vec::with_capacity(3 * est),
+        rhs: Vec::with_capacity(est),
+    };
+    // Linear rows (one nonnegative cone).
+    for (k, st) in p.stages[..n].iter().enumerate() {
+        let t = 1.0 / (2.0 * st.delta);
+        for h in &st.half {
+            // au·(b_{k+1} − b_k)/(2Δ) + ax·b_k ≤ r
+            f.row(&[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)], h.r, -1.0);
+        }
+        if k > 0 {
+            if st.x_hi.is_finite() {
+                f.row(&[(bvar(k), 1.0)], st.x_hi, -1.0);
+            }
+            if st.x_lo > 0.0 {
+                f.row(&[(bvar(k), -1.0)], -st.x_lo, -1.0);
+            }
+        }
+    }
+    if let Some(j) = p.pseudo_jerk {
+        for k in 0..n.saturating_sub(1) {
+            let (d0, d1) = (p.stages[k].delta, p.stages[k + 1].delta);
+            let lim = j * 0.5 * (d0 + d1);
+            let (t0, t1) = (1.0 / (2.0 * d0), 1.0 / (2.0 * d1));
+            // a_{k+1} − a_k = t1 (b_{k+2} − b_{k+1}) − t0 (b_{k+1} − b_k)
+            let terms = [(bvar(k), t0), (bvar(k + 1), -t0 - t1), (bvar(k + 2), t1)];
+            f.row(&terms, lim, -1.0);
+            let neg = [(bvar(k), -t0), (bvar(k + 1), t0 + t1), (bvar(k + 2), -t1)];
+            f.row(&neg, lim, -1.0);
+        }
+    }
+    let nlin = f.rhs.len();
+    let mut cones: Vec<SupportedConeT<f64>> = Vec::with_capacity(2 * n + 1);
+    if nlin > 0 {
+        cones.push(SupportedConeT::NonnegativeConeT(nlin));
+    }
+    // Stage cones.
+    for (k, st) in p.stages[..n].iter().enumerate() {
+        let t = 1.0 / (2.0 * st.delta);
+        for c in &st.cones {
+            f.row(&[], c.bound, 1.0);
+            for i in 0..c.dim {
+                let terms = [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
+                f.row(&terms, c.gc[i], 1.0);
+            }
+            cones.push(SupportedConeT::SecondOrderConeT(1 + c.dim));
+        }
+    }
+    // c_k² ≤ b_k.
+    for k in 1..n {
+        f.row(&[(bvar(k), 1.0)], 1.0, 1.0);
+        f.row(&[(cvar(k), 2.0)], 0.0, 1.0);
+        f.row(&[(bvar(k), 1.0)], -1.0, 1.0);
+        cones.push(SupportedConeT::SecondOrderConeT(3));
+    }
+    // d_k (c_k + c_{k+1}) ≥ 1.
+    let mut q = vec![0.0; nvar];
+    for k in 0..n {
+        let d = Var::Col(dcol(k));
+        f.row(&[(cvar(k), 1.0), (cvar(k + 1), 1.0), (d, 1.0)], 0.0, 1.0);
+        f.row(&[], 2.0, 1.0);
+        f.row(&[(cvar(k), 1.0), (cvar(k + 1), 1.0), (d, -1.0)], 0.0, 1.0);
+        cones.push(SupportedConeT::SecondOrderConeT(3));
+        q[dcol(k)] = 2.0 * p.stages[k].delta;
+    }
+    let m = f.rhs.len();
+    let a = CscMatrix::new_from_triplets(m, nvar, f.ii, f.jj, f.vv);
+    let pm = CscMatrix::zeros((nvar, nvar));
+    let mut settings = DefaultSettings::<f64>::default();
+    settings.verbose = false;
+    settings.iterative_refinement_enable = false;
+    settings.max_iter = p.settings.max_iter;
+    let mut solver = match DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings) {
+        Ok(s) => s,
+        Err(e) => {
+            return TimeScalingOutcome::failed(
+                Status::SolverFailure {
+                    clarabel_status: format!("setup failed: {e}"),
+                },
+                p.grid.clone(),
+                p.warnings.clone(),
+            )
+        }
+    };
+    solver.solve();
+    let status = solver.solution.status;
+    let mut warnings = p.warnings.clone();
+    match status {
+        SolverStatus::Solved => {}
+        SolverStatus::AlmostSolved => warnings.push("clarabel: AlmostSolved (reduced accuracy)".into()),
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            // Locate the infeasibility with reachability analysis.
+            let ra = solve_ra(p);
+            if let Status::Infeasible { .. } = ra.status {
+                return TimeScalingOutcome { warnings, ..ra };
+            }
+            let constraint = if p.pseudo_jerk.is_some() { "pseudo_jerk" } else { "unknown" };
+            return TimeScalingOutcome::failed(
+                Status::Infeasible {
+                    stage: 0,
+                    s: p.grid[0],
+                    constraint: constraint.into(),
+                    detail: format!(
+                        "clarabel {status:?}; the stage constraints alone are feasible (reachability found a scaling), so the coupling rows are the cause"
+                    ),
+                },
+                p.grid.clone(),
+                warnings,
+            );
+        }
+        other => {
+            return TimeScalingOutcome::failed(
+                Status::SolverFailure {
+                    clarabel_status: format!("{other:?}"),
+                },
+                p.grid.clone(),
+                warnings,
+            )
+        }
+    }
+    let z = &solver.solution.x;
+    let mut b = vec![0.0; n + 1];
+    b[0] = b0;
+    b[n] = bn;
+    for k in 1..n {
+        b[k] = z[k - 1].max(0.0);
+    }
+    let a: Vec<f64> = (0..n).map(|k| (b[k + 1] - b[k]) / (2.0 * p.stages[k].delta)).collect();
+    finish(p, b, a, warnings)
+}

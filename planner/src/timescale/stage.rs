@@ -1,0 +1,248 @@
+//! Stages in the solver variables (u, x) = (a_k, b_k).
+//!
+//! Stage k < N carries the half-planes `au·u + ax·x ≤ r` (normalised so that
+//! ‖(au, ax)‖ = 1) and the cones of point k — and, with interpolation, those
+//! of point k+1 rewritten through b_{k+1} = x + 2Δ_k·u. Stage N carries the
+//! rows of the last point with u free.
+use nalgebra::Vector3;
+
+use super::form::{ConeRow, LinearRow, PointRows};
+
+/// Source tag of the rows x + 2Δu ∈ K_{k+1} added by reachability analysis.
+pub(crate) const SRC_NEXT: u32 = u32::MAX - 1;
+
+/// `au·u + ax·x ≤ r`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HalfPlane {
+    pub au: f64,
+    pub ax: f64,
+    pub r: f64,
+    pub source: u32,
+    pub item: u32,
+}
+
+impl HalfPlane {
+    /// Normalised half-plane; a zero normal keeps r's sign (−1 or 0 after
+    /// normalisation by |r|) so that infeasible constants stay infeasible.
+    pub fn new(au: f64, ax: f64, r: f64, source: u32, item: u32) -> Self {
+        let n = au.hypot(ax);
+        if n > 1e-300 {
+            Self {
+                au: au / n,
+                ax: ax / n,
+                r: r / n,
+                source,
+                item,
+            }
+        } else {
+            Self {
+                au: 0.0,
+                ax: 0.0,
+                r: if r < 0.0 { -1.0 } else { 0.0 },
+                source,
+                item,
+            }
+        }
+    }
+
+    /// au·u + ax·x − r.
+    #[inline]
+    pub fn slack_violation(&self, u: f64, x: f64) -> f64 {
+        self.au * u + self.ax * x - self.r
+    }
+}
+
+/// `‖ga·u + gb·x + gc‖ ≤ bound`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageCone {
+    pub ga: Vector3<f64>,
+    pub gb: Vector3<f64>,
+    pub gc: Vector3<f64>,
+    pub dim: usize,
+    pub bound: f64,
+    pub source: u32,
+    pub item: u32,
+}
+
+/// One stage of the discretised problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    /// Path parameter of the stage's grid point.
+    pub s: f64,
+    /// Δ_k = s_{k+1} − s_k (0 for the last stage).
+    pub delta: f64,
+    pub half: Vec<HalfPlane>,
+    pub cones: Vec<StageCone>,
+    pub x_lo: f64,
+    pub x_hi: f64,
+    pub x_lo_src: Option<(u32, u32)>,
+    pub x_hi_src: Option<(u32, u32)>,
+}
+
+fn push_linear(half: &mut Vec<HalfPlane>, row: &LinearRow, au: f64, ax: f64) {
+    if row.hi.is_finite() {
+        half.push(HalfPlane::new(au, ax, row.hi - row.c, row.source, row.item));
+    }
+    if row.lo.is_finite() {
+        half.push(HalfPlane::new(-au, -ax, row.c - row.lo, row.source, row.item));
+    }
+}
+
+fn push_cone(cones: &mut Vec<StageCone>, c: &ConeRow, ga: Vector3<f64>, gb: Vector3<f64>) {
+    cones.push(StageCone {
+        ga,
+        gb,
+        gc: c.gc,
+        dim: c.dim,
+        bound: c.bound,
+        source: c.source,
+        item: c.item,
+    });
+}
+
+/// Build stage k from the rows of point k and (interpolation) point k+1.
+pub(crate) fn build_stage(s: f64, delta: f64, own: &PointRows, next: Option<&PointRows>) -> Stage {
+    let mut half = Vec::with_capacity(2 * own.linear.len() * if next.is_some() { 2 } else { 1 });
+    let mut cones = Vec::new();
+    for r in &own.linear {
+        push_linear(&mut half, r, r.ca, r.cb);
+    }
+    for c in &own.cones {
+        push_cone(&mut cones, c, c.ga, c.gb);
+    }
+    if let Some(nx) = next {
+        let t = 2.0 * delta;
+        for r in &nx.linear {
+            push_linear(&mut half, r, r.ca + t * r.cb, r.cb);
+        }
+        for c in &nx.cones {
+            push_cone(&mut cones, c, c.ga + c.gb * t, c.gb);
+        }
+        // The b bounds of point k+1 are enforced by stage k+1 itself (and by
+        // x + 2Δu ∈ K_{k+1} in reachability), so they are not repeated here.
+    }
+    Stage {
+        s,
+        delta,
+        half,
+        cones,
+        x_lo: own.b_lo,
+        x_hi: own.b_hi,
+        x_lo_src: own.b_lo_source,
+        x_hi_src: own.b_hi_source,
+    }
+}
+
+/// Box half-width on u used where nothing else bounds it.
+pub(crate) const U_BIG: f64 = 1e9;
+/// Upper bound on x used where nothing else bounds it.
+pub(crate) const X_BIG: f64 = 1e9;
+
+#[derive(Clone, Copy)]
+struct Vertex {
+    u: f64,
+    x: f64,
+    /// Line index of the edge from this vertex to the next.
+    edge: usize,
+}
+
+fn line(lines_box: &[(f64, f64, f64); 4], half: &[HalfPlane], i: usize) -> (f64, f64, f64) {
+    if i < 4 {
+        lines_box[i]
+    } else {
+        let h = &half[i - 4];
+        (h.au, h.ax, h.r)
+    }
+}
+
+/// Feasible polygon of the linear rows of a stage, by successive clipping of
+/// the box u ∈ [−U, U], x ∈ [x_lo, min(x_hi, X)] (vertices are always computed
+/// as intersections of two labelled lines, so the huge box does not cost
+/// precision). Returns which half-planes bound an edge of the polygon (the
+/// others cannot bind within the stage), or the index of the half-plane that
+/// emptied it.
+pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<Vec<bool>, usize> {
+    let xh = x_hi.min(X_BIG);
+    if x_lo > xh {
+        return Err(usize::MAX);
+    }
+    let mut keep = vec![false; half.len()];
+    if xh - x_lo <= 1e-12 * (1.0 + xh.abs()) {
+        // Degenerate box: keep everything, feasibility is checked in 1-D.
+        keep.iter_mut().for_each(|k| *k = true);
+        return Ok(keep);
+    }
+    let lb = [(1.0, 0.0, U_BIG), (0.0, 1.0, xh), (-1.0, 0.0, U_BIG), (0.0, -1.0, -x_lo)];
+    let mut poly = vec![
+        Vertex { u: -U_BIG, x: x_lo, edge: 3 },
+        Vertex { u: U_BIG, x: x_lo, edge: 0 },
+        Vertex { u: U_BIG, x: xh, edge: 1 },
+        Vertex { u: -U_BIG, x: xh, edge: 2 },
+    ];
+    let mut next: Vec<Vertex> = Vec::with_capacity(16);
+    for (hi, h) in half.iter().enumerate() {
+        if h.au == 0.0 && h.ax == 0.0 {
+            if h.r < 0.0 {
+                return Err(hi);
+            }
+            continue;
+        }
+        let li = hi + 4;
+        let f: Vec<f64> = poly.iter().map(|v| h.slack_violation(v.u, v.x)).collect();
+        let tol = |v: &Vertex| 1e-12 * (h.r.abs() + (h.au * v.u).abs() + (h.ax * v.x).abs());
+        let inside: Vec<bool> = poly.iter().zip(&f).map(|(v, &fv)| fv <= tol(v)).collect();
+        if inside.iter().all(|&b| b) {
+            continue;
+        }
+        if !inside.iter().any(|&b| b) {
+            return Err(hi);
+        }
+        next.clear();
+        let n = poly.len();
+        for i in 0..n {
+            let j = (i + 1) % n;
+            let (vi, vj) = (poly[i], poly[j]);
+            if inside[i] {
+                next.push(vi);
+                if !inside[j] {
+                    let p = cross_point(line(&lb, half, vi.edge), (h.au, h.ax, h.r), &vi, &vj, f[i], f[j]);
+                    next.push(Vertex { u: p.0, x: p.1, edge: li });
+                }
+            } else if inside[j] {
+                let p = cross_point(line(&lb, half, vi.edge), (h.au, h.ax, h.r), &vi, &vj, f[i], f[j]);
+                next.push(Vertex { u: p.0, x: p.1, edge: vi.edge });
+            }
+        }
+        std::mem::swap(&mut poly, &mut next);
+        if poly.is_empty() {
+            return Err(hi);
+        }
+    }
+    for v in &poly {
+        if v.edge >= 4 {
+            keep[v.edge - 4] = true;
+        }
+    }
+    Ok(keep)
+}
+
+/// Intersection of the edge line l1 with the clipping line l2; falls back to
+/// interpolation between the edge's end points if they are nearly parallel.
+fn cross_point(
+    l1: (f64, f64, f64),
+    l2: (f64, f64, f64),
+    vi: &Vertex,
+    vj: &Vertex,
+    fi: f64,
+    fj: f64,
+) -> (f64, f64) {
+    let det = l1.0 * l2.1 - l2.0 * l1.1;
+    if det.abs() > 1e-14 {
+        let u = (l1.2 * l2.1 - l2.2 * l1.1) / det;
+        let x = (l1.0 * l2.2 - l2.0 * l1.2) / det;
+        (u, x)
+    } else {
+        let t = fi / (fi - fj);
+        (vi.u + t * (vj.u - vi.u), vi.x + t * (vj.x - vi.x))
+    }
+}
