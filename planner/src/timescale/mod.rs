@@ -1,6 +1,7 @@
 //! Time-optimal scaling of a joint path under velocity, acceleration, torque,
 //! end-effector and wrinkling constraints (DESIGN.md, "Time scaling").
 //!
+//! - [`closed_form`]: pendulum and 2-link arm dynamics (tests, examples).
 //! - [`dynamics`]: the planner-side dynamics interface ([`PathDynamics`]).
 //! - [`path`]: the path trait and the geometry at a point.
 //! - [`form`]: the canonical row form at a grid point.
@@ -13,6 +14,7 @@
 //! - [`sample`]: trajectories at a fixed rate; [`check`]: post-check and grid
 //!   refinement; [`search`]: minimum feasible parameter by bisection.
 pub mod check;
+pub mod closed_form;
 pub mod constraint;
 pub mod constraints;
 pub mod dynamics;
