@@ -6,11 +6,20 @@ use popup_planner::timescale::closed_form::Pendulum;
 use popup_planner::timescale::*;
 
 fn line(l: f64) -> CubicSpline {
-    CubicSpline::not_a_knot_uniform(&[DVector::from_element(1, 0.0), DVector::from_element(1, l)]).unwrap()
+    CubicSpline::not_a_knot_uniform(&[DVector::from_element(1, 0.0), DVector::from_element(1, l)])
+        .unwrap()
 }
 
-fn solve(path: &CubicSpline, cons: &[Box<dyn Constraint>], n: usize, solver: Solver) -> TimeScalingOutcome {
-    let settings = TimeScalingSettings { solver, ..Default::default() };
+fn solve(
+    path: &CubicSpline,
+    cons: &[Box<dyn Constraint>],
+    n: usize,
+    solver: Solver,
+) -> TimeScalingOutcome {
+    let settings = TimeScalingSettings {
+        solver,
+        ..Default::default()
+    };
     time_scale(path, None, cons, &uniform_grid(0.0, 1.0, n), &settings).unwrap()
 }
 
@@ -27,7 +36,11 @@ fn straight_path_velocity_and_acceleration_limits_give_trapezoid_duration() {
     for solver in [Solver::Ra, Solver::Socp] {
         let out = solve(&path, &cons, 100, solver);
         assert_eq!(out.status, Status::Optimal, "{solver:?}");
-        assert!((out.duration - expected).abs() < 1e-6 * expected, "{solver:?}: {} vs {expected}", out.duration);
+        assert!(
+            (out.duration - expected).abs() < 1e-6 * expected,
+            "{solver:?}: {} vs {expected}",
+            out.duration
+        );
         // cruise at ṡ = v/L in the middle
         assert!((out.sd[50] - v / l).abs() < 1e-6, "{solver:?}");
     }
@@ -44,9 +57,16 @@ fn straight_path_only_acceleration_binding_gives_two_root_l_over_a() {
     let expected = 2.0 * (l / a).sqrt();
     for solver in [Solver::Ra, Solver::Socp] {
         let out = solve(&path, &cons, 200, solver);
-        assert!((out.duration - expected).abs() < 1e-6 * expected, "{solver:?}: {} vs {expected}", out.duration);
+        assert!(
+            (out.duration - expected).abs() < 1e-6 * expected,
+            "{solver:?}: {} vs {expected}",
+            out.duration
+        );
         // peak speed √(aL) at the midpoint
-        assert!((out.sd[100] * l - (a * l).sqrt()).abs() < 1e-5, "{solver:?}");
+        assert!(
+            (out.sd[100] * l - (a * l).sqrt()).abs() < 1e-5,
+            "{solver:?}"
+        );
         // s̈ = ±a/L
         assert!((out.sdd[10] - a / l).abs() < 1e-5 && (out.sdd[190] + a / l).abs() < 1e-5);
     }
@@ -67,9 +87,18 @@ fn moving_start_and_end_shorten_the_move_as_the_closed_form_says() {
     let bstar = 1.0 + alpha;
     let expected = 2.0 * (bstar.sqrt() - 1.0) / alpha;
     for solver in [Solver::Ra, Solver::Socp] {
-        let settings = TimeScalingSettings { solver, sd_start: 1.0, sd_end: 1.0, ..Default::default() };
+        let settings = TimeScalingSettings {
+            solver,
+            sd_start: 1.0,
+            sd_end: 1.0,
+            ..Default::default()
+        };
         let out = time_scale(&path, None, &cons, &uniform_grid(0.0, 1.0, 100), &settings).unwrap();
-        assert!((out.duration - expected).abs() < 1e-6 * expected, "{solver:?}: {} vs {expected}", out.duration);
+        assert!(
+            (out.duration - expected).abs() < 1e-6 * expected,
+            "{solver:?}: {} vs {expected}",
+            out.duration
+        );
     }
 }
 
@@ -77,7 +106,11 @@ fn moving_start_and_end_shorten_the_move_as_the_closed_form_says() {
 fn holding_torque_above_rating_at_a_turning_point_is_infeasible_there_with_the_constraint_named() {
     // Path q: 0.5 -> 0 -> 0.5 (parabola, q'' = 4 > 0). At s = 0.5, q = 0 and q' = 0,
     // so τ = m L² q'' b + m g L = 4b + 9.81 > 5 N·m for every b >= 0.
-    let pend = Pendulum { mass: 1.0, length: 1.0, gravity: 9.81 };
+    let pend = Pendulum {
+        mass: 1.0,
+        length: 1.0,
+        gravity: 9.81,
+    };
     let p = |v: f64| DVector::from_element(1, v);
     let path = CubicSpline::not_a_knot_uniform(&[p(0.5), p(0.0), p(0.5)]).unwrap();
     let cons: Vec<Box<dyn Constraint>> = vec![
@@ -86,10 +119,26 @@ fn holding_torque_above_rating_at_a_turning_point_is_infeasible_there_with_the_c
     ];
     for solver in [Solver::Ra, Solver::Socp] {
         for disc in [Discretisation::Interpolation, Discretisation::Collocation] {
-            let settings = TimeScalingSettings { solver, discretisation: disc, ..Default::default() };
-            let out = time_scale(&path, Some(&pend), &cons, &uniform_grid(0.0, 1.0, 100), &settings).unwrap();
+            let settings = TimeScalingSettings {
+                solver,
+                discretisation: disc,
+                ..Default::default()
+            };
+            let out = time_scale(
+                &path,
+                Some(&pend),
+                &cons,
+                &uniform_grid(0.0, 1.0, 100),
+                &settings,
+            )
+            .unwrap();
             match &out.status {
-                Status::Infeasible { stage, s, constraint, detail } => {
+                Status::Infeasible {
+                    stage,
+                    s,
+                    constraint,
+                    detail,
+                } => {
                     // Next to the turning point the torque rows of neighbouring points
                     // (joined by interpolation) already conflict; at the point itself
                     // (stage 50 in collocation) they do on their own.
@@ -113,7 +162,11 @@ fn holding_torque_above_rating_at_a_turning_point_is_infeasible_there_with_the_c
 fn holding_torque_above_rating_everywhere_is_infeasible_for_both_solvers() {
     // Pendulum from q = 0 to 0.5: holding torque >= 8.6 N·m > 5 N·m rated, only
     // deceleration could lower it, which rest-to-rest motion cannot sustain.
-    let pend = Pendulum { mass: 1.0, length: 1.0, gravity: 9.81 };
+    let pend = Pendulum {
+        mass: 1.0,
+        length: 1.0,
+        gravity: 9.81,
+    };
     let path = line(0.5);
     let cons: Vec<Box<dyn Constraint>> = vec![
         Box::new(JointVelocity::new(vec![2.0])),
@@ -121,11 +174,26 @@ fn holding_torque_above_rating_everywhere_is_infeasible_for_both_solvers() {
     ];
     let mut stages = Vec::new();
     for solver in [Solver::Ra, Solver::Socp] {
-        let settings = TimeScalingSettings { solver, ..Default::default() };
-        let out = time_scale(&path, Some(&pend), &cons, &uniform_grid(0.0, 1.0, 50), &settings).unwrap();
+        let settings = TimeScalingSettings {
+            solver,
+            ..Default::default()
+        };
+        let out = time_scale(
+            &path,
+            Some(&pend),
+            &cons,
+            &uniform_grid(0.0, 1.0, 50),
+            &settings,
+        )
+        .unwrap();
         match &out.status {
-            Status::Infeasible { stage, constraint, .. } => {
-                assert!(constraint == "joint_torque_rated" || constraint == "joint_velocity", "{constraint}");
+            Status::Infeasible {
+                stage, constraint, ..
+            } => {
+                assert!(
+                    constraint == "joint_torque_rated" || constraint == "joint_velocity",
+                    "{constraint}"
+                );
                 stages.push(*stage);
             }
             other => panic!("{solver:?}: expected infeasible, got {other:?}"),
@@ -156,13 +224,28 @@ fn bad_input_is_an_error_not_an_outcome() {
         time_scale(&path, None, &vel, &[0.0, 0.5, 0.5, 1.0], &s),
         Err(TimeScalingError::GridNotIncreasing { index: 2, .. })
     ));
-    let bad = TimeScalingSettings { sd_start: -1.0, ..Default::default() };
-    assert!(matches!(bad.validate(), Err(TimeScalingError::InvalidSettings { field: "sd_start", .. })));
+    let bad = TimeScalingSettings {
+        sd_start: -1.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        bad.validate(),
+        Err(TimeScalingError::InvalidSettings {
+            field: "sd_start",
+            ..
+        })
+    ));
 }
 
 #[test]
 fn solver_enum_serialises_lower_case() {
     assert_eq!(serde_json::to_string(&Solver::Socp).unwrap(), "\"socp\"");
-    assert_eq!(serde_json::from_str::<Solver>("\"ra\"").unwrap(), Solver::Ra);
-    assert_eq!(serde_json::to_string(&ConeHandling::InscribedPolygon).unwrap(), "\"inscribed_polygon\"");
+    assert_eq!(
+        serde_json::from_str::<Solver>("\"ra\"").unwrap(),
+        Solver::Ra
+    );
+    assert_eq!(
+        serde_json::to_string(&ConeHandling::InscribedPolygon).unwrap(),
+        "\"inscribed_polygon\""
+    );
 }

@@ -23,16 +23,30 @@ fn both(
     n: usize,
     disc: Discretisation,
 ) -> (TimeScalingOutcome, TimeScalingOutcome) {
-    let settings = TimeScalingSettings { discretisation: disc, ..Default::default() };
-    let p = PreparedProblem::new(path, dynamics, cons, &uniform_grid(0.0, 1.0, n), &settings).unwrap();
+    let settings = TimeScalingSettings {
+        discretisation: disc,
+        ..Default::default()
+    };
+    let p =
+        PreparedProblem::new(path, dynamics, cons, &uniform_grid(0.0, 1.0, n), &settings).unwrap();
     (p.solve_with(Solver::Ra), p.solve_with(Solver::Socp))
 }
 
 fn assert_agree(ra: &TimeScalingOutcome, socp: &TimeScalingOutcome, what: &str) -> f64 {
     assert_eq!(ra.status, Status::Optimal, "{what}: ra {:?}", ra.status);
-    assert_eq!(socp.status, Status::Optimal, "{what}: socp {:?}", socp.status);
+    assert_eq!(
+        socp.status,
+        Status::Optimal,
+        "{what}: socp {:?}",
+        socp.status
+    );
     let rel = (ra.duration - socp.duration).abs() / ra.duration;
-    assert!(rel < 1e-3, "{what}: ra {} socp {} rel {rel:e}", ra.duration, socp.duration);
+    assert!(
+        rel < 1e-3,
+        "{what}: ra {} socp {} rel {rel:e}",
+        ra.duration,
+        socp.duration
+    );
     // SOCP is a relaxation-free global optimum of the same discrete problem:
     // it cannot be (meaningfully) slower than RA's profile.
     assert!(socp.duration <= ra.duration * (1.0 + 1e-5), "{what}");
@@ -56,7 +70,11 @@ fn seven_dof_velocity_and_acceleration_paths_agree() {
             // accuracy). Collocation: a stage's u_max(x) can fall faster than
             // x rises (−2Δ·q″/q′ < −1 near q′ = 0), so the greedy pass is not
             // exactly optimal on coarse grids; measured up to 2.2e-4 here.
-            let bound = if disc == Discretisation::Interpolation { 1e-5 } else { 1e-3 };
+            let bound = if disc == Discretisation::Interpolation {
+                1e-5
+            } else {
+                1e-3
+            };
             assert!(rel < bound, "seed {seed} {disc:?}: rel {rel:e}");
         }
     }
@@ -64,7 +82,13 @@ fn seven_dof_velocity_and_acceleration_paths_agree() {
 
 #[test]
 fn two_link_torque_limits_agree() {
-    let arm = TwoLinkArm { m1: 2.0, m2: 1.0, l1: 0.6, l2: 0.5, gravity: 9.81 };
+    let arm = TwoLinkArm {
+        m1: 2.0,
+        m2: 1.0,
+        l1: 0.6,
+        l2: 0.5,
+        gravity: 9.81,
+    };
     let cons: Vec<Box<dyn Constraint>> = vec![
         Box::new(JointVelocity::new(vec![3.0, 3.0])),
         Box::new(JointTorque::rated(vec![30.0, 12.0])),
@@ -78,11 +102,23 @@ fn two_link_torque_limits_agree() {
 
 #[test]
 fn two_link_end_effector_speed_and_acceleration_cones_agree() {
-    let arm = TwoLinkArm { m1: 2.0, m2: 1.0, l1: 0.6, l2: 0.5, gravity: 9.81 };
+    let arm = TwoLinkArm {
+        m1: 2.0,
+        m2: 1.0,
+        l1: 0.6,
+        l2: 0.5,
+        gravity: 9.81,
+    };
     let cons: Vec<Box<dyn Constraint>> = vec![
         Box::new(JointVelocity::new(vec![3.0, 3.0])),
-        Box::new(EeSpeed { linear: Some(1.0), angular: Some(2.5) }),
-        Box::new(EeAcceleration { linear: Some(3.0), angular: Some(8.0) }),
+        Box::new(EeSpeed {
+            linear: Some(1.0),
+            angular: Some(2.5),
+        }),
+        Box::new(EeAcceleration {
+            linear: Some(3.0),
+            angular: Some(8.0),
+        }),
     ];
     for seed in 20..23 {
         let path = random_path(seed, 2, 4);
@@ -93,7 +129,13 @@ fn two_link_end_effector_speed_and_acceleration_cones_agree() {
 
 #[test]
 fn wrinkling_cones_agree_and_bind() {
-    let arm = TwoLinkArm { m1: 1.0, m2: 0.5, l1: 0.6, l2: 0.5, gravity: 9.81 };
+    let arm = TwoLinkArm {
+        m1: 1.0,
+        m2: 0.5,
+        l1: 0.6,
+        l2: 0.5,
+        gravity: 9.81,
+    };
     // static moments are at most ~ (1·0.6 + 0.5·1.1)·9.81 ≈ 11.3 and 2.5 N·m
     let allowed = vec![14.0, 4.0];
     let cons: Vec<Box<dyn Constraint>> = vec![
@@ -110,29 +152,63 @@ fn wrinkling_cones_agree_and_bind() {
         let (ra, socp) = both(&path, Some(&arm), &cons, 150, Discretisation::Interpolation);
         assert_agree(&ra, &socp, &format!("wrinkling seed {seed}"));
         let (ra_free, _) = both(&path, Some(&arm), &free, 150, Discretisation::Interpolation);
-        assert!(ra.duration > ra_free.duration * 1.01, "seed {seed}: wrinkling should bind");
+        assert!(
+            ra.duration > ra_free.duration * 1.01,
+            "seed {seed}: wrinkling should bind"
+        );
     }
 }
 
 #[test]
 fn inscribed_polygon_is_conservative_and_close() {
-    let pend = Pendulum { mass: 1.0, length: 0.8, gravity: 9.81 };
+    let pend = Pendulum {
+        mass: 1.0,
+        length: 0.8,
+        gravity: 9.81,
+    };
     let p = |v: f64| DVector::from_element(1, v);
     let path = CubicSpline::not_a_knot_uniform(&[p(-1.0), p(0.3), p(1.2)]).unwrap();
     let cons: Vec<Box<dyn Constraint>> = vec![
         Box::new(JointVelocity::new(vec![5.0])),
         Box::new(Wrinkling::new(vec![10.0])),
-        Box::new(EeAcceleration { linear: Some(6.0), angular: None }),
+        Box::new(EeAcceleration {
+            linear: Some(6.0),
+            angular: None,
+        }),
     ];
     let grid = uniform_grid(0.0, 1.0, 120);
-    let exact = time_scale(&path, Some(&pend), &cons, &grid, &TimeScalingSettings::default()).unwrap();
-    let socp = time_scale(&path, Some(&pend), &cons, &grid, &TimeScalingSettings { solver: Solver::Socp, ..Default::default() }).unwrap();
+    let exact = time_scale(
+        &path,
+        Some(&pend),
+        &cons,
+        &grid,
+        &TimeScalingSettings::default(),
+    )
+    .unwrap();
+    let socp = time_scale(
+        &path,
+        Some(&pend),
+        &cons,
+        &grid,
+        &TimeScalingSettings {
+            solver: Solver::Socp,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert_agree(&exact, &socp, "pendulum cones");
     for sides in [8, 32, 128] {
-        let s = TimeScalingSettings { cones: ConeHandling::InscribedPolygon, polygon_sides: sides, ..Default::default() };
+        let s = TimeScalingSettings {
+            cones: ConeHandling::InscribedPolygon,
+            polygon_sides: sides,
+            ..Default::default()
+        };
         let poly = time_scale(&path, Some(&pend), &cons, &grid, &s).unwrap();
         assert_eq!(poly.status, Status::Optimal);
-        assert!(poly.duration >= exact.duration * (1.0 - 1e-9), "{sides}: polygon must be conservative");
+        assert!(
+            poly.duration >= exact.duration * (1.0 - 1e-9),
+            "{sides}: polygon must be conservative"
+        );
         // apothem ratio cos(π/n) bounds the loss
         let loss = poly.duration / exact.duration - 1.0;
         let bound = 1.0 / (std::f64::consts::PI / sides as f64).cos() - 1.0;
@@ -178,7 +254,10 @@ fn pseudo_jerk_slows_the_convex_solution_and_reachability_warns() {
     let grid = &socp_j.grid;
     for k in 0..socp_j.sdd.len() - 1 {
         let ds = 0.5 * (grid[k + 2] - grid[k]);
-        assert!((socp_j.sdd[k + 1] - socp_j.sdd[k]).abs() <= 5.0 * ds * (1.0 + 1e-5) + 1e-7, "k {k}");
+        assert!(
+            (socp_j.sdd[k + 1] - socp_j.sdd[k]).abs() <= 5.0 * ds * (1.0 + 1e-5) + 1e-7,
+            "k {k}"
+        );
     }
     assert!(ra_j.warnings.iter().any(|w| w.contains("pseudo-jerk")));
     assert!((ra_j.duration - ra.duration).abs() < 1e-12);

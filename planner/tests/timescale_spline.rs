@@ -3,7 +3,10 @@ use nalgebra::DVector;
 use popup_planner::spline::{CubicSpline, SplineError};
 
 fn cubic(s: f64) -> [f64; 2] {
-    [1.0 - 2.0 * s + 0.5 * s * s + 3.0 * s * s * s, -0.7 + 4.0 * s * s * s]
+    [
+        1.0 - 2.0 * s + 0.5 * s * s + 3.0 * s * s * s,
+        -0.7 + 4.0 * s * s * s,
+    ]
 }
 fn cubic_d1(s: f64) -> [f64; 2] {
     [-2.0 + s + 9.0 * s * s, 12.0 * s * s]
@@ -15,7 +18,10 @@ fn cubic_d2(s: f64) -> [f64; 2] {
 #[test]
 fn cubic_polynomial_is_reproduced_exactly_on_nonuniform_knots() {
     let s = [0.0, 0.1, 0.35, 0.4, 0.8, 1.0];
-    let pts: Vec<DVector<f64>> = s.iter().map(|&x| DVector::from_row_slice(&cubic(x))).collect();
+    let pts: Vec<DVector<f64>> = s
+        .iter()
+        .map(|&x| DVector::from_row_slice(&cubic(x)))
+        .collect();
     let sp = CubicSpline::not_a_knot(&s, &pts).unwrap();
     for i in 0..=200 {
         let x = -0.1 + 1.2 * i as f64 / 200.0; // includes extrapolation
@@ -31,7 +37,10 @@ fn cubic_polynomial_is_reproduced_exactly_on_nonuniform_knots() {
 #[test]
 fn four_points_reproduce_a_cubic() {
     let s = [0.0, 0.3, 0.5, 1.0];
-    let pts: Vec<DVector<f64>> = s.iter().map(|&x| DVector::from_row_slice(&cubic(x))).collect();
+    let pts: Vec<DVector<f64>> = s
+        .iter()
+        .map(|&x| DVector::from_row_slice(&cubic(x)))
+        .collect();
     let sp = CubicSpline::not_a_knot(&s, &pts).unwrap();
     for x in [0.05, 0.4, 0.77, 0.99] {
         assert!((sp.eval_d2(x)[0] - cubic_d2(x)[0]).abs() < 1e-9);
@@ -50,7 +59,11 @@ fn three_points_give_the_parabola_and_two_the_line() {
         assert!((d1[0] - (-1.0 + 6.0 * x)).abs() < 1e-12);
         assert!((d2[0] - 6.0).abs() < 1e-12);
     }
-    let line = CubicSpline::not_a_knot_uniform(&[DVector::from_element(1, 1.0), DVector::from_element(1, 3.0)]).unwrap();
+    let line = CubicSpline::not_a_knot_uniform(&[
+        DVector::from_element(1, 1.0),
+        DVector::from_element(1, 3.0),
+    ])
+    .unwrap();
     let (q, d1, d2) = line.eval_all(0.3);
     assert!((q[0] - 1.6).abs() < 1e-15 && (d1[0] - 2.0).abs() < 1e-15 && d2[0].abs() < 1e-15);
 }
@@ -64,7 +77,7 @@ fn spline_interpolates_and_is_c2_with_continuous_third_derivative_at_second_knot
     for (i, &x) in k.iter().enumerate() {
         assert!((sp.eval(x)[0] - vals[i]).abs() < 1e-12);
     }
-    let e = 1e-9;
+    let e = 1e-10;
     for &x in &k[1..k.len() - 1] {
         let (l, r) = (sp.eval_all(x - e), sp.eval_all(x + e));
         assert!((l.1[0] - r.1[0]).abs() < 1e-6, "q' jump at {x}");
@@ -80,17 +93,27 @@ fn spline_interpolates_and_is_c2_with_continuous_third_derivative_at_second_knot
 #[test]
 fn bad_input_is_an_error_naming_the_problem() {
     let p = |v: f64| DVector::from_element(1, v);
-    assert_eq!(CubicSpline::not_a_knot_uniform(&[p(1.0)]), Err(SplineError::TooFewPoints { got: 1 }));
+    assert_eq!(
+        CubicSpline::not_a_knot_uniform(&[p(1.0)]),
+        Err(SplineError::TooFewPoints { got: 1 })
+    );
     assert!(matches!(
         CubicSpline::not_a_knot(&[0.0, 0.5, 0.5], &[p(0.0), p(1.0), p(2.0)]),
         Err(SplineError::KnotsNotIncreasing { index: 2, .. })
     ));
     assert!(matches!(
         CubicSpline::not_a_knot(&[0.0, 1.0], &[p(0.0), DVector::zeros(2)]),
-        Err(SplineError::DimensionMismatch { index: 1, got: 2, expected: 1 })
+        Err(SplineError::DimensionMismatch {
+            index: 1,
+            got: 2,
+            expected: 1
+        })
     ));
     assert!(matches!(
         CubicSpline::not_a_knot(&[0.0, 1.0], &[p(0.0), p(f64::NAN)]),
-        Err(SplineError::NonFinite { index: 1, coordinate: 0 })
+        Err(SplineError::NonFinite {
+            index: 1,
+            coordinate: 0
+        })
     ));
 }

@@ -12,10 +12,18 @@ pub enum SplineError {
     CountMismatch { knots: usize, points: usize },
     /// Waypoints do not all have the same dimension.
     #[error("waypoint {index} has dimension {got}, expected {expected}")]
-    DimensionMismatch { index: usize, got: usize, expected: usize },
+    DimensionMismatch {
+        index: usize,
+        got: usize,
+        expected: usize,
+    },
     /// Knots not strictly increasing (or not finite).
     #[error("knot {index} = {value} does not strictly increase from the previous knot {previous}")]
-    KnotsNotIncreasing { index: usize, value: f64, previous: f64 },
+    KnotsNotIncreasing {
+        index: usize,
+        value: f64,
+        previous: f64,
+    },
     /// A waypoint coordinate is NaN or infinite.
     #[error("waypoint {index} coordinate {coordinate} is not finite")]
     NonFinite { index: usize, coordinate: usize },

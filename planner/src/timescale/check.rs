@@ -96,7 +96,8 @@ pub fn time_scale_checked(
     loop {
         let outcome = time_scale(path, dynamics, constraints, &grid, settings)?;
         if !outcome.is_optimal() {
-            let trajectory = sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz);
+            let trajectory =
+                sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz);
             return Ok(CheckedScaling {
                 outcome,
                 report: None,
@@ -106,7 +107,8 @@ pub fn time_scale_checked(
         }
         let report = check_trajectory(path, dynamics, constraints, &outcome, sampling);
         if report.violating_intervals.is_empty() || refinements >= sampling.max_refinements {
-            let trajectory = sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz);
+            let trajectory =
+                sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz);
             return Ok(CheckedScaling {
                 outcome,
                 report: Some(report),

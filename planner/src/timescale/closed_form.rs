@@ -29,7 +29,13 @@ pub struct Pendulum {
 
 impl Pendulum {
     /// (τ, section wrench) at (q, q̇, q̈): τ = m L² q̈ + m g L cos q.
-    pub fn inverse_dynamics(&self, q: f64, v: f64, w: f64, with_gravity: bool) -> (f64, Vector6<f64>) {
+    pub fn inverse_dynamics(
+        &self,
+        q: f64,
+        v: f64,
+        w: f64,
+        with_gravity: bool,
+    ) -> (f64, Vector6<f64>) {
         let (m, l) = (self.mass, self.length);
         let g = if with_gravity { self.gravity } else { 0.0 };
         let er = Vector2::new(q.cos(), q.sin());
@@ -95,7 +101,13 @@ pub struct TwoLinkLoads {
 
 impl TwoLinkArm {
     /// Newton–Euler on the two point masses at (q, q̇, q̈).
-    pub fn inverse_dynamics(&self, q: [f64; 2], v: [f64; 2], w: [f64; 2], with_gravity: bool) -> TwoLinkLoads {
+    pub fn inverse_dynamics(
+        &self,
+        q: [f64; 2],
+        v: [f64; 2],
+        w: [f64; 2],
+        with_gravity: bool,
+    ) -> TwoLinkLoads {
         let g = Vector2::new(0.0, if with_gravity { self.gravity } else { 0.0 });
         let (t1, t12) = (q[0], q[0] + q[1]);
         let e1 = Vector2::new(t1.cos(), t1.sin());
@@ -156,7 +168,11 @@ impl PathDynamics for TwoLinkArm {
         let c = self.inverse_dynamics(q, [0.0; 2], [0.0; 2], true);
         let a = self.inverse_dynamics(q, [0.0; 2], arr(dq), false);
         let b = self.inverse_dynamics(q, arr(dq), arr(ddq), false);
-        let (sa, sb, sc) = (self.sections(q, &a), self.sections(q, &b), self.sections(q, &c));
+        let (sa, sb, sc) = (
+            self.sections(q, &a),
+            self.sections(q, &b),
+            self.sections(q, &c),
+        );
         StageLoads {
             tau: [
                 DVector::from_row_slice(&a.tau),

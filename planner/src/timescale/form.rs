@@ -164,7 +164,10 @@ impl PointRows {
             }
         };
         if self.b_hi.is_finite() {
-            take((b - self.b_hi) / self.b_hi.abs().max(1e-12), self.b_hi_source);
+            take(
+                (b - self.b_hi) / self.b_hi.abs().max(1e-12),
+                self.b_hi_source,
+            );
         }
         if self.b_lo > 0.0 {
             take((self.b_lo - b) / self.b_lo, self.b_lo_source);

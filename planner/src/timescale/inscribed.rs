@@ -26,7 +26,11 @@ pub(crate) fn inscribed_polygon(c: &StageCone, sides: usize, out: &mut Vec<HalfP
     let det = q11 * q22 - q12 * q12;
     if det <= 1e-12 * tr * tr {
         // Rank 1: G z = e·(α u + β x).
-        let e: Vector3<f64> = if q11 >= q22 { ga / q11.sqrt() } else { gb / q22.sqrt() };
+        let e: Vector3<f64> = if q11 >= q22 {
+            ga / q11.sqrt()
+        } else {
+            gb / q22.sqrt()
+        };
         let (al, be) = (e.dot(&ga), e.dot(&gb));
         let eg = e.dot(&g);
         let disc = eg * eg - g.norm_squared() + d * d;
@@ -61,6 +65,12 @@ pub(crate) fn inscribed_polygon(c: &StageCone, sides: usize, out: &mut Vec<HalfP
         // nᵀ Lᵀ (z − z0) ≤ apothem, Lᵀ = [[l11, l21], [0, l22]]
         let au = l11 * n1;
         let ax = l21 * n1 + l22 * n2;
-        out.push(HalfPlane::new(au, ax, apothem + au * z0u + ax * z0x, c.source, c.item));
+        out.push(HalfPlane::new(
+            au,
+            ax,
+            apothem + au * z0u + ax * z0x,
+            c.source,
+            c.item,
+        ));
     }
 }

@@ -21,6 +21,20 @@ impl UInterval {
     pub fn margin(&self) -> f64 {
         (self.hi - self.lo).min(self.x_slack * 1e3)
     }
+    /// The row to blame for an empty interval: an x-only row if one is
+    /// violated, else the end set by a stage constraint rather than by the
+    /// next stage's controllable set.
+    pub fn blame(&self) -> (u32, u32) {
+        use super::stage::SRC_NEXT;
+        if self.x_slack < 0.0 {
+            return self.lo_src;
+        }
+        match (self.hi_src.0, self.lo_src.0) {
+            (h, _) if h != SRC_NEXT && h != u32::MAX => self.hi_src,
+            (_, l) if l != SRC_NEXT && l != u32::MAX => self.lo_src,
+            _ => self.hi_src,
+        }
+    }
     /// Whether the interval is non-empty, within tolerance.
     pub fn feasible(&self, tol: f64) -> bool {
         self.x_slack >= -tol && self.hi - self.lo >= -tol * (1.0 + self.lo.abs().max(self.hi.abs()))
@@ -30,7 +44,12 @@ impl UInterval {
 const NONE: (u32, u32) = (u32::MAX, u32::MAX);
 
 /// Interval of u at x for `rows` (then `extra`) and `cones`.
-pub(crate) fn u_interval(rows: &[HalfPlane], extra: &[HalfPlane], cones: &[StageCone], x: f64) -> UInterval {
+pub(crate) fn u_interval(
+    rows: &[HalfPlane],
+    extra: &[HalfPlane],
+    cones: &[StageCone],
+    x: f64,
+) -> UInterval {
     let mut it = UInterval {
         lo: f64::NEG_INFINITY,
         hi: f64::INFINITY,

@@ -7,10 +7,15 @@ use super::stage::{HalfPlane, U_BIG, X_BIG};
 /// Result of [`maximise`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Lp {
-    Optimal { u: f64, x: f64 },
+    Optimal {
+        u: f64,
+        x: f64,
+    },
     /// Index (into the row slice) of the row that made the problem infeasible;
     /// `usize::MAX` for the box itself.
-    Infeasible { row: usize },
+    Infeasible {
+        row: usize,
+    },
 }
 
 const EPS: f64 = 1e-10;
@@ -106,7 +111,12 @@ mod tests {
     /// Brute force: best feasible pairwise intersection (box lines included).
     fn brute(rows: &[HalfPlane], cx: f64, x_lo: f64, x_hi: f64) -> Option<f64> {
         let mut all: Vec<(f64, f64, f64)> = rows.iter().map(|h| (h.au, h.ax, h.r)).collect();
-        all.extend([(1.0, 0.0, U_BIG), (-1.0, 0.0, U_BIG), (0.0, 1.0, x_hi), (0.0, -1.0, -x_lo)]);
+        all.extend([
+            (1.0, 0.0, U_BIG),
+            (-1.0, 0.0, U_BIG),
+            (0.0, 1.0, x_hi),
+            (0.0, -1.0, -x_lo),
+        ]);
         let mut best: Option<f64> = None;
         for i in 0..all.len() {
             for j in i + 1..all.len() {
@@ -118,7 +128,10 @@ mod tests {
                 }
                 let u = (r1 * b2 - r2 * b1) / det;
                 let x = (a1 * r2 - a2 * r1) / det;
-                if all.iter().all(|&(a, b, r)| a * u + b * x <= r + 1e-9 * (1.0 + r.abs())) {
+                if all
+                    .iter()
+                    .all(|&(a, b, r)| a * u + b * x <= r + 1e-9 * (1.0 + r.abs()))
+                {
                     let v = cx * x;
                     best = Some(best.map_or(v, |bv: f64| bv.max(v)));
                 }
@@ -131,7 +144,9 @@ mod tests {
     fn seidel_matches_brute_force_on_random_problems() {
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
         };
         for case in 0..2000 {
@@ -143,7 +158,10 @@ mod tests {
                 let bf = brute(&rows, cx, 0.0, 5.0);
                 match (maximise(&rows, 0.0, cx, 0.0, 5.0), bf) {
                     (Lp::Optimal { x, .. }, Some(v)) => {
-                        assert!((cx * x - v).abs() < 1e-7, "case {case} cx {cx}: seidel {x} brute {v}")
+                        assert!(
+                            (cx * x - v).abs() < 1e-7,
+                            "case {case} cx {cx}: seidel {x} brute {v}"
+                        )
                     }
                     (Lp::Infeasible { .. }, None) => {}
                     (got, want) => panic!("case {case} cx {cx}: {got:?} vs {want:?}"),

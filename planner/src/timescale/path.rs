@@ -9,14 +9,26 @@ pub trait JointPath: Sync {
     /// Length of q.
     fn ndof(&self) -> usize;
     /// (q, q′, q″) at s, written into the given vectors (of length `ndof`).
-    fn eval_into(&self, s: f64, q: &mut DVector<f64>, dq: &mut DVector<f64>, ddq: &mut DVector<f64>);
+    fn eval_into(
+        &self,
+        s: f64,
+        q: &mut DVector<f64>,
+        dq: &mut DVector<f64>,
+        ddq: &mut DVector<f64>,
+    );
 }
 
 impl JointPath for CubicSpline {
     fn ndof(&self) -> usize {
         self.dim()
     }
-    fn eval_into(&self, s: f64, q: &mut DVector<f64>, dq: &mut DVector<f64>, ddq: &mut DVector<f64>) {
+    fn eval_into(
+        &self,
+        s: f64,
+        q: &mut DVector<f64>,
+        dq: &mut DVector<f64>,
+        ddq: &mut DVector<f64>,
+    ) {
         CubicSpline::eval_into(self, s, q, dq, ddq)
     }
 }

@@ -14,7 +14,9 @@ use super::stage::{build_stage, nonredundant, Stage, SRC_NEXT};
 /// Uniform grid of `intervals` intervals on [s0, s1].
 pub fn uniform_grid(s0: f64, s1: f64, intervals: usize) -> Vec<f64> {
     let n = intervals.max(1);
-    (0..=n).map(|i| s0 + (s1 - s0) * i as f64 / n as f64).collect()
+    (0..=n)
+        .map(|i| s0 + (s1 - s0) * i as f64 / n as f64)
+        .collect()
 }
 
 /// The stages of a problem, ready for either solver.
@@ -42,7 +44,11 @@ pub fn emit_rows(
         return Err(TimeScalingError::GridTooShort { points: grid.len() });
     }
     for i in 1..grid.len() {
-        if !(grid[i] > grid[i - 1]) || !grid[i].is_finite() || !grid[0].is_finite() {
+        if grid[i].is_nan()
+            || grid[i] <= grid[i - 1]
+            || !grid[i].is_finite()
+            || !grid[0].is_finite()
+        {
             return Err(TimeScalingError::GridNotIncreasing {
                 index: i,
                 value: grid[i],
@@ -75,11 +81,12 @@ pub fn emit_rows(
         if i == 0 {
             let nsec = pt.loads.as_ref().map(|l| l.sections.len());
             for (ci, c) in constraints.iter().enumerate() {
-                c.check(ndof, nsec).map_err(|reason| TimeScalingError::InvalidConstraint {
-                    constraint: c.name().to_string(),
-                    index: ci,
-                    reason,
-                })?;
+                c.check(ndof, nsec)
+                    .map_err(|reason| TimeScalingError::InvalidConstraint {
+                        constraint: c.name().to_string(),
+                        index: ci,
+                        reason,
+                    })?;
             }
         }
         let mut rows = PointRows::default();
@@ -142,7 +149,11 @@ impl PreparedProblem {
                     if infeasible.is_none() {
                         let (src, item, what) = if row == usize::MAX {
                             let s = st.x_lo_src.or(st.x_hi_src).unwrap_or((u32::MAX, 0));
-                            (s.0, s.1, format!("ṡ² bounds cross: [{}, {}]", st.x_lo, st.x_hi))
+                            (
+                                s.0,
+                                s.1,
+                                format!("ṡ² bounds cross: [{}, {}]", st.x_lo, st.x_hi),
+                            )
                         } else {
                             let h = st.half[row];
                             (
@@ -202,7 +213,11 @@ impl PreparedProblem {
     /// Solve with the given solver.
     pub fn solve_with(&self, solver: Solver) -> TimeScalingOutcome {
         if let Some(st) = &self.infeasible {
-            return TimeScalingOutcome::failed(st.clone(), self.grid.clone(), self.warnings.clone());
+            return TimeScalingOutcome::failed(
+                st.clone(),
+                self.grid.clone(),
+                self.warnings.clone(),
+            );
         }
         match solver {
             Solver::Ra => solve_ra(self),

@@ -6,13 +6,13 @@
 //! x-interval, then bisection on the sign of the feasible u-interval at fixed
 //! x, which is exact for cones), or by an inscribed polygon (conservative).
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
+use super::inscribed::inscribed_polygon;
 use super::interval::u_interval;
 use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
 use super::settings::ConeHandling;
 use super::stage::{HalfPlane, Stage, StageCone, SRC_NEXT};
-use super::inscribed::inscribed_polygon;
 
 const FEAS_TOL: f64 = 1e-9;
 
@@ -87,17 +87,30 @@ fn cone_interval(
         let x = if fc >= fd { c } else { d };
         if !feasible(x) {
             let it = at(x);
-            let who = if it.x_slack < 0.0 { it.lo_src } else if it.hi_src.0 == u32::MAX { it.lo_src } else { it.hi_src };
+            let who = it.blame();
             return Err(who);
         }
         x
     };
-    let hi = if fmax { xmax } else { bisect(xf, xmax, &feasible) };
-    let lo = if fmin { xmin } else { bisect(xf, xmin, &feasible) };
+    let hi = if fmax {
+        xmax
+    } else {
+        bisect(xf, xmax, &feasible)
+    };
+    let lo = if fmin {
+        xmin
+    } else {
+        bisect(xf, xmin, &feasible)
+    };
     Ok((lo, hi))
 }
 
-fn infeasible(p: &PreparedProblem, k: usize, who: (u32, u32), detail: String) -> TimeScalingOutcome {
+fn infeasible(
+    p: &PreparedProblem,
+    k: usize,
+    who: (u32, u32),
+    detail: String,
+) -> TimeScalingOutcome {
     TimeScalingOutcome::failed(
         Status::Infeasible {
             stage: k,
@@ -111,7 +124,11 @@ fn infeasible(p: &PreparedProblem, k: usize, who: (u32, u32), detail: String) ->
 }
 
 /// Rows of stage k as the solver sees them (cones linearised if asked).
-fn stage_rows<'a>(p: &PreparedProblem, st: &'a Stage, poly: &'a mut Vec<HalfPlane>) -> (&'a [HalfPlane], &'a [StageCone]) {
+fn stage_rows<'a>(
+    p: &PreparedProblem,
+    st: &'a Stage,
+    poly: &'a mut Vec<HalfPlane>,
+) -> (&'a [HalfPlane], &'a [StageCone]) {
     match p.settings.cones {
         ConeHandling::Exact => (&st.half, &st.cones),
         ConeHandling::InscribedPolygon => {
@@ -126,19 +143,30 @@ fn stage_rows<'a>(p: &PreparedProblem, st: &'a Stage, poly: &'a mut Vec<HalfPlan
 }
 
 /// The last stage has no u of its own: x = b_N must admit some u there.
-pub(crate) fn check_last(p: &PreparedProblem, poly: &mut Vec<HalfPlane>) -> Option<TimeScalingOutcome> {
+pub(crate) fn check_last(
+    p: &PreparedProblem,
+    poly: &mut Vec<HalfPlane>,
+) -> Option<TimeScalingOutcome> {
     let n = p.stages.len() - 1;
     let bn = p.settings.sd_end.powi(2);
     let st = &p.stages[n];
     let (rows, cones) = stage_rows(p, st, poly);
     let it = u_interval(rows, &[], cones, bn);
-    if !it.feasible(FEAS_TOL) || bn > st.x_hi * (1.0 + FEAS_TOL) || bn < st.x_lo * (1.0 - FEAS_TOL) {
-        let who = if it.feasible(FEAS_TOL) { st.x_hi_src.or(st.x_lo_src).unwrap_or((u32::MAX, 0)) } else { it.hi_src };
+    if !it.feasible(FEAS_TOL) || bn > st.x_hi * (1.0 + FEAS_TOL) || bn < st.x_lo * (1.0 - FEAS_TOL)
+    {
+        let who = if it.feasible(FEAS_TOL) {
+            st.x_hi_src.or(st.x_lo_src).unwrap_or((u32::MAX, 0))
+        } else {
+            it.blame()
+        };
         return Some(infeasible(
             p,
             n,
             who,
-            format!("end ṡ² = {bn} not admissible: ṡ² ∈ [{}, {}], s̈ interval [{:.6e}, {:.6e}]", st.x_lo, st.x_hi, it.lo, it.hi),
+            format!(
+                "end ṡ² = {bn} not admissible: ṡ² ∈ [{}, {}], s̈ interval [{:.6e}, {:.6e}]",
+                st.x_lo, st.x_hi, it.lo, it.hi
+            ),
         ));
     }
     None
@@ -203,8 +231,25 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
         kset[k] = (lo.max(0.0), hi.max(0.0));
     }
     if b0 > kset[0].1 * (1.0 + 1e-9) + 1e-12 || b0 < kset[0].0 * (1.0 - 1e-9) - 1e-12 {
-        let who = p.stages[0].x_hi_src.unwrap_or((u32::MAX, 0));
-        return infeasible(p, 0, who, format!("start ṡ² = {b0} outside the controllable set [{:.6e}, {:.6e}]", kset[0].0, kset[0].1));
+        let st = &p.stages[0];
+        let (rows, cones) = stage_rows(p, st, &mut poly);
+        buf.clear();
+        next_rows(st.delta, kset[1], &mut buf);
+        let it = u_interval(rows, &buf, cones, b0);
+        let who = if b0 > st.x_hi {
+            st.x_hi_src.unwrap_or((u32::MAX, 0))
+        } else {
+            it.blame()
+        };
+        return infeasible(
+            p,
+            0,
+            who,
+            format!(
+                "start ṡ² = {b0} outside the controllable set [{:.6e}, {:.6e}]; s̈ admissible at the start: [{:.6e}, {:.6e}]",
+                kset[0].0, kset[0].1, it.lo, it.hi
+            ),
+        );
     }
     // Forward greedy pass.
     let mut b = vec![0.0; n + 1];
@@ -217,9 +262,21 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
         next_rows(st.delta, kset[k + 1], &mut buf);
         let it = u_interval(rows, &buf, cones, b[k]);
         if !it.feasible(1e-7) {
-            return infeasible(p, k, it.hi_src, format!("forward pass: s̈ interval [{:.6e}, {:.6e}] empty at ṡ² = {:.6e}", it.lo, it.hi, b[k]));
+            return infeasible(
+                p,
+                k,
+                it.blame(),
+                format!(
+                    "forward pass: s̈ interval [{:.6e}, {:.6e}] empty at ṡ² = {:.6e}",
+                    it.lo, it.hi, b[k]
+                ),
+            );
         }
-        let u = if it.hi >= it.lo { it.hi } else { 0.5 * (it.lo + it.hi) };
+        let u = if it.hi >= it.lo {
+            it.hi
+        } else {
+            0.5 * (it.lo + it.hi)
+        };
         let t = 2.0 * st.delta;
         let xn = (b[k] + t * u).clamp(kset[k + 1].0, kset[k + 1].1);
         a[k] = (xn - b[k]) / t;
@@ -231,10 +288,18 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
 }
 
 /// Outcome from a profile b (with a on intervals).
-pub(crate) fn finish(p: &PreparedProblem, b: Vec<f64>, a: Vec<f64>, warnings: Vec<String>) -> TimeScalingOutcome {
+pub(crate) fn finish(
+    p: &PreparedProblem,
+    b: Vec<f64>,
+    a: Vec<f64>,
+    warnings: Vec<String>,
+) -> TimeScalingOutcome {
     let duration = duration_of(&p.grid, &b);
     if !duration.is_finite() {
-        let k = b.windows(2).position(|w| w[0] <= 0.0 && w[1] <= 0.0).unwrap_or(0);
+        let k = b
+            .windows(2)
+            .position(|w| w[0] <= 0.0 && w[1] <= 0.0)
+            .unwrap_or(0);
         return TimeScalingOutcome::failed(
             Status::Infeasible {
                 stage: k,

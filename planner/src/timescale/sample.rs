@@ -76,7 +76,13 @@ pub(crate) fn locate_samples(out: &TimeScalingOutcome, rate_hz: f64) -> Vec<Loca
         let a = out.sdd[*k];
         let sd = (out.sd[*k] + a * tau).max(0.0);
         let s = (g[*k] + out.sd[*k] * tau + 0.5 * a * tau * tau).clamp(g[*k], g[*k + 1]);
-        res.push(Located { k: *k, t, s, sd, sdd: a });
+        res.push(Located {
+            k: *k,
+            t,
+            s,
+            sd,
+            sdd: a,
+        });
     };
     for i in 0..=count {
         push(i as f64 / rate_hz, &mut k);
@@ -112,7 +118,11 @@ pub fn sample_trajectory(
             let mut bending = Vec::new();
             let mut tau = None;
             if let Some(ld) = &pt.loads {
-                tau = Some((&ld.tau[0] * a + &ld.tau[1] * b + &ld.tau[2]).as_slice().to_vec());
+                tau = Some(
+                    (&ld.tau[0] * a + &ld.tau[1] * b + &ld.tau[2])
+                        .as_slice()
+                        .to_vec(),
+                );
                 bending = ld
                     .sections
                     .iter()

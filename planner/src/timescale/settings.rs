@@ -127,7 +127,11 @@ impl SamplingSettings {
             return Err(bad("rate_hz", self.rate_hz.to_string(), "finite and > 0"));
         }
         if !(self.tolerance >= 0.0 && self.tolerance.is_finite()) {
-            return Err(bad("tolerance", self.tolerance.to_string(), "finite and >= 0"));
+            return Err(bad(
+                "tolerance",
+                self.tolerance.to_string(),
+                "finite and >= 0",
+            ));
         }
         Ok(())
     }

@@ -94,7 +94,11 @@ pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
         let t = 1.0 / (2.0 * st.delta);
         for h in &st.half {
             // au·(b_{k+1} − b_k)/(2Δ) + ax·b_k ≤ r
-            f.row(&[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)], h.r, -1.0);
+            f.row(
+                &[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)],
+                h.r,
+                -1.0,
+            );
         }
         if k > 0 {
             if st.x_hi.is_finite() {
@@ -175,14 +179,20 @@ pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
     let mut warnings = p.warnings.clone();
     match status {
         SolverStatus::Solved => {}
-        SolverStatus::AlmostSolved => warnings.push("clarabel: AlmostSolved (reduced accuracy)".into()),
+        SolverStatus::AlmostSolved => {
+            warnings.push("clarabel: AlmostSolved (reduced accuracy)".into())
+        }
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             // Locate the infeasibility with reachability analysis.
             let ra = solve_ra(p);
             if let Status::Infeasible { .. } = ra.status {
                 return TimeScalingOutcome { warnings, ..ra };
             }
-            let constraint = if p.pseudo_jerk.is_some() { "pseudo_jerk" } else { "unknown" };
+            let constraint = if p.pseudo_jerk.is_some() {
+                "pseudo_jerk"
+            } else {
+                "unknown"
+            };
             return TimeScalingOutcome::failed(
                 Status::Infeasible {
                     stage: 0,
@@ -213,6 +223,8 @@ pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
     for k in 1..n {
         b[k] = z[k - 1].max(0.0);
     }
-    let a: Vec<f64> = (0..n).map(|k| (b[k + 1] - b[k]) / (2.0 * p.stages[k].delta)).collect();
+    let a: Vec<f64> = (0..n)
+        .map(|k| (b[k + 1] - b[k]) / (2.0 * p.stages[k].delta))
+        .collect();
     finish(p, b, a, warnings)
 }

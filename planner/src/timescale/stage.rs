@@ -84,7 +84,13 @@ fn push_linear(half: &mut Vec<HalfPlane>, row: &LinearRow, au: f64, ax: f64) {
         half.push(HalfPlane::new(au, ax, row.hi - row.c, row.source, row.item));
     }
     if row.lo.is_finite() {
-        half.push(HalfPlane::new(-au, -ax, row.c - row.lo, row.source, row.item));
+        half.push(HalfPlane::new(
+            -au,
+            -ax,
+            row.c - row.lo,
+            row.source,
+            row.item,
+        ));
     }
 }
 
@@ -172,12 +178,33 @@ pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<V
         keep.iter_mut().for_each(|k| *k = true);
         return Ok(keep);
     }
-    let lb = [(1.0, 0.0, U_BIG), (0.0, 1.0, xh), (-1.0, 0.0, U_BIG), (0.0, -1.0, -x_lo)];
+    let lb = [
+        (1.0, 0.0, U_BIG),
+        (0.0, 1.0, xh),
+        (-1.0, 0.0, U_BIG),
+        (0.0, -1.0, -x_lo),
+    ];
     let mut poly = vec![
-        Vertex { u: -U_BIG, x: x_lo, edge: 3 },
-        Vertex { u: U_BIG, x: x_lo, edge: 0 },
-        Vertex { u: U_BIG, x: xh, edge: 1 },
-        Vertex { u: -U_BIG, x: xh, edge: 2 },
+        Vertex {
+            u: -U_BIG,
+            x: x_lo,
+            edge: 3,
+        },
+        Vertex {
+            u: U_BIG,
+            x: x_lo,
+            edge: 0,
+        },
+        Vertex {
+            u: U_BIG,
+            x: xh,
+            edge: 1,
+        },
+        Vertex {
+            u: -U_BIG,
+            x: xh,
+            edge: 2,
+        },
     ];
     let mut next: Vec<Vertex> = Vec::with_capacity(16);
     for (hi, h) in half.iter().enumerate() {
@@ -205,12 +232,34 @@ pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<V
             if inside[i] {
                 next.push(vi);
                 if !inside[j] {
-                    let p = cross_point(line(&lb, half, vi.edge), (h.au, h.ax, h.r), &vi, &vj, f[i], f[j]);
-                    next.push(Vertex { u: p.0, x: p.1, edge: li });
+                    let p = cross_point(
+                        line(&lb, half, vi.edge),
+                        (h.au, h.ax, h.r),
+                        &vi,
+                        &vj,
+                        f[i],
+                        f[j],
+                    );
+                    next.push(Vertex {
+                        u: p.0,
+                        x: p.1,
+                        edge: li,
+                    });
                 }
             } else if inside[j] {
-                let p = cross_point(line(&lb, half, vi.edge), (h.au, h.ax, h.r), &vi, &vj, f[i], f[j]);
-                next.push(Vertex { u: p.0, x: p.1, edge: vi.edge });
+                let p = cross_point(
+                    line(&lb, half, vi.edge),
+                    (h.au, h.ax, h.r),
+                    &vi,
+                    &vj,
+                    f[i],
+                    f[j],
+                );
+                next.push(Vertex {
+                    u: p.0,
+                    x: p.1,
+                    edge: vi.edge,
+                });
             }
         }
         std::mem::swap(&mut poly, &mut next);

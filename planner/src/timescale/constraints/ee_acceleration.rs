@@ -50,7 +50,7 @@ impl Constraint for EeAcceleration {
     fn check(&self, _: usize, _: Option<usize>) -> Result<(), String> {
         for (what, v) in [("linear", self.linear), ("angular", self.angular)] {
             if let Some(v) = v {
-                if !(v > 0.0) {
+                if v.is_nan() || v <= 0.0 {
                     return Err(format!(
                         "ee_acceleration: {what} limit is {v}, expected > 0"
                     ));

@@ -41,7 +41,7 @@ impl Constraint for EeSpeed {
     fn check(&self, _: usize, _: Option<usize>) -> Result<(), String> {
         for (what, v) in [("linear", self.linear), ("angular", self.angular)] {
             if let Some(v) = v {
-                if !(v > 0.0) {
+                if v.is_nan() || v <= 0.0 {
                     return Err(format!("ee_speed: {what} limit is {v}, expected > 0"));
                 }
             }

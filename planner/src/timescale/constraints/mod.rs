@@ -33,7 +33,11 @@ pub(crate) fn check_limits(what: &str, limits: &[f64], ndof: usize) -> Result<()
             limits.len()
         ));
     }
-    if let Some((i, v)) = limits.iter().enumerate().find(|(_, v)| !(**v > 0.0)) {
+    if let Some((i, v)) = limits
+        .iter()
+        .enumerate()
+        .find(|(_, v)| v.is_nan() || **v <= 0.0)
+    {
         return Err(format!("{what}: limit of joint {i} is {v}, expected > 0"));
     }
     Ok(())

@@ -35,8 +35,13 @@ impl Constraint for Wrinkling {
     fn emit(&self, pt: &PathPoint, source: u32, rows: &mut PointRows) {
         let Some(loads) = &pt.loads else { return };
         for (i, (w, &m)) in loads.sections.iter().zip(self.allowed.iter()).enumerate() {
-            rows.cones
-                .push(ConeRow::from_selector(&BENDING_COMPONENTS, w, m, source, i as u32));
+            rows.cones.push(ConeRow::from_selector(
+                &BENDING_COMPONENTS,
+                w,
+                m,
+                source,
+                i as u32,
+            ));
         }
     }
     fn section_limits(&self) -> Option<&[f64]> {
@@ -51,7 +56,12 @@ impl Constraint for Wrinkling {
                 ));
             }
         }
-        if let Some((i, v)) = self.allowed.iter().enumerate().find(|(_, v)| !(**v > 0.0)) {
+        if let Some((i, v)) = self
+            .allowed
+            .iter()
+            .enumerate()
+            .find(|(_, v)| v.is_nan() || **v <= 0.0)
+        {
             return Err(format!(
                 "wrinkling: allowed moment of section {i} is {v}, expected > 0"
             ));
