@@ -6,7 +6,13 @@ use popup_planner::timescale::*;
 
 #[test]
 fn two_link_newton_euler_equals_lagrangian_m_c_g() {
-    let arm = TwoLinkArm { m1: 1.3, m2: 0.7, l1: 0.6, l2: 0.45, gravity: 9.81 };
+    let arm = TwoLinkArm {
+        m1: 1.3,
+        m2: 0.7,
+        l1: 0.6,
+        l2: 0.45,
+        gravity: 9.81,
+    };
     let (m1, m2, l1, l2, g) = (arm.m1, arm.m2, arm.l1, arm.l2, arm.gravity);
     let cases: [([f64; 2], [f64; 2], [f64; 2]); 2] = [
         ([0.3, -0.7], [1.1, -0.4], [0.5, 2.0]),
@@ -23,19 +29,28 @@ fn two_link_newton_euler_equals_lagrangian_m_c_g() {
         let tau1 = m11 * w[0] + m12 * w[1] - h * (2.0 * v[0] * v[1] + v[1] * v[1]) + g1;
         let tau2 = m12 * w[0] + m22 * w[1] + h * v[0] * v[0] + g2;
         let got = arm.inverse_dynamics(q, v, w, true).tau;
-        assert!((got[0] - tau1).abs() < 1e-12 && (got[1] - tau2).abs() < 1e-12, "{got:?} vs {tau1} {tau2}");
+        assert!(
+            (got[0] - tau1).abs() < 1e-12 && (got[1] - tau2).abs() < 1e-12,
+            "{got:?} vs {tau1} {tau2}"
+        );
     }
 }
 
 #[test]
 fn stage_loads_are_affine_in_a_and_b() {
     // τ(a, b) = τ_a a + τ_b b + τ_c must equal inverse dynamics at q̇ = q′√b, q̈ = q′a + q″b.
-    let arm = TwoLinkArm { m1: 1.3, m2: 0.7, l1: 0.6, l2: 0.45, gravity: 9.81 };
+    let arm = TwoLinkArm {
+        m1: 1.3,
+        m2: 0.7,
+        l1: 0.6,
+        l2: 0.45,
+        gravity: 9.81,
+    };
     let q = DVector::from_row_slice(&[0.4, 0.9]);
     let dq = DVector::from_row_slice(&[-0.8, 1.3]);
     let ddq = DVector::from_row_slice(&[2.0, -0.6]);
     let loads = arm.loads(&q, &dq, &ddq);
-    for     for &(a, b) in &[(0.7, 2.5), (-3.0, 0.1)] {(a, b) in &[(0.7f64, 2.5f64), (-3.0, 0.1)] {
+    for &(a, b) in &[(0.7f64, 2.5f64), (-3.0, 0.1)] {
         let sd = f64::sqrt(b);
         let v = [dq[0] * sd, dq[1] * sd];
         let w = [dq[0] * a + ddq[0] * b, dq[1] * a + ddq[1] * b];
@@ -52,7 +67,13 @@ fn stage_loads_are_affine_in_a_and_b() {
 
 #[test]
 fn end_effector_derivatives_match_finite_differences_along_a_path() {
-    let arm = TwoLinkArm { m1: 1.0, m2: 1.0, l1: 0.6, l2: 0.45, gravity: 0.0 };
+    let arm = TwoLinkArm {
+        m1: 1.0,
+        m2: 1.0,
+        l1: 0.6,
+        l2: 0.45,
+        gravity: 0.0,
+    };
     let path = |s: f64| [0.3 + 0.8 * s - 0.2 * s * s, -0.5 + 1.1 * s * s];
     let d1 = |s: f64| DVector::from_row_slice(&[0.8 - 0.4 * s, 2.2 * s]);
     let d2 = DVector::from_row_slice(&[-0.4, 2.2]);
@@ -72,7 +93,11 @@ fn end_effector_derivatives_match_finite_differences_along_a_path() {
 
 #[test]
 fn pendulum_rows_are_the_closed_form_torque_and_bending() {
-    let pend = Pendulum { mass: 2.0, length: 0.5, gravity: 9.81 };
+    let pend = Pendulum {
+        mass: 2.0,
+        length: 0.5,
+        gravity: 9.81,
+    };
     let q = DVector::from_element(1, 0.3);
     let dq = DVector::from_element(1, 1.5);
     let ddq = DVector::from_element(1, -2.0);
@@ -87,7 +112,11 @@ fn pendulum_rows_are_the_closed_form_torque_and_bending() {
     let mut rows = PointRows::default();
     JointTorque::peak(vec![7.0]).emit(&pt, 3, &mut rows);
     Wrinkling::new(vec![4.0]).emit(&pt, 4, &mut rows);
-    EeAcceleration { linear: Some(2.0), angular: Some(5.0) }.emit(&pt, 5, &mut rows);
+    EeAcceleration {
+        linear: Some(2.0),
+        angular: Some(5.0),
+    }
+    .emit(&pt, 5, &mut rows);
     let (m, l, g) = (2.0, 0.5, 9.81);
     let r = rows.linear[0];
     assert!((r.ca - m * l * l * 1.5).abs() < 1e-12);
