@@ -31,6 +31,7 @@ pub mod sample;
 pub mod search;
 pub mod settings;
 mod socp;
+pub use socp::SocpStats;
 mod stage;
 
 pub use check::{check_trajectory, time_scale_checked, CheckReport, CheckedScaling};

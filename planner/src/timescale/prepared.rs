@@ -8,7 +8,7 @@ use super::outcome::{Status, TimeScalingOutcome};
 use super::path::{JointPath, Needs, PathPoint};
 use super::ra::solve_ra;
 use super::settings::{Discretisation, Solver, TimeScalingSettings};
-use super::socp::solve_socp;
+use super::socp::{solve_socp, solve_socp_stats, SocpStats};
 use super::stage::{build_stage, nonredundant, Stage, SRC_NEXT};
 
 /// Uniform grid of `intervals` intervals on [s0, s1].
@@ -208,6 +208,15 @@ impl PreparedProblem {
     /// Solve with the solver of the settings.
     pub fn solve(&self) -> TimeScalingOutcome {
         self.solve_with(self.settings.solver)
+    }
+
+    /// Solve with the convex program and report its size and timing.
+    pub fn solve_socp_with_stats(&self) -> (TimeScalingOutcome, SocpStats) {
+        if let Some(st) = &self.infeasible {
+            let out = TimeScalingOutcome::failed(st.clone(), self.grid.clone(), self.warnings.clone());
+            return (out, SocpStats::default());
+        }
+        solve_socp_stats(self)
     }
 
     /// Solve with the given solver.

@@ -54,8 +54,35 @@ impl Form {
     }
 }
 
+/// Size and timing of one convex solve.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SocpStats {
+    /// Variables and constraint rows of the Clarabel problem.
+    pub variables: usize,
+    pub rows: usize,
+    /// Second-order cones.
+    pub cones: usize,
+    pub iterations: u32,
+    /// Wall times (s): assembly of A, b, cones; `DefaultSolver::new`; `solve`.
+    pub assembly: f64,
+    pub setup: f64,
+    pub solve: f64,
+}
+
 /// Solve by the convex program.
 pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
+    solve_socp_stats(p).0
+}
+
+/// Solve by the convex program, with size and timing.
+pub(crate) fn solve_socp_stats(p: &PreparedProblem) -> (TimeScalingOutcome, SocpStats) {
+    let mut stats = SocpStats::default();
+    let t0 = std::time::Instant::now();
+    let out = solve_inner(p, &mut stats, t0);
+    (out, stats)
+}
+
+fn solve_inner(p: &PreparedProblem, stats: &mut SocpStats, t0: std::time::Instant) -> TimeScalingOutcome {
     if let Some(out) = check_last(p, &mut Vec::new()) {
         return out;
     }
@@ -158,6 +185,11 @@ pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
     let m = f.rhs.len();
     let a = CscMatrix::new_from_triplets(m, nvar, f.ii, f.jj, f.vv);
     let pm = CscMatrix::zeros((nvar, nvar));
+    stats.variables = nvar;
+    stats.rows = m;
+    stats.cones = cones.len() - usize::from(nlin > 0);
+    stats.assembly = t0.elapsed().as_secs_f64();
+    let t1 = std::time::Instant::now();
     let mut settings = DefaultSettings::<f64>::default();
     settings.verbose = false;
     settings.iterative_refinement_enable = false;
@@ -174,7 +206,11 @@ pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
             )
         }
     };
+    stats.setup = t1.elapsed().as_secs_f64();
+    let t2 = std::time::Instant::now();
     solver.solve();
+    stats.solve = t2.elapsed().as_secs_f64();
+    stats.iterations = solver.solution.iterations;
     let status = solver.solution.status;
     let mut warnings = p.warnings.clone();
     match status {

@@ -1,0 +1,53 @@
+//! Prints the time-scaling figures (not a criterion bench): per N, the time
+//! to prepare the stages, to solve by reachability, and the convex program's
+//! assembly / setup / solve split, with the durations of both solvers.
+use std::time::Instant;
+
+use popup_planner::timescale::{uniform_grid, PreparedProblem, Solver, TimeScalingSettings};
+
+#[path = "timescale_common.rs"]
+mod common;
+
+fn best_of<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut last = None;
+    for _ in 0..reps {
+        let t = Instant::now();
+        let v = f();
+        best = best.min(t.elapsed().as_secs_f64());
+        last = Some(v);
+    }
+    (best, last.expect("reps >= 1"))
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--list") {
+        return;
+    }
+    let path = common::path7();
+    let cons = common::limits7();
+    let settings = TimeScalingSettings::default();
+    println!("N\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\trel");
+    for n in [100usize, 500, 1000, 2000] {
+        let grid = uniform_grid(0.0, 1.0, n);
+        let (tp, prob) = best_of(20, || PreparedProblem::new(&path, None, &cons, &grid, &settings).expect("valid"));
+        let (tr, ra) = best_of(50, || prob.solve_with(Solver::Ra));
+        let (ts, (socp, st)) = best_of(5, || prob.solve_socp_with_stats());
+        let rel = (ra.duration - socp.duration).abs() / ra.duration;
+        println!(
+            "{n}\t{:.3}\t{:.3}\t{:.2} ({:.2}+{:.2}+{:.2})\t{}\t{}\t{}\t{:.9}\t{:.9}\t{:.2e}",
+            tp * 1e3,
+            tr * 1e3,
+            ts * 1e3,
+            st.assembly * 1e3,
+            st.setup * 1e3,
+            st.solve * 1e3,
+            st.iterations,
+            st.rows,
+            st.cones,
+            ra.duration,
+            socp.duration,
+            rel
+        );
+    }
+}
