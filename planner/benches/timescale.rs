@@ -20,8 +20,12 @@ fn benches(c: &mut Criterion) {
             b.iter(|| PreparedProblem::new(&path, None, &cons, &grid, &settings).expect("valid"))
         });
         let prob = PreparedProblem::new(&path, None, &cons, &grid, &settings).expect("valid");
-        g.bench_with_input(BenchmarkId::new("ra", n), &n, |b, _| b.iter(|| prob.solve_with(Solver::Ra)));
-        g.bench_with_input(BenchmarkId::new("socp", n), &n, |b, _| b.iter(|| prob.solve_with(Solver::Socp)));
+        g.bench_with_input(BenchmarkId::new("ra", n), &n, |b, _| {
+            b.iter(|| prob.solve_with(Solver::Ra))
+        });
+        g.bench_with_input(BenchmarkId::new("socp", n), &n, |b, _| {
+            b.iter(|| prob.solve_with(Solver::Socp))
+        });
     }
     g.finish();
 }

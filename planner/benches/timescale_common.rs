@@ -19,6 +19,8 @@ pub fn path7() -> CubicSpline {
 pub fn limits7() -> Vec<Box<dyn Constraint>> {
     vec![
         Box::new(JointVelocity::new(vec![1.7, 1.7, 1.7, 1.7, 2.6, 2.6, 2.6])),
-        Box::new(JointAcceleration::new(vec![5.0, 5.0, 5.0, 5.0, 8.0, 8.0, 8.0])),
+        Box::new(JointAcceleration::new(vec![
+            5.0, 5.0, 5.0, 5.0, 8.0, 8.0, 8.0,
+        ])),
     ]
 }

@@ -3,7 +3,9 @@
 //! assembly / setup / solve split, with the durations of both solvers.
 use std::time::Instant;
 
-use popup_planner::timescale::{uniform_grid, PreparedProblem, Solver, TimeScalingSettings};
+use popup_planner::timescale::{
+    uniform_grid, PreparedProblem, SocpObjective, Solver, TimeScalingSettings,
+};
 
 #[path = "timescale_common.rs"]
 mod common;
@@ -27,15 +29,27 @@ fn main() {
     let path = common::path7();
     let cons = common::limits7();
     let settings = TimeScalingSettings::default();
-    println!("N\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\trel");
+    println!(
+        "N\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\trel"
+    );
     for n in [100usize, 500, 1000, 2000] {
         let grid = uniform_grid(0.0, 1.0, n);
-        let (tp, prob) = best_of(20, || PreparedProblem::new(&path, None, &cons, &grid, &settings).expect("valid"));
+        let (tp, prob) = best_of(20, || {
+            PreparedProblem::new(&path, None, &cons, &grid, &settings).expect("valid")
+        });
         let (tr, ra) = best_of(50, || prob.solve_with(Solver::Ra));
         let (ts, (socp, st)) = best_of(5, || prob.solve_socp_with_stats());
         let rel = (ra.duration - socp.duration).abs() / ra.duration;
+        let lin_settings = TimeScalingSettings {
+            socp_objective: SocpObjective::MaxSpeed,
+            ..Default::default()
+        };
+        let lin_prob =
+            PreparedProblem::new(&path, None, &cons, &grid, &lin_settings).expect("valid");
+        let (tl, (lin, lst)) = best_of(5, || lin_prob.solve_socp_with_stats());
+        let rel_lin = (ra.duration - lin.duration).abs() / ra.duration;
         println!(
-            "{n}\t{:.3}\t{:.3}\t{:.2} ({:.2}+{:.2}+{:.2})\t{}\t{}\t{}\t{:.9}\t{:.9}\t{:.2e}",
+            "{n}\t{:.3}\t{:.3}\t{:.2} ({:.2}+{:.2}+{:.2})\t{}\t{}\t{}\t{:.9}\t{:.9}\t{:.2e}\tkkt {} L {}",
             tp * 1e3,
             tr * 1e3,
             ts * 1e3,
@@ -47,7 +61,18 @@ fn main() {
             st.cones,
             ra.duration,
             socp.duration,
-            rel
+            rel,
+            st.kkt_nnz,
+            st.factor_nnz
+        );
+        println!(
+            "  socp max_speed objective: {:.2} ms ({} iters, {} rows, {} cones), T = {:.9}, rel to ra {:.2e}",
+            tl * 1e3,
+            lst.iterations,
+            lst.rows,
+            lst.cones,
+            lin.duration,
+            rel_lin
         );
     }
 }

@@ -262,3 +262,49 @@ fn pseudo_jerk_slows_the_convex_solution_and_reachability_warns() {
     assert!(ra_j.warnings.iter().any(|w| w.contains("pseudo-jerk")));
     assert!((ra_j.duration - ra.duration).abs() < 1e-12);
 }
+
+#[test]
+fn linear_max_speed_objective_gives_the_same_duration() {
+    let arm = TwoLinkArm {
+        m1: 2.0,
+        m2: 1.0,
+        l1: 0.6,
+        l2: 0.5,
+        gravity: 9.81,
+    };
+    let cons: Vec<Box<dyn Constraint>> = vec![
+        Box::new(JointVelocity::new(vec![3.0, 3.0])),
+        Box::new(JointTorque::rated(vec![30.0, 12.0])),
+        Box::new(Wrinkling::new(vec![25.0, 8.0])),
+    ];
+    for seed in 40..43 {
+        let path = random_path(seed, 2, 4);
+        let grid = uniform_grid(0.0, 1.0, 150);
+        let exact = TimeScalingSettings {
+            solver: Solver::Socp,
+            ..Default::default()
+        };
+        let linear = TimeScalingSettings {
+            socp_objective: SocpObjective::MaxSpeed,
+            ..exact.clone()
+        };
+        let a = time_scale(&path, Some(&arm), &cons, &grid, &exact).unwrap();
+        let b = time_scale(&path, Some(&arm), &cons, &grid, &linear).unwrap();
+        let ra = time_scale(
+            &path,
+            Some(&arm),
+            &cons,
+            &grid,
+            &TimeScalingSettings::default(),
+        )
+        .unwrap();
+        assert_agree(&ra, &a, "exact objective");
+        assert_agree(&ra, &b, "max-speed objective");
+        assert!(
+            (a.duration - b.duration).abs() < 1e-5 * a.duration,
+            "seed {seed}: {} vs {}",
+            a.duration,
+            b.duration
+        );
+    }
+}

@@ -46,5 +46,6 @@ pub use prepared::{emit_rows, time_scale, uniform_grid, PreparedProblem};
 pub use sample::{sample_trajectory, Sample, Trajectory};
 pub use search::{minimum_feasible_parameter, ParameterSearch, SearchError};
 pub use settings::{
-    ConeHandling, Discretisation, SamplingSettings, SearchSettings, Solver, TimeScalingSettings,
+    ConeHandling, Discretisation, SamplingSettings, SearchSettings, SocpObjective, Solver,
+    TimeScalingSettings,
 };

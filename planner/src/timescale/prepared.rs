@@ -213,7 +213,8 @@ impl PreparedProblem {
     /// Solve with the convex program and report its size and timing.
     pub fn solve_socp_with_stats(&self) -> (TimeScalingOutcome, SocpStats) {
         if let Some(st) = &self.infeasible {
-            let out = TimeScalingOutcome::failed(st.clone(), self.grid.clone(), self.warnings.clone());
+            let out =
+                TimeScalingOutcome::failed(st.clone(), self.grid.clone(), self.warnings.clone());
             return (out, SocpStats::default());
         }
         solve_socp_stats(self)

@@ -37,6 +37,22 @@ pub enum ConeHandling {
     InscribedPolygon,
 }
 
+/// Objective of the convex program.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SocpObjective {
+    /// The duration Σ 2Δs_k/(√b_k + √b_{k+1}) through 2N second-order cones
+    /// (Verscheure et al. 2009); the default.
+    #[default]
+    Duration,
+    /// Maximise Σ w_k b_k (w_k the grid weight of point k): a linear
+    /// objective, so velocity/acceleration/torque problems become LPs. It has
+    /// the same optimum whenever the feasible set has a pointwise largest ṡ
+    /// profile (the profile reachability analysis finds); on coarse grids
+    /// the duration can differ by ~1e-4 relative (measured at N = 100).
+    MaxSpeed,
+}
+
 /// Settings of [`super::time_scale`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -54,6 +70,8 @@ pub struct TimeScalingSettings {
     pub drop_redundant_rows: bool,
     /// Clarabel iteration limit.
     pub max_iter: u32,
+    /// Objective of the convex program.
+    pub socp_objective: SocpObjective,
 }
 
 impl Default for TimeScalingSettings {
@@ -67,6 +85,7 @@ impl Default for TimeScalingSettings {
             sd_end: 0.0,
             drop_redundant_rows: true,
             max_iter: 200,
+            socp_objective: SocpObjective::Duration,
         }
     }
 }

@@ -8,13 +8,23 @@
 //! c_k² ≤ b_k  (‖(2c_k, b_k − 1)‖ ≤ b_k + 1) and
 //! d_k(c_k + c_{k+1}) ≥ 1  (‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k),
 //! minimising Σ 2Δ_k d_k. Rows that cannot bind in their stage were dropped
-//! when the problem was prepared.
+//! when the problem was prepared. Iterative refinement is off (halves the
+//! solve time, same result on this lean form) and so is verbose output.
+//!
+//! Measured at N = 1000 (7-DOF velocity + acceleration bench, loaded 2-core
+//! machine): 12.2k rows, 2k cones, 29 iterations, ~65 ms; KKT factor only 32k
+//! nonzeros, so Clarabel's per-row/per-cone work dominates, not the
+//! factorisation. No gain from equilibration off, presolve off, looser gap or
+//! feasibility tolerances, or a larger step fraction. The linear objective
+//! [`SocpObjective::MaxSpeed`] (no objective cones, 6.2k rows) takes ~20 ms
+//! for the same duration (1.8e-8 relative).
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
 use super::outcome::{Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
 use super::ra::{check_last, finish, solve_ra};
+use super::settings::SocpObjective;
 
 /// Clarabel form `A z + s = rhs`, s in the cones, assembled row by row.
 struct Form {
@@ -63,6 +73,9 @@ pub struct SocpStats {
     /// Second-order cones.
     pub cones: usize,
     pub iterations: u32,
+    /// Nonzeros of the KKT matrix and of its LDLᵀ factor.
+    pub kkt_nnz: usize,
+    pub factor_nnz: usize,
     /// Wall times (s): assembly of A, b, cones; `DefaultSolver::new`; `solve`.
     pub assembly: f64,
     pub setup: f64,
@@ -82,7 +95,11 @@ pub(crate) fn solve_socp_stats(p: &PreparedProblem) -> (TimeScalingOutcome, Socp
     (out, stats)
 }
 
-fn solve_inner(p: &PreparedProblem, stats: &mut SocpStats, t0: std::time::Instant) -> TimeScalingOutcome {
+fn solve_inner(
+    p: &PreparedProblem,
+    stats: &mut SocpStats,
+    t0: std::time::Instant,
+) -> TimeScalingOutcome {
     if let Some(out) = check_last(p, &mut Vec::new()) {
         return out;
     }
@@ -107,8 +124,9 @@ fn solve_inner(p: &PreparedProblem, stats: &mut SocpStats, t0: std::time::Instan
             Var::Col(nb + k - 1)
         }
     };
+    let exact = p.settings.socp_objective == SocpObjective::Duration;
     let dcol = |k: usize| 2 * nb + k;
-    let nvar = 2 * nb + n;
+    let nvar = if exact { 2 * nb + n } else { nb };
     let est = p.stages.iter().map(|s| s.half.len() + 2).sum::<usize>() + 6 * n;
     let mut f = Form {
         ii: Vec::with_capacity(3 * est),
@@ -165,16 +183,21 @@ fn solve_inner(p: &PreparedProblem, stats: &mut SocpStats, t0: std::time::Instan
             cones.push(SupportedConeT::SecondOrderConeT(1 + c.dim));
         }
     }
+    let mut q = vec![0.0; nvar];
+    if !exact {
+        for k in 1..n {
+            q[k - 1] = -0.5 * (p.stages[k - 1].delta + p.stages[k].delta);
+        }
+    }
     // c_k² ≤ b_k.
-    for k in 1..n {
+    for k in (1..n).filter(|_| exact) {
         f.row(&[(bvar(k), 1.0)], 1.0, 1.0);
         f.row(&[(cvar(k), 2.0)], 0.0, 1.0);
         f.row(&[(bvar(k), 1.0)], -1.0, 1.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
     }
     // d_k (c_k + c_{k+1}) ≥ 1.
-    let mut q = vec![0.0; nvar];
-    for k in 0..n {
+    for k in (0..n).filter(|_| exact) {
         let d = Var::Col(dcol(k));
         f.row(&[(cvar(k), 1.0), (cvar(k + 1), 1.0), (d, 1.0)], 0.0, 1.0);
         f.row(&[], 2.0, 1.0);
@@ -211,6 +234,8 @@ fn solve_inner(p: &PreparedProblem, stats: &mut SocpStats, t0: std::time::Instan
     solver.solve();
     stats.solve = t2.elapsed().as_secs_f64();
     stats.iterations = solver.solution.iterations;
+    stats.kkt_nnz = solver.info.linsolver.nnzA;
+    stats.factor_nnz = solver.info.linsolver.nnzL;
     let status = solver.solution.status;
     let mut warnings = p.warnings.clone();
     match status {

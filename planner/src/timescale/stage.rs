@@ -207,6 +207,8 @@ pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<V
         },
     ];
     let mut next: Vec<Vertex> = Vec::with_capacity(16);
+    let mut f: Vec<f64> = Vec::with_capacity(16);
+    let mut inside: Vec<bool> = Vec::with_capacity(16);
     for (hi, h) in half.iter().enumerate() {
         if h.au == 0.0 && h.ax == 0.0 {
             if h.r < 0.0 {
@@ -215,13 +217,22 @@ pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<V
             continue;
         }
         let li = hi + 4;
-        let f: Vec<f64> = poly.iter().map(|v| h.slack_violation(v.u, v.x)).collect();
-        let tol = |v: &Vertex| 1e-12 * (h.r.abs() + (h.au * v.u).abs() + (h.ax * v.x).abs());
-        let inside: Vec<bool> = poly.iter().zip(&f).map(|(v, &fv)| fv <= tol(v)).collect();
-        if inside.iter().all(|&b| b) {
+        f.clear();
+        inside.clear();
+        let (mut any_in, mut any_out) = (false, false);
+        for v in &poly {
+            let fv = h.slack_violation(v.u, v.x);
+            let tol = 1e-12 * (h.r.abs() + (h.au * v.u).abs() + (h.ax * v.x).abs());
+            let ins = fv <= tol;
+            any_in |= ins;
+            any_out |= !ins;
+            f.push(fv);
+            inside.push(ins);
+        }
+        if !any_out {
             continue;
         }
-        if !inside.iter().any(|&b| b) {
+        if !any_in {
             return Err(hi);
         }
         next.clear();
