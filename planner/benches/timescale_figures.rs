@@ -29,6 +29,20 @@ fn main() {
     let path = common::path7();
     let cons = common::limits7();
     let settings = TimeScalingSettings::default();
+    // `profile-socp [max_speed]`: only repeat the N = 1000 convex solve (for perf).
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "profile-socp") {
+        let objective = if args.iter().any(|a| a == "max_speed") {
+            SocpObjective::MaxSpeed
+        } else {
+            SocpObjective::Duration
+        };
+        let s = TimeScalingSettings { socp_objective: objective, ..Default::default() };
+        let prob = PreparedProblem::new(&path, None, &cons, &uniform_grid(0.0, 1.0, 1000), &s).expect("valid");
+        let (t, _) = best_of(20, || prob.solve_with(Solver::Socp));
+        println!("socp {objective:?} N=1000 best of 20: {:.2} ms", t * 1e3);
+        return;
+    }
     println!(
         "N\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\trel"
     );
