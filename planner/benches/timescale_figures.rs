@@ -37,8 +37,12 @@ fn main() {
         } else {
             SocpObjective::Duration
         };
-        let s = TimeScalingSettings { socp_objective: objective, ..Default::default() };
-        let prob = PreparedProblem::new(&path, None, &cons, &uniform_grid(0.0, 1.0, 1000), &s).expect("valid");
+        let s = TimeScalingSettings {
+            socp_objective: objective,
+            ..Default::default()
+        };
+        let prob = PreparedProblem::new(&path, None, &cons, &uniform_grid(0.0, 1.0, 1000), &s)
+            .expect("valid");
         let (t, _) = best_of(20, || prob.solve_with(Solver::Socp));
         println!("socp {objective:?} N=1000 best of 20: {:.2} ms", t * 1e3);
         return;

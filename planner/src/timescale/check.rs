@@ -136,3 +136,15 @@ pub(crate) fn refine(grid: &[f64], intervals: &[usize]) -> Vec<f64> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::refine;
+
+    #[test]
+    fn refine_inserts_midpoints_of_the_given_intervals_only() {
+        let g = [0.0, 1.0, 2.0, 4.0];
+        assert_eq!(refine(&g, &[0, 2]), vec![0.0, 0.5, 1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(refine(&g, &[]), g.to_vec());
+    }
+}

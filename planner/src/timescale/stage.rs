@@ -306,3 +306,26 @@ fn cross_point(
         (vi.u + t * (vj.u - vi.u), vi.x + t * (vj.x - vi.x))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_outside_the_polygon_are_dropped_and_an_empty_one_names_its_row() {
+        // u ≤ 1, u ≥ −1, x ≤ 2 (binding), u + x ≤ 10 (redundant), x ∈ [0, 5].
+        let half = [
+            HalfPlane::new(1.0, 0.0, 1.0, 0, 0),
+            HalfPlane::new(-1.0, 0.0, 1.0, 0, 1),
+            HalfPlane::new(0.0, 1.0, 2.0, 1, 0),
+            HalfPlane::new(1.0, 1.0, 10.0, 2, 0),
+        ];
+        assert_eq!(
+            nonredundant(&half, 0.0, 5.0),
+            Ok(vec![true, true, true, false])
+        );
+        // x ≥ 3 contradicts x ≤ 2 (row index 1)
+        let bad = [half[2], HalfPlane::new(0.0, -1.0, -3.0, 3, 0)];
+        assert_eq!(nonredundant(&bad, 0.0, 5.0), Err(1));
+    }
+}
