@@ -8,6 +8,8 @@ use super::stage::{HalfPlane, StageCone};
 pub(crate) struct UInterval {
     pub lo: f64,
     pub hi: f64,
+    /// Row that sets `lo` — or, when `x_slack` < 0, the x-only row or cone
+    /// that is violated.
     pub lo_src: (u32, u32),
     pub hi_src: (u32, u32),
     /// min over x-only rows and cones of their (scaled) slack; < 0 when one is

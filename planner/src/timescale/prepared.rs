@@ -136,8 +136,9 @@ impl PreparedProblem {
             };
             let mut st = build_stage(grid[k], delta, &rows[k], next);
             match nonredundant(&st.half, st.x_lo, st.x_hi) {
-                Ok(keep) => {
+                Ok((keep, x_hi_binds)) => {
                     if settings.drop_redundant_rows {
+                        st.x_hi_binds = x_hi_binds;
                         let mut i = 0;
                         st.half.retain(|_| {
                             i += 1;

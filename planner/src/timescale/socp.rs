@@ -11,13 +11,17 @@
 //! when the problem was prepared. Iterative refinement is off (halves the
 //! solve time, same result on this lean form) and so is verbose output.
 //!
-//! Measured at N = 1000 (7-DOF velocity + acceleration bench, loaded 2-core
-//! machine): 12.2k rows, 2k cones, 29 iterations, ~65 ms; KKT factor only 32k
-//! nonzeros, so Clarabel's per-row/per-cone work dominates, not the
-//! factorisation. No gain from equilibration off, presolve off, looser gap or
-//! feasibility tolerances, or a larger step fraction. The linear objective
-//! [`SocpObjective::MaxSpeed`] (no objective cones, 6.2k rows) takes ~20 ms
-//! for the same duration (1.8e-8 relative).
+//! The velocity bound b_k ≤ x_hi is left out where the stage's own rows
+//! imply it (−5 % rows, −2 iterations).
+//!
+//! Measured at N = 1000 (7-DOF velocity + acceleration bench, 2-core machine
+//! shared with other builds, best of 5): 11.7k rows, 2k cones, 27 iterations,
+//! 65–100 ms; the KKT factor has only 32k nonzeros, so Clarabel's per-row and
+//! per-cone work dominates, not the factorisation. No gain from equilibration
+//! off, presolve off, looser gap or feasibility tolerances, or a larger step
+//! fraction. The linear objective [`SocpObjective::MaxSpeed`] (no objective
+//! cones, 5.7k rows, 22 iterations) takes 20–27 ms for the same duration
+//! (1.8e-8 relative).
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
@@ -146,7 +150,7 @@ fn solve_inner(
             );
         }
         if k > 0 {
-            if st.x_hi.is_finite() {
+            if st.x_hi.is_finite() && st.x_hi_binds {
                 f.row(&[(bvar(k), 1.0)], st.x_hi, -1.0);
             }
             if st.x_lo > 0.0 {
@@ -174,7 +178,7 @@ fn solve_inner(
     // Stage cones.
     for (k, st) in p.stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
-        for c in &st.cones {
+        for c in st.cones.iter().filter(|c| c.dim > 0) {
             f.row(&[], c.bound, 1.0);
             for i in 0..c.dim {
                 let terms = [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];

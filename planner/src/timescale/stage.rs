@@ -77,6 +77,9 @@ pub struct Stage {
     pub x_hi: f64,
     pub x_lo_src: Option<(u32, u32)>,
     pub x_hi_src: Option<(u32, u32)>,
+    /// Whether b ≤ x_hi bounds the stage polygon (else the stage's own rows
+    /// imply it and the convex program leaves it out).
+    pub x_hi_binds: bool,
 }
 
 fn push_linear(half: &mut Vec<HalfPlane>, row: &LinearRow, au: f64, ax: f64) {
@@ -136,6 +139,7 @@ pub(crate) fn build_stage(s: f64, delta: f64, own: &PointRows, next: Option<&Poi
         x_hi: own.b_hi,
         x_lo_src: own.b_lo_source,
         x_hi_src: own.b_hi_source,
+        x_hi_binds: true,
     }
 }
 
@@ -165,9 +169,13 @@ fn line(lines_box: &[(f64, f64, f64); 4], half: &[HalfPlane], i: usize) -> (f64,
 /// the box u ∈ [−U, U], x ∈ [x_lo, min(x_hi, X)] (vertices are always computed
 /// as intersections of two labelled lines, so the huge box does not cost
 /// precision). Returns which half-planes bound an edge of the polygon (the
-/// others cannot bind within the stage), or the index of the half-plane that
-/// emptied it.
-pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<Vec<bool>, usize> {
+/// others cannot bind within the stage) and whether x ≤ x_hi does, or the
+/// index of the half-plane that emptied it.
+pub(crate) fn nonredundant(
+    half: &[HalfPlane],
+    x_lo: f64,
+    x_hi: f64,
+) -> Result<(Vec<bool>, bool), usize> {
     let xh = x_hi.min(X_BIG);
     if x_lo > xh {
         return Err(usize::MAX);
@@ -176,7 +184,7 @@ pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<V
     if xh - x_lo <= 1e-12 * (1.0 + xh.abs()) {
         // Degenerate box: keep everything, feasibility is checked in 1-D.
         keep.iter_mut().for_each(|k| *k = true);
-        return Ok(keep);
+        return Ok((keep, true));
     }
     let lb = [
         (1.0, 0.0, U_BIG),
@@ -283,7 +291,8 @@ pub(crate) fn nonredundant(half: &[HalfPlane], x_lo: f64, x_hi: f64) -> Result<V
             keep[v.edge - 4] = true;
         }
     }
-    Ok(keep)
+    let x_hi_binds = poly.iter().any(|v| v.edge == 1);
+    Ok((keep, x_hi_binds))
 }
 
 /// Intersection of the edge line l1 with the clipping line l2; falls back to
@@ -322,7 +331,12 @@ mod tests {
         ];
         assert_eq!(
             nonredundant(&half, 0.0, 5.0),
-            Ok(vec![true, true, true, false])
+            Ok((vec![true, true, true, false], false))
+        );
+        // with x_hi = 1.5 the bound binds and x ≤ 2 does not
+        assert_eq!(
+            nonredundant(&half, 0.0, 1.5),
+            Ok((vec![true, true, false, false], true))
         );
         // x ≥ 3 contradicts x ≤ 2 (row index 1)
         let bad = [half[2], HalfPlane::new(0.0, -1.0, -3.0, 3, 0)];
