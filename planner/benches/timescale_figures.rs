@@ -83,6 +83,21 @@ fn main() {
             st.kkt_nnz,
             st.factor_nnz
         );
+        let keep_all = TimeScalingSettings {
+            drop_redundant_rows: false,
+            ..Default::default()
+        };
+        let (tpk, probk) = best_of(20, || {
+            PreparedProblem::new(&path, None, &cons, &grid, &keep_all).expect("valid")
+        });
+        let (trk, rak) = best_of(50, || probk.solve_with(Solver::Ra));
+        println!(
+            "  all rows kept: prepare {:.3} ms, ra {:.3} ms ({} half-planes), T = {:.9}",
+            tpk * 1e3,
+            trk * 1e3,
+            probk.row_counts().0,
+            rak.duration
+        );
         println!(
             "  socp max_speed objective: {:.2} ms ({} iters, {} rows, {} cones), T = {:.9}, rel to ra {:.2e}",
             tl * 1e3,

@@ -25,7 +25,7 @@ impl HalfPlane {
     /// Normalised half-plane; a zero normal keeps r's sign (−1 or 0 after
     /// normalisation by |r|) so that infeasible constants stay infeasible.
     pub fn new(au: f64, ax: f64, r: f64, source: u32, item: u32) -> Self {
-        let n = au.hypot(ax);
+        let n = (au * au + ax * ax).sqrt();
         if n > 1e-300 {
             Self {
                 au: au / n,
