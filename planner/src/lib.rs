@@ -4,9 +4,14 @@
 //! - [`path`] — Cartesian paths, DLS IK, knots, the thesis' trapezoid law.
 //! - [`collision`] — the parry3d world of robot links and scene bodies.
 //! - [`rrt`] — RRT-Connect in joint space with shortcutting and smoothing.
+//! - [`spline`] — C² cubic splines with not-a-knot ends.
+//! - [`timescale`] — the canonical constraint form, SOCP and reachability solvers,
+//!   sampling and post-check.
 //! - [`robot`] — the traits above implemented for a popup-model robot.
 
 pub mod collision;
 pub mod path;
 pub mod robot;
 pub mod rrt;
+pub mod spline;
+pub mod timescale;

@@ -1,0 +1,111 @@
+//! Prints the time-scaling figures (not a criterion bench): per N, the time
+//! to prepare the stages, to solve by reachability, and the convex program's
+//! assembly / setup / solve split, with the durations of both solvers.
+use std::time::Instant;
+
+use popup_planner::timescale::{
+    uniform_grid, PreparedProblem, SocpObjective, Solver, TimeScalingSettings,
+};
+
+#[path = "timescale_common.rs"]
+mod common;
+
+fn best_of<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut last = None;
+    for _ in 0..reps {
+        let t = Instant::now();
+        let v = f();
+        best = best.min(t.elapsed().as_secs_f64());
+        last = Some(v);
+    }
+    (best, last.expect("reps >= 1"))
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--list") {
+        return;
+    }
+    let path = common::path7();
+    let cons = common::limits7();
+    let settings = TimeScalingSettings::default();
+    // `profile-socp [max_speed]`: only repeat the N = 1000 convex solve (for perf).
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "profile-socp") {
+        let objective = if args.iter().any(|a| a == "max_speed") {
+            SocpObjective::MaxSpeed
+        } else {
+            SocpObjective::Duration
+        };
+        let s = TimeScalingSettings {
+            socp_objective: objective,
+            ..Default::default()
+        };
+        let prob = PreparedProblem::new(&path, None, &cons, &uniform_grid(0.0, 1.0, 1000), &s)
+            .expect("valid");
+        let (t, _) = best_of(20, || prob.solve_with(Solver::Socp));
+        println!("socp {objective:?} N=1000 best of 20: {:.2} ms", t * 1e3);
+        return;
+    }
+    println!(
+        "N\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\trel"
+    );
+    for n in [100usize, 500, 1000, 2000] {
+        let grid = uniform_grid(0.0, 1.0, n);
+        let (tp, prob) = best_of(20, || {
+            PreparedProblem::new(&path, None, &cons, &grid, &settings).expect("valid")
+        });
+        let (tr, ra) = best_of(50, || prob.solve_with(Solver::Ra));
+        let (ts, (socp, st)) = best_of(5, || prob.solve_socp_with_stats());
+        let rel = (ra.duration - socp.duration).abs() / ra.duration;
+        let lin_settings = TimeScalingSettings {
+            socp_objective: SocpObjective::MaxSpeed,
+            ..Default::default()
+        };
+        let lin_prob =
+            PreparedProblem::new(&path, None, &cons, &grid, &lin_settings).expect("valid");
+        let (tl, (lin, lst)) = best_of(5, || lin_prob.solve_socp_with_stats());
+        let rel_lin = (ra.duration - lin.duration).abs() / ra.duration;
+        println!(
+            "{n}\t{:.3}\t{:.3}\t{:.2} ({:.2}+{:.2}+{:.2})\t{}\t{}\t{}\t{:.9}\t{:.9}\t{:.2e}\tkkt {} L {}",
+            tp * 1e3,
+            tr * 1e3,
+            ts * 1e3,
+            st.assembly * 1e3,
+            st.setup * 1e3,
+            st.solve * 1e3,
+            st.iterations,
+            st.rows,
+            st.cones,
+            ra.duration,
+            socp.duration,
+            rel,
+            st.kkt_nnz,
+            st.factor_nnz
+        );
+        let keep_all = TimeScalingSettings {
+            drop_redundant_rows: false,
+            ..Default::default()
+        };
+        let (tpk, probk) = best_of(20, || {
+            PreparedProblem::new(&path, None, &cons, &grid, &keep_all).expect("valid")
+        });
+        let (trk, rak) = best_of(50, || probk.solve_with(Solver::Ra));
+        println!(
+            "  all rows kept: prepare {:.3} ms, ra {:.3} ms ({} half-planes), T = {:.9}",
+            tpk * 1e3,
+            trk * 1e3,
+            probk.row_counts().0,
+            rak.duration
+        );
+        println!(
+            "  socp max_speed objective: {:.2} ms ({} iters, {} rows, {} cones), T = {:.9}, rel to ra {:.2e}",
+            tl * 1e3,
+            lst.iterations,
+            lst.rows,
+            lst.cones,
+            lin.duration,
+            rel_lin
+        );
+    }
+}
