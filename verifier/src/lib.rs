@@ -1,1 +1,3 @@
-//! popup-verifier
+//! popup-verifier: rapier flexible multibody replay with defects, monitors, reports.
+
+pub mod flex;
