@@ -1,0 +1,238 @@
+//! Validation of the distributed flexible-link model against Euler–Bernoulli
+//! closed forms: a 4 m Vectran tube (r = 85 mm, t = 2 mm, E = 75 GPa,
+//! ρ = 1400 kg/m³), cantilevered, gravity-free, n = 10.
+
+use popup_verifier::flex::section::{
+    cantilever_first_frequency, cantilever_tip_deflection, cantilever_tip_rotation, shaft_twist,
+};
+use popup_verifier::flex::{
+    attach_flexible_link, Attachment, FlexLink, FlexLinkSpec, FlexSettings, VirtualJointKind,
+};
+use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::prelude::*;
+
+const L: f64 = 4.0;
+
+fn tube() -> FlexLinkSpec {
+    FlexLinkSpec::tube("tube", L, 0.085, 0.002, 75e9, 75e9 / 2.6, 1400.0)
+}
+
+struct Rig {
+    world: PhysicsWorld,
+    link: FlexLink,
+}
+
+fn rig(joint: VirtualJointKind, beta: f64, dt: f64, substeps: usize) -> Rig {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    world.integration_parameters.dt = dt;
+    world.integration_parameters.num_solver_iterations = substeps;
+    let base = world.bodies.insert(RigidBodyBuilder::fixed());
+    let mut spec = tube();
+    spec.beta = beta;
+    let settings = FlexSettings {
+        joint,
+        ..FlexSettings::default()
+    };
+    let at = Attachment {
+        parent: base,
+        root_in_parent: Pose::IDENTITY,
+    };
+    let link = attach_flexible_link(
+        &mut world.bodies,
+        &mut world.multibody_joints,
+        at,
+        &spec,
+        &settings,
+    )
+    .expect("build");
+    let mut r = Rig { world, link };
+    // One unloaded step: rapier computes the bodies' mass properties (and so
+    // the centres of mass `add_force_at_point` needs) during the first step.
+    r.step();
+    r
+}
+
+impl Rig {
+    fn step(&mut self) {
+        self.link
+            .prepare_step(&mut self.world.multibody_joints)
+            .expect("prepare");
+        self.world.step();
+    }
+    fn tip_pose(&self) -> Pose {
+        *self.world.bodies[self.link.tip_body()].position() * self.link.tip_in_body
+    }
+    fn push_tip(&mut self, force: Vector, torque: Vector) {
+        let p = self.tip_pose().translation;
+        let b = &mut self.world.bodies[self.link.tip_body()];
+        b.add_force_at_point(force, p, true);
+        b.add_torque(torque, true);
+    }
+    fn release(&mut self) {
+        let b = &mut self.world.bodies[self.link.tip_body()];
+        b.reset_forces(true);
+        b.reset_torques(true);
+    }
+}
+
+fn rel(got: f64, want: f64) -> f64 {
+    (got - want) / want
+}
+
+/// Static tip response to a tip force along `dir` (y or z) and a torque about x.
+fn statics(joint: VirtualJointKind, force: Vector, torque: f64) -> (Vector, Vector) {
+    let mut r = rig(joint, 0.02, 0.01, 1);
+    r.push_tip(force, Vector::new(torque, 0.0, 0.0));
+    for _ in 0..150 {
+        r.step();
+    }
+    let tip = r.tip_pose();
+    (tip.translation, tip.rotation.to_scaled_axis())
+}
+
+fn check_bending(joint: VirtualJointKind) {
+    let spec = tube();
+    let f = 100.0;
+    let v = cantilever_tip_deflection(f, L, spec.ei());
+    let th = cantilever_tip_rotation(f, L, spec.ei());
+    // Force along +y: deflection +y, rotation +z.
+    let (p, rot) = statics(joint, Vector::new(0.0, f, 0.0), 0.0);
+    let (ey, ty) = (rel(p.y, v), rel(rot.z, th));
+    // Force along +z: deflection +z, rotation −y.
+    let (p, rot) = statics(joint, Vector::new(0.0, 0.0, f), 0.0);
+    let (ez, tz) = (rel(p.z, v), rel(-rot.y, th));
+    println!(
+        "{joint:?}: tip deflection err y {:+.3}% z {:+.3}%, tip rotation err {:+.3}% {:+.3}%",
+        100.0 * ey,
+        100.0 * ez,
+        100.0 * ty,
+        100.0 * tz
+    );
+    for e in [ey, ez, ty, tz] {
+        assert!(e.abs() < 0.01, "{joint:?}: relative error {e}");
+    }
+    // The lumped model's own prediction: deflection −1/(4n²), rotation exact.
+    assert!((ey + 0.0025).abs() < 5e-4 && (ez + 0.0025).abs() < 5e-4, "{ey} {ez}");
+}
+
+fn check_torsion(joint: VirtualJointKind) {
+    let spec = tube();
+    let t = 200.0;
+    let phi = shaft_twist(t, L, spec.gj());
+    let (_, rot) = statics(joint, Vector::ZERO, t);
+    let e = rel(rot.x, phi);
+    println!("{joint:?}: twist err {:+.4}%", 100.0 * e);
+    assert!(e.abs() < 0.01, "{joint:?}: twist error {e}");
+}
+
+/// First bending frequency from a free vibration: release a static tip
+/// deflection and time the upward zero crossings of the tip deflection.
+fn first_frequency(joint: VirtualJointKind, along_z: bool) -> f64 {
+    let dt = 1e-3;
+    let mut r = rig(joint, 1e-4, dt, 4);
+    let dir = if along_z { Vector::Z } else { Vector::Y };
+    // Quasi-static preload with heavy damping, then switch damping off.
+    r.push_tip(dir * 100.0, Vector::ZERO);
+    let mut damped = r.link.clone();
+    for st in &mut damped.stations {
+        for el in &mut st.elements {
+            for d in &mut el.dofs {
+                d.law.damping = 0.02 * d.law.stiffness;
+            }
+        }
+    }
+    damped.apply_parameters(&mut r.world.multibody_joints).unwrap();
+    for _ in 0..200 {
+        r.step();
+    }
+    r.link.apply_parameters(&mut r.world.multibody_joints).unwrap();
+    r.release();
+    let mut crossings = Vec::new();
+    let mut prev = r.tip_pose().translation.dot(dir);
+    let mut t = 0.0;
+    while t < 0.45 {
+        r.step();
+        t += dt;
+        let y = r.tip_pose().translation.dot(dir);
+        if prev < 0.0 && y >= 0.0 {
+            crossings.push(t - dt * y / (y - prev));
+        }
+        prev = y;
+    }
+    assert!(crossings.len() >= 5, "too few crossings: {crossings:?}");
+    let periods = (crossings.len() - 1) as f64;
+    periods / (crossings[crossings.len() - 1] - crossings[0])
+}
+
+fn check_frequency(joint: VirtualJointKind, along_z: bool) {
+    let spec = tube();
+    let f_eb = cantilever_first_frequency(spec.ei(), spec.mass_per_length, L);
+    let f = first_frequency(joint, along_z);
+    let e = rel(f, f_eb);
+    println!(
+        "{joint:?} ({}): f1 = {f:.4} Hz vs EB {f_eb:.4} Hz, err {:+.3}%",
+        if along_z { "xz" } else { "xy" },
+        100.0 * e
+    );
+    assert!(e.abs() < 0.01, "{joint:?}: frequency error {e}");
+}
+
+#[test]
+fn spherical_matches_euler_bernoulli_bending_both_planes() {
+    check_bending(VirtualJointKind::Spherical);
+}
+
+#[test]
+fn bending_pair_matches_euler_bernoulli_bending_both_planes() {
+    check_bending(VirtualJointKind::BendingPair);
+}
+
+#[test]
+fn cardan_matches_euler_bernoulli_bending_both_planes() {
+    check_bending(VirtualJointKind::Cardan);
+}
+
+#[test]
+fn spherical_matches_shaft_twist() {
+    check_torsion(VirtualJointKind::Spherical);
+}
+
+#[test]
+fn cardan_matches_shaft_twist() {
+    check_torsion(VirtualJointKind::Cardan);
+}
+
+#[test]
+fn bending_pair_first_frequency_both_planes() {
+    check_frequency(VirtualJointKind::BendingPair, false);
+    check_frequency(VirtualJointKind::BendingPair, true);
+}
+
+#[test]
+fn spherical_first_frequency() {
+    check_frequency(VirtualJointKind::Spherical, false);
+    check_frequency(VirtualJointKind::Spherical, true);
+}
+
+/// The moments read at the virtual joints equal the beam's M(x) = F (L − x).
+#[test]
+fn joint_moments_match_tip_load_moment_line() {
+    for joint in [VirtualJointKind::Spherical, VirtualJointKind::BendingPair] {
+        let mut r = rig(joint, 0.02, 0.01, 1);
+        let f = 100.0;
+        r.push_tip(Vector::new(0.0, f, 0.0), Vector::ZERO);
+        for _ in 0..150 {
+            r.step();
+        }
+        let loads = r.link.loads(&r.world.multibody_joints).unwrap();
+        assert_eq!(loads.len(), 10);
+        for l in &loads {
+            // Proximal on distal: −F (L − x) about z.
+            let want = -f * (L - l.x);
+            assert!((l.moment[2] - want).abs() < 1e-3 * f * L, "{joint:?} x {}: {:?}", l.x, l.moment);
+            assert!(l.moment[1].abs() < 1e-6 * f * L);
+        }
+    }
+}
+
