@@ -236,3 +236,43 @@ fn joint_moments_match_tip_load_moment_line() {
     }
 }
 
+
+/// Tip twist (sum of the stations' torsion deflections, from log R) after a
+/// whirling tip load: the load circles the tube axis, which makes the
+/// spherical joints' integrated coordinates drift away from log(R).
+fn whirl_twist(resync: bool) -> f64 {
+    let dt = 2e-3;
+    let mut r = rig(VirtualJointKind::Spherical, 1e-3, dt, 1);
+    let (f, w) = (2000.0, 2.0 * std::f64::consts::PI * 2.0);
+    let mut worst: f64 = 0.0;
+    for i in 0..1500 {
+        let t = i as f64 * dt;
+        r.release();
+        r.push_tip(Vector::new(0.0, f * (w * t).cos(), f * (w * t).sin()), Vector::ZERO);
+        if resync {
+            r.step();
+        } else {
+            r.world.step();
+        }
+        let twist: f64 = r
+            .link
+            .loads(&r.world.multibody_joints)
+            .unwrap()
+            .iter()
+            .map(|l| l.deflection[0])
+            .sum();
+        worst = worst.max(twist.abs());
+    }
+    worst
+}
+
+/// Regression: spherical-joint coordinate drift makes a false twist grow
+/// under a whirling load unless the spring rests are re-synchronised.
+#[test]
+fn spherical_rest_resync_prevents_false_twist_under_whirl() {
+    let with = whirl_twist(true);
+    let without = whirl_twist(false);
+    println!("whirl: max tip twist with resync {with:.3e} rad, without {without:.3e} rad");
+    assert!(with < 5e-4, "false twist with resync: {with}");
+    assert!(without > 10.0 * with, "drift not reproduced: {without} vs {with}");
+}

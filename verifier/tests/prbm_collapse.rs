@@ -1,0 +1,102 @@
+//! PRBM with a saturating spring (Fig. 3.15): below M_c the link is linear,
+//! beyond M_c the deflection runs away while the joint moment stays at M_c.
+
+use popup_verifier::flex::{
+    attach_prbm_link, Attachment, FlexLink, PrbmPlacement, PrbmSpec, RootStub, StiffnessPoint,
+    StiffnessTable,
+};
+use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::prelude::*;
+
+/// Link v2-like PRBM: L = 0.6 m, l1 = 30 mm, k and c from a Table 3.2-style
+/// table at 30 kPa, M_c = 12 N·m (Wielgosz at 30 kPa, Sec. 3.1).
+const MC: f64 = 12.0;
+
+fn spec() -> PrbmSpec {
+    let table = StiffnessTable {
+        points: vec![
+            StiffnessPoint { pressure: 10e3, stiffness: 296.0, damping: 0.557 },
+            StiffnessPoint { pressure: 20e3, stiffness: 346.0, damping: 0.547 },
+            StiffnessPoint { pressure: 30e3, stiffness: 348.0, damping: 0.463 },
+        ],
+    };
+    let mut s = PrbmSpec::from_table(
+        "link2",
+        0.6,
+        0.055,
+        0.3,
+        PrbmPlacement::At(0.03),
+        &table,
+        30e3,
+        Some(MC),
+    )
+    .expect("spec");
+    s.tip_mass = 0.5;
+    s
+}
+
+/// Settled joint deflection and spring moment about z under a tip force
+/// F ŷ kept at the (moving) tip point.
+fn settle(force: f64) -> (f64, f64, FlexLink) {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    world.integration_parameters.dt = 2e-3;
+    world.integration_parameters.num_solver_iterations = 1;
+    let base = world.bodies.insert(RigidBodyBuilder::fixed());
+    let at = Attachment { parent: base, root_in_parent: Pose::IDENTITY };
+    let link = attach_prbm_link(
+        &mut world.bodies,
+        &mut world.multibody_joints,
+        at,
+        &spec(),
+        RootStub::OwnBody,
+    )
+    .expect("build");
+    world.step();
+    for _ in 0..2000 {
+        let tip = (*world.bodies[link.tip_body()].position() * link.tip_in_body).translation;
+        let b = &mut world.bodies[link.tip_body()];
+        b.reset_forces(true);
+        b.reset_torques(true);
+        b.add_force_at_point(Vector::new(0.0, force, 0.0), tip, true);
+        link.prepare_step(&mut world.multibody_joints).unwrap();
+        world.step();
+    }
+    let loads = link.loads(&world.multibody_joints).unwrap();
+    assert_eq!(loads.len(), 1);
+    assert!(loads[0].deflection[1].abs() < 1e-9, "out-of-plane {:?}", loads[0]);
+    (loads[0].deflection[2], loads[0].moment[2], link)
+}
+
+#[test]
+fn below_collapse_the_prbm_link_is_linear() {
+    let s = spec();
+    let l2 = s.length - s.l1();
+    let f = 0.8 * MC / l2;
+    let (delta, m, _) = settle(f);
+    // Small-angle statics: k δ = F l2 cos δ.
+    let want = f * l2 * delta.cos() / s.stiffness;
+    println!("linear: δ = {delta:.5} rad (want {want:.5}), M = {m:.4} N·m");
+    assert!(((delta - want) / want).abs() < 1e-3, "{delta} vs {want}");
+    assert!(((-m - s.stiffness * delta) / m).abs() < 1e-3);
+}
+
+#[test]
+fn beyond_collapse_deflection_runs_away_at_constant_moment() {
+    let s = spec();
+    let l2 = s.length - s.l1();
+    let f = 1.2 * MC / l2;
+    let (delta, m, _) = settle(f);
+    let delta_c = MC / s.stiffness;
+    // The linear spring would stop at 1.2 δ_c; saturated, the link folds until
+    // the load's lever arm has shrunk to M_c: F l2 cos δ = M_c.
+    let want = (MC / (f * l2)).acos();
+    println!(
+        "collapse: δ = {delta:.4} rad = {:.1} δ_c (linear would be {:.4}), equilibrium {want:.4}, M = {m:.4} N·m",
+        delta / delta_c,
+        1.2 * delta_c
+    );
+    assert!(delta > 10.0 * delta_c, "no runaway: δ = {delta}, δ_c = {delta_c}");
+    assert!((delta - want).abs() < 0.02 * want, "{delta} vs {want}");
+    assert!((m.abs() - MC).abs() < 0.01 * MC, "moment {m} not at M_c");
+}
