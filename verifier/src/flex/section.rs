@@ -80,7 +80,7 @@ mod tests {
         let mu = tube_mass_per_length(r, t, 1400.0);
         assert!((mu - 1.4954).abs() < 1e-4, "mu {mu}");
         let f1 = cantilever_first_frequency(ei, mu, 4.0);
-        assert!((f1 - 15.45).abs() < 0.05, "f1 {f1}");
+        assert!((f1 - 15.386).abs() < 0.01, "f1 {f1}");
     }
 
     /// The L/3 PRBM reproduces the EB tip deflection: (2L/3)·F L²/(2EI)·... = F L³/(3EI).
