@@ -7,7 +7,11 @@ use popup_verifier::flex::{FlexLinkSpec, FlexSettings, RootStub, VirtualJointKin
 fn tip_z(kind: VirtualJointKind, stub: RootStub) -> f64 {
     let mut link = FlexLinkSpec::tube("link", 4.0, 0.085, 0.002, 75e9, 75e9 / 2.6, 1400.0);
     link.beta = 0.01;
-    let settings = FlexSettings { joint: kind, root_stub: stub, ..FlexSettings::default() };
+    let settings = FlexSettings {
+        joint: kind,
+        root_stub: stub,
+        ..FlexSettings::default()
+    };
     let mut arm = ArmFixture::new(&link, &settings, 2.0, 1e-3, 1).expect("arm");
     for i in 0..300 {
         arm.step(i as f64 * 1e-3, 0.0, 0.5).expect("step");

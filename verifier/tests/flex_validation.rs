@@ -23,6 +23,10 @@ struct Rig {
 }
 
 fn rig(joint: VirtualJointKind, beta: f64, dt: f64, substeps: usize) -> Rig {
+    rig_n(joint, 10, beta, dt, substeps)
+}
+
+fn rig_n(joint: VirtualJointKind, n: usize, beta: f64, dt: f64, substeps: usize) -> Rig {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
     world.integration_parameters.dt = dt;
@@ -32,6 +36,7 @@ fn rig(joint: VirtualJointKind, beta: f64, dt: f64, substeps: usize) -> Rig {
     spec.beta = beta;
     let settings = FlexSettings {
         joint,
+        n_segments: n,
         ..FlexSettings::default()
     };
     let at = Attachment {
@@ -113,7 +118,10 @@ fn check_bending(joint: VirtualJointKind) {
         assert!(e.abs() < 0.01, "{joint:?}: relative error {e}");
     }
     // The lumped model's own prediction: deflection −1/(4n²), rotation exact.
-    assert!((ey + 0.0025).abs() < 5e-4 && (ez + 0.0025).abs() < 5e-4, "{ey} {ez}");
+    assert!(
+        (ey + 0.0025).abs() < 5e-4 && (ez + 0.0025).abs() < 5e-4,
+        "{ey} {ez}"
+    );
 }
 
 fn check_torsion(joint: VirtualJointKind) {
@@ -129,8 +137,17 @@ fn check_torsion(joint: VirtualJointKind) {
 /// First bending frequency from a free vibration: release a static tip
 /// deflection and time the upward zero crossings of the tip deflection.
 fn first_frequency(joint: VirtualJointKind, along_z: bool) -> f64 {
-    let dt = 1e-3;
-    let mut r = rig(joint, 1e-4, dt, 4);
+    first_frequency_with(joint, along_z, 10, 1e-3, 4)
+}
+
+fn first_frequency_with(
+    joint: VirtualJointKind,
+    along_z: bool,
+    n: usize,
+    dt: f64,
+    substeps: usize,
+) -> f64 {
+    let mut r = rig_n(joint, n, 1e-4, dt, substeps);
     let dir = if along_z { Vector::Z } else { Vector::Y };
     // Quasi-static preload with heavy damping, then switch damping off.
     r.push_tip(dir * 100.0, Vector::ZERO);
@@ -142,11 +159,15 @@ fn first_frequency(joint: VirtualJointKind, along_z: bool) -> f64 {
             }
         }
     }
-    damped.apply_parameters(&mut r.world.multibody_joints).unwrap();
+    damped
+        .apply_parameters(&mut r.world.multibody_joints)
+        .unwrap();
     for _ in 0..200 {
         r.step();
     }
-    r.link.apply_parameters(&mut r.world.multibody_joints).unwrap();
+    r.link
+        .apply_parameters(&mut r.world.multibody_joints)
+        .unwrap();
     r.release();
     let mut crossings = Vec::new();
     let mut prev = r.tip_pose().translation.dot(dir);
@@ -230,12 +251,16 @@ fn joint_moments_match_tip_load_moment_line() {
         for l in &loads {
             // Proximal on distal: −F (L − x) about z.
             let want = -f * (L - l.x);
-            assert!((l.moment[2] - want).abs() < 1e-3 * f * L, "{joint:?} x {}: {:?}", l.x, l.moment);
+            assert!(
+                (l.moment[2] - want).abs() < 1e-3 * f * L,
+                "{joint:?} x {}: {:?}",
+                l.x,
+                l.moment
+            );
             assert!(l.moment[1].abs() < 1e-6 * f * L);
         }
     }
 }
-
 
 /// Tip twist (sum of the stations' torsion deflections, from log R) after a
 /// whirling tip load: the load circles the tube axis, which makes the
@@ -248,7 +273,10 @@ fn whirl_twist(resync: bool) -> f64 {
     for i in 0..1500 {
         let t = i as f64 * dt;
         r.release();
-        r.push_tip(Vector::new(0.0, f * (w * t).cos(), f * (w * t).sin()), Vector::ZERO);
+        r.push_tip(
+            Vector::new(0.0, f * (w * t).cos(), f * (w * t).sin()),
+            Vector::ZERO,
+        );
         if resync {
             r.step();
         } else {
@@ -274,5 +302,27 @@ fn spherical_rest_resync_prevents_false_twist_under_whirl() {
     let without = whirl_twist(false);
     println!("whirl: max tip twist with resync {with:.3e} rad, without {without:.3e} rad");
     assert!(with < 5e-4, "false twist with resync: {with}");
-    assert!(without > 10.0 * with, "drift not reproduced: {without} vs {with}");
+    assert!(
+        without > 10.0 * with,
+        "drift not reproduced: {without} vs {with}"
+    );
+}
+
+/// The bench's fast settings (one substep, dt = 1e-3 and 1.5e-3; n = 10 and
+/// n = 5) keep the first-frequency error within 1 %: backward Euler lowers the
+/// frequency by ≈ (ωh)²/3, the midpoint lumping raises it (+0.14 % at n = 10,
+/// ≈ +0.9 % at n = 5).
+#[test]
+fn one_substep_settings_keep_first_frequency_within_one_percent() {
+    let spec = tube();
+    let f_eb = cantilever_first_frequency(spec.ei(), spec.mass_per_length, L);
+    for (n, dt) in [(10, 1e-3), (10, 1.5e-3), (5, 1e-3), (5, 1.5e-3)] {
+        let f = first_frequency_with(VirtualJointKind::BendingPair, false, n, dt, 1);
+        let e = rel(f, f_eb);
+        println!(
+            "BendingPair n {n} dt {dt} 1 substep: f1 {f:.4} Hz, err {:+.3}%",
+            100.0 * e
+        );
+        assert!(e.abs() < 0.01, "n {n} dt {dt}: {e}");
+    }
 }

@@ -15,9 +15,21 @@ const MC: f64 = 12.0;
 fn spec() -> PrbmSpec {
     let table = StiffnessTable {
         points: vec![
-            StiffnessPoint { pressure: 10e3, stiffness: 296.0, damping: 0.557 },
-            StiffnessPoint { pressure: 20e3, stiffness: 346.0, damping: 0.547 },
-            StiffnessPoint { pressure: 30e3, stiffness: 348.0, damping: 0.463 },
+            StiffnessPoint {
+                pressure: 10e3,
+                stiffness: 296.0,
+                damping: 0.557,
+            },
+            StiffnessPoint {
+                pressure: 20e3,
+                stiffness: 346.0,
+                damping: 0.547,
+            },
+            StiffnessPoint {
+                pressure: 30e3,
+                stiffness: 348.0,
+                damping: 0.463,
+            },
         ],
     };
     let mut s = PrbmSpec::from_table(
@@ -43,7 +55,10 @@ fn settle(force: f64) -> (f64, f64, FlexLink) {
     world.integration_parameters.dt = 2e-3;
     world.integration_parameters.num_solver_iterations = 1;
     let base = world.bodies.insert(RigidBodyBuilder::fixed());
-    let at = Attachment { parent: base, root_in_parent: Pose::IDENTITY };
+    let at = Attachment {
+        parent: base,
+        root_in_parent: Pose::IDENTITY,
+    };
     let link = attach_prbm_link(
         &mut world.bodies,
         &mut world.multibody_joints,
@@ -64,7 +79,11 @@ fn settle(force: f64) -> (f64, f64, FlexLink) {
     }
     let loads = link.loads(&world.multibody_joints).unwrap();
     assert_eq!(loads.len(), 1);
-    assert!(loads[0].deflection[1].abs() < 1e-9, "out-of-plane {:?}", loads[0]);
+    assert!(
+        loads[0].deflection[1].abs() < 1e-9,
+        "out-of-plane {:?}",
+        loads[0]
+    );
     (loads[0].deflection[2], loads[0].moment[2], link)
 }
 
@@ -96,7 +115,10 @@ fn beyond_collapse_deflection_runs_away_at_constant_moment() {
         delta / delta_c,
         1.2 * delta_c
     );
-    assert!(delta > 10.0 * delta_c, "no runaway: δ = {delta}, δ_c = {delta_c}");
+    assert!(
+        delta > 10.0 * delta_c,
+        "no runaway: δ = {delta}, δ_c = {delta_c}"
+    );
     assert!((delta - want).abs() < 0.02 * want, "{delta} vs {want}");
     assert!((m.abs() - MC).abs() < 0.01 * MC, "moment {m} not at M_c");
 }

@@ -10,7 +10,9 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::parry::mass_properties::MassProperties;
 
 use super::error::FlexError;
-use super::link::{FlexLink, JointCoords, JointElement, SectionAxis, SpringDof, SpringLaw, Station};
+use super::link::{
+    FlexLink, JointCoords, JointElement, SectionAxis, SpringDof, SpringLaw, Station,
+};
 use super::section;
 use super::spec::{BendAxis, FlexLinkSpec, FlexSettings, PrbmSpec, RootStub, VirtualJointKind};
 
@@ -61,7 +63,11 @@ fn tube_piece_mass(mu: f64, len: f64, radius: f64, end_mass: f64) -> MassPropert
     let tube = MassProperties::new(
         Vector::new(0.5 * len, 0.0, 0.0),
         m,
-        Vector::new(m * r2, m * (0.5 * r2 + len * len / 12.0), m * (0.5 * r2 + len * len / 12.0)),
+        Vector::new(
+            m * r2,
+            m * (0.5 * r2 + len * len / 12.0),
+            m * (0.5 * r2 + len * len / 12.0),
+        ),
     );
     if end_mass > 0.0 {
         tube + MassProperties::new(Vector::new(len, 0.0, 0.0), end_mass, Vector::ZERO)
@@ -141,7 +147,11 @@ fn build_chain(
                 .ok_or_else(|| rejected(0))?;
             (Some(b), b, translation_x(plan.stub_len))
         }
-        RootStub::LeaveToCaller => (None, at.parent, at.root_in_parent * translation_x(plan.stub_len)),
+        RootStub::LeaveToCaller => (
+            None,
+            at.parent,
+            at.root_in_parent * translation_x(plan.stub_len),
+        ),
     };
 
     let ncells = plan.cells.len();

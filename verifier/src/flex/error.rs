@@ -23,7 +23,9 @@ pub enum FlexError {
     #[error("flexible link `{link}`: rapier refused virtual joint {joint} (loop or bad body)")]
     JointRejected { link: String, joint: usize },
     /// A joint handle recorded by the builder is no longer in the joint set.
-    #[error("flexible link `{link}`: virtual joint {joint} is no longer in the multibody joint set")]
+    #[error(
+        "flexible link `{link}`: virtual joint {joint} is no longer in the multibody joint set"
+    )]
     StaleJoint { link: String, joint: usize },
 }
 

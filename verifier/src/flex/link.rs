@@ -166,7 +166,10 @@ impl FlexLink {
         for (si, st) in self.stations.iter().enumerate() {
             for el in &st.elements {
                 let (mb, link_id) = mbj.get_mut(el.handle).ok_or_else(|| self.stale(si))?;
-                let assembly = mb.link(link_id).ok_or_else(|| self.stale(si))?.assembly_id();
+                let assembly = mb
+                    .link(link_id)
+                    .ok_or_else(|| self.stale(si))?
+                    .assembly_id();
                 for d in &el.dofs {
                     mb.damping_mut()[assembly + d.local_dof] = d.law.damping;
                     let link = mb.link_mut(link_id).ok_or_else(|| self.stale(si))?;

@@ -129,7 +129,13 @@ mod tests {
     fn keeps_worst_ratio_with_time_and_place() {
         let mut m = LoadMonitor::default();
         let i = m
-            .add_link("link1", LinkLimits { wrinkling: 10.0, collapse: 20.0 })
+            .add_link(
+                "link1",
+                LinkLimits {
+                    wrinkling: 10.0,
+                    collapse: 20.0,
+                },
+            )
             .unwrap();
         // Tip load F = 1 on L = 4: M(x) = 4 − x.
         m.record(i, 0.1, &[load(0.2, 3.8), load(0.6, 3.4)]);
@@ -146,6 +152,14 @@ mod tests {
     #[test]
     fn rejects_zero_limits() {
         let mut m = LoadMonitor::default();
-        assert!(m.add_link("l", LinkLimits { wrinkling: 0.0, collapse: 1.0 }).is_err());
+        assert!(m
+            .add_link(
+                "l",
+                LinkLimits {
+                    wrinkling: 0.0,
+                    collapse: 1.0
+                }
+            )
+            .is_err());
     }
 }

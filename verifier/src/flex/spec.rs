@@ -91,19 +91,27 @@ pub enum BendAxis {
 
 /// The rapier joint that realises one virtual joint of the distributed model.
 ///
-/// Measured (see `benches/flex.rs` and the crate notes): `BendingPair` is the
-/// default; it is exact in 3-D bending (no coordinate drift), and its cost per
-/// simulated second is far below a spherical joint's.
+/// Choice (measured, `benches/flex.rs`, 7-joint arm with two n = 10 links, one
+/// substep, dt = 1e-3, loaded 2-core machine): `Spherical` 0.99 wall-s per
+/// sim-s, `BendingPair` 1.09–1.15 (no torsion), `Cardan` 2.7. The cost of a
+/// rapier multibody substep grows like (bodies) × (DoFs)² (dense mass matrix
+/// and Coriolis terms per body), so the ghost bodies of the revolute stacks
+/// cost as much as the spherical joints' extra DoFs. `Spherical` is the
+/// default: torsion included, fewest bodies, and its coordinate drift is
+/// removed by the rest re-synchronisation in
+/// [`crate::flex::FlexLink::prepare_step`] (regression test
+/// `spherical_rest_resync_prevents_false_twist_under_whirl`). All kinds
+/// match Euler–Bernoulli statics and f1 equally (tests/flex_validation.rs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum VirtualJointKind {
     /// One spherical joint: two bending springs and the torsion spring. Its
     /// coordinates are integrated angular velocities, so each spring's rest
     /// value is re-synchronised before every step to `coords − log(R)`.
+    #[default]
     Spherical,
     /// Three revolutes (torsion x, bending y, bending z) with two ghost bodies.
     Cardan,
     /// Two revolutes (bending y, then z) with one ghost body; torsion rigid.
-    #[default]
     BendingPair,
     /// One revolute per virtual joint: bending in one plane only.
     Planar(BendAxis),
@@ -189,7 +197,9 @@ impl StiffnessTable {
         }
         for (i, p) in self.points.iter().enumerate() {
             if !(p.pressure.is_finite() && p.stiffness.is_finite() && p.stiffness > 0.0) {
-                return Err(bad(format!("row {i}: expected finite pressure and stiffness > 0")));
+                return Err(bad(format!(
+                    "row {i}: expected finite pressure and stiffness > 0"
+                )));
             }
             if !(p.damping.is_finite() && p.damping >= 0.0) {
                 return Err(bad(format!("row {i}: expected finite damping >= 0")));
@@ -328,8 +338,16 @@ mod tests {
     fn table_interpolates_and_clamps() {
         let t = StiffnessTable {
             points: vec![
-                StiffnessPoint { pressure: 10e3, stiffness: 300.0, damping: 0.5 },
-                StiffnessPoint { pressure: 30e3, stiffness: 400.0, damping: 0.4 },
+                StiffnessPoint {
+                    pressure: 10e3,
+                    stiffness: 300.0,
+                    damping: 0.5,
+                },
+                StiffnessPoint {
+                    pressure: 30e3,
+                    stiffness: 400.0,
+                    damping: 0.4,
+                },
             ],
         };
         t.validate("l").unwrap();
@@ -343,11 +361,22 @@ mod tests {
     fn table_rejects_unsorted_rows() {
         let t = StiffnessTable {
             points: vec![
-                StiffnessPoint { pressure: 30e3, stiffness: 300.0, damping: 0.5 },
-                StiffnessPoint { pressure: 10e3, stiffness: 400.0, damping: 0.4 },
+                StiffnessPoint {
+                    pressure: 30e3,
+                    stiffness: 300.0,
+                    damping: 0.5,
+                },
+                StiffnessPoint {
+                    pressure: 10e3,
+                    stiffness: 400.0,
+                    damping: 0.4,
+                },
             ],
         };
-        assert!(matches!(t.validate("l"), Err(FlexError::InvalidTable { .. })));
+        assert!(matches!(
+            t.validate("l"),
+            Err(FlexError::InvalidTable { .. })
+        ));
     }
 
     #[test]
