@@ -43,6 +43,9 @@ fn bench(c: &mut Criterion) {
     let cases = [
         case("spherical", Spherical, 10, Own, 4, 1e-3),
         case("spherical", Spherical, 10, Own, 1, 1e-3),
+        case("spherical", Spherical, 10, Merged, 1, 1e-3),
+        case("spherical", Spherical, 10, Merged, 1, 1.5e-3),
+        case("spherical", Spherical, 5, Merged, 1, 1.5e-3),
         case("cardan", Cardan, 10, Own, 1, 1e-3),
         case("bending_pair", Bp, 10, Own, 4, 1e-3),
         case("bending_pair", Bp, 10, Own, 1, 1e-3),

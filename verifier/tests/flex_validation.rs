@@ -316,11 +316,19 @@ fn spherical_rest_resync_prevents_false_twist_under_whirl() {
 fn one_substep_settings_keep_first_frequency_within_one_percent() {
     let spec = tube();
     let f_eb = cantilever_first_frequency(spec.ei(), spec.mass_per_length, L);
-    for (n, dt) in [(10, 1e-3), (10, 1.5e-3), (5, 1e-3), (5, 1.5e-3)] {
-        let f = first_frequency_with(VirtualJointKind::BendingPair, false, n, dt, 1);
+    use VirtualJointKind::{BendingPair, Spherical};
+    for (kind, n, dt) in [
+        (BendingPair, 10, 1e-3),
+        (BendingPair, 10, 1.5e-3),
+        (BendingPair, 5, 1e-3),
+        (BendingPair, 5, 1.5e-3),
+        (Spherical, 10, 1e-3),
+        (Spherical, 5, 1.5e-3),
+    ] {
+        let f = first_frequency_with(kind, false, n, dt, 1);
         let e = rel(f, f_eb);
         println!(
-            "BendingPair n {n} dt {dt} 1 substep: f1 {f:.4} Hz, err {:+.3}%",
+            "{kind:?} n {n} dt {dt} 1 substep: f1 {f:.4} Hz, err {:+.3}%",
             100.0 * e
         );
         assert!(e.abs() < 0.01, "n {n} dt {dt}: {e}");
