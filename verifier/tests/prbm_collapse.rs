@@ -122,3 +122,62 @@ fn beyond_collapse_deflection_runs_away_at_constant_moment() {
     assert!((delta - want).abs() < 0.02 * want, "{delta} vs {want}");
     assert!((m.abs() - MC).abs() < 0.01 * MC, "moment {m} not at M_c");
 }
+
+/// The L/3 PRBM with k = 4EI/(3L) (Sec. 2.4.1) reproduces the Euler–Bernoulli
+/// tip deflection F L³/(3EI) and tip rotation F L²/(2EI) of the 4 m tube.
+#[test]
+fn third_length_prbm_matches_euler_bernoulli_tip() {
+    use popup_verifier::flex::section::{
+        cantilever_tip_deflection, cantilever_tip_rotation, prbm_third_length_stiffness,
+        tube_area_moment, tube_mass_per_length,
+    };
+    let (l, r, t) = (4.0, 0.085, 0.002);
+    let ei = 75e9 * tube_area_moment(r, t);
+    let spec = PrbmSpec {
+        name: "tube".into(),
+        length: l,
+        radius: r,
+        mass_per_length: tube_mass_per_length(r, t, 1400.0),
+        tip_mass: 0.0,
+        placement: PrbmPlacement::ThirdLength,
+        stiffness: prbm_third_length_stiffness(ei, l),
+        damping: 0.02 * prbm_third_length_stiffness(ei, l),
+        collapse_moment: None,
+    };
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    world.integration_parameters.dt = 0.01;
+    world.integration_parameters.num_solver_iterations = 1;
+    let base = world.bodies.insert(RigidBodyBuilder::fixed());
+    let at = Attachment {
+        parent: base,
+        root_in_parent: Pose::IDENTITY,
+    };
+    let link = attach_prbm_link(
+        &mut world.bodies,
+        &mut world.multibody_joints,
+        at,
+        &spec,
+        RootStub::OwnBody,
+    )
+    .unwrap();
+    world.step();
+    let f = 100.0;
+    for _ in 0..150 {
+        let tip = (*world.bodies[link.tip_body()].position() * link.tip_in_body).translation;
+        let b = &mut world.bodies[link.tip_body()];
+        b.reset_forces(true);
+        b.reset_torques(true);
+        b.add_force_at_point(Vector::new(0.0, f, 0.0), tip, true);
+        world.step();
+    }
+    let tip = *world.bodies[link.tip_body()].position() * link.tip_in_body;
+    let ev = tip.translation.y / cantilever_tip_deflection(f, l, ei) - 1.0;
+    let er = tip.rotation.to_scaled_axis().z / cantilever_tip_rotation(f, l, ei) - 1.0;
+    println!(
+        "L/3 PRBM: tip deflection err {:+.3}%, rotation err {:+.3}%",
+        100.0 * ev,
+        100.0 * er
+    );
+    assert!(ev.abs() < 0.01 && er.abs() < 0.01, "{ev} {er}");
+}
