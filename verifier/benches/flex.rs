@@ -1,9 +1,40 @@
 //! Simulated seconds per wall second of a 7-joint arm-like chain with two
 //! flexible links (3-D bending), fixed base: cost vs joint type, substeps,
 //! root-stub handling, n and dt. Each iteration simulates 0.1 s, so
-//! sim-s per wall-s = 0.1 s / (reported time).
+//! wall-s per sim-s = (reported time) / 0.1 s.
 //!
 //! Bench ids: `<joint>/n<n>/<stub>/sub<substeps>/dt<dt in µs>`.
+//!
+//! Measured (2 shared cores, load average 2.4–3.7 from other jobs, so
+//! ~1.6× slower than the quiet-machine figures of the rapier note; ranges
+//! over two runs), wall-s per sim-s:
+//!
+//! | joint        | n  | stub   | substeps | dt     | wall/sim  |
+//! |--------------|----|--------|----------|--------|-----------|
+//! | spherical    | 10 | body   | 4        | 1 ms   | 4.1–5.2   |
+//! | spherical    | 10 | body   | 1        | 1 ms   | 0.99–1.45 |
+//! | spherical    | 10 | merged | 1        | 1.5 ms | 0.81      |
+//! | spherical    | 5  | merged | 1        | 1.5 ms | 0.24      |
+//! | cardan       | 10 | body   | 1        | 1 ms   | 2.7–3.7   |
+//! | bending pair | 10 | body   | 4        | 1 ms   | 5.0–5.5   |
+//! | bending pair | 10 | body   | 1        | 1 ms   | 1.15–1.23 |
+//! | bending pair | 10 | merged | 1        | 1.5 ms | 0.63–1.08 |
+//! | bending pair | 5  | merged | 1        | 1 ms   | 0.31–0.46 |
+//! | bending pair | 5  | merged | 1        | 1.5 ms | 0.14–0.32 |
+//! | planar       | 10 | merged | 1        | 1 ms   | 0.30–0.44 |
+//! | planar       | 10 | merged | 1        | 1.5 ms | 0.16–0.28 |
+//!
+//! What sets the cost: `perf` puts 91 % of the time in rapier's dense
+//! multibody mass matrix (nalgebra `quadform` JᵀMJ 51 %, Coriolis terms in
+//! `update_mass_matrix` 32 %, LU 8 %): per substep ∝ bodies × DoFs², so
+//! ∝ substeps/dt × n³. Motor constraints are negligible (removing them
+//! changed nothing measurable). Levers, in order: substeps 4 → 1 (×4; f1
+//! error stays −0.18 % at dt = 1 ms), n (10 → 5: ×4–5; f1 +0.5 %), dt 1 → 1.5 ms
+//! (×1.5; f1 −0.6 % at n = 10, +0.09 % at n = 5 where the two errors
+//! cancel), ghost bodies (revolute stacks cost as much as spherical DoFs).
+//! 10× real time at n = 10 with 3-D bending is out of reach of rapier's
+//! dense multibody on this machine; it needs an O(n) articulated-body
+//! solver with implicit joint springs, or n = 5 / planar bending.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use popup_verifier::flex::arm::ArmFixture;

@@ -92,8 +92,8 @@ pub enum BendAxis {
 /// The rapier joint that realises one virtual joint of the distributed model.
 ///
 /// Choice (measured, `benches/flex.rs`, 7-joint arm with two n = 10 links, one
-/// substep, dt = 1e-3, loaded 2-core machine): `Spherical` 0.99 wall-s per
-/// sim-s, `BendingPair` 1.09–1.15 (no torsion), `Cardan` 2.7. The cost of a
+/// substep, dt = 1e-3, loaded 2-core machine): `Spherical` 0.99–1.45 wall-s
+/// per sim-s, `BendingPair` 1.09–1.41 (no torsion), `Cardan` 2.7–3.7. The cost of a
 /// rapier multibody substep grows like (bodies) × (DoFs)² (dense mass matrix
 /// and Coriolis terms per body), so the ghost bodies of the revolute stacks
 /// cost as much as the spherical joints' extra DoFs. `Spherical` is the
