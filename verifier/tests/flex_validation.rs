@@ -334,3 +334,71 @@ fn one_substep_settings_keep_first_frequency_within_one_percent() {
         assert!(e.abs() < 0.01, "n {n} dt {dt}: {e}");
     }
 }
+
+/// Frames: a link whose root frame is rotated and offset in a rotated parent
+/// lies along the parent's root x axis, and a load along the section's y
+/// axis reads as a negative bending moment about the section z axis.
+#[test]
+fn rotated_root_frame_places_link_and_reads_section_frame_moments() {
+    use rapier3d_f64::math::Rotation;
+    for joint in [VirtualJointKind::Spherical, VirtualJointKind::BendingPair] {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = 0.01;
+        world.integration_parameters.num_solver_iterations = 1;
+        let parent_pose =
+            Pose::from_parts(Vector::new(0.5, -1.0, 2.0), Rotation::from_rotation_x(0.7));
+        let base = world
+            .bodies
+            .insert(RigidBodyBuilder::fixed().pose(parent_pose));
+        let root = Pose::from_parts(Vector::new(0.1, 0.2, 0.0), Rotation::from_rotation_z(1.2));
+        let mut spec = tube();
+        spec.beta = 0.02;
+        let settings = FlexSettings {
+            joint,
+            ..FlexSettings::default()
+        };
+        let link = attach_flexible_link(
+            &mut world.bodies,
+            &mut world.multibody_joints,
+            Attachment {
+                parent: base,
+                root_in_parent: root,
+            },
+            &spec,
+            &settings,
+        )
+        .unwrap();
+        world.step();
+        let root_world = parent_pose * root;
+        let want = root_world.transform_point(Vector::new(L, 0.0, 0.0));
+        let tip = link.tip_pose(&world.bodies).unwrap();
+        assert!(
+            (tip.translation - want).length() < 1e-9,
+            "{joint:?}: {:?} vs {want:?}",
+            tip.translation
+        );
+        // Load along the section's +y axis.
+        let f = 100.0;
+        let dir = root_world.rotation * Vector::Y;
+        for _ in 0..150 {
+            let p = link.tip_pose(&world.bodies).unwrap().translation;
+            let b = &mut world.bodies[link.tip_body()];
+            b.reset_forces(true);
+            b.reset_torques(true);
+            b.add_force_at_point(dir * f, p, true);
+            link.prepare_step(&mut world.multibody_joints).unwrap();
+            world.step();
+        }
+        let loads = link.loads(&world.multibody_joints).unwrap();
+        let first = loads[0];
+        assert!(
+            (first.moment[2] + f * (L - first.x)).abs() < 1e-3 * f * L,
+            "{joint:?}: {first:?}"
+        );
+        assert!(first.moment[1].abs() < 1e-6 * f * L && first.moment[0].abs() < 1e-6 * f * L);
+        let v = (link.tip_pose(&world.bodies).unwrap().translation - want).dot(dir);
+        let e = rel(v, cantilever_tip_deflection(f, L, spec.ei()));
+        assert!(e.abs() < 0.01, "{joint:?}: deflection error {e}");
+    }
+}

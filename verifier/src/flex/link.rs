@@ -1,6 +1,8 @@
 //! A built flexible link: its bodies, virtual joints, spring laws and load readout.
 
-use rapier3d_f64::dynamics::{MultibodyJointHandle, MultibodyJointSet, RigidBodyHandle};
+use rapier3d_f64::dynamics::{
+    MultibodyJointHandle, MultibodyJointSet, RigidBodyHandle, RigidBodySet,
+};
 use rapier3d_f64::math::Pose;
 use rapier3d_f64::parry::mass_properties::MassProperties;
 
@@ -141,6 +143,13 @@ impl FlexLink {
     /// The body carrying the tip (attach the next motor joint here).
     pub fn tip_body(&self) -> RigidBodyHandle {
         self.segments.last().copied().unwrap_or(self.parent)
+    }
+
+    /// World pose of the tip frame (x = L, section orientation).
+    pub fn tip_pose(&self, bodies: &RigidBodySet) -> Option<Pose> {
+        bodies
+            .get(self.tip_body())
+            .map(|b| *b.position() * self.tip_in_body)
     }
 
     /// Number of generalized DoFs this link adds.
