@@ -1,5 +1,7 @@
 //! Specs and settings of a flexible (inflatable) link model.
 
+use serde::{Deserialize, Serialize};
+
 use super::error::{non_negative, positive, FlexError};
 use super::section;
 
@@ -80,7 +82,8 @@ impl FlexLinkSpec {
 }
 
 /// A bending axis of the section frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum BendAxis {
     /// Bending about the section y axis (deflection along z).
     Y,
@@ -102,7 +105,8 @@ pub enum BendAxis {
 /// [`crate::flex::FlexLink::prepare_step`] (regression test
 /// `spherical_rest_resync_prevents_false_twist_under_whirl`). All kinds
 /// match Euler–Bernoulli statics and f1 equally (tests/flex_validation.rs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum VirtualJointKind {
     /// One spherical joint: two bending springs and the torsion spring. Its
     /// coordinates are integrated angular velocities, so each spring's rest
@@ -118,7 +122,8 @@ pub enum VirtualJointKind {
 }
 
 /// What to do with the first half cell [0, ℓ/2] before the first virtual joint.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RootStub {
     /// A body of its own, fixed to the parent by a fixed multibody joint.
     #[default]
@@ -127,8 +132,11 @@ pub enum RootStub {
     LeaveToCaller,
 }
 
-/// Discretisation settings of the distributed model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Discretisation settings of the distributed model (serde: missing keys
+/// take their defaults; joint kinds as snake-case names, e.g.
+/// `joint = "spherical"`, `joint = { planar = "z" }`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FlexSettings {
     /// Number of cells n (virtual joints at cell midpoints: first at ℓ/2).
     pub n_segments: usize,
@@ -333,6 +341,17 @@ impl PrbmSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn settings_read_from_toml_with_defaults() {
+        let s: FlexSettings = toml::from_str("n_segments = 5\njoint = \"bending_pair\"").unwrap();
+        assert_eq!(s.n_segments, 5);
+        assert_eq!(s.joint, VirtualJointKind::BendingPair);
+        assert_eq!(s.root_stub, RootStub::OwnBody);
+        let p: FlexSettings = toml::from_str("joint = { planar = \"y\" }").unwrap();
+        assert_eq!(p.joint, VirtualJointKind::Planar(BendAxis::Y));
+        assert!(toml::from_str::<FlexSettings>("n_segment = 5").is_err());
+    }
 
     #[test]
     fn table_interpolates_and_clamps() {
