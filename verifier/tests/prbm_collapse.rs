@@ -12,6 +12,11 @@ use rapier3d_f64::prelude::*;
 /// table at 30 kPa, M_c = 12 N·m (Wielgosz at 30 kPa, Sec. 3.1).
 const MC: f64 = 12.0;
 
+thread_local! {
+    /// Fold angle of the last `settle_along` (angle between tip and root axes).
+    static FOLD: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
+
 fn spec() -> PrbmSpec {
     let table = StiffnessTable {
         points: vec![
@@ -50,6 +55,14 @@ fn spec() -> PrbmSpec {
 /// Settled joint deflection and spring moment about z under a tip force
 /// F ŷ kept at the (moving) tip point.
 fn settle(force: f64) -> (f64, f64, FlexLink) {
+    let (d, m, link) = settle_along(Vector::new(0.0, force, 0.0));
+    assert!(d[1].abs() < 1e-9, "out-of-plane deflection {d:?}");
+    (d[2], m[2], link)
+}
+
+/// Settled [x, y, z] deflections and moments under a tip force `force`
+/// kept at the (moving) tip point.
+fn settle_along(force: Vector) -> ([f64; 3], [f64; 3], FlexLink) {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
     world.integration_parameters.dt = 2e-3;
@@ -73,18 +86,15 @@ fn settle(force: f64) -> (f64, f64, FlexLink) {
         let b = &mut world.bodies[link.tip_body()];
         b.reset_forces(true);
         b.reset_torques(true);
-        b.add_force_at_point(Vector::new(0.0, force, 0.0), tip, true);
+        b.add_force_at_point(force, tip, true);
         link.prepare_step(&mut world.multibody_joints).unwrap();
         world.step();
     }
     let loads = link.loads(&world.multibody_joints).unwrap();
     assert_eq!(loads.len(), 1);
-    assert!(
-        loads[0].deflection[1].abs() < 1e-9,
-        "out-of-plane {:?}",
-        loads[0]
-    );
-    (loads[0].deflection[2], loads[0].moment[2], link)
+    let axis = link.tip_pose(&world.bodies).unwrap().rotation * Vector::X;
+    FOLD.with(|c| c.set(axis.x.clamp(-1.0, 1.0).acos()));
+    (loads[0].deflection, loads[0].moment, link)
 }
 
 #[test]
@@ -180,4 +190,31 @@ fn third_length_prbm_matches_euler_bernoulli_tip() {
         100.0 * er
     );
     assert!(ev.abs() < 0.01 && er.abs() < 0.01, "{ev} {er}");
+}
+
+/// Regression: saturating each bending axis on its own let a 45° load carry
+/// √2 M_c; the collapse moment bounds the bending moment vector instead.
+#[test]
+fn oblique_overload_collapses_at_the_moment_magnitude() {
+    let s = spec();
+    let l2 = s.length - s.l1();
+    let f = 1.2 * MC / l2;
+    let dir = Vector::new(0.0, 1.0, 1.0).normalize();
+    let (d, m, _) = settle_along(dir * f);
+    // The fold angle is the angle between the distal body's axis and the root's
+    // (the two revolute angles compose as Euler angles, not as a vector).
+    let delta = FOLD.with(|c| c.get());
+    let moment = m[1].hypot(m[2]);
+    let want = (MC / (f * l2)).acos();
+    println!("oblique collapse: δ = {delta:.4} rad (equilibrium {want:.4}), |M| = {moment:.4} N·m");
+    assert!(delta > 10.0 * MC / s.stiffness, "no runaway: {d:?}");
+    // Within 15 %: at a ~30° oblique fold the y-then-z revolute pair's locked
+    // (third) axis leans off the tube axis and carries part of the load
+    // moment as a constraint reaction, so the fold stops short of the ideal
+    // (measured 0.526 vs 0.586 rad). In-plane folds are exact (test above).
+    assert!((delta - want).abs() < 0.15 * want, "{delta} vs {want}");
+    assert!((moment - MC).abs() < 0.01 * MC, "|M| = {moment}");
+    // Bends toward the load: about −y about as much as about +z (the Euler
+    // composition of the pair skews it by ~5 % at this fold).
+    assert!((d[1] + d[2]).abs() < 0.1 * delta, "{d:?}");
 }

@@ -89,6 +89,20 @@ pub struct JointElement {
     pub dofs: Vec<SpringDof>,
 }
 
+/// State of one spring DoF, read from the multibody.
+struct DofState {
+    element: usize,
+    dof: usize,
+    /// rapier coordinate.
+    q: f64,
+    /// Deflection (coordinate, or log(R) component for spherical joints).
+    delta: f64,
+    /// Joint velocity.
+    qd: f64,
+    /// Elastic part of the deflection (after saturation).
+    elastic: f64,
+}
+
 /// A virtual joint: all rapier joints at one station x along the link.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Station {
@@ -189,42 +203,97 @@ impl FlexLink {
         self.prepare_step(mbj)
     }
 
+    /// Reads every spring DoF of station `si`: (element, dof, q, δ, q̇) with
+    /// δ the deflection (the coordinate for revolutes, log(R) for spherical).
+    fn read_station(&self, si: usize, mbj: &MultibodyJointSet) -> Result<Vec<DofState>, FlexError> {
+        let mut out = Vec::with_capacity(3);
+        for (ei, el) in self.stations[si].elements.iter().enumerate() {
+            let (mb, link_id) = mbj.get(el.handle).ok_or_else(|| self.stale(si))?;
+            let link = mb.link(link_id).ok_or_else(|| self.stale(si))?;
+            let q = link.joint.coords();
+            let qd = mb.joint_velocity(link);
+            let rot = match el.coords {
+                JointCoords::Spherical => Some(link.joint.joint_rot().to_scaled_axis()),
+                JointCoords::Revolute => None,
+            };
+            for (di, d) in el.dofs.iter().enumerate() {
+                let delta = match rot {
+                    Some(v) => v[d.spatial - 3],
+                    None => q[d.spatial],
+                };
+                out.push(DofState {
+                    element: ei,
+                    dof: di,
+                    q: q[d.spatial],
+                    delta,
+                    qd: qd[d.local_dof],
+                    elastic: delta,
+                });
+            }
+        }
+        // Saturation acts on the bending moment vector (a round tube collapses
+        // at M_c in any direction): scale the elastic bending deflections so
+        // that |(k_y δ_y, k_z δ_z)| ≤ M_c.
+        let st = &self.stations[si];
+        let law = |s: &DofState| st.elements[s.element].dofs[s.dof];
+        let bending = |s: &&mut DofState| law(s).axis != SectionAxis::X;
+        let mut m2 = 0.0;
+        let mut mc: Option<f64> = None;
+        for s in out.iter_mut().filter(bending) {
+            let l = law(s).law;
+            m2 += (l.stiffness * s.delta).powi(2);
+            if let Some(c) = l.saturation {
+                mc = Some(mc.map_or(c, |m: f64| m.min(c)));
+            }
+        }
+        if let Some(mc) = mc {
+            let m = m2.sqrt();
+            if m > mc {
+                let scale = mc / m;
+                for s in out.iter_mut().filter(bending) {
+                    s.elastic = s.delta * scale;
+                }
+            }
+        }
+        for s in out.iter_mut().filter(|s| law(s).axis == SectionAxis::X) {
+            s.elastic = law(s).law.elastic_deflection(s.delta);
+        }
+        Ok(out)
+    }
+
     /// Before each physics step: re-synchronises spring rest values so that
     /// k·(q − rest) is the elastic law. Spherical joints: rest = q − log(R)
     /// (removes the coordinate drift of integrated angular velocities).
-    /// Saturating springs: rest = q − clamp(δ, ±M_c/k), so the moment rapier
-    /// applies never exceeds M_c by more than one step's k·Δq.
+    /// Saturating springs (PRBM, Fig. 3.15): rest = q − δ_e with the elastic
+    /// deflection δ_e scaled so that the bending moment vector stays within
+    /// M_c; rapier's implicit spring then applies k·(q⁺ − rest), which
+    /// exceeds M_c by at most one step's k·Δq. The law is elastic (unloading
+    /// returns along the same curve, no hysteresis).
     pub fn prepare_step(&self, mbj: &mut MultibodyJointSet) -> Result<(), FlexError> {
         for (si, st) in self.stations.iter().enumerate() {
-            for el in &st.elements {
-                let needs = el.coords == JointCoords::Spherical
-                    || el.dofs.iter().any(|d| d.law.saturation.is_some());
-                if !needs {
-                    continue;
-                }
+            let needs = st.elements.iter().any(|el| {
+                el.coords == JointCoords::Spherical
+                    || el.dofs.iter().any(|d| d.law.saturation.is_some())
+            });
+            if !needs {
+                continue;
+            }
+            let states = self.read_station(si, mbj)?;
+            for s in states {
+                let el = &st.elements[s.element];
+                let d = el.dofs[s.dof];
                 let (mb, link_id) = mbj.get_mut(el.handle).ok_or_else(|| self.stale(si))?;
                 let link = mb.link_mut(link_id).ok_or_else(|| self.stale(si))?;
-                let q = link.joint.coords();
-                let rot = match el.coords {
-                    JointCoords::Spherical => Some(link.joint.joint_rot().to_scaled_axis()),
-                    JointCoords::Revolute => None,
-                };
-                for d in &el.dofs {
-                    let qa = q[d.spatial];
-                    let delta = match rot {
-                        Some(v) => v[d.spatial - 3],
-                        None => qa,
-                    };
-                    let rest = qa - d.law.elastic_deflection(delta);
-                    link.joint.set_spring(d.spatial, d.law.stiffness, rest);
-                }
+                link.joint
+                    .set_spring(d.spatial, d.law.stiffness, s.q - s.elastic);
             }
         }
         Ok(())
     }
 
     /// Loads at every station: M = −(k·δ_e + c·q̇) per DoF (the spring and
-    /// damper moments the proximal side applies to the distal side).
+    /// damper moments the proximal side applies to the distal side), with δ_e
+    /// the elastic deflection of [`Self::prepare_step`].
     pub fn loads(&self, mbj: &MultibodyJointSet) -> Result<Vec<StationLoad>, FlexError> {
         let mut out = Vec::with_capacity(self.stations.len());
         for (si, st) in self.stations.iter().enumerate() {
@@ -233,25 +302,11 @@ impl FlexLink {
                 moment: [0.0; 3],
                 deflection: [0.0; 3],
             };
-            for el in &st.elements {
-                let (mb, link_id) = mbj.get(el.handle).ok_or_else(|| self.stale(si))?;
-                let link = mb.link(link_id).ok_or_else(|| self.stale(si))?;
-                let q = link.joint.coords();
-                let qd = mb.joint_velocity(link);
-                let rot = match el.coords {
-                    JointCoords::Spherical => Some(link.joint.joint_rot().to_scaled_axis()),
-                    JointCoords::Revolute => None,
-                };
-                for d in &el.dofs {
-                    let delta = match rot {
-                        Some(v) => v[d.spatial - 3],
-                        None => q[d.spatial],
-                    };
-                    let de = d.law.elastic_deflection(delta);
-                    let i = d.axis.index();
-                    load.moment[i] -= d.law.stiffness * de + d.law.damping * qd[d.local_dof];
-                    load.deflection[i] += delta;
-                }
+            for s in self.read_station(si, mbj)? {
+                let d = st.elements[s.element].dofs[s.dof];
+                let i = d.axis.index();
+                load.moment[i] -= d.law.stiffness * s.elastic + d.law.damping * s.qd;
+                load.deflection[i] += s.delta;
             }
             out.push(load);
         }
