@@ -37,12 +37,16 @@ pub struct SpringLaw {
     pub stiffness: f64,
     /// Damping c, N·m·s/rad (written to the multibody's per-DoF damping).
     pub damping: f64,
-    /// Saturation moment M_c: the spring moment is k·clamp(δ, ±M_c/k) (Fig. 3.15).
+    /// Saturation moment M_c (Fig. 3.15). The bending DoFs of a station
+    /// saturate together: their elastic deflections are scaled so that the
+    /// bending moment vector |(k_y δ_y, k_z δ_z)| ≤ M_c; a torsion DoF
+    /// saturates on its own, k·clamp(δ, ±M_c/k).
     pub saturation: Option<f64>,
 }
 
 impl SpringLaw {
-    /// The elastic part of the deflection, δ_e = clamp(δ, ±M_c/k) (δ itself when linear).
+    /// The elastic part of a lone DoF's deflection, δ_e = clamp(δ, ±M_c/k)
+    /// (δ itself when linear).
     pub fn elastic_deflection(&self, delta: f64) -> f64 {
         match self.saturation {
             Some(mc) => {
