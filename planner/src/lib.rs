@@ -8,7 +8,9 @@
 //! - [`timescale`] — the canonical constraint form, SOCP and reachability solvers,
 //!   sampling and post-check.
 //! - [`robot`] — the traits above implemented for a popup-model robot.
+//! - [`assemble`] — limits → constraints → checked time scaling → plan samples.
 
+pub mod assemble;
 pub mod collision;
 pub mod path;
 pub mod robot;

@@ -1,0 +1,152 @@
+//! The limits a robot trajectory is planned under, and the constraint set
+//! they become.
+
+use popup_model::beam::{self, Formulation};
+use popup_model::planfile::PlanSection;
+use popup_model::robot::Model;
+use serde::Serialize;
+
+use crate::timescale::{
+    Constraint, EeAcceleration, EeSpeed, JointAcceleration, JointTorque, JointVelocity, PseudoJerk,
+    TorqueRating, Wrinkling,
+};
+
+/// Wrinkling limit of every configured section: M_w(p)/safety_factor.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WrinklingLimit {
+    pub formulation: Formulation,
+    /// ≥ 1.
+    pub safety_factor: f64,
+    /// Pa, one per inflatable link of the model (order of `Model::inflatables`).
+    pub pressures: Vec<f64>,
+}
+
+/// Limits of a robot trajectory; `None` = not limited.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotLimits {
+    /// rad/s (m/s), one per joint.
+    pub joint_velocity: Vec<f64>,
+    /// rad/s² (m/s²), one per joint.
+    pub joint_acceleration: Vec<f64>,
+    /// Motor torque (from the sidecar), rated or peak.
+    pub torque: Option<TorqueRating>,
+    /// EE linear speed v0 (m/s), linear acceleration a0 (m/s²), angular speed
+    /// ω0 (rad/s), angular acceleration α0 (rad/s²).
+    pub ee_v0: Option<f64>,
+    pub ee_a0: Option<f64>,
+    pub ee_omega0: Option<f64>,
+    pub ee_alpha0: Option<f64>,
+    /// Pseudo-jerk |s̈_{k+1} − s̈_k| ≤ j·Δs (convex program only).
+    pub pseudo_jerk: Option<f64>,
+    pub wrinkling: Option<WrinklingLimit>,
+}
+
+impl RobotLimits {
+    /// The robot's own limits: URDF joint velocities, sidecar accelerations and
+    /// rated torques; no EE, jerk or wrinkling limits.
+    pub fn of_model(model: &Model) -> Self {
+        Self {
+            joint_velocity: model.joints().iter().map(|j| j.velocity).collect(),
+            joint_acceleration: model
+                .joints()
+                .iter()
+                .map(|j| j.actuator.max_acceleration)
+                .collect(),
+            torque: Some(TorqueRating::Rated),
+            ee_v0: None,
+            ee_a0: None,
+            ee_omega0: None,
+            ee_alpha0: None,
+            pseudo_jerk: None,
+            wrinkling: None,
+        }
+    }
+
+    /// Wrinkling at the model's nominal pressures with formulation `f`.
+    pub fn with_nominal_wrinkling(
+        mut self,
+        model: &Model,
+        f: Formulation,
+        safety_factor: f64,
+    ) -> Self {
+        self.wrinkling = Some(WrinklingLimit {
+            formulation: f,
+            safety_factor,
+            pressures: model
+                .inflatables()
+                .iter()
+                .map(|i| i.params.nominal_pressure)
+                .collect(),
+        });
+        self
+    }
+}
+
+/// The sections of `model` with their moments under `limit` (empty without one).
+pub fn section_limits(
+    model: &Model,
+    limit: Option<&WrinklingLimit>,
+) -> Result<Vec<PlanSection>, beam::BeamError> {
+    let Some(w) = limit else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for s in model.sections() {
+        let infl = &model.inflatables()[s.inflatable];
+        let tube = infl.tube()?;
+        let p = w.pressures.get(s.inflatable).copied().unwrap_or(f64::NAN);
+        let mw = beam::wrinkling_moment(w.formulation, &tube, p);
+        out.push(PlanSection {
+            name: s.name.clone(),
+            link: model.bodies()[infl.body].name.clone(),
+            wrinkling_moment: mw,
+            collapse_moment: beam::collapse_moment(w.formulation, &tube, p),
+            allowed_moment: mw / w.safety_factor,
+        });
+    }
+    Ok(out)
+}
+
+/// The constraint set of `limits` (the sections from [`section_limits`]).
+pub fn constraints(
+    model: &Model,
+    limits: &RobotLimits,
+    sections: &[PlanSection],
+) -> Vec<Box<dyn Constraint>> {
+    let mut c: Vec<Box<dyn Constraint>> = vec![
+        Box::new(JointVelocity::new(limits.joint_velocity.clone())),
+        Box::new(JointAcceleration::new(limits.joint_acceleration.clone())),
+    ];
+    if let Some(rating) = limits.torque {
+        let joints = model.joints();
+        c.push(Box::new(match rating {
+            TorqueRating::Rated => {
+                JointTorque::rated(joints.iter().map(|j| j.actuator.rated_torque).collect())
+            }
+            TorqueRating::Peak => {
+                JointTorque::peak(joints.iter().map(|j| j.actuator.peak_torque).collect())
+            }
+        }));
+    }
+    if limits.ee_v0.is_some() || limits.ee_omega0.is_some() {
+        c.push(Box::new(EeSpeed {
+            linear: limits.ee_v0,
+            angular: limits.ee_omega0,
+        }));
+    }
+    if limits.ee_a0.is_some() || limits.ee_alpha0.is_some() {
+        c.push(Box::new(EeAcceleration {
+            linear: limits.ee_a0,
+            angular: limits.ee_alpha0,
+        }));
+    }
+    if let Some(j) = limits.pseudo_jerk {
+        c.push(Box::new(PseudoJerk { j }));
+    }
+    if !sections.is_empty() {
+        c.push(Box::new(Wrinkling::new(
+            sections.iter().map(|s| s.allowed_moment).collect(),
+        )));
+    }
+    c
+}

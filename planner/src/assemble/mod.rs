@@ -1,0 +1,15 @@
+//! Plan assembly: from a robot, limits and a joint path to the contents of a
+//! plan file (shared by `popup retime` and `popup plan`).
+//!
+//! - [`limits`] — [`RobotLimits`] and the constraint set they become.
+//! - [`retime`] — the checked time scaling of a robot path, samples, bindings,
+//!   pressure advice.
+//! - [`error`] — [`AssembleError`].
+
+pub mod error;
+pub mod limits;
+pub mod retime;
+
+pub use error::AssembleError;
+pub use limits::{constraints, section_limits, RobotLimits, WrinklingLimit};
+pub use retime::{retime, PressureAdvice, RetimeInput, Retimed, BINDING_TOLERANCE};

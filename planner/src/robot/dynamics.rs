@@ -1,0 +1,57 @@
+//! [`PathDynamics`] of a popup-model robot: joint torques and section wrenches
+//! affine in (s̈, ṡ²) from popup-model's RNEA, and the EE path derivatives.
+
+use std::sync::Mutex;
+
+use nalgebra::{DVector, Vector3};
+use popup_model::dynamics::affine_loads;
+use popup_model::kinematics::frame_path_derivatives;
+use popup_model::robot::{Data, FrameId, Model};
+
+use crate::timescale::{FrameDerivs, PathDynamics, StageLoads};
+
+/// A robot model (with its payloads attached), a gravity vector in the base
+/// frame and the EE frame whose speed and acceleration are limited.
+pub struct RobotDynamics<'m> {
+    model: &'m Model,
+    ee: FrameId,
+    gravity: Vector3<f64>,
+    data: Mutex<Data>,
+}
+
+impl<'m> RobotDynamics<'m> {
+    pub fn new(model: &'m Model, ee: FrameId, gravity: Vector3<f64>) -> Self {
+        Self {
+            model,
+            ee,
+            gravity,
+            data: Mutex::new(Data::new(model)),
+        }
+    }
+
+    fn with_data<T>(&self, f: impl FnOnce(&mut Data) -> T) -> T {
+        // Every algorithm rewrites the workspace, so a poisoned lock is harmless.
+        let mut guard = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        f(&mut guard)
+    }
+}
+
+impl PathDynamics for RobotDynamics<'_> {
+    fn ndof(&self) -> usize {
+        self.model.nq()
+    }
+
+    fn loads(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> StageLoads {
+        let l = self.with_data(|data| affine_loads(self.model, data, q, dq, ddq, &self.gravity));
+        StageLoads {
+            tau: l.tau,
+            sections: l.sections,
+        }
+    }
+
+    fn ee(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> FrameDerivs {
+        let (p1, p2, w1, w2) =
+            self.with_data(|data| frame_path_derivatives(self.model, data, self.ee, q, dq, ddq));
+        FrameDerivs { p1, p2, w1, w2 }
+    }
+}
