@@ -3,11 +3,13 @@
 //! | subcommand | file |
 //! |---|---|
 //! | `popup size` | [`size`] — inflatable-link design helpers |
+//! | `popup retime` | [`retime`] — time-optimal scaling of a joint path |
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod retime;
 pub mod robot_tube;
 pub mod size;
 
@@ -23,11 +25,14 @@ pub struct Cli {
 pub enum Command {
     /// Wrinkling/collapse moments, allowed loads, stiffness, frequency and gas budget of a tube.
     Size(size::SizeArgs),
+    /// Time-optimal scaling of a joint path (CSV waypoints) under joint, torque and wrinkling limits.
+    Retime(retime::RetimeArgs),
 }
 
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
 pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Size(args) => size::run(&args),
+        Command::Retime(args) => retime::run(&args),
     }
 }

@@ -14,8 +14,8 @@ use crate::robot::RobotDynamics;
 use crate::spline::CubicSpline;
 use crate::timescale::{
     emit_rows, minimum_feasible_parameter, time_scale, time_scale_checked, uniform_grid,
-    CheckedScaling, Constraint, PathDynamics, Sample, SamplingSettings, SearchSettings, Status,
-    TimeScalingSettings,
+    CheckedScaling, Constraint, PathDynamics, Sample, SamplingSettings, SearchSettings, Solver,
+    Status, TimeScalingSettings,
 };
 
 /// What to retime, and how.
@@ -250,7 +250,10 @@ fn binding(
     Ok(found)
 }
 
-/// Bisection on a common factor of every link's pressure (1 to 100).
+/// Bisection on a common factor of every link's pressure (1 to 100). Feasibility
+/// does not depend on the solver, so the search runs the robust and fast
+/// reachability solver; the duration reported is the convex optimum's when the
+/// caller asked for it.
 fn pressure_advice(
     input: &RetimeInput,
     path: &CubicSpline,
@@ -267,6 +270,10 @@ fn pressure_advice(
         }
         limits
     };
+    let ra = TimeScalingSettings {
+        solver: Solver::Ra,
+        ..input.settings.clone()
+    };
     let search = minimum_feasible_parameter(1.0, 100.0, &SearchSettings::default(), |f| {
         let limits = scaled(f);
         let sections = section_limits(input.model, limits.wrinkling.as_ref()).map_err(|e| {
@@ -277,7 +284,7 @@ fn pressure_advice(
             }
         })?;
         let cons = constraints(input.model, &limits, &sections);
-        time_scale(path, Some(dynamics), &cons, grid, &input.settings)
+        time_scale(path, Some(dynamics), &cons, grid, &ra)
     });
     let Ok(found) = search else { return Ok(None) };
     let pressures = input

@@ -1,0 +1,566 @@
+//! `popup retime PATH.csv`: the time-optimal scaling of a joint path given as
+//! waypoints, under joint limits and, with `--robot`, torque and wrinkling limits.
+
+use anyhow::{anyhow, bail, Context, Result};
+use clap::Args;
+use nalgebra::{DVector, Vector3};
+use popup_model::beam::Formulation;
+use popup_model::planfile::{
+    hash, LinkPressure, PlanConditions, PlanFile, PlanInputs, PlanMargins, PlanPayload,
+    PLAN_SCHEMA_VERSION,
+};
+use popup_model::robot::{load_robot, Payload};
+use popup_planner::assemble::{retime, RetimeInput, RobotLimits};
+use popup_planner::spline::CubicSpline;
+use popup_planner::timescale::{
+    time_scale_checked, uniform_grid, Constraint, JointAcceleration, JointVelocity,
+    SamplingSettings, Solver, Status, TimeScalingOutcome, TimeScalingSettings, Trajectory,
+};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use super::size::FormulationArg;
+use crate::fsutil::write_atomic;
+
+/// Retime a joint path (CSV waypoints) time-optimally.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RetimeArgs {
+    /// Waypoints: one row per waypoint, one column per joint (rad or m), an optional
+    /// first column `s` (path parameter, increasing); an optional header row names the
+    /// columns (a first column named `s` is the path parameter).
+    pub path: PathBuf,
+    /// Joint velocity limits, rad/s: one value for all joints or one per joint
+    /// [default with --robot: the URDF's].
+    #[arg(long, value_delimiter = ',')]
+    pub vmax: Vec<f64>,
+    /// Joint acceleration limits, rad/s²: one value or one per joint
+    /// [default with --robot: the sidecar's].
+    #[arg(long, value_delimiter = ',')]
+    pub amax: Vec<f64>,
+    /// Robot (URDF; its sidecar .toml beside it): adds rated-torque and wrinkling limits.
+    #[arg(long)]
+    pub robot: Option<PathBuf>,
+    /// Pressure of every inflatable link, Pa [default: the sidecar's nominal pressures].
+    #[arg(long)]
+    pub pressure: Option<f64>,
+    /// Wrinkling formulation.
+    #[arg(long, value_enum, default_value_t = FormulationArg::Wielgosz)]
+    pub formulation: FormulationArg,
+    /// Safety factor on the wrinkling moment (≥ 1).
+    #[arg(long, default_value_t = 1.0)]
+    pub safety_factor: f64,
+    /// Payload mass at the `ee` frame, kg (with --robot).
+    #[arg(long)]
+    pub payload: Option<f64>,
+    /// Gravity in the robot base frame, m/s², as x,y,z (with --robot).
+    #[arg(long, value_delimiter = ',', default_value = "0,0,0")]
+    pub gravity: Vec<f64>,
+    /// Number of uniform grid intervals on s ∈ [0, 1].
+    #[arg(long, default_value_t = 1000)]
+    pub grid: usize,
+    /// Time-scaling solver: the convex program or reachability analysis.
+    #[arg(long, value_enum, default_value_t = SolverArg::Socp)]
+    pub solver: SolverArg,
+    /// Sample rate of the output trajectory, Hz.
+    #[arg(long, default_value_t = 1000.0)]
+    pub rate: f64,
+    /// ṡ at s = 0 (1/s); rest by default.
+    #[arg(long, default_value_t = 0.0)]
+    pub start_speed: f64,
+    /// ṡ at s = 1 (1/s); rest by default.
+    #[arg(long, default_value_t = 0.0)]
+    pub end_speed: f64,
+    /// Write the sampled trajectory: `.json` (with --robot a plan file that
+    /// `popup verify` reads) or `.csv` (one row per sample).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Print status, duration, solve_time and grid as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The solvers as a command-line value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverArg {
+    Socp,
+    Ra,
+}
+
+impl From<SolverArg> for Solver {
+    fn from(s: SolverArg) -> Self {
+        match s {
+            SolverArg::Socp => Solver::Socp,
+            SolverArg::Ra => Solver::Ra,
+        }
+    }
+}
+
+/// Waypoints of a path file.
+pub struct Waypoints {
+    pub s: Option<Vec<f64>>,
+    pub q: Vec<DVector<f64>>,
+    pub names: Option<Vec<String>>,
+}
+
+/// Read a waypoint CSV. `joints`: the robot's joint count if known (then a file
+/// without header having one more column has `s` first).
+pub fn read_waypoints(file: &Path, joints: Option<usize>) -> Result<Waypoints> {
+    let text = std::fs::read_to_string(file)
+        .with_context(|| format!("{}: cannot read path", file.display()))?;
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut header: Option<Vec<String>> = None;
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let parsed: Result<Vec<f64>, _> = cells.iter().map(|c| c.parse::<f64>()).collect();
+        match parsed {
+            Ok(v) => {
+                if let Some(bad) = v.iter().position(|x| !x.is_finite()) {
+                    bail!(
+                        "{}: line {}: column {} is {}, expected a finite number",
+                        file.display(),
+                        i + 1,
+                        bad + 1,
+                        v[bad]
+                    );
+                }
+                rows.push(v)
+            }
+            Err(_) if rows.is_empty() && header.is_none() => {
+                header = Some(cells.iter().map(|c| c.to_string()).collect());
+            }
+            Err(e) => bail!(
+                "{}: line {}: {e}; expected comma-separated numbers",
+                file.display(),
+                i + 1
+            ),
+        }
+    }
+    if rows.len() < 2 {
+        bail!(
+            "{}: {} waypoint(s), expected at least 2",
+            file.display(),
+            rows.len()
+        );
+    }
+    let width = rows[0].len();
+    if let Some(i) = rows.iter().position(|r| r.len() != width) {
+        bail!(
+            "{}: waypoint {} has {} columns, expected {width} like the first",
+            file.display(),
+            i + 1,
+            rows[i].len()
+        );
+    }
+    let has_s = match (&header, joints) {
+        (Some(h), _) => h.first().is_some_and(|c| c.eq_ignore_ascii_case("s")),
+        (None, Some(n)) => width == n + 1,
+        (None, None) => false,
+    };
+    let first = usize::from(has_s);
+    let n = width - first;
+    if n == 0 {
+        bail!("{}: no joint columns", file.display());
+    }
+    if let Some(nq) = joints {
+        if n != nq {
+            bail!(
+                "{}: {n} joint columns, expected {nq} (the robot's joints)",
+                file.display()
+            );
+        }
+    }
+    let s = has_s.then(|| rows.iter().map(|r| r[0]).collect::<Vec<_>>());
+    if let Some(s) = &s {
+        if let Some(i) = (1..s.len()).find(|&i| s[i] <= s[i - 1]) {
+            bail!(
+                "{}: column s must increase; waypoint {} has s = {} after {}",
+                file.display(),
+                i + 1,
+                s[i],
+                s[i - 1]
+            );
+        }
+    }
+    let q = rows
+        .iter()
+        .map(|r| DVector::from_column_slice(&r[first..]))
+        .collect();
+    let names = header.map(|h| h[first..].to_vec());
+    Ok(Waypoints { s, q, names })
+}
+
+/// The spline through waypoints, with s mapped onto [0, 1].
+pub fn spline(w: &Waypoints) -> Result<CubicSpline> {
+    let sp = match &w.s {
+        Some(s) => {
+            let (a, b) = (s[0], s[s.len() - 1]);
+            let u: Vec<f64> = s.iter().map(|x| (x - a) / (b - a)).collect();
+            CubicSpline::not_a_knot(&u, &w.q)
+        }
+        None => CubicSpline::not_a_knot_uniform(&w.q),
+    };
+    sp.map_err(|e| anyhow!("joint path: {e}"))
+}
+
+fn per_joint(flag: &str, values: &[f64], n: usize, default: Option<Vec<f64>>) -> Result<Vec<f64>> {
+    let v = match values.len() {
+        0 => default.ok_or_else(|| {
+            anyhow!("--{flag} is required without --robot (one value or {n} comma-separated)")
+        })?,
+        1 => vec![values[0]; n],
+        k if k == n => values.to_vec(),
+        k => bail!("--{flag} has {k} values, expected 1 or {n} (one per joint)"),
+    };
+    if let Some(bad) = v.iter().find(|x| !x.is_finite() || **x <= 0.0) {
+        bail!("--{flag} values must be finite and > 0, got {bad}");
+    }
+    Ok(v)
+}
+
+fn settings(args: &RetimeArgs) -> Result<(TimeScalingSettings, SamplingSettings)> {
+    let ts = TimeScalingSettings {
+        solver: args.solver.into(),
+        sd_start: args.start_speed,
+        sd_end: args.end_speed,
+        ..Default::default()
+    };
+    ts.validate()
+        .map_err(|e| anyhow!("--start-speed/--end-speed: {e}"))?;
+    let sampling = SamplingSettings {
+        rate_hz: args.rate,
+        ..Default::default()
+    };
+    sampling.validate().map_err(|e| anyhow!("--rate: {e}"))?;
+    if args.grid < 2 {
+        bail!("--grid {} must be at least 2 intervals", args.grid);
+    }
+    Ok((ts, sampling))
+}
+
+fn status_text(status: &Status) -> String {
+    match status {
+        Status::Optimal => "optimal".into(),
+        Status::Infeasible {
+            stage,
+            s,
+            constraint,
+            detail,
+        } => {
+            format!("infeasible at stage {stage} (s = {s:.4}): {constraint}: {detail}")
+        }
+        Status::SolverFailure { clarabel_status } => format!("solver failure: {clarabel_status}"),
+    }
+}
+
+pub fn run(args: &RetimeArgs) -> Result<ExitCode> {
+    let (ts, sampling) = settings(args)?;
+    match &args.robot {
+        Some(robot) => run_robot(args, robot, ts, sampling),
+        None => run_joint_limits(args, ts, sampling),
+    }
+}
+
+fn report(args: &RetimeArgs, out: &TimeScalingOutcome, solve_time: f64, grid: usize) -> Result<()> {
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({
+                "status": match &out.status { Status::Optimal => "optimal".to_string(), Status::Infeasible{..} => "infeasible".into(), Status::SolverFailure{..} => "solver_failure".into() },
+                "detail": status_text(&out.status),
+                "duration": out.duration,
+                "solve_time": solve_time,
+                "grid": grid,
+            }))?
+        );
+    } else {
+        println!("status    {}", status_text(&out.status));
+        if out.is_optimal() {
+            println!("duration  {:.6} s", out.duration);
+        }
+        println!(
+            "grid      {grid} intervals; time scaling {:.2} ms",
+            solve_time * 1e3
+        );
+    }
+    Ok(())
+}
+
+fn run_joint_limits(
+    args: &RetimeArgs,
+    ts: TimeScalingSettings,
+    sampling: SamplingSettings,
+) -> Result<ExitCode> {
+    let w = read_waypoints(&args.path, None)?;
+    let n = w.q[0].len();
+    let vmax = per_joint("vmax", &args.vmax, n, None)?;
+    let amax = per_joint("amax", &args.amax, n, None)?;
+    let path = spline(&w)?;
+    let cons: Vec<Box<dyn Constraint>> = vec![
+        Box::new(JointVelocity::new(vmax)),
+        Box::new(JointAcceleration::new(amax)),
+    ];
+    let grid = uniform_grid(0.0, 1.0, args.grid);
+    let t0 = Instant::now();
+    let checked = time_scale_checked(&path, None, &cons, &grid, &ts, &sampling)?;
+    let solve_time = t0.elapsed().as_secs_f64();
+    report(
+        args,
+        &checked.outcome,
+        solve_time,
+        checked.outcome.grid.len() - 1,
+    )?;
+    if !checked.outcome.is_optimal() {
+        bail!(
+            "{}: {}",
+            args.path.display(),
+            status_text(&checked.outcome.status)
+        );
+    }
+    if let Some(o) = &args.output {
+        let names = w
+            .names
+            .unwrap_or_else(|| (1..=n).map(|i| format!("joint{i}")).collect());
+        write_trajectory(o, &names, &checked.trajectory, None)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_robot(
+    args: &RetimeArgs,
+    robot: &Path,
+    ts: TimeScalingSettings,
+    sampling: SamplingSettings,
+) -> Result<ExitCode> {
+    let mut model =
+        load_robot(robot).with_context(|| format!("cannot load robot {}", robot.display()))?;
+    let n = model.nq();
+    let w = read_waypoints(&args.path, Some(n))?;
+    let path = spline(&w)?;
+    if !args.safety_factor.is_finite() || args.safety_factor < 1.0 {
+        bail!("--safety-factor must be ≥ 1, got {}", args.safety_factor);
+    }
+    if args.gravity.len() != 3 || args.gravity.iter().any(|g| !g.is_finite()) {
+        bail!("--gravity must be three finite numbers x,y,z in m/s²");
+    }
+    let ee = model
+        .require_frame("ee")
+        .with_context(|| format!("{}: needs an `ee` frame", robot.display()))?;
+    let ee_link = model.bodies()[model.frame(ee).body].name.clone();
+    let payload = match args.payload {
+        Some(m) => {
+            if !m.is_finite() || m <= 0.0 {
+                bail!("--payload must be a mass > 0 kg, got {m}");
+            }
+            let p = Payload::point(m, model.frame(ee).placement.translation.vector);
+            model.attach_payload(&ee_link, &p)?;
+            Some(PlanPayload {
+                link: ee_link,
+                mass: m,
+                com: p.com.into(),
+                inertia: [0.0; 6],
+            })
+        }
+        None => None,
+    };
+    let mut limits = RobotLimits::of_model(&model).with_nominal_wrinkling(
+        &model,
+        args.formulation.into(),
+        args.safety_factor,
+    );
+    limits.joint_velocity = per_joint("vmax", &args.vmax, n, Some(limits.joint_velocity))?;
+    limits.joint_acceleration = per_joint("amax", &args.amax, n, Some(limits.joint_acceleration))?;
+    if let (Some(p), Some(w)) = (args.pressure, limits.wrinkling.as_mut()) {
+        if !p.is_finite() || p < 0.0 {
+            bail!("--pressure must be a gauge pressure ≥ 0 Pa, got {p}");
+        }
+        w.pressures.iter_mut().for_each(|x| *x = p);
+    }
+    let gravity = Vector3::new(args.gravity[0], args.gravity[1], args.gravity[2]);
+    let input = RetimeInput {
+        model: &model,
+        ee,
+        gravity,
+        limits: limits.clone(),
+        grid_intervals: args.grid,
+        settings: ts.clone(),
+        sampling: sampling.clone(),
+    };
+    let t0 = Instant::now();
+    let r = retime(&input, &path)?;
+    let solve_time = t0.elapsed().as_secs_f64();
+    report(
+        args,
+        &r.checked.outcome,
+        solve_time,
+        r.checked.outcome.grid.len() - 1,
+    )?;
+    if !r.checked.outcome.is_optimal() {
+        let advice = match &r.pressure_advice {
+            Some(a) => format!(
+                "; feasible from {} (×{:.3} the pressure, duration {:.3} s)",
+                a.pressures
+                    .iter()
+                    .map(|(l, p)| format!("{l} at {p:.0} Pa"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                a.scale,
+                a.duration
+            ),
+            None => String::new(),
+        };
+        bail!(
+            "{}: {}{advice}",
+            args.path.display(),
+            status_text(&r.checked.outcome.status)
+        );
+    }
+    if !args.json {
+        for b in &r.binding {
+            println!(
+                "binds     {} at {} grid points, t = {:.3}…{:.3} s",
+                b.constraint, b.points, b.t_first, b.t_last
+            );
+        }
+        if let Some(m) = &r.max_ratio {
+            println!(
+                "moment    max ratio to M_w/SF {:.4} at {} (t = {:.3} s)",
+                m.value, m.at, m.t
+            );
+        }
+    }
+    let Some(o) = &args.output else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    if o.extension().and_then(|e| e.to_str()) == Some("csv") {
+        let names: Vec<String> = model.joint_names().iter().map(|s| s.to_string()).collect();
+        return write_trajectory(o, &names, &r.checked.trajectory, Some(&r.sections))
+            .map(|_| ExitCode::SUCCESS);
+    }
+    let dir = o
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let sidecar = robot.with_extension("toml");
+    let hashed = |f: &Path| {
+        hash::hashed_file(dir, f).with_context(|| format!("cannot hash {}", f.display()))
+    };
+    let plan = PlanFile {
+        schema_version: PLAN_SCHEMA_VERSION,
+        generator: format!("popup {}", env!("CARGO_PKG_VERSION")),
+        name: args
+            .path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        inputs: PlanInputs {
+            scene: None,
+            urdf: hashed(robot)?,
+            sidecar: hashed(&sidecar)?,
+            path: Some(hashed(&args.path)?),
+        },
+        robot: model.name().to_string(),
+        joint_names: model.joint_names().iter().map(|s| s.to_string()).collect(),
+        conditions: PlanConditions {
+            gravity: [gravity.x, gravity.y, gravity.z],
+            base_xyz: [0.0; 3],
+            base_rpy: [0.0; 3],
+            payload,
+            pressures: model
+                .inflatables()
+                .iter()
+                .zip(
+                    limits
+                        .wrinkling
+                        .as_ref()
+                        .map(|w| w.pressures.clone())
+                        .unwrap_or_default(),
+                )
+                .map(|(i, p)| LinkPressure {
+                    link: model.bodies()[i.body].name.clone(),
+                    pressure: p,
+                })
+                .collect(),
+            formulation: Formulation::from(args.formulation).name().to_string(),
+            safety_factor: args.safety_factor,
+        },
+        sections: r.sections.clone(),
+        limits: serde_json::to_value(&limits)?,
+        settings: json!({ "grid": args.grid, "time_scaling": ts, "sampling": sampling }),
+        status: "optimal".into(),
+        duration: r.checked.outcome.duration,
+        thesis_law_duration: None,
+        binding: r.binding.clone(),
+        margins: PlanMargins {
+            max_moment_ratio: r.max_ratio.clone(),
+            min_clearance: None,
+        },
+        rate: args.rate,
+        samples: r.samples,
+    };
+    write_atomic(o, serde_json::to_string_pretty(&plan)?.as_bytes())?;
+    println!("wrote     {}", o.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A sampled trajectory as `.json` ({status, duration, rate, joint_names,
+/// samples}) or `.csv` (t, q, qd, qdd, tau per joint, moment and ratio per section).
+fn write_trajectory(
+    file: &Path,
+    names: &[String],
+    traj: &Trajectory,
+    sections: Option<&[popup_model::planfile::PlanSection]>,
+) -> Result<()> {
+    let bytes = if file.extension().and_then(|e| e.to_str()) == Some("csv") {
+        let mut out = String::from("t [s]");
+        for (suffix, unit) in [("", "rad"), ("_vel", "rad/s"), ("_acc", "rad/s²")] {
+            for n in names {
+                out.push_str(&format!(",{n}{suffix} [{unit}]"));
+            }
+        }
+        let with_tau = traj.samples.first().is_some_and(|s| s.tau.is_some());
+        if with_tau {
+            for n in names {
+                out.push_str(&format!(",{n}_tau [N·m]"));
+            }
+        }
+        for s in sections.unwrap_or_default() {
+            out.push_str(&format!(",{}_moment [N·m],{}_ratio [-]", s.name, s.name));
+        }
+        out.push('\n');
+        for s in &traj.samples {
+            out.push_str(&format!("{}", s.t));
+            for v in
+                s.q.iter()
+                    .chain(&s.qd)
+                    .chain(&s.qdd)
+                    .chain(s.tau.iter().flatten())
+            {
+                out.push_str(&format!(",{v}"));
+            }
+            for (m, r) in s.bending.iter().zip(&s.ratio) {
+                out.push_str(&format!(",{m},{r}"));
+            }
+            out.push('\n');
+        }
+        out.into_bytes()
+    } else {
+        serde_json::to_vec_pretty(&json!({
+            "status": "optimal",
+            "duration": traj.duration,
+            "rate": traj.rate_hz,
+            "joint_names": names,
+            "samples": traj.samples,
+        }))?
+    };
+    write_atomic(file, &bytes)?;
+    println!("wrote     {}", file.display());
+    Ok(())
+}
