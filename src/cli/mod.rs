@@ -4,11 +4,13 @@
 //! |---|---|
 //! | `popup size` | [`size`] — inflatable-link design helpers |
 //! | `popup retime` | [`retime`] — time-optimal scaling of a joint path |
+//! | `popup export` | [`export`] — the joint trajectory the prototype uploads |
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod export;
 pub mod retime;
 pub mod robot_tube;
 pub mod size;
@@ -27,6 +29,8 @@ pub enum Command {
     Size(size::SizeArgs),
     /// Time-optimal scaling of a joint path (CSV waypoints) under joint, torque and wrinkling limits.
     Retime(retime::RetimeArgs),
+    /// The joint trajectory for upload: fixed rate, CSV or JSON, joint or motor side.
+    Export(export::ExportArgs),
 }
 
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
@@ -34,5 +38,6 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Size(args) => size::run(&args),
         Command::Retime(args) => retime::run(&args),
+        Command::Export(args) => export::run(&args),
     }
 }

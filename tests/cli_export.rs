@@ -1,0 +1,83 @@
+//! End-to-end: `popup export` of a retimed plan.
+
+use std::process::Command;
+
+fn popup(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run popup")
+}
+
+#[test]
+fn export_resamples_the_plan_at_the_motor_side() {
+    let d = std::env::temp_dir().join(format!("popup-cli-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let plan = d.join("plan.json");
+    let out = popup(&[
+        "retime",
+        "scenes/paths/prototype_q0_to_a.csv",
+        "--robot",
+        "urdf/popup_prototype.urdf",
+        "--payload",
+        "2",
+        "--gravity",
+        "0,0,-9.81",
+        "--grid",
+        "100",
+        "--rate",
+        "200",
+        "-o",
+        plan.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = d.join("upload.csv");
+    let out = popup(&[
+        "export",
+        plan.to_str().unwrap(),
+        "--rate",
+        "50",
+        "--motor",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    // 50 Hz steps, starting at rest at q0 ≈ [0, 60, -120] deg times the 80:1 gear.
+    assert!((rows[1][0] - rows[0][0] - 0.02).abs() < 1e-9);
+    let q0 = [0.0, 1.0472, -2.0944]; // the first waypoint of the CSV
+    for j in 0..3 {
+        assert!(
+            (rows[0][1 + j] - 80.0 * q0[j]).abs() < 1e-6,
+            "joint {j}: {}",
+            rows[0][1 + j]
+        );
+        assert!(rows[0][4 + j].abs() < 1e-9);
+    }
+    // The motor-side velocity is the derivative of the motor-side position.
+    for w in rows.windows(3) {
+        let fd = (w[2][1] - w[0][1]) / (w[2][0] - w[0][0]);
+        assert!(
+            (fd - w[1][4]).abs() < 0.02 * (1.0 + fd.abs()),
+            "{fd} vs {}",
+            w[1][4]
+        );
+    }
+    let out = popup(&["export", d.join("missing.json").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+}
