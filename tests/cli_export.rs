@@ -71,6 +71,9 @@ fn export_resamples_the_plan_at_the_motor_side() {
     }
     // The motor-side velocity is the derivative of the motor-side position.
     for w in rows.windows(3) {
+        if ((w[2][0] - w[1][0]) - (w[1][0] - w[0][0])).abs() > 1e-9 {
+            continue; // the final sample closes the plan off the 50 Hz grid
+        }
         let fd = (w[2][1] - w[0][1]) / (w[2][0] - w[0][0]);
         assert!(
             (fd - w[1][4]).abs() < 0.02 * (1.0 + fd.abs()),
