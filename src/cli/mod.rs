@@ -5,11 +5,13 @@
 //! | `popup size` | [`size`] — inflatable-link design helpers |
 //! | `popup retime` | [`retime`] — time-optimal scaling of a joint path |
 //! | `popup export` | [`export`] — the joint trajectory the prototype uploads |
+//! | `popup bench` | [`bench`] — timing figures on this machine |
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod bench;
 pub mod export;
 pub mod retime;
 pub mod robot_tube;
@@ -31,6 +33,8 @@ pub enum Command {
     Retime(retime::RetimeArgs),
     /// The joint trajectory for upload: fixed rate, CSV or JSON, joint or motor side.
     Export(export::ExportArgs),
+    /// Timing figures of time scaling, planning and verification (run with --release).
+    Bench(bench::BenchArgs),
 }
 
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
@@ -39,5 +43,6 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Size(args) => size::run(&args),
         Command::Retime(args) => retime::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Bench(args) => bench::run(&args),
     }
 }
