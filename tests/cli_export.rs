@@ -60,7 +60,19 @@ fn export_resamples_the_plan_at_the_motor_side() {
         .collect();
     // 50 Hz steps, starting at rest at q0 ≈ [0, 60, -120] deg times the 80:1 gear.
     assert!((rows[1][0] - rows[0][0] - 0.02).abs() < 1e-9);
-    let q0 = [0.0, 1.0472, -2.0944]; // the first waypoint of the CSV
+    // The first waypoint of the path file (q0 = [0, 60, -120] deg to 4 digits).
+    let path = std::fs::read_to_string(format!(
+        "{}/scenes/paths/prototype_q0_to_a.csv",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let q0: Vec<f64> = path
+        .lines()
+        .find(|l| l.starts_with(|c: char| c.is_ascii_digit() || c == '-'))
+        .unwrap()
+        .split(',')
+        .map(|c| c.trim().parse().unwrap())
+        .collect();
     for j in 0..3 {
         assert!(
             (rows[0][1 + j] - 80.0 * q0[j]).abs() < 1e-6,
