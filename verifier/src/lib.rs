@@ -1,3 +1,27 @@
 //! popup-verifier: rapier flexible multibody replay with defects, monitors, reports.
+//!
+//! - [`flex`] — flexible links (distributed and PRBM) in a rapier multibody.
+//! - [`robot`] — the robot builder: description + plan conditions + defects → rapier.
+//! - [`control`] — joint servo loops, the plan reference, [`control::TerminalController`].
+//! - [`defects`] — defect files and their combination.
+//! - [`collision`] — robot ↔ scene clearance.
+//! - [`episodes`] — violation intervals.
+//! - [`replay`] — [`replay::run`]: one verification; [`replay::run_all`] in parallel.
+//! - [`report`] — `report.json` and the time series.
+//! - [`settings`] — [`settings::VerifySettings`].
+//! - [`error`] — [`error::VerifyError`].
+//!
+//! Independence: the verifier reads the plan, the robot description and the
+//! scene, and computes every load from its own rapier model; it never calls
+//! popup-model's dynamics or the planner.
 
+pub mod collision;
+pub mod control;
+pub mod defects;
+pub mod episodes;
+pub mod error;
 pub mod flex;
+pub mod replay;
+pub mod report;
+pub mod robot;
+pub mod settings;

@@ -1,0 +1,203 @@
+//! Clearance between the robot and the scene bodies (parry distance queries).
+//!
+//! Subset checked (documented in the README): the URDF `<collision>` boxes,
+//! cylinders, capsules and spheres of the rigid links, each inflatable link
+//! as a chain of capsules of the tube radius through its root, segment
+//! origins and tip (so the deflected shape is seen), against the scene's
+//! static bodies (box, cylinder, sphere, capsule; meshes are skipped and
+//! listed). Not checked: self-collision, the base group against the body the
+//! robot is mounted on, bodies carried by the payload.
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use popup_model::robot::{pose_from_urdf, Model};
+use popup_model::scene::{Scene, ShapeSpec};
+use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::parry::query;
+use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
+
+use crate::robot::kin::to_pose;
+use crate::robot::RobotSim;
+
+/// A shape fixed to a robot body: model body index, pose in the link frame.
+struct RobotShape {
+    body: usize,
+    in_link: Pose,
+    shape: SharedShape,
+}
+
+/// A static scene body.
+struct SceneShape {
+    name: String,
+    pose: Pose,
+    shape: SharedShape,
+    mounted: bool,
+}
+
+/// The closest robot–scene pair at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// Distance, m (0 when touching or penetrating).
+    pub distance: f64,
+    /// `robot part ↔ scene body`.
+    pub pair: String,
+}
+
+/// Collision geometry of the robot and the scene.
+pub struct CollisionModel {
+    robot: Vec<RobotShape>,
+    scene: Vec<SceneShape>,
+    /// Scene bodies not checked (meshes).
+    pub skipped: Vec<String>,
+}
+
+/// z-axis cylinder (URDF) as parry's y-axis cylinder: rotate y → z.
+fn z_cylinder_pose() -> Pose {
+    to_pose(&Isometry3::from_parts(
+        nalgebra::Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+    ))
+}
+
+fn scene_shape(s: &ShapeSpec) -> Option<(SharedShape, Pose)> {
+    Some(match s {
+        ShapeSpec::Box { size } => (
+            SharedShape::new(Cuboid::new(Vector::new(size[0], size[1], size[2]) * 0.5)),
+            Pose::IDENTITY,
+        ),
+        ShapeSpec::Cylinder { radius, length } => (
+            SharedShape::new(Cylinder::new(0.5 * length, *radius)),
+            z_cylinder_pose(),
+        ),
+        ShapeSpec::Sphere { radius } => (SharedShape::new(Ball::new(*radius)), Pose::IDENTITY),
+        ShapeSpec::Capsule { radius, length } => (
+            SharedShape::new(Capsule::new_z(0.5 * length, *radius)),
+            Pose::IDENTITY,
+        ),
+        ShapeSpec::Mesh { .. } => return None,
+    })
+}
+
+impl CollisionModel {
+    /// From the URDF collision elements and the scene's static bodies.
+    pub fn new(model: &Model, urdf: Option<&urdf_rs::Robot>, scene: Option<&Scene>) -> Self {
+        let mut robot = Vec::new();
+        if let Some(u) = urdf {
+            for link in &u.links {
+                let Some(b) = model.body_index(&link.name) else {
+                    continue;
+                };
+                if model.inflatables().iter().any(|f| f.body == b) {
+                    continue;
+                }
+                for c in &link.collision {
+                    let o = to_pose(&pose_from_urdf(&c.origin));
+                    let (shape, local) = match &c.geometry {
+                        urdf_rs::Geometry::Box { size } => (
+                            SharedShape::new(Cuboid::new(Vector::new(size[0], size[1], size[2]) * 0.5)),
+                            Pose::IDENTITY,
+                        ),
+                        urdf_rs::Geometry::Cylinder { radius, length } => (
+                            SharedShape::new(Cylinder::new(0.5 * length, *radius)),
+                            z_cylinder_pose(),
+                        ),
+                        urdf_rs::Geometry::Capsule { radius, length } => (
+                            SharedShape::new(Capsule::new_z(0.5 * length, *radius)),
+                            Pose::IDENTITY,
+                        ),
+                        urdf_rs::Geometry::Sphere { radius } => {
+                            (SharedShape::new(Ball::new(*radius)), Pose::IDENTITY)
+                        }
+                        urdf_rs::Geometry::Mesh { .. } => continue,
+                    };
+                    robot.push(RobotShape {
+                        body: b,
+                        in_link: o * local,
+                        shape,
+                    });
+                }
+            }
+        }
+        let mut scene_shapes = Vec::new();
+        let mut skipped = Vec::new();
+        if let Some(sc) = scene {
+            for b in sc.static_bodies() {
+                match scene_shape(&b.shape) {
+                    Some((shape, local)) => scene_shapes.push(SceneShape {
+                        name: b.name.clone(),
+                        pose: to_pose(&b.pose.to_isometry()) * local,
+                        shape,
+                        mounted: sc.robot.mounted_on.as_deref() == Some(b.name.as_str()),
+                    }),
+                    None => skipped.push(b.name.clone()),
+                }
+            }
+        }
+        Self {
+            robot,
+            scene: scene_shapes,
+            skipped,
+        }
+    }
+
+    /// Whether anything is checked.
+    pub fn is_empty(&self) -> bool {
+        self.scene.is_empty()
+    }
+
+    /// The smallest distance between the robot and the scene now.
+    /// `world_from_sim`: the scene's world frame from the simulation frame
+    /// (the simulation runs in the scene's world frame: identity).
+    pub fn clearance(&self, sim: &RobotSim, model: &Model) -> Option<Clearance> {
+        if self.scene.is_empty() {
+            return None;
+        }
+        let mut best: Option<Clearance> = None;
+        let mut consider = |d: f64, a: &str, b: &str| {
+            if best.as_ref().is_none_or(|c| d < c.distance) {
+                best = Some(Clearance {
+                    distance: d,
+                    pair: format!("{a} <-> {b}"),
+                });
+            }
+        };
+        for rs in &self.robot {
+            let on_base = sim.body_of[rs.body].0 == sim.base;
+            let pose = sim.link_pose(rs.body) * rs.in_link;
+            for s in &self.scene {
+                if s.mounted && on_base {
+                    continue;
+                }
+                if let Ok(d) = query::distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref()) {
+                    consider(d.distance, &model.bodies()[rs.body].name, &s.name);
+                }
+            }
+        }
+        for l in &sim.links {
+            let bodies = &sim.world.bodies;
+            let root = *bodies[l.flex.parent].position() * l.root_in_parent;
+            let mut pts = vec![root.translation];
+            pts.extend(l.flex.segments.iter().map(|h| bodies[*h].position().translation));
+            if let Some(t) = l.flex.tip_pose(bodies) {
+                pts.push(t.translation);
+            }
+            let r = sim_radius(model, l.body);
+            for w in pts.windows(2) {
+                let cap = Capsule::new(w[0], w[1], r);
+                for s in &self.scene {
+                    if let Ok(d) = query::distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref()) {
+                        consider(d.distance, &l.name, &s.name);
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+fn sim_radius(model: &Model, body: usize) -> f64 {
+    model
+        .inflatables()
+        .iter()
+        .find(|f| f.body == body)
+        .map_or(0.05, |f| f.params.radius)
+}

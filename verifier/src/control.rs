@@ -1,0 +1,248 @@
+//! Joint servo loops and the reference they follow.
+//!
+//! Each joint follows the plan's (q, q̇) through a PID with velocity
+//! feedforward; no planner torque is used:
+//!
+//! τ = K_p (q_ref − q_meas) + K_i ∫(q_ref − q_meas) dt + K_d (q̇_ref − q̇),
+//! saturated at the sidecar's peak torque, with q_meas = q + encoder offset.
+//!
+//! Realisation in rapier: K_p and K_d are the joint's implicit spring and
+//! per-DoF damping (rest = q_ref − offset + K_i∫e/K_p), so the loop is stable
+//! at any gain; K_d q̇_ref and the friction defect are explicit torque
+//! couples on the two bodies. When the loop would exceed the peak torque,
+//! the joint gets the saturated constant torque instead (spring and damper
+//! off for that step; the integral is frozen).
+//!
+//! After the plan's last sample a [`TerminalController`] gives the setpoints
+//! (default [`HoldFinal`]: hold the final q for the settle time).
+
+use popup_model::planfile::PlanFile;
+
+use crate::robot::RobotSim;
+use crate::settings::ControlSettings;
+
+/// A joint setpoint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setpoint {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+}
+
+/// The plan's joint trajectory, cubic Hermite between samples (q and q̇).
+#[derive(Debug, Clone)]
+pub struct Reference {
+    t: Vec<f64>,
+    q: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
+}
+
+impl Reference {
+    /// From a plan (samples already checked by the builder).
+    pub fn from_plan(plan: &PlanFile) -> Self {
+        Self {
+            t: plan.samples.iter().map(|s| s.t).collect(),
+            q: plan.samples.iter().map(|s| s.q.clone()).collect(),
+            qd: plan.samples.iter().map(|s| s.qd.clone()).collect(),
+        }
+    }
+
+    /// Time of the last sample, s.
+    pub fn end(&self) -> f64 {
+        self.t.last().copied().unwrap_or(0.0)
+    }
+
+    /// Time of the first sample, s.
+    pub fn start(&self) -> f64 {
+        self.t.first().copied().unwrap_or(0.0)
+    }
+
+    /// Setpoint at `t` (clamped to the sample range).
+    pub fn at(&self, t: f64) -> Setpoint {
+        let n = self.t.len();
+        if n == 1 || t <= self.t[0] {
+            return Setpoint {
+                q: self.q[0].clone(),
+                qd: if n == 1 { vec![0.0; self.q[0].len()] } else { self.qd[0].clone() },
+            };
+        }
+        if t >= self.t[n - 1] {
+            return Setpoint {
+                q: self.q[n - 1].clone(),
+                qd: self.qd[n - 1].clone(),
+            };
+        }
+        let i = self.t.partition_point(|&x| x <= t) - 1;
+        let h = self.t[i + 1] - self.t[i];
+        let s = (t - self.t[i]) / h;
+        let (h00, h10, h01, h11) = (
+            2.0 * s.powi(3) - 3.0 * s * s + 1.0,
+            s.powi(3) - 2.0 * s * s + s,
+            -2.0 * s.powi(3) + 3.0 * s * s,
+            s.powi(3) - s * s,
+        );
+        let (d00, d10, d01, d11) = (
+            (6.0 * s * s - 6.0 * s) / h,
+            3.0 * s * s - 4.0 * s + 1.0,
+            (-6.0 * s * s + 6.0 * s) / h,
+            3.0 * s * s - 2.0 * s,
+        );
+        let (q0, q1, v0, v1) = (&self.q[i], &self.q[i + 1], &self.qd[i], &self.qd[i + 1]);
+        let q = (0..q0.len())
+            .map(|j| h00 * q0[j] + h10 * h * v0[j] + h01 * q1[j] + h11 * h * v1[j])
+            .collect();
+        let qd = (0..q0.len())
+            .map(|j| d00 * q0[j] + d10 * v0[j] + d01 * q1[j] + d11 * v1[j])
+            .collect();
+        Setpoint { q, qd }
+    }
+}
+
+/// What the terminal controller sees.
+#[derive(Debug, Clone)]
+pub struct TerminalState<'a> {
+    /// Time since the plan's end, s.
+    pub since_end: f64,
+    /// Measured joint positions and rates.
+    pub q: &'a [f64],
+    pub qd: &'a [f64],
+    /// EE pose in the world (translation, quaternion [x, y, z, w]).
+    pub ee_position: [f64; 3],
+    pub ee_quaternion: [f64; 4],
+}
+
+/// A controller that takes over at the plan's end (e.g. visual servoing).
+pub trait TerminalController: Send {
+    /// Short name for the report.
+    fn name(&self) -> &str;
+    /// How long it runs after the plan's end, s.
+    fn duration(&self) -> f64;
+    /// Joint setpoint.
+    fn setpoint(&mut self, state: &TerminalState<'_>) -> Setpoint;
+}
+
+/// Holds the plan's final setpoint (q̇ = 0) for `duration` seconds.
+#[derive(Debug, Clone)]
+pub struct HoldFinal {
+    pub q: Vec<f64>,
+    pub duration: f64,
+}
+
+impl TerminalController for HoldFinal {
+    fn name(&self) -> &str {
+        "hold_final"
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn setpoint(&mut self, _state: &TerminalState<'_>) -> Setpoint {
+        Setpoint {
+            q: self.q.clone(),
+            qd: vec![0.0; self.q.len()],
+        }
+    }
+}
+
+/// Gains of one joint loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gains {
+    pub kp: f64,
+    pub kd: f64,
+    pub ki: f64,
+}
+
+impl Gains {
+    /// K_p = I ω², K_d = 2 ζ I ω, K_i = K_p / T_i (0 without integral).
+    pub fn from_inertia(inertia: f64, s: &ControlSettings) -> Self {
+        let w = 2.0 * std::f64::consts::PI * s.bandwidth_hz;
+        let kp = inertia * w * w;
+        Self {
+            kp,
+            kd: 2.0 * s.damping_ratio * inertia * w,
+            ki: if s.integral_time > 0.0 { kp / s.integral_time } else { 0.0 },
+        }
+    }
+}
+
+/// The servo state of all joints.
+#[derive(Debug, Clone)]
+pub struct Servo {
+    pub gains: Vec<Gains>,
+    integral: Vec<f64>,
+    saturated: Vec<bool>,
+    /// Torque applied in the last step, N·m (joint order of q).
+    pub torque: Vec<f64>,
+    /// Explicit torque of the last step (for the post-step torque estimate).
+    explicit: Vec<f64>,
+    rest: Vec<f64>,
+}
+
+impl Servo {
+    pub fn new(sim: &RobotSim, s: &ControlSettings) -> Self {
+        let n = sim.joints.len();
+        let mut gains = vec![Gains { kp: 0.0, kd: 0.0, ki: 0.0 }; n];
+        for j in &sim.joints {
+            gains[j.q_index] = Gains::from_inertia(j.inertia, s);
+        }
+        Self {
+            gains,
+            integral: vec![0.0; n],
+            saturated: vec![false; n],
+            torque: vec![0.0; n],
+            explicit: vec![0.0; n],
+            rest: vec![0.0; n],
+        }
+    }
+
+    /// Whether joint `i` was saturated in the last step.
+    pub fn is_saturated(&self, i: usize) -> bool {
+        self.saturated[i]
+    }
+
+    /// Before a physics step: writes springs/damping and torque couples.
+    pub fn apply(&mut self, sim: &mut RobotSim, sp: &Setpoint, q: &[f64], qd: &[f64], dt: f64) {
+        for j in &sim.joints {
+            let i = j.q_index;
+            let g = self.gains[i];
+            let e = sp.q[i] - (q[i] + j.encoder_offset);
+            let fric = -j.viscous * qd[i] - j.coulomb * (qd[i] / 1e-3).tanh();
+            let tau_pid = g.kp * e + g.ki * self.integral[i] + g.kd * (sp.qd[i] - qd[i]);
+            let sat = tau_pid.abs() > j.peak_torque;
+            self.saturated[i] = sat;
+            let (k, c, rest, explicit) = if sat {
+                (0.0, 0.0, q[i], j.peak_torque.copysign(tau_pid) + fric)
+            } else {
+                self.integral[i] += e * dt;
+                let rest = sp.q[i] - j.encoder_offset
+                    + if g.kp > 0.0 { g.ki * self.integral[i] / g.kp } else { 0.0 };
+                (g.kp, g.kd, rest, g.kd * sp.qd[i] + fric)
+            };
+            self.explicit[i] = explicit;
+            self.rest[i] = rest;
+            if let Some((mb, id)) = sim.world.multibody_joints.get_mut(j.handle) {
+                let a = mb.link(id).map(|l| l.assembly_id()).unwrap_or(0);
+                mb.damping_mut()[a] = c;
+                if let Some(l) = mb.link_mut(id) {
+                    l.joint.set_spring(3, k, rest);
+                }
+            }
+            let axis_w = sim.world.bodies[j.child].position().rotation * j.axis_in_child;
+            sim.world.bodies[j.child].add_torque(axis_w * explicit, true);
+            sim.world.bodies[j.parent].add_torque(-axis_w * explicit, true);
+        }
+    }
+
+    /// After a physics step: the torque the loop applied (implicit part
+    /// evaluated at the new state).
+    pub fn record(&mut self, sim: &RobotSim, q: &[f64], qd: &[f64]) {
+        for j in &sim.joints {
+            let i = j.q_index;
+            let g = self.gains[i];
+            let fric = -j.viscous * qd[i] - j.coulomb * (qd[i] / 1e-3).tanh();
+            self.torque[i] = if self.saturated[i] {
+                self.explicit[i] - fric
+            } else {
+                g.kp * (self.rest[i] - q[i]) - g.kd * qd[i] + self.explicit[i] - fric
+            };
+        }
+    }
+}

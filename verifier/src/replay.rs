@@ -1,0 +1,491 @@
+//! The replay: build the robot, follow the plan with the servo loops, then
+//! the terminal controller, and monitor everything (see the crate README
+//! for the pass criteria).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use nalgebra::{Point3, Vector3};
+use popup_model::planfile::PlanFile;
+use popup_model::robot::Model;
+use popup_model::scene::Scene;
+use rapier3d_f64::math::Vector;
+use rayon::prelude::*;
+
+use crate::collision::CollisionModel;
+use crate::control::{HoldFinal, Reference, Servo, Setpoint, TerminalController, TerminalState};
+use crate::defects::Defects;
+use crate::episodes::Episodes;
+use crate::error::VerifyError;
+use crate::flex::StationLoad;
+use crate::report::{
+    LinkReport, Margin, Margins, Report, TimeSeries, ViolationKind, REPORT_SCHEMA_VERSION,
+};
+use crate::robot::kin::{self, to_na};
+use crate::robot::{build_robot, RobotSim};
+use crate::settings::VerifySettings;
+
+/// Everything one run needs (owned, so runs can go in parallel).
+pub struct Job {
+    /// The plan file path as given (for the report).
+    pub plan_path: PathBuf,
+    pub plan: PlanFile,
+    pub model: Model,
+    pub urdf: Option<urdf_rs::Robot>,
+    pub scene: Option<Scene>,
+    pub defects: Defects,
+    pub settings: VerifySettings,
+    /// Inputs that changed since planning (run only with `--force`).
+    pub changed_inputs: Vec<String>,
+    pub forced: bool,
+    /// `None`: [`HoldFinal`] for `settings.settle_time`.
+    pub terminal: Option<Box<dyn TerminalController>>,
+}
+
+/// What a run produces.
+pub struct Outcome {
+    pub report: Report,
+    pub series: TimeSeries,
+    /// Final EE position in the world, m (tests, campaigns).
+    pub final_ee: [f64; 3],
+}
+
+/// Largest bending moment of a link and where (root extrapolated from the
+/// first two stations, as [`crate::flex::LoadMonitor`]).
+fn peak_bending(loads: &[StationLoad]) -> (f64, f64) {
+    let mut best = (0.0, 0.0);
+    for l in loads {
+        if l.bending() > best.0 || l.bending().is_nan() {
+            best = (l.bending(), l.x);
+        }
+    }
+    if loads.len() >= 2 && loads[1].x > loads[0].x {
+        let (a, b) = (&loads[0], &loads[1]);
+        let s = a.x / (b.x - a.x);
+        let my = a.moment[1] + s * (a.moment[1] - b.moment[1]);
+        let mz = a.moment[2] + s * (a.moment[2] - b.moment[2]);
+        let m = my.hypot(mz);
+        if m > best.0 {
+            best = (m, 0.0);
+        }
+    }
+    best
+}
+
+fn keep_max(m: &mut Option<Margin>, value: f64, t: f64, at: &str) {
+    if m.as_ref().is_none_or(|x| value > x.value || value.is_nan()) {
+        *m = Some(Margin {
+            value,
+            t,
+            at: at.to_string(),
+        });
+    }
+}
+
+fn keep_min(m: &mut Option<Margin>, value: f64, t: f64, at: &str) {
+    if m.as_ref().is_none_or(|x| value < x.value) {
+        *m = Some(Margin {
+            value,
+            t,
+            at: at.to_string(),
+        });
+    }
+}
+
+/// Reach of the robot: distance first actuated joint → EE at q = 0, m.
+pub fn reach(model: &Model, ee_body: usize, ee_placement: &nalgebra::Isometry3<f64>) -> f64 {
+    let origins = kin::nominal_origins(model);
+    let poses = kin::link_poses(model, &origins, &vec![0.0; model.nq()], &nalgebra::Isometry3::identity());
+    let ee = (poses[ee_body] * ee_placement).translation.vector;
+    let j0 = model.joints().first().map_or(0, |j| j.body);
+    (ee - poses[j0].translation.vector).norm()
+}
+
+/// Total linear and angular momentum (about the world origin) and the sum of
+/// the parts' linear momentum magnitudes.
+fn momentum(sim: &RobotSim) -> (Vector3<f64>, Vector3<f64>, f64) {
+    let (mut p, mut l, mut scale) = (Vector3::zeros(), Vector3::zeros(), 0.0);
+    for (_, b) in sim.world.bodies.iter() {
+        if !b.is_dynamic() {
+            continue;
+        }
+        let m = b.mass();
+        let v = to_na(b.linvel());
+        let c = to_na(b.center_of_mass());
+        let mp = &b.mass_properties().local_mprops;
+        let rot = b.position().rotation * mp.principal_inertia_local_frame;
+        let w = b.angvel();
+        let wl = rot.inverse() * w;
+        let lw = rot * (mp.principal_inertia() * wl);
+        p += v * m;
+        l += to_na(lw) + c.cross(&(v * m));
+        scale += m * v.norm() + to_na(lw).norm();
+    }
+    (p, l, scale)
+}
+
+struct BaseCtl {
+    kp: f64,
+    kd: f64,
+    kp_rot: f64,
+    kd_rot: f64,
+    lag: f64,
+    force: Vector3<f64>,
+    torque: Vector3<f64>,
+    p0: Vector3<f64>,
+    r0: nalgebra::UnitQuaternion<f64>,
+}
+
+/// Runs one job.
+pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
+    let wall = Instant::now();
+    let s = job.settings.clone();
+    s.validate()?;
+    let plan = &job.plan;
+    let model = &job.model;
+    let mut sim = build_robot(model, plan, job.scene.as_ref(), &job.defects, &s)?;
+    let reference = Reference::from_plan(plan);
+    let last = plan.samples.last().map(|x| x.q.clone()).unwrap_or_default();
+    let mut terminal = job.terminal.take().unwrap_or_else(|| {
+        Box::new(HoldFinal {
+            q: last,
+            duration: s.settle_time,
+        })
+    });
+    let collisions = CollisionModel::new(model, job.urdf.as_ref(), job.scene.as_ref());
+    let ee_tol = s
+        .tolerances
+        .ee_error
+        .unwrap_or_else(|| 0.01 * reach(model, sim.ee_body, &sim.ee_placement));
+    let nominal = kin::nominal_origins(model);
+    let _ = &nominal;
+    let t0 = reference.start();
+    let t_plan_end = reference.end();
+    let t_total = t_plan_end + terminal.duration();
+    let dt = s.dt;
+    let steps = ((t_total - t0) / dt).ceil().max(1.0) as usize;
+    let every = ((1.0 / (s.record_rate * dt)).round() as usize).max(1);
+    let mut servo = Servo::new(&sim, &s.control);
+    let mut ep = Episodes::default();
+    let mut margins = Margins::default();
+    let nq = model.nq();
+    let mut sat_time = vec![0.0; nq];
+    let mut link_peak: Vec<(f64, f64, f64)> = vec![(0.0, 0.0, 0.0); sim.links.len()];
+    let tol = s.tolerances;
+    let zero_g = plan.conditions.gravity.iter().all(|g| *g == 0.0);
+
+    // Time series columns.
+    let mut columns = vec!["t".to_string()];
+    for n in model.joint_names() {
+        columns.push(format!("q_ref_{n}"));
+        columns.push(format!("q_{n}"));
+        columns.push(format!("tau_{n}"));
+    }
+    for l in &sim.links {
+        columns.push(format!("moment_ratio_{}", l.name));
+        columns.push(format!("deflection_{}", l.name));
+    }
+    columns.extend(
+        ["ee_x", "ee_y", "ee_z", "ee_error", "ee_flex_offset", "clearance", "base_drift"]
+            .iter()
+            .map(|c| c.to_string()),
+    );
+    let mut series = TimeSeries {
+        columns,
+        rows: Vec::new(),
+    };
+
+    let mut base_ctl = if sim.free_base {
+        let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
+        let b = &sim.world.bodies[sim.base];
+        let m = s.base.mass;
+        let i = b.mass_properties().local_mprops.principal_inertia().max_element().max(1e-6);
+        let _ = i;
+        let pose = kin::to_iso(b.position());
+        Some(BaseCtl {
+            kp: m * w * w,
+            kd: 2.0 * m * w,
+            kp_rot: 0.0,
+            kd_rot: 0.0,
+            lag: s.base.thruster_lag,
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+            p0: pose.translation.vector,
+            r0: pose.rotation,
+        })
+    } else {
+        None
+    };
+    let mut impulse = (Vector3::zeros(), Vector3::zeros());
+    let mut mom0: Option<(Vector3<f64>, Vector3<f64>)> = None;
+    let mut mom_scale: f64 = 0.0;
+    let mut ratio_now = vec![0.0; sim.links.len()];
+    let mut defl_max = vec![0.0f64; sim.links.len()];
+    let mut final_ee = [0.0; 3];
+    let mut simulated = 0.0;
+
+    for step in 0..steps {
+        let t = t0 + step as f64 * dt;
+        let tn = t + dt;
+        let (q, qd) = sim.joint_state();
+        let sp: Setpoint = if tn <= t_plan_end {
+            reference.at(tn)
+        } else {
+            let ee = sim.ee_pose();
+            terminal.setpoint(&TerminalState {
+                since_end: tn - t_plan_end,
+                q: &q,
+                qd: &qd,
+                ee_position: [ee.translation.x, ee.translation.y, ee.translation.z],
+                ee_quaternion: [ee.rotation.x, ee.rotation.y, ee.rotation.z, ee.rotation.w],
+            })
+        };
+        for (_, b) in sim.world.bodies.iter_mut() {
+            b.reset_forces(false);
+            b.reset_torques(false);
+        }
+        servo.apply(&mut sim, &sp, &q, &qd, dt);
+        if let Some(bc) = base_ctl.as_mut() {
+            if step == 0 {
+                let b = &sim.world.bodies[sim.base];
+                let mp = &b.mass_properties().local_mprops;
+                let i = mp.principal_inertia().max_element().max(1e-6);
+                let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
+                bc.kp_rot = i * w * w;
+                bc.kd_rot = 2.0 * i * w;
+            }
+            let b = &sim.world.bodies[sim.base];
+            let pose = kin::to_iso(b.position());
+            let v = to_na(b.linvel());
+            let w = to_na(b.angvel());
+            let e_rot = (pose.rotation * bc.r0.inverse()).scaled_axis();
+            let f_cmd = -bc.kp * (pose.translation.vector - bc.p0) - bc.kd * v;
+            let t_cmd = -bc.kp_rot * e_rot - bc.kd_rot * w;
+            let a = (dt / bc.lag).min(1.0);
+            bc.force += (f_cmd - bc.force) * a;
+            bc.torque += (t_cmd - bc.torque) * a;
+            let c = to_na(b.center_of_mass());
+            impulse.0 += bc.force * dt;
+            impulse.1 += (bc.torque + c.cross(&bc.force)) * dt;
+            let (f, tq) = (kin::to_vec(&bc.force), kin::to_vec(&bc.torque));
+            let b = &mut sim.world.bodies[sim.base];
+            b.add_force(f, true);
+            b.add_torque(tq, true);
+        }
+        for l in &sim.links {
+            l.flex.prepare_step(&mut sim.world.multibody_joints)?;
+        }
+        sim.world.step();
+        if step == 0 {
+            // The free root's DoF layout is final after the first step.
+            sim.reset_dof_parameters()?;
+        }
+        simulated = tn - t0;
+        let (q, qd) = sim.joint_state();
+        servo.record(&sim, &q, &qd);
+        let finite = q.iter().chain(qd.iter()).all(|v| v.is_finite())
+            && sim.ee_pose().translation.is_finite();
+        if !finite {
+            ep.observe(ViolationKind::Numerical, "state", tn, f64::INFINITY, 0.0);
+            break;
+        }
+        // Link loads every step.
+        for (li, l) in sim.links.iter().enumerate() {
+            let loads = l.flex.loads(&sim.world.multibody_joints)?;
+            let (m, x) = peak_bending(&loads);
+            let mw = if tol.apply_safety_factor { l.allowed_moment } else { l.limits.wrinkling };
+            let at = format!("{} x={:.3} m", l.name, x);
+            let rw = m / mw;
+            let rc = m / l.limits.collapse;
+            ratio_now[li] = rw;
+            ep.observe(ViolationKind::Wrinkling, &l.name, tn, rw, 1.0 - 1e-12);
+            ep.observe(ViolationKind::Collapse, &l.name, tn, rc, 1.0 - 1e-12);
+            keep_max(&mut margins.max_moment_ratio, rw, tn, &at);
+            keep_max(&mut margins.max_collapse_ratio, rc, tn, &at);
+            if m > link_peak[li].0 {
+                link_peak[li] = (m, tn, x);
+            }
+        }
+        // Joints every step.
+        for j in &sim.joints {
+            let i = j.q_index;
+            let e = (sp.q[i] - q[i]).abs();
+            keep_max(&mut margins.max_tracking_error, e, tn, &j.name);
+            if let Some(tt) = tol.tracking {
+                ep.observe(ViolationKind::Tracking, &j.name, tn, e, tt);
+            }
+            keep_max(&mut margins.max_torque_ratio, servo.torque[i].abs() / j.peak_torque, tn, &j.name);
+            sat_time[i] = if servo.is_saturated(i) { sat_time[i] + dt } else { 0.0 };
+            ep.observe(ViolationKind::TorqueSaturation, &j.name, tn, sat_time[i], tol.saturation_time);
+        }
+        if step % every != 0 && step + 1 != steps {
+            continue;
+        }
+        // Recorded checks.
+        let ee = sim.ee_pose();
+        let ee_w = to_na(ee.translation);
+        final_ee = [ee_w.x, ee_w.y, ee_w.z];
+        let plan_ee = plan_ee_at(plan, tn);
+        let ee_err = (ee_w - (sim.base_pose * Point3::from(plan_ee)).coords).norm();
+        let ee_err = if ee_err.is_finite() { ee_err } else { f64::INFINITY };
+        keep_max(&mut margins.max_ee_error, ee_err, tn, &sim.ee_frame);
+        ep.observe(ViolationKind::EeError, &sim.ee_frame, tn, ee_err, ee_tol);
+        // Rigid kinematics (defect origins) at the measured joint state, on the actual base pose.
+        let base_now = kin::to_iso(sim.world.bodies[sim.base].position());
+        let rigid = kin::link_poses(model, &sim.origins, &q, &base_now);
+        let ee_rigid = (rigid[sim.ee_body] * sim.ee_placement).translation.vector;
+        let flex_off = (ee_w - ee_rigid).norm();
+        margins.final_ee_flex_offset = Some(Margin {
+            value: flex_off,
+            t: tn,
+            at: sim.ee_frame.clone(),
+        });
+        let defl = sim.deflections();
+        for (li, d) in defl.iter().enumerate() {
+            defl_max[li] = defl_max[li].max(*d);
+            keep_max(&mut margins.max_deflection, *d, tn, &sim.links[li].name);
+        }
+        let clearance = collisions.clearance(&sim, model);
+        if let Some(c) = &clearance {
+            keep_min(&mut margins.min_clearance, c.distance, tn, &c.pair);
+            ep.observe(ViolationKind::Collision, &c.pair, tn, -c.distance, -tol.clearance);
+        }
+        let mut drift = 0.0;
+        if sim.free_base {
+            let bc = base_ctl.as_ref().map(|b| (b.p0, b.r0));
+            if let Some((p0, r0)) = bc {
+                drift = (base_now.translation.vector - p0).norm();
+                let ang = (base_now.rotation * r0.inverse()).angle();
+                keep_max(&mut margins.max_base_drift, drift, tn, "base");
+                keep_max(&mut margins.max_base_attitude_drift, ang, tn, "base");
+                ep.observe(ViolationKind::BaseDrift, "base position", tn, drift, tol.base_drift);
+                ep.observe(ViolationKind::BaseDrift, "base attitude", tn, ang, tol.base_attitude_drift);
+            }
+            if zero_g && step > 0 {
+                let (p, l, sc) = momentum(&sim);
+                mom_scale = mom_scale.max(sc);
+                let (p0, l0) = *mom0.get_or_insert((p - impulse.0, l - impulse.1));
+                let dp = (p - p0 - impulse.0).norm() / mom_scale.max(1e-9);
+                let dl = (l - l0 - impulse.1).norm() / mom_scale.max(1e-9);
+                if mom_scale > 1e-6 {
+                    keep_max(&mut margins.linear_momentum_drift, dp, tn, "linear");
+                    keep_max(&mut margins.angular_momentum_drift, dl, tn, "angular");
+                    ep.observe(ViolationKind::MomentumDrift, "linear", tn, dp, tol.momentum_drift);
+                    ep.observe(ViolationKind::MomentumDrift, "angular", tn, dl, tol.momentum_drift);
+                }
+            }
+        }
+        let mut row = vec![tn];
+        for i in 0..nq {
+            row.extend([sp.q[i], q[i], servo.torque[i]]);
+        }
+        for (li, d) in defl.iter().enumerate() {
+            row.extend([ratio_now[li], *d]);
+        }
+        row.extend([
+            ee_w.x,
+            ee_w.y,
+            ee_w.z,
+            ee_err,
+            flex_off,
+            clearance.map_or(f64::NAN, |c| c.distance),
+            drift,
+        ]);
+        series.rows.push(row);
+    }
+
+    let links = sim
+        .links
+        .iter()
+        .zip(&link_peak)
+        .map(|(l, p)| LinkReport {
+            link: l.name.clone(),
+            pressure: l.pressure,
+            wrinkling_moment: l.limits.wrinkling,
+            collapse_moment: l.limits.collapse,
+            allowed_moment: l.allowed_moment,
+            length: l.length,
+            virtual_joints: l.flex.stations.len(),
+            max_moment: p.0,
+            max_moment_t: p.1,
+            max_moment_x: p.2,
+        })
+        .collect();
+    let violations = ep.into_violations();
+    let report = Report {
+        schema_version: REPORT_SCHEMA_VERSION,
+        generator: format!("popup-verifier {}", env!("CARGO_PKG_VERSION")),
+        plan: job.plan_path.display().to_string(),
+        plan_name: plan.name.clone(),
+        robot: model.name().to_string(),
+        verdict: if violations.is_empty() { "pass" } else { "fail" }.to_string(),
+        forced: job.forced,
+        changed_inputs: job.changed_inputs.clone(),
+        violations,
+        margins,
+        links,
+        flex_model: sim.flex_model,
+        free_base: sim.free_base,
+        ee_frame: sim.ee_frame.clone(),
+        terminal_controller: terminal.name().to_string(),
+        ee_tolerance: ee_tol,
+        unchecked_bodies: collisions.skipped.clone(),
+        simulated_time: simulated,
+        wall_time: wall.elapsed().as_secs_f64(),
+        settings: s,
+        defects: job.defects.clone(),
+    };
+    Ok(Outcome {
+        report,
+        series,
+        final_ee,
+    })
+}
+
+/// The plan's EE position (base frame) at `t`, linear between samples, held after the end.
+fn plan_ee_at(plan: &PlanFile, t: f64) -> Vector3<f64> {
+    let s = &plan.samples;
+    let v = |i: usize| Vector3::from(s[i].ee.position);
+    if t <= s[0].t {
+        return v(0);
+    }
+    let n = s.len();
+    if t >= s[n - 1].t {
+        return v(n - 1);
+    }
+    let i = s.partition_point(|x| x.t <= t) - 1;
+    let a = (t - s[i].t) / (s[i + 1].t - s[i].t);
+    v(i) * (1.0 - a) + v(i + 1) * a
+}
+
+/// Runs jobs in parallel (rayon); results in job order.
+pub fn run_all(jobs: Vec<Job>) -> Vec<Result<Outcome, VerifyError>> {
+    jobs.into_par_iter().map(run).collect()
+}
+
+/// Loads the robot, URDF and scene a plan points to.
+pub fn load_inputs(
+    plan_path: &Path,
+    plan: &PlanFile,
+) -> Result<(Model, urdf_rs::Robot, Option<Scene>), VerifyError> {
+    let urdf_path = PlanFile::resolve(plan_path, &plan.inputs.urdf);
+    let robot_err = |message: String| VerifyError::Plan {
+        plan: plan_path.display().to_string(),
+        message,
+    };
+    let model = popup_model::robot::load_robot(&urdf_path).map_err(|e| robot_err(e.to_string()))?;
+    let urdf = popup_model::robot::read_urdf(&urdf_path).map_err(|e| robot_err(e.to_string()))?;
+    let scene = match &plan.inputs.scene {
+        Some(h) => Some(
+            Scene::load(PlanFile::resolve(plan_path, h)).map_err(|e| robot_err(e.to_string()))?,
+        ),
+        None => None,
+    };
+    Ok((model, urdf, scene))
+}
+
+/// A zero vector in rapier's type (keeps the import used in all cfgs).
+#[allow(dead_code)]
+fn zero() -> Vector {
+    Vector::ZERO
+}

@@ -1,0 +1,180 @@
+//! The verification report (`report.json`) and time series (`timeseries.csv`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::defects::Defects;
+use crate::settings::{FlexModel, VerifySettings};
+
+/// Schema version of [`Report`].
+pub const REPORT_SCHEMA_VERSION: u32 = 1;
+
+/// What was violated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ViolationKind {
+    /// Bending moment ≥ M_w (or M_w / SF) at a virtual joint: wrinkling alarm.
+    Wrinkling,
+    /// Bending moment ≥ M_c: collapse.
+    Collapse,
+    /// A robot part closer to a scene body than the clearance tolerance.
+    Collision,
+    /// A joint at its peak torque for longer than the tolerance.
+    TorqueSaturation,
+    /// EE farther from the plan's EE than the tolerance.
+    EeError,
+    /// Joint tracking error above the tolerance (only if one is set).
+    Tracking,
+    /// Free base moved or turned beyond the tolerance.
+    BaseDrift,
+    /// Total momentum of the free system drifted beyond the tolerance.
+    MomentumDrift,
+    /// The simulation produced non-finite values.
+    Numerical,
+}
+
+/// One violation episode: from `t_start` to `t_end`, worst at `t_worst`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Violation {
+    pub kind: ViolationKind,
+    /// Where: link and position along it, joint, or body pair.
+    pub at: String,
+    /// s
+    pub t_start: f64,
+    pub t_end: f64,
+    pub t_worst: f64,
+    /// Worst value and its limit (units of the kind: ratio, m, s, rad, ...).
+    pub value: f64,
+    pub limit: f64,
+}
+
+/// A margin: value, time and place.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Margin {
+    pub value: f64,
+    pub t: f64,
+    pub at: String,
+}
+
+/// Worst values of the run.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Margins {
+    /// Largest bending / M_w (or / allowed with `apply_safety_factor`).
+    pub max_moment_ratio: Option<Margin>,
+    /// Largest bending / M_c.
+    pub max_collapse_ratio: Option<Margin>,
+    /// Largest EE error vs the plan's EE, m.
+    pub max_ee_error: Option<Margin>,
+    /// EE offset from the rigid kinematics at the measured joint state at the
+    /// end of the run, m (the flexible-vs-rigid difference of Sec. 4.2).
+    pub final_ee_flex_offset: Option<Margin>,
+    /// Smallest clearance robot ↔ scene, m.
+    pub min_clearance: Option<Margin>,
+    /// Largest joint tracking error, rad.
+    pub max_tracking_error: Option<Margin>,
+    /// Largest |τ| / peak torque.
+    pub max_torque_ratio: Option<Margin>,
+    /// Largest link tip deflection, m.
+    pub max_deflection: Option<Margin>,
+    /// Free base: largest position drift (m) and attitude drift (rad).
+    pub max_base_drift: Option<Margin>,
+    pub max_base_attitude_drift: Option<Margin>,
+    /// Free base, zero gravity: largest momentum drift relative to the largest
+    /// sum of the parts' momenta; linear and angular.
+    pub linear_momentum_drift: Option<Margin>,
+    pub angular_momentum_drift: Option<Margin>,
+}
+
+/// One flexible link.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinkReport {
+    pub link: String,
+    /// Replay pressure, Pa.
+    pub pressure: f64,
+    /// N·m at the replay pressure.
+    pub wrinkling_moment: f64,
+    pub collapse_moment: f64,
+    pub allowed_moment: f64,
+    /// Simulated free length, m.
+    pub length: f64,
+    /// Virtual joints (stations).
+    pub virtual_joints: usize,
+    /// Largest bending moment, N·m, where and when.
+    pub max_moment: f64,
+    pub max_moment_t: f64,
+    pub max_moment_x: f64,
+}
+
+/// `report.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    pub schema_version: u32,
+    pub generator: String,
+    /// The plan file as given, and its name.
+    pub plan: String,
+    pub plan_name: String,
+    pub robot: String,
+    /// `pass` or `fail`.
+    pub verdict: String,
+    /// The plan's inputs had changed and `--force` was given.
+    pub forced: bool,
+    /// The inputs that had changed (paths as recorded in the plan).
+    pub changed_inputs: Vec<String>,
+    pub violations: Vec<Violation>,
+    pub margins: Margins,
+    pub links: Vec<LinkReport>,
+    /// Link model used and whether the base floats.
+    pub flex_model: FlexModel,
+    pub free_base: bool,
+    pub ee_frame: String,
+    pub terminal_controller: String,
+    /// The EE-error tolerance used, m.
+    pub ee_tolerance: f64,
+    /// Scene bodies not checked for collision (meshes).
+    pub unchecked_bodies: Vec<String>,
+    /// s
+    pub simulated_time: f64,
+    pub wall_time: f64,
+    pub settings: VerifySettings,
+    pub defects: Defects,
+}
+
+impl Report {
+    /// True when no violation was found.
+    pub fn passed(&self) -> bool {
+        self.violations.is_empty()
+    }
+}
+
+/// Time series at the record rate.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TimeSeries {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl TimeSeries {
+    /// CSV text (header line, then one line per row; shortest round-trip floats).
+    pub fn to_csv(&self) -> String {
+        let mut s = self.columns.join(",");
+        s.push('\n');
+        for r in &self.rows {
+            let line: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
+            s.push_str(&line.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    /// Index of a column.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// (t, value) pairs of a column.
+    pub fn series(&self, name: &str) -> Vec<(f64, f64)> {
+        match self.column(name) {
+            Some(i) => self.rows.iter().map(|r| (r[0], r[i])).collect(),
+            None => Vec::new(),
+        }
+    }
+}

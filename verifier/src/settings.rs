@@ -1,0 +1,237 @@
+//! Settings of a verification run (typed, with defaults and `validate()`).
+//!
+//! TOML/JSON keys are the field names; missing keys take their defaults.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::VerifyError;
+use crate::flex::VirtualJointKind;
+
+/// Which model replaces each inflatable link.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FlexModel {
+    /// `Prbm` when every inflatable link has a sidecar `stiffness_table`
+    /// (the prototype, as Table 3.4 / Sec. 4.2 of the thesis), else `Distributed`.
+    #[default]
+    Auto,
+    /// n rigid cells with spring–damper virtual joints (Sec. 4.3.2, n = 10).
+    Distributed,
+    /// One bending virtual joint pair per link from the measured k(p), c(p)
+    /// table, saturating at the collapse moment (Fig. 2.14, Fig. 3.15).
+    Prbm,
+}
+
+/// Joint servo loops (Sec. "Control" of the verifier README): position PID with
+/// velocity feedforward, gains from the rigid inertia each joint drives at the
+/// start pose: K_p = I ω², K_d = 2 ζ I ω, K_i = K_p / T_i, ω = 2π·bandwidth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControlSettings {
+    /// Closed-loop bandwidth of each joint loop, Hz.
+    pub bandwidth_hz: f64,
+    /// Damping ratio of each joint loop, -.
+    pub damping_ratio: f64,
+    /// Integral time T_i, s (`0` = no integral action).
+    pub integral_time: f64,
+}
+
+impl Default for ControlSettings {
+    fn default() -> Self {
+        Self {
+            bandwidth_hz: 5.0,
+            damping_ratio: 1.0,
+            integral_time: 0.3,
+        }
+    }
+}
+
+/// Free-floating spacecraft base (used when the plan's gravity is zero and
+/// the scene mounts the robot on a `spacecraft_bus` body, or when forced).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BaseSettings {
+    /// `None`: free when the scene's `robot.mounted_on` body is a
+    /// `spacecraft_bus`, fixed otherwise.
+    pub free: Option<bool>,
+    /// Spacecraft mass, kg (the scene gives none; ASSUMPTION: a 500 kg chaser).
+    pub mass: f64,
+    /// Uniform density-free inertia: the bus shape of the scene as a solid of
+    /// `mass`; without a bus body a 2 m cube of `mass`.
+    pub default_size: f64,
+    /// Pose/velocity PID bandwidth of the attitude and position control, Hz.
+    pub bandwidth_hz: f64,
+    /// Thruster first-order lag τ_s, s (Sec. 4.3.2: 50 ms).
+    pub thruster_lag: f64,
+}
+
+impl Default for BaseSettings {
+    fn default() -> Self {
+        Self {
+            free: None,
+            mass: 500.0,
+            default_size: 2.0,
+            bandwidth_hz: 0.1,
+            thruster_lag: 0.05,
+        }
+    }
+}
+
+/// Tolerances of the pass criteria.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Tolerances {
+    /// EE position error vs the plan's EE, m. `None`: 1 % of the robot's
+    /// reach (distance first joint → EE at q = 0; 14 mm prototype, 93 mm space arm).
+    pub ee_error: Option<f64>,
+    /// Longest admissible continuous torque saturation of a joint, s.
+    pub saturation_time: f64,
+    /// Smallest admissible clearance robot ↔ scene body, m.
+    pub clearance: f64,
+    /// Joint tracking error that counts as a violation, rad (`None`: reported only).
+    pub tracking: Option<f64>,
+    /// Base position drift (free base), m.
+    pub base_drift: f64,
+    /// Base attitude drift (free base), rad.
+    pub base_attitude_drift: f64,
+    /// Momentum drift (free base) relative to the largest |momentum| of the
+    /// arm's parts seen in the run, -.
+    pub momentum_drift: f64,
+    /// Compare bending moments with M_w / safety factor instead of M_w.
+    pub apply_safety_factor: bool,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self {
+            ee_error: None,
+            saturation_time: 0.1,
+            clearance: 0.0,
+            tracking: None,
+            base_drift: 0.1,
+            base_attitude_drift: 2f64.to_radians(),
+            momentum_drift: 0.05,
+            apply_safety_factor: false,
+        }
+    }
+}
+
+/// Everything a verification run can be told.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VerifySettings {
+    /// Link model.
+    pub flex_model: FlexModel,
+    /// Cells per link of the distributed model.
+    pub n_segments: usize,
+    /// rapier joint of each virtual joint (distributed model).
+    pub virtual_joint: VirtualJointKind,
+    /// PRBM hinge distance from the tube root, m (`None`: L/3). Default 30 mm:
+    /// the measured tables (Table 3.2) refer to a hinge at l1 = 30 mm (Sec. 3.1.1).
+    pub prbm_hinge: Option<f64>,
+    /// Time step, s.
+    pub dt: f64,
+    /// Solver substeps per step (rapier `num_solver_iterations`).
+    pub substeps: usize,
+    /// Time the final setpoint is held after the plan ends, s.
+    pub settle_time: f64,
+    /// Rate of the time series and of the collision/EE checks, Hz.
+    pub record_rate: f64,
+    /// Joint servo loops.
+    pub control: ControlSettings,
+    /// Spacecraft base.
+    pub base: BaseSettings,
+    /// Pass criteria.
+    pub tolerances: Tolerances,
+    /// EE frame (`None`: the scene's `robot.ee_frame`, else `ee`, else the last link).
+    pub ee_frame: Option<String>,
+}
+
+impl Default for VerifySettings {
+    fn default() -> Self {
+        Self {
+            flex_model: FlexModel::Auto,
+            n_segments: 10,
+            virtual_joint: VirtualJointKind::Spherical,
+            prbm_hinge: Some(0.03),
+            dt: 1.5e-3,
+            substeps: 1,
+            settle_time: 2.0,
+            record_rate: 50.0,
+            control: ControlSettings::default(),
+            base: BaseSettings::default(),
+            tolerances: Tolerances::default(),
+            ee_frame: None,
+        }
+    }
+}
+
+fn bad(key: &str, value: f64, expected: &'static str) -> VerifyError {
+    VerifyError::Setting {
+        key: key.to_string(),
+        value,
+        expected,
+    }
+}
+
+fn pos(key: &str, v: f64) -> Result<(), VerifyError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(key, v, "a finite value > 0"))
+    }
+}
+
+fn nonneg(key: &str, v: f64) -> Result<(), VerifyError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(key, v, "a finite value >= 0"))
+    }
+}
+
+impl VerifySettings {
+    /// Checks every value.
+    pub fn validate(&self) -> Result<(), VerifyError> {
+        if self.n_segments == 0 || self.n_segments > 200 {
+            return Err(bad(
+                "n_segments",
+                self.n_segments as f64,
+                "an integer in 1..=200",
+            ));
+        }
+        if self.substeps == 0 || self.substeps > 64 {
+            return Err(bad("substeps", self.substeps as f64, "an integer in 1..=64"));
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.02) {
+            return Err(bad("dt", self.dt, "0 < dt <= 0.02 s"));
+        }
+        if let Some(h) = self.prbm_hinge {
+            pos("prbm_hinge", h)?;
+        }
+        nonneg("settle_time", self.settle_time)?;
+        pos("record_rate", self.record_rate)?;
+        pos("control.bandwidth_hz", self.control.bandwidth_hz)?;
+        pos("control.damping_ratio", self.control.damping_ratio)?;
+        nonneg("control.integral_time", self.control.integral_time)?;
+        pos("base.mass", self.base.mass)?;
+        pos("base.default_size", self.base.default_size)?;
+        pos("base.bandwidth_hz", self.base.bandwidth_hz)?;
+        pos("base.thruster_lag", self.base.thruster_lag)?;
+        let t = &self.tolerances;
+        if let Some(e) = t.ee_error {
+            pos("tolerances.ee_error", e)?;
+        }
+        if let Some(e) = t.tracking {
+            pos("tolerances.tracking", e)?;
+        }
+        nonneg("tolerances.saturation_time", t.saturation_time)?;
+        if !t.clearance.is_finite() {
+            return Err(bad("tolerances.clearance", t.clearance, "a finite value, m"));
+        }
+        pos("tolerances.base_drift", t.base_drift)?;
+        pos("tolerances.base_attitude_drift", t.base_attitude_drift)?;
+        pos("tolerances.momentum_drift", t.momentum_drift)?;
+        Ok(())
+    }
+}
