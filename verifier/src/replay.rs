@@ -92,13 +92,18 @@ fn keep_min(m: &mut Option<Margin>, value: f64, t: f64, at: &str) {
     }
 }
 
-/// Reach of the robot: distance first actuated joint → EE at q = 0, m.
+/// Stretched length of the robot: the sum of the distances between
+/// consecutive actuated joints and from the last one to the EE at q = 0, m.
 pub fn reach(model: &Model, ee_body: usize, ee_placement: &nalgebra::Isometry3<f64>) -> f64 {
     let origins = kin::nominal_origins(model);
     let poses = kin::link_poses(model, &origins, &vec![0.0; model.nq()], &nalgebra::Isometry3::identity());
-    let ee = (poses[ee_body] * ee_placement).translation.vector;
-    let j0 = model.joints().first().map_or(0, |j| j.body);
-    (ee - poses[j0].translation.vector).norm()
+    let mut pts: Vec<Vector3<f64>> = model
+        .joints()
+        .iter()
+        .map(|j| poses[j.body].translation.vector)
+        .collect();
+    pts.push((poses[ee_body] * ee_placement).translation.vector);
+    pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
 }
 
 /// Total linear and angular momentum (about the world origin) and the sum of
@@ -163,7 +168,11 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     let t_plan_end = reference.end();
     let t_total = t_plan_end + terminal.duration();
     let dt = s.dt;
-    let steps = ((t_total - t0) / dt).ceil().max(1.0) as usize;
+    let pre_steps = (s.preroll_time / dt).round() as usize;
+    let steps = ((t_total - t0) / dt).ceil().max(1.0) as usize + pre_steps;
+    if pre_steps > 0 {
+        sim.set_min_link_damping(Some(s.preroll_beta))?;
+    }
     let every = ((1.0 / (s.record_rate * dt)).round() as usize).max(1);
     let mut servo = Servo::new(&sim, &s.control);
     let mut ep = Episodes::default();
@@ -225,10 +234,13 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     let mut simulated = 0.0;
 
     for step in 0..steps {
-        let t = t0 + step as f64 * dt;
+        let preroll = step < pre_steps;
+        let t = t0 + (step as f64 - pre_steps as f64) * dt;
         let tn = t + dt;
         let (q, qd) = sim.joint_state();
-        let sp: Setpoint = if tn <= t_plan_end {
+        let sp: Setpoint = if preroll {
+            reference.at(t0)
+        } else if tn <= t_plan_end {
             reference.at(tn)
         } else {
             let ee = sim.ee_pose();
@@ -279,8 +291,13 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         if step == 0 {
             // The free root's DoF layout is final after the first step.
             sim.reset_dof_parameters()?;
+            if pre_steps > 0 {
+                sim.set_min_link_damping(Some(s.preroll_beta))?;
+            }
         }
-        simulated = tn - t0;
+        if pre_steps > 0 && step + 1 == pre_steps {
+            sim.set_min_link_damping(None)?;
+        }
         let (q, qd) = sim.joint_state();
         servo.record(&sim, &q, &qd);
         let finite = q.iter().chain(qd.iter()).all(|v| v.is_finite())
@@ -289,6 +306,19 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             ep.observe(ViolationKind::Numerical, "state", tn, f64::INFINITY, 0.0);
             break;
         }
+        if preroll {
+            if sim.free_base {
+                // Momentum bookkeeping and base set point start after the pre-roll.
+                if let Some(bc) = base_ctl.as_mut() {
+                    let pose = kin::to_iso(sim.world.bodies[sim.base].position());
+                    bc.p0 = pose.translation.vector;
+                    bc.r0 = pose.rotation;
+                }
+                impulse = (Vector3::zeros(), Vector3::zeros());
+            }
+            continue;
+        }
+        simulated = tn - t0;
         // Link loads every step.
         for (li, l) in sim.links.iter().enumerate() {
             let loads = l.flex.loads(&sim.world.multibody_joints)?;
@@ -318,7 +348,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             sat_time[i] = if servo.is_saturated(i) { sat_time[i] + dt } else { 0.0 };
             ep.observe(ViolationKind::TorqueSaturation, &j.name, tn, sat_time[i], tol.saturation_time);
         }
-        if step % every != 0 && step + 1 != steps {
+        if (step - pre_steps) % every != 0 && step + 1 != steps {
             continue;
         }
         // Recorded checks.

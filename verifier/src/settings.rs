@@ -82,7 +82,9 @@ impl Default for BaseSettings {
 #[serde(default, deny_unknown_fields)]
 pub struct Tolerances {
     /// EE position error vs the plan's EE, m. `None`: 1 % of the robot's
-    /// reach (distance first joint → EE at q = 0; 14 mm prototype, 93 mm space arm).
+    /// stretched length (sum of the distances joint → joint → EE at q = 0:
+    /// 14 mm on the prototype, whose gravity sag with 2 kg is 6.6–29.6 mm
+    /// (Sec. 4.2), and 95 mm on the space arm).
     pub ee_error: Option<f64>,
     /// Longest admissible continuous torque saturation of a joint, s.
     pub saturation_time: f64,
@@ -135,6 +137,13 @@ pub struct VerifySettings {
     pub substeps: usize,
     /// Time the final setpoint is held after the plan ends, s.
     pub settle_time: f64,
+    /// Unmonitored pre-roll before the plan's first sample, holding it, s:
+    /// the robot starts undeformed and settles into its static deflection
+    /// (the plan assumes it starts at rest in equilibrium).
+    pub preroll_time: f64,
+    /// During the pre-roll every link spring DoF gets at least the damping
+    /// β_pre·k (s), so the static deflection is reached within the pre-roll.
+    pub preroll_beta: f64,
     /// Rate of the time series and of the collision/EE checks, Hz.
     pub record_rate: f64,
     /// Joint servo loops.
@@ -157,6 +166,8 @@ impl Default for VerifySettings {
             dt: 1.5e-3,
             substeps: 1,
             settle_time: 2.0,
+            preroll_time: 1.0,
+            preroll_beta: 0.05,
             record_rate: 50.0,
             control: ControlSettings::default(),
             base: BaseSettings::default(),
@@ -210,6 +221,8 @@ impl VerifySettings {
             pos("prbm_hinge", h)?;
         }
         nonneg("settle_time", self.settle_time)?;
+        nonneg("preroll_time", self.preroll_time)?;
+        nonneg("preroll_beta", self.preroll_beta)?;
         pos("record_rate", self.record_rate)?;
         pos("control.bandwidth_hz", self.control.bandwidth_hz)?;
         pos("control.damping_ratio", self.control.damping_ratio)?;

@@ -659,6 +659,28 @@ impl RobotSim {
         Ok(())
     }
 
+    /// Sets every link spring DoF's damping to max(c, β·k) (`None`: back to
+    /// the links' own laws). Used by the pre-roll.
+    pub fn set_min_link_damping(&mut self, beta: Option<f64>) -> Result<(), VerifyError> {
+        let mbj = &mut self.world.multibody_joints;
+        for l in &self.links {
+            l.flex.apply_parameters(mbj)?;
+            let Some(beta) = beta else { continue };
+            for st in &l.flex.stations {
+                for el in &st.elements {
+                    if let Some((mb, id)) = mbj.get_mut(el.handle) {
+                        let a = mb.link(id).map(|x| x.assembly_id()).unwrap_or(0);
+                        for d in &el.dofs {
+                            let c = &mut mb.damping_mut()[a + d.local_dof];
+                            *c = c.max(beta * d.law.stiffness);
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// World pose of model body `b`'s link frame.
     pub fn link_pose(&self, b: usize) -> Pose {
         let (h, p) = self.body_of[b];
