@@ -93,7 +93,9 @@ impl CollisionModel {
                     let o = to_pose(&pose_from_urdf(&c.origin));
                     let (shape, local) = match &c.geometry {
                         urdf_rs::Geometry::Box { size } => (
-                            SharedShape::new(Cuboid::new(Vector::new(size[0], size[1], size[2]) * 0.5)),
+                            SharedShape::new(Cuboid::new(
+                                Vector::new(size[0], size[1], size[2]) * 0.5,
+                            )),
                             Pose::IDENTITY,
                         ),
                         urdf_rs::Geometry::Cylinder { radius, length } => (
@@ -167,7 +169,8 @@ impl CollisionModel {
                 if s.mounted && on_base {
                     continue;
                 }
-                if let Ok(d) = query::distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref()) {
+                if let Ok(d) = query::distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref())
+                {
                     consider(d.distance, &model.bodies()[rs.body].name, &s.name);
                 }
             }
@@ -176,7 +179,12 @@ impl CollisionModel {
             let bodies = &sim.world.bodies;
             let root = *bodies[l.flex.parent].position() * l.root_in_parent;
             let mut pts = vec![root.translation];
-            pts.extend(l.flex.segments.iter().map(|h| bodies[*h].position().translation));
+            pts.extend(
+                l.flex
+                    .segments
+                    .iter()
+                    .map(|h| bodies[*h].position().translation),
+            );
             if let Some(t) = l.flex.tip_pose(bodies) {
                 pts.push(t.translation);
             }
@@ -184,7 +192,8 @@ impl CollisionModel {
             for w in pts.windows(2) {
                 let cap = Capsule::new(w[0], w[1], r);
                 for s in &self.scene {
-                    if let Ok(d) = query::distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref()) {
+                    if let Ok(d) = query::distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref())
+                    {
                         consider(d.distance, &l.name, &s.name);
                     }
                 }

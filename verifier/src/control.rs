@@ -62,7 +62,11 @@ impl Reference {
         if n == 1 || t <= self.t[0] {
             return Setpoint {
                 q: self.q[0].clone(),
-                qd: if n == 1 { vec![0.0; self.q[0].len()] } else { self.qd[0].clone() },
+                qd: if n == 1 {
+                    vec![0.0; self.q[0].len()]
+                } else {
+                    self.qd[0].clone()
+                },
             };
         }
         if t >= self.t[n - 1] {
@@ -158,7 +162,11 @@ impl Gains {
         Self {
             kp,
             kd: 2.0 * s.damping_ratio * inertia * w,
-            ki: if s.integral_time > 0.0 { kp / s.integral_time } else { 0.0 },
+            ki: if s.integral_time > 0.0 {
+                kp / s.integral_time
+            } else {
+                0.0
+            },
         }
     }
 }
@@ -179,7 +187,14 @@ pub struct Servo {
 impl Servo {
     pub fn new(sim: &RobotSim, s: &ControlSettings) -> Self {
         let n = sim.joints.len();
-        let mut gains = vec![Gains { kp: 0.0, kd: 0.0, ki: 0.0 }; n];
+        let mut gains = vec![
+            Gains {
+                kp: 0.0,
+                kd: 0.0,
+                ki: 0.0
+            };
+            n
+        ];
         for j in &sim.joints {
             gains[j.q_index] = Gains::from_inertia(j.inertia, s);
         }
@@ -213,7 +228,11 @@ impl Servo {
             } else {
                 self.integral[i] += e * dt;
                 let rest = sp.q[i] - j.encoder_offset
-                    + if g.kp > 0.0 { g.ki * self.integral[i] / g.kp } else { 0.0 };
+                    + if g.kp > 0.0 {
+                        g.ki * self.integral[i] / g.kp
+                    } else {
+                        0.0
+                    };
                 (g.kp, g.kd, rest, g.kd * sp.qd[i] + fric)
             };
             self.explicit[i] = explicit;

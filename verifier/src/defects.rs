@@ -352,7 +352,11 @@ mod tests {
 
     #[test]
     fn files_combine() {
-        let a = DefectFile::parse("pressure_scale = 0.5\n[payload]\nmass_delta = 1.0", Path::new("a")).unwrap();
+        let a = DefectFile::parse(
+            "pressure_scale = 0.5\n[payload]\nmass_delta = 1.0",
+            Path::new("a"),
+        )
+        .unwrap();
         let b = DefectFile::parse(
             "pressure_scale = 0.5\n[[encoder_offset]]\njoint = \"joint1\"\noffset = 0.01",
             Path::new("b"),

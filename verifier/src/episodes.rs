@@ -23,7 +23,10 @@ impl Episodes {
     /// Feeds one observation.
     pub fn observe(&mut self, kind: ViolationKind, at: &str, t: f64, value: f64, limit: f64) {
         let exceeded = !(value <= limit);
-        let idx = self.tracks.iter().position(|tr| tr.kind == kind && tr.at == at);
+        let idx = self
+            .tracks
+            .iter()
+            .position(|tr| tr.kind == kind && tr.at == at);
         if !exceeded {
             if let Some(i) = idx {
                 self.tracks[i].open = false;
@@ -88,7 +91,10 @@ mod tests {
         }
         let v = e.into_violations();
         assert_eq!(v.len(), 2);
-        assert_eq!((v[0].t_start, v[0].t_end, v[0].t_worst, v[0].value), (0.1, 0.2, 0.2, 1.5));
+        assert_eq!(
+            (v[0].t_start, v[0].t_end, v[0].t_worst, v[0].value),
+            (0.1, 0.2, 0.2, 1.5)
+        );
         assert_eq!(v[1].t_start, 0.4);
     }
 }

@@ -96,7 +96,12 @@ fn keep_min(m: &mut Option<Margin>, value: f64, t: f64, at: &str) {
 /// consecutive actuated joints and from the last one to the EE at q = 0, m.
 pub fn reach(model: &Model, ee_body: usize, ee_placement: &nalgebra::Isometry3<f64>) -> f64 {
     let origins = kin::nominal_origins(model);
-    let poses = kin::link_poses(model, &origins, &vec![0.0; model.nq()], &nalgebra::Isometry3::identity());
+    let poses = kin::link_poses(
+        model,
+        &origins,
+        &vec![0.0; model.nq()],
+        &nalgebra::Isometry3::identity(),
+    );
     let mut pts: Vec<Vector3<f64>> = model
         .joints()
         .iter()
@@ -195,9 +200,17 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         columns.push(format!("deflection_{}", l.name));
     }
     columns.extend(
-        ["ee_x", "ee_y", "ee_z", "ee_error", "ee_flex_offset", "clearance", "base_drift"]
-            .iter()
-            .map(|c| c.to_string()),
+        [
+            "ee_x",
+            "ee_y",
+            "ee_z",
+            "ee_error",
+            "ee_flex_offset",
+            "clearance",
+            "base_drift",
+        ]
+        .iter()
+        .map(|c| c.to_string()),
     );
     let mut series = TimeSeries {
         columns,
@@ -208,7 +221,12 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
         let b = &sim.world.bodies[sim.base];
         let m = s.base.mass;
-        let i = b.mass_properties().local_mprops.principal_inertia().max_element().max(1e-6);
+        let i = b
+            .mass_properties()
+            .local_mprops
+            .principal_inertia()
+            .max_element()
+            .max(1e-6);
         let _ = i;
         let pose = kin::to_iso(b.position());
         Some(BaseCtl {
@@ -323,7 +341,11 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         for (li, l) in sim.links.iter().enumerate() {
             let loads = l.flex.loads(&sim.world.multibody_joints)?;
             let (m, x) = peak_bending(&loads);
-            let mw = if tol.apply_safety_factor { l.allowed_moment } else { l.limits.wrinkling };
+            let mw = if tol.apply_safety_factor {
+                l.allowed_moment
+            } else {
+                l.limits.wrinkling
+            };
             let at = format!("{} x={:.3} m", l.name, x);
             let rw = m / mw;
             let rc = m / l.limits.collapse;
@@ -344,9 +366,24 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             if let Some(tt) = tol.tracking {
                 ep.observe(ViolationKind::Tracking, &j.name, tn, e, tt);
             }
-            keep_max(&mut margins.max_torque_ratio, servo.torque[i].abs() / j.peak_torque, tn, &j.name);
-            sat_time[i] = if servo.is_saturated(i) { sat_time[i] + dt } else { 0.0 };
-            ep.observe(ViolationKind::TorqueSaturation, &j.name, tn, sat_time[i], tol.saturation_time);
+            keep_max(
+                &mut margins.max_torque_ratio,
+                servo.torque[i].abs() / j.peak_torque,
+                tn,
+                &j.name,
+            );
+            sat_time[i] = if servo.is_saturated(i) {
+                sat_time[i] + dt
+            } else {
+                0.0
+            };
+            ep.observe(
+                ViolationKind::TorqueSaturation,
+                &j.name,
+                tn,
+                sat_time[i],
+                tol.saturation_time,
+            );
         }
         if (step - pre_steps) % every != 0 && step + 1 != steps {
             continue;
@@ -357,7 +394,11 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         final_ee = [ee_w.x, ee_w.y, ee_w.z];
         let plan_ee = plan_ee_at(plan, tn);
         let ee_err = (ee_w - (sim.base_pose * Point3::from(plan_ee)).coords).norm();
-        let ee_err = if ee_err.is_finite() { ee_err } else { f64::INFINITY };
+        let ee_err = if ee_err.is_finite() {
+            ee_err
+        } else {
+            f64::INFINITY
+        };
         keep_max(&mut margins.max_ee_error, ee_err, tn, &sim.ee_frame);
         ep.observe(ViolationKind::EeError, &sim.ee_frame, tn, ee_err, ee_tol);
         // Rigid kinematics (defect origins) at the measured joint state, on the actual base pose.
@@ -378,7 +419,13 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         let clearance = collisions.clearance(&sim, model);
         if let Some(c) = &clearance {
             keep_min(&mut margins.min_clearance, c.distance, tn, &c.pair);
-            ep.observe(ViolationKind::Collision, &c.pair, tn, -c.distance, -tol.clearance);
+            ep.observe(
+                ViolationKind::Collision,
+                &c.pair,
+                tn,
+                -c.distance,
+                -tol.clearance,
+            );
         }
         let mut drift = 0.0;
         if sim.free_base {
@@ -388,8 +435,20 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                 let ang = (base_now.rotation * r0.inverse()).angle();
                 keep_max(&mut margins.max_base_drift, drift, tn, "base");
                 keep_max(&mut margins.max_base_attitude_drift, ang, tn, "base");
-                ep.observe(ViolationKind::BaseDrift, "base position", tn, drift, tol.base_drift);
-                ep.observe(ViolationKind::BaseDrift, "base attitude", tn, ang, tol.base_attitude_drift);
+                ep.observe(
+                    ViolationKind::BaseDrift,
+                    "base position",
+                    tn,
+                    drift,
+                    tol.base_drift,
+                );
+                ep.observe(
+                    ViolationKind::BaseDrift,
+                    "base attitude",
+                    tn,
+                    ang,
+                    tol.base_attitude_drift,
+                );
             }
             if zero_g && step > 0 {
                 let (p, l, sc) = momentum(&sim);
@@ -400,8 +459,20 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                 if mom_scale > 1e-6 {
                     keep_max(&mut margins.linear_momentum_drift, dp, tn, "linear");
                     keep_max(&mut margins.angular_momentum_drift, dl, tn, "angular");
-                    ep.observe(ViolationKind::MomentumDrift, "linear", tn, dp, tol.momentum_drift);
-                    ep.observe(ViolationKind::MomentumDrift, "angular", tn, dl, tol.momentum_drift);
+                    ep.observe(
+                        ViolationKind::MomentumDrift,
+                        "linear",
+                        tn,
+                        dp,
+                        tol.momentum_drift,
+                    );
+                    ep.observe(
+                        ViolationKind::MomentumDrift,
+                        "angular",
+                        tn,
+                        dl,
+                        tol.momentum_drift,
+                    );
                 }
             }
         }
@@ -448,7 +519,12 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         plan: job.plan_path.display().to_string(),
         plan_name: plan.name.clone(),
         robot: model.name().to_string(),
-        verdict: if violations.is_empty() { "pass" } else { "fail" }.to_string(),
+        verdict: if violations.is_empty() {
+            "pass"
+        } else {
+            "fail"
+        }
+        .to_string(),
         forced: job.forced,
         changed_inputs: job.changed_inputs.clone(),
         violations,

@@ -212,7 +212,11 @@ impl VerifySettings {
             ));
         }
         if self.substeps == 0 || self.substeps > 64 {
-            return Err(bad("substeps", self.substeps as f64, "an integer in 1..=64"));
+            return Err(bad(
+                "substeps",
+                self.substeps as f64,
+                "an integer in 1..=64",
+            ));
         }
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.02) {
             return Err(bad("dt", self.dt, "0 < dt <= 0.02 s"));
@@ -240,7 +244,11 @@ impl VerifySettings {
         }
         nonneg("tolerances.saturation_time", t.saturation_time)?;
         if !t.clearance.is_finite() {
-            return Err(bad("tolerances.clearance", t.clearance, "a finite value, m"));
+            return Err(bad(
+                "tolerances.clearance",
+                t.clearance,
+                "a finite value, m",
+            ));
         }
         pos("tolerances.base_drift", t.base_drift)?;
         pos("tolerances.base_attitude_drift", t.base_attitude_drift)?;

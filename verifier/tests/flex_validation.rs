@@ -323,7 +323,10 @@ fn one_substep_settings_keep_first_frequency_within_one_percent() {
         (BendingPair, 5, 1e-3),
         (BendingPair, 5, 1.5e-3),
         (Spherical, 10, 1e-3),
+        // the verifier's default (settings.rs): n = 10, dt = 1.5 ms, 1 substep
+        (Spherical, 10, 1.5e-3),
         (Spherical, 5, 1.5e-3),
+        (Spherical, 5, 2e-3),
     ] {
         let f = first_frequency_with(kind, false, n, dt, 1);
         let e = rel(f, f_eb);

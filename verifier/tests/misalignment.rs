@@ -30,10 +30,20 @@ fn four_degree_misalignment_moves_ee_by_angle_times_distal_length() {
     let file = repo().join("scenes/defects/misalign_j3_4deg.toml");
     let defects = Defects::load(&[file]).expect("defect file");
     let bent = verify(&model, plan, defects, settings);
-    let (a, b) = (Vector3::from(nominal.final_ee), Vector3::from(bent.final_ee));
+    let (a, b) = (
+        Vector3::from(nominal.final_ee),
+        Vector3::from(bent.final_ee),
+    );
     // interface point: the link-1 root face (link1 frame origin), rigid FK
-    let poses = kin::link_poses(&model, &kin::nominal_origins(&model), &q, &Isometry3::identity());
-    let root = poses[model.body_index("link1").expect("link1")].translation.vector;
+    let poses = kin::link_poses(
+        &model,
+        &kin::nominal_origins(&model),
+        &q,
+        &Isometry3::identity(),
+    );
+    let root = poses[model.body_index("link1").expect("link1")]
+        .translation
+        .vector;
     let r = a - root;
     let r_perp = (r - Vector3::y() * r.y).norm();
     let want = 2.0 * (2f64.to_radians()).sin() * r_perp;

@@ -29,7 +29,14 @@ const SETTLE: f64 = 3.0;
 /// the last 0.9 s of a 3 s hold (the lightly damped PRBM oscillation averages out).
 fn offset(model: &Model, q_deg: [f64; 3]) -> f64 {
     let q: Vec<f64> = q_deg.iter().map(|d| d.to_radians()).collect();
-    let plan = hold_plan(model, &q, 0.1, [0.0, 0.0, -9.81], 60e3, Some(point_payload("ee", 2.0)));
+    let plan = hold_plan(
+        model,
+        &q,
+        0.1,
+        [0.0, 0.0, -9.81],
+        60e3,
+        Some(point_payload("ee", 2.0)),
+    );
     let settings = VerifySettings {
         settle_time: SETTLE,
         ..VerifySettings::default()
@@ -37,11 +44,19 @@ fn offset(model: &Model, q_deg: [f64; 3]) -> f64 {
     let out = verify(model, plan, Defects::default(), settings);
     assert_eq!(out.report.flex_model, FlexModel::Prbm);
     let s = out.series.series("ee_flex_offset");
-    let tail: Vec<f64> = s.iter().filter(|(t, _)| *t > SETTLE - 0.8).map(|p| p.1).collect();
+    let tail: Vec<f64> = s
+        .iter()
+        .filter(|(t, _)| *t > SETTLE - 0.8)
+        .map(|p| p.1)
+        .collect();
     tail.iter().sum::<f64>() / tail.len() as f64
 }
 
-const POSES: [[f64; 3]; 3] = [[0.0, 60.0, -120.0], [129.0, -21.7, -160.7], [129.0, 33.1, -98.1]];
+const POSES: [[f64; 3]; 3] = [
+    [0.0, 60.0, -120.0],
+    [129.0, -21.7, -160.7],
+    [129.0, 33.1, -98.1],
+];
 
 #[test]
 fn payload_only_prbm_reproduces_thesis_ee_difference_within_25_percent() {
@@ -50,7 +65,12 @@ fn payload_only_prbm_reproduces_thesis_ee_difference_within_25_percent() {
     for (q, want) in POSES.iter().zip(thesis) {
         let d = offset(&model, *q);
         let e = (d - want) / want;
-        println!("payload only, q = {q:?} deg: {:.2} mm (thesis {:.1} mm, {:+.1} %)", d * 1e3, want * 1e3, 100.0 * e);
+        println!(
+            "payload only, q = {q:?} deg: {:.2} mm (thesis {:.1} mm, {:+.1} %)",
+            d * 1e3,
+            want * 1e3,
+            100.0 * e
+        );
         assert!(e.abs() < 0.25, "q = {q:?}: {d} vs {want}");
     }
 }
@@ -62,7 +82,12 @@ fn urdf_mass_prbm_matches_linear_sag_estimate() {
     for (q, want) in POSES.iter().zip(linear) {
         let d = offset(&model, *q);
         let e = (d - want) / want;
-        println!("URDF masses, q = {q:?} deg: {:.2} mm (linear estimate {:.1} mm, {:+.1} %)", d * 1e3, want * 1e3, 100.0 * e);
+        println!(
+            "URDF masses, q = {q:?} deg: {:.2} mm (linear estimate {:.1} mm, {:+.1} %)",
+            d * 1e3,
+            want * 1e3,
+            100.0 * e
+        );
         assert!(e.abs() < 0.15, "q = {q:?}: {d} vs {want}");
     }
 }

@@ -127,14 +127,19 @@ pub fn section_rotation(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
 }
 
 /// Joint origins with misalignment and length defects applied.
-pub fn defect_origins(model: &Model, defects: &Defects) -> Result<Vec<Isometry3<f64>>, VerifyError> {
+pub fn defect_origins(
+    model: &Model,
+    defects: &Defects,
+) -> Result<Vec<Isometry3<f64>>, VerifyError> {
     let mut origins = kin::nominal_origins(model);
     for (i, m) in defects.misalignment.iter().enumerate() {
         let b = model
             .bodies()
             .iter()
             .position(|b| b.joint.name == m.joint && b.parent.is_some())
-            .ok_or_else(|| defects.unknown(&format!("misalignment[{i}].joint"), &m.joint, "joint"))?;
+            .ok_or_else(|| {
+                defects.unknown(&format!("misalignment[{i}].joint"), &m.joint, "joint")
+            })?;
         let axis = Unit::new_normalize(Vector3::new(m.axis[0], m.axis[1], m.axis[2]));
         origins[b] *= UnitQuaternion::from_axis_angle(&axis, m.angle_deg.to_radians());
     }
@@ -191,7 +196,11 @@ fn shape_box_inertia(mass: f64, s: [f64; 3]) -> Vector {
 }
 
 /// Spacecraft bus mass properties in the robot base frame.
-fn bus_mass(scene: Option<&Scene>, base_pose: &Isometry3<f64>, s: &VerifySettings) -> MassProperties {
+fn bus_mass(
+    scene: Option<&Scene>,
+    base_pose: &Isometry3<f64>,
+    s: &VerifySettings,
+) -> MassProperties {
     let m = s.base.mass;
     let bus = scene.and_then(|sc| {
         let name = sc.robot.mounted_on.as_deref()?;
@@ -262,10 +271,19 @@ pub fn ee_frame(
         .clone()
         .or_else(|| scene.map(|sc| sc.robot.ee_frame.clone()))
         .or_else(|| model.frame_id("ee").map(|_| "ee".to_string()))
-        .unwrap_or_else(|| model.bodies().last().map(|b| b.name.clone()).unwrap_or_default());
-    let id = model
-        .frame_id(&name)
-        .ok_or_else(|| robot_err(model, format!("EE frame `{name}` is not a frame of the robot")))?;
+        .unwrap_or_else(|| {
+            model
+                .bodies()
+                .last()
+                .map(|b| b.name.clone())
+                .unwrap_or_default()
+        });
+    let id = model.frame_id(&name).ok_or_else(|| {
+        robot_err(
+            model,
+            format!("EE frame `{name}` is not a frame of the robot"),
+        )
+    })?;
     let f = model.frame(id);
     Ok((name, f.body, f.placement))
 }
@@ -322,23 +340,37 @@ pub fn build_robot(
         if smp.q.len() != model.nq() || smp.qd.len() != model.nq() {
             return Err(plan_err(
                 plan,
-                format!("samples[{i}]: q/qd have {}/{} values, expected {}", smp.q.len(), smp.qd.len(), model.nq()),
+                format!(
+                    "samples[{i}]: q/qd have {}/{} values, expected {}",
+                    smp.q.len(),
+                    smp.qd.len(),
+                    model.nq()
+                ),
             ));
         }
         if i > 0 && smp.t <= plan.samples[i - 1].t {
-            return Err(plan_err(plan, format!("samples[{i}].t: times must increase strictly")));
+            return Err(plan_err(
+                plan,
+                format!("samples[{i}].t: times must increase strictly"),
+            ));
         }
     }
     let formulation = Formulation::from_name(&c.formulation).ok_or_else(|| {
         plan_err(
             plan,
-            format!("conditions.formulation `{}` is not a known formulation", c.formulation),
+            format!(
+                "conditions.formulation `{}` is not a known formulation",
+                c.formulation
+            ),
         )
     })?;
     let sf = if c.safety_factor.is_finite() && c.safety_factor > 0.0 {
         c.safety_factor
     } else {
-        return Err(plan_err(plan, format!("conditions.safety_factor {} must be > 0", c.safety_factor)));
+        return Err(plan_err(
+            plan,
+            format!("conditions.safety_factor {} must be > 0", c.safety_factor),
+        ));
     };
     let flex_model = resolve_flex_model(model, s);
     let free_base = base_is_free(scene, s);
@@ -356,7 +388,10 @@ pub fn build_robot(
             .ok_or_else(|| plan_err(plan, format!("payload link `{}` is not a link", p.link)))?;
         let mass = p.mass * defects.payload_mass_scale + defects.payload_mass_delta;
         if !(mass.is_finite() && mass >= 0.0) {
-            return Err(plan_err(plan, format!("payload mass with defects is {mass} kg, expected >= 0")));
+            return Err(plan_err(
+                plan,
+                format!("payload mass with defects is {mass} kg, expected >= 0"),
+            ));
         }
         let scale = if p.mass > 0.0 { mass / p.mass } else { 1.0 };
         let [ixx, iyy, izz, ixy, ixz, iyz] = p.inertia;
@@ -377,7 +412,9 @@ pub fn build_robot(
 
     let inflatable_of = |b: usize| model.inflatables().iter().position(|f| f.body == b);
     let mut mass: Vec<(RigidBodyHandle, MassProperties)> = Vec::new();
-    let add_mass = |h: RigidBodyHandle, mp: MassProperties, mass: &mut Vec<(RigidBodyHandle, MassProperties)>| {
+    let add_mass = |h: RigidBodyHandle,
+                    mp: MassProperties,
+                    mass: &mut Vec<(RigidBodyHandle, MassProperties)>| {
         if let Some(e) = mass.iter_mut().find(|e| e.0 == h) {
             e.1 += mp;
         } else {
@@ -417,7 +454,12 @@ pub fn build_robot(
         }
         let p = match b.parent {
             Some(p) if p < i => p,
-            _ => return Err(robot_err(model, format!("body `{}`: parent must precede it", b.name))),
+            _ => {
+                return Err(robot_err(
+                    model,
+                    format!("body `{}`: parent must precede it", b.name),
+                ))
+            }
         };
         let (ph, p_in_body) = body_of[p];
         let frame1 = p_in_body * to_pose(&origins[i]);
@@ -425,7 +467,10 @@ pub fn build_robot(
             if b.joint.kind != JointKind::Fixed {
                 return Err(robot_err(
                     model,
-                    format!("inflatable link `{}` must hang from its housing by a fixed joint", b.name),
+                    format!(
+                        "inflatable link `{}` must hang from its housing by a fixed joint",
+                        b.name
+                    ),
                 ));
             }
             let inf = &model.inflatables()[fi];
@@ -437,7 +482,10 @@ pub fn build_robot(
             let pressure = nominal_p * defects.pressure_scale;
             let length = sim_length(model, defects, i, inf.params.free_length);
             if !(length > 0.0) {
-                return Err(robot_err(model, format!("link `{}`: length with defects {length} m", b.name)));
+                return Err(robot_err(
+                    model,
+                    format!("link `{}`: length with defects {length} m", b.name),
+                ));
             }
             let mut tube = inf
                 .tube()
@@ -474,16 +522,36 @@ pub fn build_robot(
                     };
                     let mu = popup_model::beam::section::mass_per_length(&tube);
                     let spec = PrbmSpec::from_table(
-                        &b.name, length, tube.radius, mu, placement, &table, pressure,
+                        &b.name,
+                        length,
+                        tube.radius,
+                        mu,
+                        placement,
+                        &table,
+                        pressure,
                         (m_c.is_finite() && m_c > 0.0).then_some(m_c),
                     )?;
-                    attach_prbm_link(&mut world.bodies, &mut world.multibody_joints, at, &spec, RootStub::LeaveToCaller)?
+                    attach_prbm_link(
+                        &mut world.bodies,
+                        &mut world.multibody_joints,
+                        at,
+                        &spec,
+                        RootStub::LeaveToCaller,
+                    )?
                 }
                 _ => {
-                    let e_p = moduli::equivalent_young_modulus(&tube, pressure) * defects.stiffness_scale;
-                    let g_p = moduli::equivalent_shear_modulus(&tube, pressure, 1.0) * defects.stiffness_scale;
+                    let e_p =
+                        moduli::equivalent_young_modulus(&tube, pressure) * defects.stiffness_scale;
+                    let g_p = moduli::equivalent_shear_modulus(&tube, pressure, 1.0)
+                        * defects.stiffness_scale;
                     let mut spec = FlexLinkSpec::tube(
-                        &b.name, length, tube.radius, tube.thickness, e_p, g_p, tube.wall.density,
+                        &b.name,
+                        length,
+                        tube.radius,
+                        tube.thickness,
+                        e_p,
+                        g_p,
+                        tube.wall.density,
                     );
                     spec.beta = model.damping_beta();
                     let fs = FlexSettings {
@@ -492,17 +560,28 @@ pub fn build_robot(
                         root_stub: RootStub::LeaveToCaller,
                         ..FlexSettings::default()
                     };
-                    attach_flexible_link(&mut world.bodies, &mut world.multibody_joints, at, &spec, &fs)?
+                    attach_flexible_link(
+                        &mut world.bodies,
+                        &mut world.multibody_joints,
+                        at,
+                        &spec,
+                        &fs,
+                    )?
                 }
             };
             add_mass(ph, flex.root_stub_mass, &mut mass);
             // Payloads on the tube link itself ride at its tip body.
             si = extra[i];
             let tip = flex.tip_body();
-            let link_in_tip =
-                flex.tip_in_body * Pose::from_translation(Vector::new(-length, 0.0, 0.0)) * to_pose(&link_t_section.inverse());
+            let link_in_tip = flex.tip_in_body
+                * Pose::from_translation(Vector::new(-length, 0.0, 0.0))
+                * to_pose(&link_t_section.inverse());
             if si.mass > 0.0 {
-                add_mass(tip, kin::mass_properties(&si).transform_by(&link_in_tip), &mut mass);
+                add_mass(
+                    tip,
+                    kin::mass_properties(&si).transform_by(&link_in_tip),
+                    &mut mass,
+                );
             }
             body_of.push((tip, link_in_tip));
             links.push(SimLink {
@@ -522,7 +601,11 @@ pub fn build_robot(
         }
         match b.joint.kind {
             JointKind::Fixed if inflatable_of(p).is_none() => {
-                add_mass(ph, kin::mass_properties(&si).transform_by(&frame1), &mut mass);
+                add_mass(
+                    ph,
+                    kin::mass_properties(&si).transform_by(&frame1),
+                    &mut mass,
+                );
                 body_of.push((ph, frame1));
             }
             JointKind::Fixed => {
@@ -530,7 +613,9 @@ pub fn build_robot(
                 world
                     .multibody_joints
                     .insert(ph, h, fixed_joint(frame1), true)
-                    .ok_or_else(|| robot_err(model, format!("rapier refused joint `{}`", b.joint.name)))?;
+                    .ok_or_else(|| {
+                        robot_err(model, format!("rapier refused joint `{}`", b.joint.name))
+                    })?;
                 add_mass(h, kin::mass_properties(&si), &mut mass);
                 body_of.push((h, Pose::IDENTITY));
             }
@@ -540,7 +625,9 @@ pub fn build_robot(
                 let jh = world
                     .multibody_joints
                     .insert(ph, h, revolute_joint(frame1, &axis), true)
-                    .ok_or_else(|| robot_err(model, format!("rapier refused joint `{}`", b.joint.name)))?;
+                    .ok_or_else(|| {
+                        robot_err(model, format!("rapier refused joint `{}`", b.joint.name))
+                    })?;
                 add_mass(h, kin::mass_properties(&si), &mut mass);
                 body_of.push((h, Pose::IDENTITY));
                 let qi = b.joint.q_index.ok_or_else(|| {
@@ -577,19 +664,30 @@ pub fn build_robot(
             JointKind::Prismatic => {
                 return Err(robot_err(
                     model,
-                    format!("prismatic joint `{}` is not supported by the verifier", b.joint.name),
+                    format!(
+                        "prismatic joint `{}` is not supported by the verifier",
+                        b.joint.name
+                    ),
                 ))
             }
         }
     }
     for (i, f) in defects.friction.iter().enumerate() {
         if model.joint_index(&f.joint).is_none() {
-            return Err(defects.unknown(&format!("friction[{i}].joint"), &f.joint, "actuated joint"));
+            return Err(defects.unknown(
+                &format!("friction[{i}].joint"),
+                &f.joint,
+                "actuated joint",
+            ));
         }
     }
     for (i, e) in defects.encoder_offset.iter().enumerate() {
         if model.joint_index(&e.joint).is_none() {
-            return Err(defects.unknown(&format!("encoder_offset[{i}].joint"), &e.joint, "actuated joint"));
+            return Err(defects.unknown(
+                &format!("encoder_offset[{i}].joint"),
+                &e.joint,
+                "actuated joint",
+            ));
         }
     }
     for (h, mp) in mass {

@@ -62,9 +62,7 @@ pub fn mass_properties(si: &SpatialInertia) -> MassProperties {
 /// The joint motion `motion(axis, q)` of a body's joint.
 pub fn joint_motion(kind: JointKind, axis: &Vector3<f64>, q: f64) -> Isometry3<f64> {
     match kind {
-        JointKind::Revolute | JointKind::Continuous => {
-            Isometry3::rotation(axis * q)
-        }
+        JointKind::Revolute | JointKind::Continuous => Isometry3::rotation(axis * q),
         JointKind::Prismatic => Isometry3::translation(axis.x * q, axis.y * q, axis.z * q),
         JointKind::Fixed => Isometry3::identity(),
     }
@@ -84,7 +82,12 @@ pub fn link_poses(
             Some(p) if p < i => out[p],
             _ => *base,
         };
-        let qi = b.joint.q_index.and_then(|k| q.get(k)).copied().unwrap_or(0.0);
+        let qi = b
+            .joint
+            .q_index
+            .and_then(|k| q.get(k))
+            .copied()
+            .unwrap_or(0.0);
         out.push(parent * origins[i] * joint_motion(b.joint.kind, &b.joint.axis, qi));
     }
     out
@@ -139,7 +142,8 @@ pub fn driven_inertia(
                 }
                 let r = poses[b].rotation;
                 let c_w = poses[b] * nalgebra::Point3::from(si.com);
-                let i_w = r.to_rotation_matrix() * si.inertia_com * r.to_rotation_matrix().transpose();
+                let i_w =
+                    r.to_rotation_matrix() * si.inertia_com * r.to_rotation_matrix().transpose();
                 let d = c_w.coords - p_w;
                 let d_perp = d - axis_w * axis_w.dot(&d);
                 total += axis_w.dot(&(i_w * axis_w)) + si.mass * d_perp.norm_squared();

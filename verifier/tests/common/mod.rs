@@ -28,7 +28,12 @@ pub fn robot(name: &str) -> (PathBuf, Model) {
 /// EE (frame `ee`) position in the base frame by the verifier's rigid FK.
 pub fn ee_of(model: &Model, q: &[f64]) -> [f64; 3] {
     let f = model.frame(model.frame_id("ee").expect("ee"));
-    let poses = kin::link_poses(model, &kin::nominal_origins(model), q, &Isometry3::identity());
+    let poses = kin::link_poses(
+        model,
+        &kin::nominal_origins(model),
+        q,
+        &Isometry3::identity(),
+    );
     let p = (poses[f.body] * f.placement).translation.vector;
     [p.x, p.y, p.z]
 }
@@ -119,7 +124,12 @@ pub fn point_payload(link: &str, mass: f64) -> PlanPayload {
     }
 }
 
-pub fn verify(model: &Model, plan: PlanFile, defects: Defects, settings: VerifySettings) -> Outcome {
+pub fn verify(
+    model: &Model,
+    plan: PlanFile,
+    defects: Defects,
+    settings: VerifySettings,
+) -> Outcome {
     run(Job {
         plan_path: "plan.json".into(),
         plan,
@@ -163,14 +173,25 @@ fn scale_attrs(text: &str, attrs: &[&str], factor: f64) -> String {
 pub fn robot_with_mass_scale(name: &str, factor: f64, tag: &str) -> Model {
     let dir = std::env::temp_dir().join(format!("popup-verify-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("tmp");
-    let urdf = std::fs::read_to_string(repo().join("urdf").join(format!("{name}.urdf"))).expect("urdf");
-    let urdf = scale_attrs(&urdf, &["value", "ixx", "iyy", "izz", "ixy", "ixz", "iyz"], factor);
-    let side = std::fs::read_to_string(repo().join("urdf").join(format!("{name}.toml"))).expect("toml");
+    let urdf =
+        std::fs::read_to_string(repo().join("urdf").join(format!("{name}.urdf"))).expect("urdf");
+    let urdf = scale_attrs(
+        &urdf,
+        &["value", "ixx", "iyy", "izz", "ixy", "ixz", "iyz"],
+        factor,
+    );
+    let side =
+        std::fs::read_to_string(repo().join("urdf").join(format!("{name}.toml"))).expect("toml");
     let side: String = side
         .lines()
         .map(|l| {
             if let Some(v) = l.strip_prefix("density = ") {
-                let num: f64 = v.split_whitespace().next().expect("v").parse().expect("density");
+                let num: f64 = v
+                    .split_whitespace()
+                    .next()
+                    .expect("v")
+                    .parse()
+                    .expect("density");
                 format!("density = {}", num * factor)
             } else {
                 l.to_string()
@@ -183,4 +204,19 @@ pub fn robot_with_mass_scale(name: &str, factor: f64, tag: &str) -> Model {
     let m = load_robot(dir.join(format!("{name}.urdf"))).expect("scaled robot");
     let _ = std::fs::remove_dir_all(&dir);
     m
+}
+
+/// A plan moving every joint by `amp` rad along a raised cosine in `t_end` s
+/// (EE positions by the rigid FK), from `q0`.
+pub fn motion_plan(model: &Model, q0: &[f64], amp: f64, t_end: f64, gravity: [f64; 3], pressure: f64) -> PlanFile {
+    let mut plan = hold_plan(model, q0, t_end, gravity, pressure, None);
+    let w = std::f64::consts::PI / t_end;
+    for s in &mut plan.samples {
+        let t = s.t;
+        let (p, v) = (0.5 * (1.0 - (w * t).cos()), 0.5 * w * (w * t).sin());
+        s.q = q0.iter().map(|q| q + amp * p).collect();
+        s.qd = vec![amp * v; q0.len()];
+        s.ee.position = ee_of(model, &s.q);
+    }
+    plan
 }

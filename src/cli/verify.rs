@@ -1,0 +1,365 @@
+//! `popup verify`: replay plans in the flexible rapier model with defects,
+//! monitor loads, EE error, clearance, torques and the base, and write a
+//! report per run (plan × defect set), in parallel.
+//!
+//! Output per run, into DIR (default `<plan dir>/verify/`; with several plans
+//! and `-o`, `DIR/<plan name>/`; with `--defects`, one subfolder per defect
+//! set named after its files): `report.json`, `timeseries.csv`,
+//! `moment_ratio.svg`, `ee_error.svg`, `deflection.svg`. All written atomically.
+//!
+//! Exit: 0 every run passed, 1 some run failed, 2 bad input (a plan whose
+//! recorded input hashes no longer match, unless `--force`; unreadable
+//! files; invalid settings or defects).
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use popup_model::planfile::{hash::check_inputs, PlanFile};
+use popup_verifier::defects::Defects;
+use popup_verifier::replay::{load_inputs, run_all, Job, Outcome};
+use popup_verifier::report::Report;
+use popup_verifier::settings::VerifySettings;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use crate::fsutil::write_atomic;
+use crate::plot::{render_svg, Chart, Limit, Series};
+
+/// Replay plans in the flexible verification model.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// Plan files (`plan.json` of `popup plan` / `popup retime -o`).
+    #[arg(required = true)]
+    pub plans: Vec<PathBuf>,
+    /// A defect set: a defect file (scenes/defects/*.toml), or several joined
+    /// by `+` to combine them. Repeat for several sets (run in parallel).
+    #[arg(long = "defects", value_name = "FILE[+FILE...]")]
+    pub defects: Vec<String>,
+    /// Output directory [default: `verify/` beside each plan].
+    #[arg(short = 'o', long = "out", value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Verify even if the plan's input files changed since planning (recorded in the report).
+    #[arg(long)]
+    pub force: bool,
+    /// Cells per inflatable link of the distributed model [default: 10].
+    #[arg(long)]
+    pub segments: Option<usize>,
+    /// Verifier settings (TOML; keys of `VerifySettings`, missing keys take defaults).
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
+    /// Print the report(s) as JSON instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+struct DefectSet {
+    name: String,
+    defects: Defects,
+}
+
+fn load_settings(args: &VerifyArgs) -> Result<VerifySettings> {
+    let mut s = match &args.settings {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read settings {}", p.display()))?;
+            toml::from_str::<VerifySettings>(&text)
+                .with_context(|| format!("{}: invalid verifier settings", p.display()))?
+        }
+        None => VerifySettings::default(),
+    };
+    if let Some(n) = args.segments {
+        s.n_segments = n;
+    }
+    s.validate().context("verifier settings")?;
+    Ok(s)
+}
+
+fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
+    if args.defects.is_empty() {
+        return Ok(vec![None]);
+    }
+    args.defects
+        .iter()
+        .map(|spec| {
+            let files: Vec<PathBuf> = spec.split('+').map(PathBuf::from).collect();
+            let defects = Defects::load(&files)?;
+            let name = files
+                .iter()
+                .map(|f| {
+                    f.file_stem()
+                        .map_or("defects".into(), |s| s.to_string_lossy().into_owned())
+                })
+                .collect::<Vec<_>>()
+                .join("+");
+            Ok(Some(DefectSet { name, defects }))
+        })
+        .collect()
+}
+
+fn out_dir(
+    args: &VerifyArgs,
+    plan_path: &Path,
+    plan: &PlanFile,
+    set: &Option<DefectSet>,
+) -> PathBuf {
+    let mut dir = match &args.out {
+        Some(d) if args.plans.len() > 1 => d.join(&plan.name),
+        Some(d) => d.clone(),
+        None => plan_path.parent().unwrap_or(Path::new(".")).join("verify"),
+    };
+    if let Some(s) = set {
+        dir = dir.join(&s.name);
+    }
+    dir
+}
+
+fn chart_svg(
+    title: &str,
+    y: &str,
+    series: Vec<(String, Vec<(f64, f64)>)>,
+    limits: Vec<Limit>,
+) -> Result<String> {
+    let chart = Chart {
+        title: title.into(),
+        x_label: "t [s]".into(),
+        y_label: y.into(),
+        series: series
+            .iter()
+            .map(|(n, p)| Series {
+                name: n.clone(),
+                points: p,
+            })
+            .collect(),
+        limits,
+        equal_axes: false,
+    };
+    render_svg(&chart, 900, 500)
+}
+
+fn write_outputs(dir: &Path, out: &Outcome) -> Result<()> {
+    let r = &out.report;
+    let json = serde_json::to_string_pretty(r)?;
+    write_atomic(&dir.join("report.json"), json.as_bytes())?;
+    write_atomic(&dir.join("timeseries.csv"), out.series.to_csv().as_bytes())?;
+    let links: Vec<&str> = r.links.iter().map(|l| l.link.as_str()).collect();
+    let ratio = links
+        .iter()
+        .map(|l| {
+            (
+                format!("{l} M/M_w"),
+                out.series.series(&format!("moment_ratio_{l}")),
+            )
+        })
+        .collect();
+    let svg = chart_svg(
+        "Bending moment / wrinkling moment",
+        "M / M_w [-]",
+        ratio,
+        vec![Limit {
+            name: "wrinkling".into(),
+            value: 1.0,
+        }],
+    )?;
+    write_atomic(&dir.join("moment_ratio.svg"), svg.as_bytes())?;
+    let ee: Vec<(f64, f64)> = out
+        .series
+        .series("ee_error")
+        .iter()
+        .map(|(t, v)| (*t, v * 1e3))
+        .collect();
+    let svg = chart_svg(
+        "EE error vs plan",
+        "error [mm]",
+        vec![("EE error".into(), ee)],
+        vec![Limit {
+            name: "tolerance".into(),
+            value: r.ee_tolerance * 1e3,
+        }],
+    )?;
+    write_atomic(&dir.join("ee_error.svg"), svg.as_bytes())?;
+    let defl = links
+        .iter()
+        .map(|l| {
+            let s = out.series.series(&format!("deflection_{l}"));
+            (
+                format!("{l} tip"),
+                s.iter().map(|(t, v)| (*t, v * 1e3)).collect(),
+            )
+        })
+        .collect();
+    let svg = chart_svg("Link tip deflection", "deflection [mm]", defl, Vec::new())?;
+    write_atomic(&dir.join("deflection.svg"), svg.as_bytes())?;
+    Ok(())
+}
+
+fn summary(r: &Report, set: &str, dir: &Path) -> String {
+    let mut s = String::new();
+    let rt = if r.wall_time > 0.0 {
+        r.simulated_time / r.wall_time
+    } else {
+        f64::INFINITY
+    };
+    s += &format!("popup verify: {} [{}] -> {}\n", r.plan, set, dir.display());
+    s += &format!(
+        "  robot {}, {:?} links, {} base, simulated {:.2} s in {:.2} s ({:.1}x real time){}\n",
+        r.robot,
+        r.flex_model,
+        if r.free_base {
+            "free-floating"
+        } else {
+            "fixed"
+        },
+        r.simulated_time,
+        r.wall_time,
+        rt,
+        if r.forced {
+            ", FORCED (inputs changed)"
+        } else {
+            ""
+        }
+    );
+    s += &format!(
+        "  verdict: {} ({} violation episode(s))\n",
+        r.verdict.to_uppercase(),
+        r.violations.len()
+    );
+    for l in &r.links {
+        s += &format!(
+            "  {}: p {:.1} kPa, M_w {:.2} N*m, M_c {:.2} N*m, max M {:.2} N*m ({:.3} M_w) at t {:.3} s x {:.3} m\n",
+            l.link,
+            l.pressure / 1e3,
+            l.wrinkling_moment,
+            l.collapse_moment,
+            l.max_moment,
+            l.max_moment / l.wrinkling_moment,
+            l.max_moment_t,
+            l.max_moment_x
+        );
+    }
+    let m = &r.margins;
+    if let Some(e) = &m.max_ee_error {
+        s += &format!(
+            "  EE error max {:.1} mm (tolerance {:.1} mm) at t {:.3} s\n",
+            e.value * 1e3,
+            r.ee_tolerance * 1e3,
+            e.t
+        );
+    }
+    match &m.min_clearance {
+        Some(c) => {
+            s += &format!(
+                "  clearance min {:.3} m at t {:.3} s ({})\n",
+                c.value, c.t, c.at
+            )
+        }
+        None => s += "  clearance: no scene bodies checked\n",
+    }
+    if let Some(t) = &m.max_torque_ratio {
+        s += &format!(
+            "  torque max {:.2} x peak ({}) at t {:.3} s\n",
+            t.value, t.at, t.t
+        );
+    }
+    if let Some(d) = &m.max_base_drift {
+        s += &format!("  base drift max {:.4} m at t {:.3} s\n", d.value, d.t);
+    }
+    for (i, v) in r.violations.iter().enumerate() {
+        if i == 8 {
+            s += &format!("  ... {} more in report.json\n", r.violations.len() - 8);
+            break;
+        }
+        s += &format!(
+            "  ! {:?} at {}: t {:.3}-{:.3} s, worst {:.4} at {:.3} s (limit {:.4})\n",
+            v.kind, v.at, v.t_start, v.t_end, v.value, v.t_worst, v.limit
+        );
+    }
+    s
+}
+
+/// Run `popup verify`.
+pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
+    let settings = load_settings(args)?;
+    let sets = load_defect_sets(args)?;
+    let mut jobs = Vec::new();
+    let mut meta = Vec::new();
+    for plan_path in &args.plans {
+        let plan = PlanFile::load(plan_path)?;
+        let changed = check_inputs(plan_path, &plan);
+        if !changed.is_empty() && !args.force {
+            let list: Vec<String> = changed
+                .iter()
+                .map(|c| {
+                    format!(
+                        "{} (recorded {}, now {})",
+                        c.path.display(),
+                        short(&c.expected),
+                        c.found.as_deref().map_or("unreadable".into(), short)
+                    )
+                })
+                .collect();
+            bail!(
+                "{}: input files changed since planning: {}; re-plan, or pass --force to verify anyway",
+                plan_path.display(),
+                list.join(", ")
+            );
+        }
+        let changed: Vec<String> = changed
+            .iter()
+            .map(|c| c.path.display().to_string())
+            .collect();
+        let (model, urdf, scene) = load_inputs(plan_path, &plan)?;
+        for set in &sets {
+            let dir = out_dir(args, plan_path, &plan, set);
+            meta.push((
+                dir,
+                set.as_ref()
+                    .map_or("nominal".to_string(), |s| s.name.clone()),
+            ));
+            jobs.push(Job {
+                plan_path: plan_path.clone(),
+                plan: plan.clone(),
+                model: model.clone(),
+                urdf: Some(urdf.clone()),
+                scene: scene.clone(),
+                defects: set.as_ref().map(|s| s.defects.clone()).unwrap_or_default(),
+                settings: settings.clone(),
+                changed_inputs: changed.clone(),
+                forced: !changed.is_empty(),
+                terminal: None,
+            });
+        }
+    }
+    let results = run_all(jobs);
+    let mut code = 0u8;
+    let mut reports = Vec::new();
+    for (res, (dir, set)) in results.into_iter().zip(meta) {
+        match res {
+            Ok(out) => {
+                write_outputs(&dir, &out)?;
+                if !out.report.passed() {
+                    code = code.max(1);
+                }
+                if !args.json {
+                    print!("{}", summary(&out.report, &set, &dir));
+                }
+                reports.push(out.report);
+            }
+            Err(e) => {
+                eprintln!("popup verify: error: {e}");
+                code = 2;
+            }
+        }
+    }
+    if args.json {
+        let text = if reports.len() == 1 {
+            serde_json::to_string_pretty(&reports[0])?
+        } else {
+            serde_json::to_string_pretty(&reports)?
+        };
+        println!("{text}");
+    }
+    Ok(ExitCode::from(code))
+}
+
+fn short(h: &str) -> String {
+    h.chars().take(12).collect()
+}
