@@ -1,5 +1,5 @@
 //! The space arm on the free-floating chaser of `scenes/debris_capture.toml`
-//! (zero gravity): a small joint motion disturbs the base, the base PD with
+//! (zero gravity): a small feasible joint motion disturbs the base, the base PD with
 //! the 50 ms thruster lag holds it, the clearance to the scene is monitored,
 //! and the momentum bookkeeping (P − P₀ − ∫F_thrusters) stays small.
 
@@ -19,7 +19,8 @@ fn free_base_replay_reports_base_drift_momentum_and_clearance() {
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    let mut plan = motion_plan(&model, &q0, 0.02, 0.6, [0.0; 3], 50e3);
+    // 5e-4 rad in 0.6 s: q̈ ≤ 7e-3 rad/s², feasible for the ~1.7e3 kg·m² shoulder (0.02 rad/s² limit)
+    let mut plan = motion_plan(&model, &q0, 5e-4, 0.6, [0.0; 3], 50e3);
     plan.conditions.base_xyz = [0.0, 0.0, 1.0];
     let settings = VerifySettings {
         n_segments: 5,
@@ -49,6 +50,7 @@ fn free_base_replay_reports_base_drift_momentum_and_clearance() {
         m.linear_momentum_drift, m.angular_momentum_drift, m.min_clearance, m.max_ee_error
     );
     assert!(r.free_base);
+    assert_eq!(r.verdict, "pass", "{:?}", r.violations);
     let drift = m.max_base_drift.as_ref().expect("drift").value;
     assert!(drift > 0.0 && drift < 0.1, "{drift}");
     let lin = m.linear_momentum_drift.as_ref().expect("momentum").value;

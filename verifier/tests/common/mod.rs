@@ -208,7 +208,14 @@ pub fn robot_with_mass_scale(name: &str, factor: f64, tag: &str) -> Model {
 
 /// A plan moving every joint by `amp` rad along a raised cosine in `t_end` s
 /// (EE positions by the rigid FK), from `q0`.
-pub fn motion_plan(model: &Model, q0: &[f64], amp: f64, t_end: f64, gravity: [f64; 3], pressure: f64) -> PlanFile {
+pub fn motion_plan(
+    model: &Model,
+    q0: &[f64],
+    amp: f64,
+    t_end: f64,
+    gravity: [f64; 3],
+    pressure: f64,
+) -> PlanFile {
     let mut plan = hold_plan(model, q0, t_end, gravity, pressure, None);
     let w = std::f64::consts::PI / t_end;
     for s in &mut plan.samples {
