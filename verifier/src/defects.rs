@@ -300,8 +300,8 @@ impl Defects {
                 d.payload_mass_scale *= p.mass_scale.unwrap_or(1.0);
                 d.payload_mass_delta += p.mass_delta.unwrap_or(0.0);
                 if let Some(c) = p.com_offset {
-                    for k in 0..3 {
-                        d.payload_com_offset[k] += c[k];
+                    for (o, ck) in d.payload_com_offset.iter_mut().zip(c) {
+                        *o += ck;
                     }
                 }
             }

@@ -22,7 +22,7 @@ pub struct Episodes {
 impl Episodes {
     /// Feeds one observation.
     pub fn observe(&mut self, kind: ViolationKind, at: &str, t: f64, value: f64, limit: f64) {
-        let exceeded = !(value <= limit);
+        let exceeded = value > limit || value.is_nan();
         let idx = self
             .tracks
             .iter()

@@ -385,7 +385,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                 tol.saturation_time,
             );
         }
-        if (step - pre_steps) % every != 0 && step + 1 != steps {
+        if !(step - pre_steps).is_multiple_of(every) && step + 1 != steps {
             continue;
         }
         // Recorded checks.
@@ -477,8 +477,8 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             }
         }
         let mut row = vec![tn];
-        for i in 0..nq {
-            row.extend([sp.q[i], q[i], servo.torque[i]]);
+        for (i, qi) in q.iter().enumerate().take(nq) {
+            row.extend([sp.q[i], *qi, servo.torque[i]]);
         }
         for (li, d) in defl.iter().enumerate() {
             row.extend([ratio_now[li], *d]);

@@ -148,11 +148,11 @@ pub fn defect_origins(
             .body_index(&l.link)
             .ok_or_else(|| defects.unknown(&format!("length_error[{i}].link"), &l.link, "link"))?;
         let inflatable = model.inflatables().iter().find(|f| f.body == b);
-        for c in 0..model.nbodies() {
+        for (c, origin) in origins.iter_mut().enumerate() {
             if model.bodies()[c].parent != Some(b) {
                 continue;
             }
-            let t = origins[c].translation.vector;
+            let t = origin.translation.vector;
             let shift = match inflatable {
                 Some(f) => {
                     let len = f.params.free_length;
@@ -169,7 +169,7 @@ pub fn defect_origins(
                     }
                 }
             };
-            origins[c].translation = Translation3::from(t + shift);
+            origin.translation = Translation3::from(t + shift);
         }
     }
     Ok(origins)
@@ -481,7 +481,7 @@ pub fn build_robot(
                 .map_or(inf.params.nominal_pressure, |lp| lp.pressure);
             let pressure = nominal_p * defects.pressure_scale;
             let length = sim_length(model, defects, i, inf.params.free_length);
-            if !(length > 0.0) {
+            if length.is_nan() || length <= 0.0 {
                 return Err(robot_err(
                     model,
                     format!("link `{}`: length with defects {length} m", b.name),
