@@ -9,7 +9,10 @@
 //! (tests/flex_validation.rs `one_substep_settings_keep_first_frequency_within_one_percent`,
 //! 4 m cantilever, f1 = 15.39 Hz): n10/dt1500/sub1 −0.52 %, n5/dt2000/sub1 −0.4 %.
 //!
-//! Measured figures are in the verifier README ("Speed").
+//! Measured (`--profile dev`, deps opt-level 2, 2 shared cores at load
+//! 5.7–7.3), wall per iteration / sim-s per wall-s: n10/dt1500 13.6 s / 0.16,
+//! n10/dt1000 17.8 s / 0.12, n5/dt2000 1.53 s / 1.44, n5/dt1500 1.87 s / 1.17.
+//! Analysis in the verifier README ("Speed").
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use popup_model::planfile::{
