@@ -9,7 +9,6 @@ use nalgebra::{Point3, Vector3};
 use popup_model::planfile::PlanFile;
 use popup_model::robot::Model;
 use popup_model::scene::Scene;
-use rapier3d_f64::math::Vector;
 use rayon::prelude::*;
 
 use crate::collision::CollisionModel;
@@ -167,8 +166,6 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         .tolerances
         .ee_error
         .unwrap_or_else(|| 0.01 * reach(model, sim.ee_body, &sim.ee_placement));
-    let nominal = kin::nominal_origins(model);
-    let _ = &nominal;
     let t0 = reference.start();
     let t_plan_end = reference.end();
     let t_total = t_plan_end + terminal.duration();
@@ -221,17 +218,12 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
         let b = &sim.world.bodies[sim.base];
         let m = s.base.mass;
-        let i = b
-            .mass_properties()
-            .local_mprops
-            .principal_inertia()
-            .max_element()
-            .max(1e-6);
-        let _ = i;
         let pose = kin::to_iso(b.position());
         Some(BaseCtl {
             kp: m * w * w,
             kd: 2.0 * m * w,
+            // attitude gains from the base inertia, set at the second step
+            // (rapier computes the mass properties during it)
             kp_rot: 0.0,
             kd_rot: 0.0,
             lag: s.base.thruster_lag,
@@ -276,7 +268,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         }
         servo.apply(&mut sim, &sp, &q, &qd, dt);
         if let Some(bc) = base_ctl.as_mut() {
-            if step == 0 {
+            if step == 1 {
                 let b = &sim.world.bodies[sim.base];
                 let mp = &b.mass_properties().local_mprops;
                 let i = mp.principal_inertia().max_element().max(1e-6);
@@ -588,10 +580,4 @@ pub fn load_inputs(
         None => None,
     };
     Ok((model, urdf, scene))
-}
-
-/// A zero vector in rapier's type (keeps the import used in all cfgs).
-#[allow(dead_code)]
-fn zero() -> Vector {
-    Vector::ZERO
 }
