@@ -6,6 +6,7 @@
 //! | `popup retime` | [`retime`] — time-optimal scaling of a joint path |
 //! | `popup export` | [`export`] — the joint trajectory the prototype uploads |
 //! | `popup bench` | [`bench`] — timing figures on this machine |
+//! | `popup verify` | [`verify`] — replay plans in the flexible model with defects |
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -16,6 +17,7 @@ pub mod export;
 pub mod retime;
 pub mod robot_tube;
 pub mod size;
+pub mod verify;
 
 /// Plan and verify motions of robot arms with inflatable links.
 #[derive(Debug, Parser)]
@@ -35,6 +37,8 @@ pub enum Command {
     Export(export::ExportArgs),
     /// Timing figures of time scaling, planning and verification (run with --release).
     Bench(bench::BenchArgs),
+    /// Replay plans in the flexible rapier model (defects, monitors, report).
+    Verify(verify::VerifyArgs),
 }
 
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
@@ -44,5 +48,6 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Retime(args) => retime::run(&args),
         Command::Export(args) => export::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Verify(args) => verify::run(&args),
     }
 }
