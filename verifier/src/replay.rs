@@ -22,7 +22,7 @@ use crate::report::{
 };
 use crate::robot::kin::{self, to_na};
 use crate::robot::{build_robot, RobotSim};
-use crate::settings::VerifySettings;
+use crate::settings::{VerifySettings, DEFAULT_EE_TOLERANCE_FRACTION};
 
 /// Everything one run needs (owned, so runs can go in parallel).
 pub struct Job {
@@ -162,10 +162,9 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         })
     });
     let collisions = CollisionModel::new(model, job.urdf.as_ref(), job.scene.as_ref());
-    let ee_tol = s
-        .tolerances
-        .ee_error
-        .unwrap_or_else(|| 0.01 * reach(model, sim.ee_body, &sim.ee_placement));
+    let ee_tol = s.tolerances.ee_error.unwrap_or_else(|| {
+        DEFAULT_EE_TOLERANCE_FRACTION * reach(model, sim.ee_body, &sim.ee_placement)
+    });
     let t0 = reference.start();
     let t_plan_end = reference.end();
     let t_total = t_plan_end + terminal.duration();

@@ -77,14 +77,22 @@ impl Default for BaseSettings {
     }
 }
 
+/// Default EE tolerance as a fraction of the stretched arm length: 3 %, i.e.
+/// 47 mm on the prototype and 0.29 m on the space arm. The static sag of an
+/// inflatable arm is expected and is what terminal visual servoing corrects
+/// (Sec. 4.2: 29.6 mm on the 1.4 m prototype with 2 kg, about 2 %); an error
+/// beyond 3 % means the flexible arm does something the plan did not foresee
+/// (a dynamic overshoot, a collapse, a misalignment such as the 4° defect of
+/// Sec. 4.3.2, which moves the space arm's EE by about 0.55 m).
+pub const DEFAULT_EE_TOLERANCE_FRACTION: f64 = 0.03;
+
 /// Tolerances of the pass criteria.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Tolerances {
-    /// EE position error vs the plan's EE, m. `None`: 1 % of the robot's
-    /// stretched length (sum of the distances joint → joint → EE at q = 0:
-    /// 14 mm on the prototype, whose gravity sag with 2 kg is 6.6–29.6 mm
-    /// (Sec. 4.2), and 95 mm on the space arm).
+    /// EE position error vs the plan's EE, m. `None`:
+    /// [`DEFAULT_EE_TOLERANCE_FRACTION`] of the robot's stretched length (sum of
+    /// the distances joint → joint → EE at q = 0).
     pub ee_error: Option<f64>,
     /// Longest admissible continuous torque saturation of a joint, s.
     pub saturation_time: f64,
