@@ -9,10 +9,13 @@
 //!   sampling and post-check.
 //! - [`robot`] — the traits above implemented for a popup-model robot.
 //! - [`assemble`] — limits → constraints → checked time scaling → plan samples.
+//! - [`plan`] — a scene end to end: robot, collision world, route (IK or RRT), retiming,
+//!   the plan file.
 
 pub mod assemble;
 pub mod collision;
 pub mod path;
+pub mod plan;
 pub mod robot;
 pub mod rrt;
 pub mod spline;

@@ -2,12 +2,14 @@
 //!
 //! | subcommand | file |
 //! |---|---|
+//! | `popup plan` | [`plan`] — plan a scene: trajectory, plan.json, CSV, plots |
 //! | `popup size` | [`size`] — inflatable-link design helpers |
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod plan;
 pub mod robot_tube;
 pub mod size;
 
@@ -21,6 +23,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Plan a scene: collision-free, time-optimal trajectory under the wrinkling limits.
+    Plan(plan::PlanArgs),
     /// Wrinkling/collapse moments, allowed loads, stiffness, frequency and gas budget of a tube.
     Size(size::SizeArgs),
 }
@@ -28,6 +32,7 @@ pub enum Command {
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
 pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
+        Command::Plan(args) => plan::run(&args),
         Command::Size(args) => size::run(&args),
     }
 }

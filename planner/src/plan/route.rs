@@ -1,0 +1,352 @@
+//! The joint path of a request: the Cartesian path resolved by DLS IK (joint limits,
+//! 7-DOF redundancy kept away from the limits) when it is collision-free, otherwise
+//! RRT-Connect from q0 to the IK solution of the goal (shortcut, smoothed, re-checked);
+//! then the C² not-a-knot joint spline through the knots, re-checked densely and
+//! densified where it leaves the checked polyline into a collision.
+
+use nalgebra::{DVector, Isometry3, Matrix6xX};
+use serde::Serialize;
+
+use super::error::PlanError;
+use super::goal::Request;
+use super::world::SceneWorld;
+use crate::path::{plan_cartesian, solve_pose, CartesianPath, JointPath, Kinematics, PathSettings};
+use crate::rrt::{try_plan, JointBounds, RrtSettings};
+use crate::spline::CubicSpline;
+
+/// A kinematics with joint position bounds replaced (the scene's overrides).
+pub struct BoundedKinematics<'a, K: Kinematics> {
+    pub inner: &'a K,
+    pub lower: DVector<f64>,
+    pub upper: DVector<f64>,
+}
+
+impl<K: Kinematics> Kinematics for BoundedKinematics<'_, K> {
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    fn ee_pose(&self, q: &DVector<f64>) -> Isometry3<f64> {
+        self.inner.ee_pose(q)
+    }
+    fn ee_jacobian(&self, q: &DVector<f64>) -> Matrix6xX<f64> {
+        self.inner.ee_jacobian(q)
+    }
+    fn lower(&self) -> &DVector<f64> {
+        &self.lower
+    }
+    fn upper(&self) -> &DVector<f64> {
+        &self.upper
+    }
+}
+
+/// How the route was found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RouteKind {
+    /// The Cartesian path itself (DLS IK), collision-free.
+    Cartesian,
+    /// The Cartesian path collided (`blocked_by`, at path parameter `s`); RRT-Connect.
+    Rrt {
+        blocked_by: String,
+        blocked_at_s: f64,
+        iterations: usize,
+        nodes: usize,
+        waypoints: usize,
+        raw_length: f64,
+        shortcut_length: f64,
+        final_length: f64,
+    },
+    /// The scene's joint path.
+    Joint,
+}
+
+/// A collision-free joint path on s ∈ [0, 1].
+#[derive(Debug, Clone)]
+pub struct Route {
+    pub kind: RouteKind,
+    /// The spline knots.
+    pub knots: JointPath,
+    pub spline: CubicSpline,
+    /// The Cartesian path the joints follow (None for RRT and joint paths).
+    pub cartesian: Option<CartesianPath>,
+    /// Densification rounds the spline re-check needed.
+    pub densified: usize,
+    /// Smallest signed distance over the dense spline check, m, and the pair.
+    pub min_distance: f64,
+    pub closest: String,
+}
+
+/// Settings of the route search.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RouteSettings {
+    pub path: PathSettings,
+    pub rrt: RrtSettings,
+    /// rad, largest joint-space spacing of the knots placed on RRT segments.
+    pub knot_spacing: f64,
+    /// Spline samples of the dense re-check (each pair checked by the motion check).
+    pub check_samples: usize,
+    /// Densification rounds allowed.
+    pub max_densify: usize,
+}
+
+fn pair_name(closest: &Option<crate::collision::ClosestPair>) -> String {
+    closest
+        .as_ref()
+        .map_or_else(|| "nothing".to_string(), |p| format!("{} – {}", p.a, p.b))
+}
+
+fn chord_s(points: &[DVector<f64>]) -> Vec<f64> {
+    let mut s = vec![0.0];
+    for w in points.windows(2) {
+        let last = *s.last().unwrap_or(&0.0);
+        s.push(last + (&w[1] - &w[0]).norm());
+    }
+    let total = *s.last().unwrap_or(&0.0);
+    if total > 0.0 {
+        s.iter_mut().for_each(|x| *x /= total);
+    } else {
+        let n = s.len().max(2) - 1;
+        s = (0..=n).map(|i| i as f64 / n as f64).collect();
+    }
+    s
+}
+
+/// Points on the polyline through `waypoints`, no two consecutive farther apart than
+/// `spacing` (joint-space Euclidean), parameterised by chord length.
+fn polyline_knots(waypoints: &[DVector<f64>], spacing: f64) -> JointPath {
+    let mut q = vec![waypoints[0].clone()];
+    for w in waypoints.windows(2) {
+        let n = ((&w[1] - &w[0]).norm() / spacing).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            let t = k as f64 / n as f64;
+            q.push(&w[0] + (&w[1] - &w[0]) * t);
+        }
+    }
+    JointPath { s: chord_s(&q), q }
+}
+
+/// Check a sequence of configurations pairwise with the dense motion check: the first
+/// blocked pair (index, report) or the smallest distance and its pair.
+fn check_chain(
+    world: &SceneWorld,
+    qs: &[DVector<f64>],
+) -> Result<Result<(f64, String), (usize, f64, String)>, PlanError> {
+    let mut min = f64::INFINITY;
+    let mut who = String::new();
+    for (i, w) in qs.windows(2).enumerate() {
+        let r = world.check_motion(w[0].as_slice(), w[1].as_slice())?;
+        if r.min_distance < min {
+            min = r.min_distance;
+            who = pair_name(&r.closest);
+        }
+        if !r.free {
+            return Ok(Err((i, r.min_distance, pair_name(&r.closest))));
+        }
+    }
+    Ok(Ok((min, who)))
+}
+
+fn spline_of(knots: &JointPath) -> Result<CubicSpline, PlanError> {
+    Ok(
+        CubicSpline::not_a_knot(&knots.s, &knots.q)
+            .map_err(crate::assemble::AssembleError::from)?,
+    )
+}
+
+/// Dense re-check of a spline: the blocked parameter s, or the smallest distance.
+fn check_spline(
+    world: &SceneWorld,
+    spline: &CubicSpline,
+    samples: usize,
+) -> Result<Result<(f64, String), (f64, f64, String)>, PlanError> {
+    let n = samples.max(2);
+    let qs: Vec<DVector<f64>> = (0..=n).map(|k| spline.eval(k as f64 / n as f64)).collect();
+    Ok(check_chain(world, &qs)?.map_err(|(i, d, who)| (i as f64 / n as f64, d, who)))
+}
+
+fn finish(
+    world: &SceneWorld,
+    kind: RouteKind,
+    knots: JointPath,
+    cartesian: Option<CartesianPath>,
+    settings: &RouteSettings,
+    densify: impl Fn(usize) -> Option<JointPath>,
+) -> Result<Route, PlanError> {
+    let mut knots = knots;
+    let mut round = 0;
+    loop {
+        let spline = spline_of(&knots)?;
+        match check_spline(world, &spline, settings.check_samples)? {
+            Ok((min_distance, closest)) => {
+                return Ok(Route {
+                    kind,
+                    knots,
+                    spline,
+                    cartesian,
+                    densified: round,
+                    min_distance,
+                    closest,
+                })
+            }
+            Err((s, distance, who)) => {
+                round += 1;
+                match (round <= settings.max_densify)
+                    .then(|| densify(round))
+                    .flatten()
+                {
+                    Some(k) => knots = k,
+                    None => {
+                        let (a, b) = who.split_once(" – ").unwrap_or((&who, ""));
+                        return Err(PlanError::SplineCollides {
+                            rounds: round - 1,
+                            a: a.to_string(),
+                            b: b.to_string(),
+                            distance,
+                            s,
+                        });
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn free_or<F>(world: &SceneWorld, q: &DVector<f64>, err: F) -> Result<(), PlanError>
+where
+    F: FnOnce(String, String, f64) -> PlanError,
+{
+    let r = world.check(q.as_slice())?;
+    if r.in_collision {
+        let (a, b) = r
+            .closest
+            .map_or((String::new(), String::new()), |p| (p.a, p.b));
+        return Err(err(a, b, r.min_distance));
+    }
+    Ok(())
+}
+
+/// Find the route of `request` from `q0`.
+pub fn route<K: Kinematics>(
+    kin: &BoundedKinematics<K>,
+    world: &SceneWorld,
+    request: &Request,
+    q0: &DVector<f64>,
+    settings: &RouteSettings,
+) -> Result<Route, PlanError> {
+    let clearance = world.world.clearance();
+    free_or(world, q0, |a, b, distance| PlanError::StartInCollision {
+        a,
+        b,
+        distance,
+        clearance,
+    })?;
+    let (path, task) = match request {
+        Request::Joint { waypoints } => {
+            let knots = JointPath {
+                s: chord_s(waypoints),
+                q: waypoints.clone(),
+            };
+            if let Err((i, d, who)) = check_chain(world, waypoints)? {
+                return Err(PlanError::Unsupported {
+                    what: "task.goal (joint path)".into(),
+                    message: format!(
+                        "segment {i} -> {} collides ({who} at {d:.4} m, clearance {clearance} m)",
+                        i + 1
+                    ),
+                });
+            }
+            let wp = waypoints.clone();
+            return finish(
+                world,
+                RouteKind::Joint,
+                knots,
+                None,
+                settings,
+                move |round| Some(polyline_knots(&wp, 0.2 / round as f64)),
+            );
+        }
+        Request::Cartesian { path, task } => (path, *task),
+    };
+    let mut ps = settings.path.clone();
+    ps.ik.task = task;
+    let goal_pose = path.pose(1.0);
+    let straight = plan_cartesian(kin, path, q0, &ps, None);
+    let goal_q = match &straight {
+        Ok(plan) => {
+            match check_chain(world, &plan.dense.q)? {
+                Ok(_) => {
+                    let dense = plan.dense.clone();
+                    return finish(
+                        world,
+                        RouteKind::Cartesian,
+                        plan.knots.clone(),
+                        Some(path.clone()),
+                        settings,
+                        // the dense IK samples were checked: use them all as knots
+                        move |round| (round == 1).then(|| dense.clone()),
+                    );
+                }
+                Err((i, _, who)) => {
+                    let q = plan.dense.q.last().cloned().unwrap_or_else(|| q0.clone());
+                    (q, Some((who, plan.dense.s[i])))
+                }
+            }
+        }
+        Err(_) => {
+            // The straight path is not trackable (joint limits, singularity): try the
+            // goal pose alone, then a sampled path to it.
+            let sol =
+                solve_pose(kin, &goal_pose, q0, &ps.ik, None).map_err(|e| PlanError::Path {
+                    what: "goal unreachable".into(),
+                    source: e,
+                })?;
+            (sol.q, None)
+        }
+    };
+    let (blocked_by, blocked_at_s) = goal_q
+        .1
+        .clone()
+        .unwrap_or_else(|| ("the IK of the straight path".to_string(), 0.0));
+    let goal_q = goal_q.0;
+    free_or(world, &goal_q, |a, b, distance| {
+        PlanError::GoalInCollision {
+            a,
+            b,
+            distance,
+            clearance,
+            q: goal_q.as_slice().to_vec(),
+        }
+    })?;
+    let bounds = JointBounds {
+        lower: kin.lower.as_slice().to_vec(),
+        upper: kin.upper.as_slice().to_vec(),
+    };
+    let rrt = try_plan(
+        q0.as_slice(),
+        goal_q.as_slice(),
+        &bounds,
+        &settings.rrt,
+        |q| world.check(q).map(|r| !r.in_collision),
+        |a, b| world.check_motion(a, b).map(|r| r.free),
+    )?;
+    let waypoints: Vec<DVector<f64>> = rrt
+        .waypoints
+        .iter()
+        .map(|w| DVector::from_column_slice(w))
+        .collect();
+    let kind = RouteKind::Rrt {
+        blocked_by,
+        blocked_at_s,
+        iterations: rrt.iterations,
+        nodes: rrt.nodes,
+        waypoints: waypoints.len(),
+        raw_length: rrt.raw_length,
+        shortcut_length: rrt.shortcut_length,
+        final_length: crate::rrt::path_length(&rrt.waypoints),
+    };
+    let spacing = settings.knot_spacing;
+    let knots = polyline_knots(&waypoints, spacing);
+    finish(world, kind, knots, None, settings, move |round| {
+        Some(polyline_knots(&waypoints, spacing / (1u32 << round) as f64))
+    })
+}

@@ -1,0 +1,175 @@
+//! [`plan_scene`]: a scene file in, a retimed collision-free trajectory out.
+
+use popup_model::planfile::Margin;
+use popup_model::scene::{Scene, SolverName};
+use serde::Serialize;
+
+use super::error::PlanError;
+use super::goal::{request, Request};
+use super::route::{route, BoundedKinematics, Route, RouteSettings};
+use super::setup::RobotSetup;
+use super::world::SceneWorld;
+use crate::assemble::{retime, RetimeInput, Retimed};
+use crate::path::{path_thesis_duration, thesis_law_duration, Kinematics, PathSettings, ThesisLaw};
+use crate::robot::RobotKinematics;
+use crate::rrt::RrtSettings;
+use crate::timescale::{SamplingSettings, Solver, TimeScalingSettings};
+
+/// Every setting of a scene plan (recorded in the plan file).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanSettings {
+    pub route: RouteSettings,
+    /// Uniform grid intervals on s (scene `planner.grid` points − 1).
+    pub grid_intervals: usize,
+    pub time_scaling: TimeScalingSettings,
+    pub sampling: SamplingSettings,
+    /// The thesis law the duration is compared with: the scene's EE limits where given,
+    /// else the Sec. 4.3.2 values.
+    pub thesis_law: ThesisLaw,
+}
+
+impl PlanSettings {
+    /// The settings of `scene` (`[planner]`, `[limits.ee]`) with the defaults elsewhere.
+    pub fn of_scene(scene: &Scene) -> Self {
+        let p = &scene.planner;
+        let e = &scene.limits.ee;
+        let d = ThesisLaw::default();
+        PlanSettings {
+            route: RouteSettings {
+                path: PathSettings::default(),
+                rrt: RrtSettings::from_scene(p),
+                knot_spacing: 0.1,
+                check_samples: 400,
+                max_densify: 4,
+            },
+            grid_intervals: p.grid.saturating_sub(1).max(1),
+            time_scaling: TimeScalingSettings {
+                solver: match p.solver {
+                    SolverName::Socp => Solver::Socp,
+                    SolverName::Ra => Solver::Ra,
+                },
+                ..TimeScalingSettings::default()
+            },
+            sampling: SamplingSettings {
+                rate_hz: p.rate,
+                ..SamplingSettings::default()
+            },
+            thesis_law: ThesisLaw {
+                v0: e.v0.unwrap_or(d.v0),
+                a0: e.a0.unwrap_or(d.a0),
+                omega0: e.omega0.unwrap_or(d.omega0),
+                alpha0: e.alpha0.unwrap_or(d.alpha0),
+                angular_measure: d.angular_measure,
+            },
+        }
+    }
+}
+
+/// A planned scene. The retiming may be infeasible (`retimed.checked.outcome.status`).
+pub struct ScenePlan {
+    pub setup: RobotSetup,
+    pub settings: PlanSettings,
+    pub request_kind: &'static str,
+    pub route: Route,
+    pub retimed: Retimed,
+    /// Duration of the thesis' trapezoid law (Eq. 4.11) on the same path, s.
+    pub thesis_law_duration: Option<f64>,
+    /// Smallest clearance over the samples, and where.
+    pub min_clearance: Option<Margin>,
+    /// m, the clearance margin the route keeps.
+    pub clearance: f64,
+}
+
+/// EE arc length (m) and accumulated rotation angle (rad) along a spline.
+fn ee_travel<K: Kinematics>(kin: &K, route: &Route, n: usize) -> (f64, f64) {
+    let (mut len, mut ang) = (0.0, 0.0);
+    let mut prev = kin.ee_pose(&route.spline.eval(0.0));
+    for k in 1..=n {
+        let p = kin.ee_pose(&route.spline.eval(k as f64 / n as f64));
+        len += (p.translation.vector - prev.translation.vector).norm();
+        ang += p.rotation.angle_to(&prev.rotation);
+        prev = p;
+    }
+    (len, ang)
+}
+
+/// Plan `scene` with its own settings.
+pub fn plan_scene(scene: &Scene) -> Result<ScenePlan, PlanError> {
+    plan_scene_with(scene, PlanSettings::of_scene(scene))
+}
+
+/// Plan `scene` with `settings`.
+pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePlan, PlanError> {
+    let setup = RobotSetup::new(scene)?;
+    let model = &setup.model;
+    let robot_kin = RobotKinematics::new(model, setup.ee);
+    let kin = BoundedKinematics {
+        inner: &robot_kin,
+        lower: setup.lower.clone(),
+        upper: setup.upper.clone(),
+    };
+    let world = SceneWorld::new(scene, model, &setup.q0)?;
+    let start = kin.ee_pose(&setup.q0);
+    let req = request(scene, &start, &setup.q0)?;
+    let route = route(&kin, &world, &req, &setup.q0, &settings.route)?;
+
+    let law = settings.thesis_law;
+    let rotation_limited = setup.limits.ee_omega0.is_some() || setup.limits.ee_alpha0.is_some();
+    let thesis_law_duration = match (&route.cartesian, &req) {
+        (Some(path), _) => path_thesis_duration(path, &law).ok(),
+        (None, req) => {
+            let (len, ang) = ee_travel(&kin, &route, 1000);
+            let position_only = matches!(
+                req,
+                Request::Cartesian {
+                    task: crate::path::TaskSpace::Position,
+                    ..
+                }
+            );
+            let ang = if position_only && !rotation_limited {
+                0.0
+            } else {
+                ang
+            };
+            thesis_law_duration(len, ang, &law).ok().map(|d| d.duration)
+        }
+    };
+
+    let input = RetimeInput {
+        model,
+        ee: setup.ee,
+        gravity: setup.gravity,
+        limits: setup.limits.clone(),
+        grid_intervals: settings.grid_intervals,
+        settings: settings.time_scaling.clone(),
+        sampling: settings.sampling.clone(),
+    };
+    let retimed = retime(&input, &route.spline)?;
+
+    let mut min_clearance: Option<Margin> = None;
+    for s in &retimed.samples {
+        let r = world.check(&s.q)?;
+        if min_clearance
+            .as_ref()
+            .is_none_or(|m| r.min_distance < m.value)
+        {
+            min_clearance = Some(Margin {
+                value: r.min_distance,
+                t: s.t,
+                at: r
+                    .closest
+                    .map_or_else(String::new, |p| format!("{} – {}", p.a, p.b)),
+            });
+        }
+    }
+    Ok(ScenePlan {
+        request_kind: req.kind(),
+        setup,
+        settings,
+        route,
+        retimed,
+        thesis_law_duration,
+        min_clearance,
+        clearance: scene.planner.clearance,
+    })
+}

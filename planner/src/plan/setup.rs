@@ -1,0 +1,180 @@
+//! The robot of a scene as the planner needs it: the model with the payload held from
+//! the start attached, gravity in the base frame, the limits (joint, torque, EE,
+//! pseudo-jerk, wrinkling) and the joint position bounds after the scene's overrides.
+
+use nalgebra::{DVector, Vector3};
+use popup_model::beam::Formulation;
+use popup_model::robot::{load_robot, FrameId, Model, Payload};
+use popup_model::scene::{FormulationName, PayloadPhase, Scene, TorqueRating as SceneRating};
+
+use super::error::PlanError;
+use crate::assemble::{RobotLimits, WrinklingLimit};
+use crate::timescale::TorqueRating;
+
+/// A scene's robot, ready to plan.
+pub struct RobotSetup {
+    /// The model; a payload held from the start is attached.
+    pub model: Model,
+    /// The EE frame of the task and of the EE limits.
+    pub ee: FrameId,
+    /// m/s², gravity in the robot base frame (the scene's world gravity rotated by the
+    /// inverse base orientation).
+    pub gravity: Vector3<f64>,
+    /// Limits of the time scaling.
+    pub limits: RobotLimits,
+    /// Joint position bounds (URDF, then the scene's overrides), rad.
+    pub lower: DVector<f64>,
+    pub upper: DVector<f64>,
+    /// The start configuration, rad.
+    pub q0: DVector<f64>,
+}
+
+/// The beam formulation of a scene formulation name (same names, Sec. 2.2).
+pub fn formulation(name: FormulationName) -> Formulation {
+    match name {
+        FormulationName::Stein => Formulation::Stein,
+        FormulationName::Wielgosz => Formulation::Wielgosz,
+        FormulationName::Brazier => Formulation::Brazier,
+        FormulationName::Wood => Formulation::Wood,
+        FormulationName::Baruch => Formulation::Baruch,
+        FormulationName::WoodBaruch => Formulation::WoodBaruch,
+        FormulationName::Zender => Formulation::Zender,
+        FormulationName::Nasa => Formulation::Nasa,
+        FormulationName::Veldman => Formulation::Veldman,
+    }
+}
+
+fn scene_err(scene: &Scene, message: String) -> PlanError {
+    PlanError::Scene {
+        file: scene.source.display().to_string(),
+        message,
+    }
+}
+
+impl RobotSetup {
+    /// Load the scene's robot and resolve its limits.
+    pub fn new(scene: &Scene) -> Result<Self, PlanError> {
+        let mut model = load_robot(&scene.robot.urdf)?;
+        let ee = model.require_frame(&scene.robot.ee_frame)?;
+        if let Some(p) = &scene.payload {
+            if p.held_from == PayloadPhase::Start {
+                let payload = Payload {
+                    mass: p.mass,
+                    com: Vector3::from(p.com),
+                    inertia: p.inertia_matrix(),
+                };
+                model.attach_payload(&p.frame, &payload)?;
+            }
+        }
+        let n = model.nq();
+        if scene.task.q0.len() != n {
+            return Err(scene_err(
+                scene,
+                format!(
+                    "key `task.q0` has {} values: expected one per actuated joint of {} ({:?})",
+                    scene.task.q0.len(),
+                    model.name(),
+                    model.joint_names()
+                ),
+            ));
+        }
+        let base = scene.base_isometry();
+        let gravity = base.rotation.inverse() * Vector3::from(scene.environment.gravity);
+
+        let l = &scene.limits;
+        let mut lower = model.lower_limits();
+        let mut upper = model.upper_limits();
+        let mut vel: Vec<f64> = model
+            .joints()
+            .iter()
+            .map(|j| j.velocity * l.joint.velocity_scale)
+            .collect();
+        let mut acc: Vec<f64> = model
+            .joints()
+            .iter()
+            .map(|j| j.actuator.max_acceleration * l.joint.acceleration_scale)
+            .collect();
+        for (i, o) in l.joint.overrides.iter().enumerate() {
+            let j = model.joint_index(&o.name).ok_or_else(|| {
+                scene_err(
+                    scene,
+                    format!(
+                        "key `limits.joint.override[{i}].name` = {:?}: expected an actuated joint of {} ({:?})",
+                        o.name,
+                        model.name(),
+                        model.joint_names()
+                    ),
+                )
+            })?;
+            if let Some(v) = o.lower {
+                lower[j] = v;
+            }
+            if let Some(v) = o.upper {
+                upper[j] = v;
+            }
+            if let Some(v) = o.velocity {
+                vel[j] = v;
+            }
+            if let Some(v) = o.acceleration {
+                acc[j] = v;
+            }
+        }
+        if l.torque.scale != 1.0 {
+            return Err(PlanError::Unsupported {
+                what: "limits.torque.scale".into(),
+                message: format!(
+                    "{} < 1 is not supported yet by the torque constraint (it bounds |tau| by the \
+                     sidecar torque itself); use 1.0",
+                    l.torque.scale
+                ),
+            });
+        }
+        let q0 = DVector::from_column_slice(&scene.task.q0);
+        for j in 0..n {
+            if !(lower[j] <= q0[j] && q0[j] <= upper[j]) {
+                return Err(scene_err(
+                    scene,
+                    format!(
+                        "key `task.q0[{j}]` = {} rad ({}): expected within the joint limits [{}, {}] rad",
+                        q0[j],
+                        model.joints()[j].name,
+                        lower[j],
+                        upper[j]
+                    ),
+                ));
+            }
+        }
+        let pressures = model
+            .inflatables()
+            .iter()
+            .map(|i| scene.inflation.pressure_of(&model.bodies()[i.body].name))
+            .collect();
+        let limits = RobotLimits {
+            joint_velocity: vel,
+            joint_acceleration: acc,
+            torque: Some(match l.torque.rating {
+                SceneRating::Rated => TorqueRating::Rated,
+                SceneRating::Peak => TorqueRating::Peak,
+            }),
+            ee_v0: l.ee.v0,
+            ee_a0: l.ee.a0,
+            ee_omega0: l.ee.omega0,
+            ee_alpha0: l.ee.alpha0,
+            pseudo_jerk: l.pseudo_jerk,
+            wrinkling: Some(WrinklingLimit {
+                formulation: formulation(scene.wrinkling.formulation),
+                safety_factor: scene.wrinkling.safety_factor,
+                pressures,
+            }),
+        };
+        Ok(RobotSetup {
+            model,
+            ee,
+            gravity,
+            limits,
+            lower,
+            upper,
+            q0,
+        })
+    }
+}

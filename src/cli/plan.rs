@@ -1,0 +1,301 @@
+//! `popup plan SCENE [-o DIR]`: plan the scene's task — a collision-free, time-optimal
+//! trajectory under the joint, torque, EE and wrinkling limits — and write `plan.json`,
+//! `trajectory.csv` and SVG plots to DIR (default `outputs/<scene-name>/`), then print
+//! a one-screen summary. An infeasible plan writes nothing and exits 2 with the
+//! constraint, where it binds, and the pressure that would make it feasible.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use popup_model::planfile::PlanFile;
+use popup_model::robot::JointKind;
+use popup_model::scene::Scene;
+use popup_planner::plan::{plan_file, plan_scene, trajectory_csv, RouteKind, ScenePlan};
+use popup_planner::timescale::Status;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use crate::fsutil::write_atomic;
+use crate::plot::{render_svg, Chart, Limit, Series};
+
+/// The scene to plan and where to write the plan.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Scene file (TOML, see scenes/README.md).
+    pub scene: PathBuf,
+    /// Output directory [default: outputs/<scene-name>/].
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+}
+
+/// Run `popup plan`.
+pub fn run(args: &PlanArgs) -> Result<ExitCode> {
+    let scene = Scene::load(&args.scene)?;
+    let plan =
+        plan_scene(&scene).with_context(|| format!("{}: planning failed", args.scene.display()))?;
+    if let Some(message) = infeasible(&plan) {
+        bail!(
+            "{}: no feasible trajectory: {message}",
+            args.scene.display()
+        );
+    }
+    let dir = args
+        .output
+        .clone()
+        .unwrap_or_else(|| Path::new("outputs").join(&scene.name));
+    std::fs::create_dir_all(&dir)
+        .with_context(|| format!("cannot create directory {}", dir.display()))?;
+    let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
+    let file = plan_file(&plan, &scene, &dir, &generator)
+        .with_context(|| format!("cannot hash the inputs of {}", args.scene.display()))?;
+    let mut json = serde_json::to_string_pretty(&file)?;
+    json.push('\n');
+    let prismatic: Vec<bool> = plan
+        .setup
+        .model
+        .joints()
+        .iter()
+        .map(|j| j.kind == JointKind::Prismatic)
+        .collect();
+    write_atomic(&dir.join("plan.json"), json.as_bytes())?;
+    write_atomic(
+        &dir.join("trajectory.csv"),
+        trajectory_csv(&file, &prismatic).as_bytes(),
+    )?;
+    for (name, svg) in plots(&file)? {
+        write_atomic(&dir.join(name), svg.as_bytes())?;
+    }
+    print!("{}", summary(&plan, &file, &dir));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The reason a plan is infeasible (None if optimal).
+fn infeasible(plan: &ScenePlan) -> Option<String> {
+    let r = &plan.retimed;
+    match &r.checked.outcome.status {
+        Status::Optimal => None,
+        Status::Infeasible {
+            stage,
+            s,
+            constraint,
+            detail,
+        } => {
+            let mut m = format!(
+                "constraint `{constraint}` cannot hold at s = {s:.4} (grid stage {stage}, before any \
+                 time is assigned: t is undefined): {detail}"
+            );
+            if let Some(a) = &r.pressure_advice {
+                let p: Vec<String> = a
+                    .pressures
+                    .iter()
+                    .map(|(l, p)| format!("{l} {:.0} Pa", p))
+                    .collect();
+                let _ = write!(
+                    m,
+                    "; wrinkling binds: raise the pressure x{:.3} ({}) for a {:.1} s plan",
+                    a.scale,
+                    p.join(", "),
+                    a.duration
+                );
+            }
+            Some(m)
+        }
+        Status::SolverFailure { clarabel_status } => {
+            Some(format!("the convex solver failed ({clarabel_status})"))
+        }
+    }
+}
+
+fn plots(file: &PlanFile) -> Result<Vec<(&'static str, String)>> {
+    let t: Vec<f64> = file.samples.iter().map(|s| s.t).collect();
+    let series_of = |f: &dyn Fn(&popup_model::planfile::PlanSample) -> f64| -> Vec<(f64, f64)> {
+        file.samples
+            .iter()
+            .zip(&t)
+            .map(|(s, &t)| (t, f(s)))
+            .collect()
+    };
+    let n = file.joint_names.len();
+    let q: Vec<Vec<(f64, f64)>> = (0..n).map(|j| series_of(&|s| s.q[j])).collect();
+    let qd: Vec<Vec<(f64, f64)>> = (0..n).map(|j| series_of(&|s| s.qd[j])).collect();
+    let ratio: Vec<Vec<(f64, f64)>> = (0..file.sections.len())
+        .map(|i| series_of(&|s| s.sections.get(i).map_or(f64::NAN, |x| x.ratio)))
+        .collect();
+    let joints = |data: &[Vec<(f64, f64)>], title: &str, y: &str| -> Result<String> {
+        render_svg(
+            &Chart {
+                title: title.into(),
+                x_label: "t [s]".into(),
+                y_label: y.into(),
+                series: data
+                    .iter()
+                    .zip(&file.joint_names)
+                    .map(|(p, n)| Series {
+                        name: n.clone(),
+                        points: p,
+                    })
+                    .collect(),
+                limits: vec![],
+                equal_axes: false,
+            },
+            900,
+            500,
+        )
+    };
+    let mut out = vec![
+        (
+            "joint_positions.svg",
+            joints(&q, &format!("{}: joint positions", file.name), "q [rad]")?,
+        ),
+        (
+            "joint_velocities.svg",
+            joints(
+                &qd,
+                &format!("{}: joint velocities", file.name),
+                "dq/dt [rad/s]",
+            )?,
+        ),
+    ];
+    out.push((
+        "moment_ratios.svg",
+        render_svg(
+            &Chart {
+                title: format!("{}: bending moment / allowed moment", file.name),
+                x_label: "t [s]".into(),
+                y_label: "M / M_allowed [-]".into(),
+                series: ratio
+                    .iter()
+                    .zip(&file.sections)
+                    .map(|(p, s)| Series {
+                        name: s.name.clone(),
+                        points: p,
+                    })
+                    .collect(),
+                limits: vec![Limit {
+                    name: "limit".into(),
+                    value: 1.0,
+                }],
+                equal_axes: false,
+            },
+            900,
+            500,
+        )?,
+    ));
+    for (name, (a, b), (la, lb)) in [
+        ("ee_path_xy.svg", (0, 1), ("x", "y")),
+        ("ee_path_xz.svg", (0, 2), ("x", "z")),
+        ("ee_path_yz.svg", (1, 2), ("y", "z")),
+    ] {
+        let pts: Vec<(f64, f64)> = file
+            .samples
+            .iter()
+            .map(|s| (s.ee.position[a], s.ee.position[b]))
+            .collect();
+        out.push((
+            name,
+            render_svg(
+                &Chart {
+                    title: format!("{}: EE path, {la}{lb} projection (base frame)", file.name),
+                    x_label: format!("{la} [m]"),
+                    y_label: format!("{lb} [m]"),
+                    series: vec![Series {
+                        name: "EE".into(),
+                        points: &pts,
+                    }],
+                    limits: vec![],
+                    equal_axes: true,
+                },
+                600,
+                600,
+            )?,
+        ));
+    }
+    Ok(out)
+}
+
+/// The one-screen summary.
+fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "popup plan: {} ({})", file.name, file.robot);
+    let route = match &plan.route.kind {
+        RouteKind::Cartesian => format!("{} resolved by DLS IK, collision-free", plan.request_kind),
+        RouteKind::Joint => "joint path".to_string(),
+        RouteKind::Rrt {
+            blocked_by,
+            blocked_at_s,
+            iterations,
+            waypoints,
+            ..
+        } => format!(
+            "{} blocked ({blocked_by} at s = {blocked_at_s:.3}) -> RRT-Connect: {iterations} \
+             iterations, {waypoints} waypoints after shortcutting/smoothing",
+            plan.request_kind
+        ),
+    };
+    let _ = writeln!(
+        s,
+        "  route:        {route}; {} spline knots",
+        plan.route.knots.len()
+    );
+    let _ = writeln!(
+        s,
+        "  duration:     {:.3} s ({} samples at {} Hz)",
+        file.duration,
+        file.samples.len(),
+        file.rate
+    );
+    match file.thesis_law_duration {
+        Some(d) => {
+            let _ = writeln!(
+                s,
+                "  thesis law:   {:.3} s on the same path (Eq. 4.11 trapezoid, v0 {} m/s, a0 {} m/s^2, w0 {} rad/s, al0 {} rad/s^2): plan is {:.2}x",
+                d,
+                plan.settings.thesis_law.v0,
+                plan.settings.thesis_law.a0,
+                plan.settings.thesis_law.omega0,
+                plan.settings.thesis_law.alpha0,
+                file.duration / d
+            );
+        }
+        None => {
+            let _ = writeln!(s, "  thesis law:   n/a");
+        }
+    }
+    match &file.margins.max_moment_ratio {
+        Some(m) => {
+            let _ = writeln!(
+                s,
+                "  wrinkling:    max M/M_allowed = {:.4} at {} (t = {:.2} s)",
+                m.value, m.at, m.t
+            );
+        }
+        None => {
+            let _ = writeln!(s, "  wrinkling:    no sections");
+        }
+    }
+    if let Some(c) = &file.margins.min_clearance {
+        let _ = writeln!(
+            s,
+            "  clearance:    min {:.4} m between {} (t = {:.2} s; margin {} m)",
+            c.value, c.at, c.t, plan.clearance
+        );
+    }
+    if file.binding.is_empty() {
+        let _ = writeln!(s, "  binding:      none");
+    } else {
+        let _ = writeln!(s, "  binding:");
+        for b in &file.binding {
+            let _ = writeln!(
+                s,
+                "    {:<32} {:>4} grid points, s {:.3}..{:.3}, t {:.2}..{:.2} s",
+                b.constraint, b.points, b.s_first, b.s_last, b.t_first, b.t_last
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "  wrote:        {}/{{plan.json, trajectory.csv, joint_positions.svg, joint_velocities.svg, moment_ratios.svg, ee_path_xy.svg, ee_path_xz.svg, ee_path_yz.svg}}",
+        dir.display()
+    );
+    s
+}

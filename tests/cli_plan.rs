@@ -1,0 +1,324 @@
+//! End-to-end: `popup plan` on the shipped scenes. Every check is made against the
+//! scene and robot files, not against what plan.json says about itself: the limits on
+//! every sample, a collision re-check of every sample, the input hashes, byte-identical
+//! reruns, and the debris-transport story (wrinkling binds, faster than the thesis law).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use popup_model::planfile::hash::check_inputs;
+use popup_model::planfile::PlanFile;
+use popup_model::robot::load_robot;
+use popup_model::scene::Scene;
+use popup_planner::plan::{RobotSetup, SceneWorld};
+
+/// Relative tolerance of the limits between grid points (the post-check's 1e-3, plus
+/// rounding of the samples).
+const TOL: f64 = 2e-3;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("popup-cli-plan-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn popup_plan(scene: &Path, out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_popup"))
+        .arg("plan")
+        .arg(scene)
+        .arg("-o")
+        .arg(out)
+        .current_dir(root())
+        .output()
+        .expect("run popup")
+}
+
+/// Plan `scene` into `out`, expecting success; the plan file.
+fn plan_ok(scene: &Path, out: &Path) -> PlanFile {
+    let o = popup_plan(scene, out);
+    assert!(
+        o.status.success(),
+        "popup plan {}: exit {:?}\n{}",
+        scene.display(),
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    for key in [
+        "duration:",
+        "thesis law:",
+        "wrinkling:",
+        "clearance:",
+        "binding",
+    ] {
+        assert!(stdout.contains(key), "summary lacks {key:?}:\n{stdout}");
+    }
+    for f in [
+        "plan.json",
+        "trajectory.csv",
+        "joint_positions.svg",
+        "joint_velocities.svg",
+        "moment_ratios.svg",
+        "ee_path_xy.svg",
+        "ee_path_xz.svg",
+        "ee_path_yz.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f} not written");
+    }
+    PlanFile::load(&out.join("plan.json")).unwrap()
+}
+
+/// The checks every plan must pass, against the scene and the robot files.
+fn check_plan(scene_path: &Path, out: &Path, plan: &PlanFile) {
+    let scene = Scene::load(scene_path).unwrap();
+    assert_eq!(plan.status, "optimal");
+    assert!(plan.duration.is_finite() && plan.duration > 0.0);
+    assert!(
+        check_inputs(&out.join("plan.json"), plan).is_empty(),
+        "input hashes"
+    );
+
+    // Limits from the files (URDF velocity, sidecar acceleration and rated torque,
+    // scene EE limits), on every sample.
+    let model = load_robot(&scene.robot.urdf).unwrap();
+    let joints = model.joints();
+    let n = joints.len();
+    assert_eq!(plan.joint_names.len(), n);
+    let ee = &scene.limits.ee;
+    assert!(plan.samples.len() >= 2);
+    let (first, last) = (&plan.samples[0], plan.samples.last().unwrap());
+    for j in 0..n {
+        assert!((first.q[j] - scene.task.q0[j]).abs() < 1e-9, "starts at q0");
+        assert!(
+            first.qd[j].abs() < 1e-9 && last.qd[j].abs() < 1e-6,
+            "rest to rest"
+        );
+    }
+    assert!((last.t - plan.duration).abs() < 1e-9);
+    for s in &plan.samples {
+        for (j, jt) in joints.iter().enumerate() {
+            let v = jt.velocity * scene.limits.joint.velocity_scale;
+            let a = jt.actuator.max_acceleration * scene.limits.joint.acceleration_scale;
+            let tau = jt.actuator.rated_torque;
+            assert!(
+                s.qd[j].abs() <= v * (1.0 + TOL),
+                "t {}: {} speed {} > {v}",
+                s.t,
+                jt.name,
+                s.qd[j]
+            );
+            assert!(
+                s.qdd[j].abs() <= a * (1.0 + TOL),
+                "t {}: {} accel {} > {a}",
+                s.t,
+                jt.name,
+                s.qdd[j]
+            );
+            assert!(
+                s.tau[j].abs() <= tau * (1.0 + TOL),
+                "t {}: {} torque {} > {tau}",
+                s.t,
+                jt.name,
+                s.tau[j]
+            );
+            assert!(
+                jt.lower <= s.q[j] + 1e-9 && s.q[j] <= jt.upper + 1e-9,
+                "t {}: {} out of range",
+                s.t,
+                jt.name
+            );
+        }
+        if let Some(v0) = ee.v0 {
+            assert!(
+                s.ee.speed <= v0 * (1.0 + TOL),
+                "t {}: EE speed {} > {v0}",
+                s.t,
+                s.ee.speed
+            );
+        }
+        if let Some(a0) = ee.a0 {
+            assert!(
+                s.ee.accel <= a0 * (1.0 + TOL),
+                "t {}: EE accel {} > {a0}",
+                s.t,
+                s.ee.accel
+            );
+        }
+        if let Some(w0) = ee.omega0 {
+            assert!(
+                s.ee.angular_speed <= w0 * (1.0 + TOL),
+                "t {}: EE ω {}",
+                s.t,
+                s.ee.angular_speed
+            );
+        }
+        if let Some(al0) = ee.alpha0 {
+            assert!(
+                s.ee.angular_accel <= al0 * (1.0 + TOL),
+                "t {}: EE α {}",
+                s.t,
+                s.ee.angular_accel
+            );
+        }
+        assert_eq!(s.sections.len(), plan.sections.len());
+        for (x, sec) in s.sections.iter().zip(&plan.sections) {
+            assert!(
+                x.ratio <= 1.0 + TOL,
+                "t {}: {} ratio {}",
+                s.t,
+                sec.name,
+                x.ratio
+            );
+        }
+    }
+    // the section limits are the scene's: M_w(p) / safety factor
+    for sec in &plan.sections {
+        assert!(
+            (sec.allowed_moment - sec.wrinkling_moment / scene.wrinkling.safety_factor).abs()
+                < 1e-9 * sec.wrinkling_moment
+        );
+    }
+
+    // Collision re-check of every sample with the scene's collision world.
+    let setup = RobotSetup::new(&scene).unwrap();
+    let world = SceneWorld::new(&scene, &setup.model, &setup.q0).unwrap();
+    let clearance = scene.planner.clearance;
+    let mut min = f64::INFINITY;
+    for s in &plan.samples {
+        let r = world.check(&s.q).unwrap();
+        min = min.min(r.min_distance);
+        assert!(
+            r.min_distance >= clearance - 1e-3,
+            "t {}: {:?} at {} m (clearance {clearance} m)",
+            s.t,
+            r.closest,
+            r.min_distance
+        );
+    }
+    let reported = plan.margins.min_clearance.as_ref().unwrap().value;
+    assert!(
+        (reported - min).abs() < 1e-9,
+        "min clearance {reported} vs re-check {min}"
+    );
+}
+
+fn scene(name: &str) -> PathBuf {
+    root().join("scenes").join(format!("{name}.toml"))
+}
+
+fn plan_and_check(name: &str) -> PlanFile {
+    let dir = tmp(name);
+    let plan = plan_ok(&scene(name), &dir);
+    check_plan(&scene(name), &dir, &plan);
+    let _ = std::fs::remove_dir_all(&dir);
+    plan
+}
+
+#[test]
+fn lab_target_a_plans_within_limits() {
+    let p = plan_and_check("lab_target_a");
+    assert!(p.conditions.payload.is_some() && p.conditions.gravity[2] < -9.0);
+}
+
+#[test]
+fn lab_target_b_plans_within_limits() {
+    plan_and_check("lab_target_b");
+}
+
+#[test]
+fn debris_capture_follows_the_straight_approach() {
+    let p = plan_and_check("debris_capture");
+    assert_eq!(
+        p.settings["route"]["kind"], "cartesian",
+        "{}",
+        p.settings["route"]
+    );
+}
+
+#[test]
+fn debris_capture_array_goes_round_the_array_with_rrt() {
+    let p = plan_and_check("debris_capture_array");
+    assert_eq!(
+        p.settings["route"]["kind"], "rrt",
+        "{}",
+        p.settings["route"]
+    );
+    assert!(p.settings["route"]["blocked_by"]
+        .as_str()
+        .unwrap()
+        .contains("debris_array"));
+}
+
+#[test]
+fn debris_transport_wrinkling_binds_and_beats_the_thesis_law() {
+    let p = plan_and_check("debris_transport");
+    assert!(
+        p.binding
+            .iter()
+            .any(|b| b.constraint.starts_with("wrinkling")),
+        "binding: {:?}",
+        p.binding
+    );
+    let ratio = p.margins.max_moment_ratio.as_ref().unwrap().value;
+    assert!(ratio > 0.99, "max ratio {ratio}");
+    let thesis = p.thesis_law_duration.unwrap();
+    assert!(
+        p.duration < thesis,
+        "plan {} s vs thesis law {thesis} s",
+        p.duration
+    );
+}
+
+#[test]
+fn reruns_are_byte_identical() {
+    let dir = tmp("rerun");
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    plan_ok(&scene("lab_target_b"), &a);
+    plan_ok(&scene("lab_target_b"), &b);
+    for f in ["plan.json", "trajectory.csv", "moment_ratios.svg"] {
+        assert!(
+            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
+            "{f} differs between runs"
+        );
+    }
+    let csv = std::fs::read_to_string(a.join("trajectory.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "t [s],joint1 [rad],joint2 [rad],joint3 [rad],joint1_vel [rad/s],joint2_vel [rad/s],joint3_vel [rad/s]"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// At 10 kPa the prototype cannot hold 2 kg against gravity: exit 2, the wrinkling
+/// constraint and the pressure advice on stderr, no output files.
+#[test]
+fn underpressure_is_infeasible_with_pressure_advice_and_no_files() {
+    let dir = tmp("infeasible");
+    let text = std::fs::read_to_string(scene("lab_target_a"))
+        .unwrap()
+        .replace("pressure = 60000.0", "pressure = 10000.0");
+    let urdf = root().join("urdf/popup_prototype.urdf");
+    let text = text.replace(
+        "\"../urdf/popup_prototype.urdf\"",
+        &format!("{:?}", urdf.display().to_string()),
+    );
+    assert!(text.contains("pressure = 10000.0") && text.contains(&*urdf.to_string_lossy()));
+    let copy = dir.join("underpressure.toml");
+    std::fs::write(&copy, text).unwrap();
+    let out = dir.join("out");
+    let o = popup_plan(&copy, &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("wrinkling") && err.contains("raise the pressure"),
+        "{err}"
+    );
+    assert!(!out.join("plan.json").exists() && !out.join("trajectory.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
