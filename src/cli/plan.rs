@@ -73,7 +73,18 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
 fn infeasible(plan: &ScenePlan) -> Option<String> {
     let r = &plan.retimed;
     match &r.checked.outcome.status {
-        Status::Optimal => None,
+        Status::Optimal => {
+            let tol = plan.settings.sampling.tolerance;
+            let report = r.checked.report.as_ref()?;
+            (report.max_violation > tol).then(|| {
+                let (t, s, what) = report.worst.clone().unwrap_or((f64::NAN, f64::NAN, "?".into()));
+                format!(
+                    "the sampled trajectory violates `{what}` by {:.3e} (relative, tolerance {tol}) at \
+                     t = {t:.3} s, s = {s:.4}, after {} grid refinements",
+                    report.max_violation, r.checked.refinements
+                )
+            })
+        }
         Status::Infeasible {
             stage,
             s,
@@ -239,21 +250,26 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
     );
     let _ = writeln!(
         s,
-        "  duration:     {:.3} s ({} samples at {} Hz)",
+        "  duration:     {:.3} s ({} samples at {} Hz; grid {} points after {} refinements)",
         file.duration,
         file.samples.len(),
-        file.rate
+        file.rate,
+        plan.retimed.checked.outcome.grid.len(),
+        plan.retimed.checked.refinements
     );
     match file.thesis_law_duration {
         Some(d) => {
+            let law = &plan.settings.thesis_law;
+            let rot = if plan.setup.limits.ee_omega0.is_some() {
+                format!(", w0 {} rad/s, al0 {} rad/s^2", law.omega0, law.alpha0)
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 s,
-                "  thesis law:   {:.3} s on the same path (Eq. 4.11 trapezoid, v0 {} m/s, a0 {} m/s^2, w0 {} rad/s, al0 {} rad/s^2): plan is {:.2}x",
-                d,
-                plan.settings.thesis_law.v0,
-                plan.settings.thesis_law.a0,
-                plan.settings.thesis_law.omega0,
-                plan.settings.thesis_law.alpha0,
+                "  thesis law:   {d:.3} s on the same path (Eq. 4.11 trapezoid, v0 {} m/s, a0 {} m/s^2{rot}): plan/thesis = {:.3}",
+                law.v0,
+                law.a0,
                 file.duration / d
             );
         }

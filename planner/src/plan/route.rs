@@ -111,16 +111,28 @@ fn chord_s(points: &[DVector<f64>]) -> Vec<f64> {
     s
 }
 
-/// Points on the polyline through `waypoints`, no two consecutive farther apart than
-/// `spacing` (joint-space Euclidean), parameterised by chord length.
+/// Points on the polyline through `waypoints`, equally spaced in joint-space arc length
+/// at most `spacing` apart (first and last waypoint included, corners cut by less than
+/// `spacing`), parameterised by chord length. Evenly spaced knots keep the spline's
+/// derivatives even, so a uniform time-scaling grid resolves every piece.
 fn polyline_knots(waypoints: &[DVector<f64>], spacing: f64) -> JointPath {
-    let mut q = vec![waypoints[0].clone()];
-    for w in waypoints.windows(2) {
-        let n = ((&w[1] - &w[0]).norm() / spacing).ceil().max(1.0) as usize;
-        for k in 1..=n {
-            let t = k as f64 / n as f64;
-            q.push(&w[0] + (&w[1] - &w[0]) * t);
+    let cum = chord_s(waypoints);
+    let total: f64 = waypoints.windows(2).map(|w| (&w[1] - &w[0]).norm()).sum();
+    let n = (total / spacing).ceil().max(1.0) as usize;
+    let mut q = Vec::with_capacity(n + 1);
+    let mut seg = 0;
+    for k in 0..=n {
+        let u = k as f64 / n as f64;
+        while seg + 2 < cum.len() && cum[seg + 1] < u {
+            seg += 1;
         }
+        let (a, b) = (cum[seg], cum[seg + 1]);
+        let t = if b > a {
+            ((u - a) / (b - a)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        q.push(&waypoints[seg] + (&waypoints[seg + 1] - &waypoints[seg]) * t);
     }
     JointPath { s: chord_s(&q), q }
 }

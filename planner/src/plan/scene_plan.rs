@@ -19,8 +19,10 @@ use crate::timescale::{SamplingSettings, Solver, TimeScalingSettings};
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlanSettings {
     pub route: RouteSettings,
-    /// Uniform grid intervals on s (scene `planner.grid` points − 1).
+    /// Uniform grid intervals on s: scene `planner.grid` points − 1, raised to
+    /// `min_intervals_per_knot` per spline piece.
     pub grid_intervals: usize,
+    pub min_intervals_per_knot: usize,
     pub time_scaling: TimeScalingSettings,
     pub sampling: SamplingSettings,
     /// The thesis law the duration is compared with: the scene's EE limits where given,
@@ -43,6 +45,7 @@ impl PlanSettings {
                 max_densify: 4,
             },
             grid_intervals: p.grid.saturating_sub(1).max(1),
+            min_intervals_per_knot: 4,
             time_scaling: TimeScalingSettings {
                 solver: match p.solver {
                     SolverName::Socp => Solver::Socp,
@@ -52,6 +55,9 @@ impl PlanSettings {
             },
             sampling: SamplingSettings {
                 rate_hz: p.rate,
+                // RRT splines bend sharply between close knots: allow more local
+                // refinement than the default before the post-check gives up.
+                max_refinements: 6,
                 ..SamplingSettings::default()
             },
             thesis_law: ThesisLaw {
@@ -135,6 +141,12 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
         }
     };
 
+    // At least `min_intervals_per_knot` grid intervals per spline piece, so that the
+    // constraints hold between grid points of splines with many knots (RRT routes).
+    let mut settings = settings;
+    settings.grid_intervals = settings
+        .grid_intervals
+        .max(settings.min_intervals_per_knot * (route.knots.len().max(2) - 1));
     let input = RetimeInput {
         model,
         ee: setup.ee,
