@@ -153,7 +153,7 @@ fn subject(args: &SizeArgs) -> Result<Subject> {
     };
     Ok(Subject {
         label: format!("tube r = {r} m, t = {t} m, L = {l} m"),
-        all_tubes: vec![tube.clone()],
+        all_tubes: vec![tube],
         tube,
         pressure,
         lever_arm: l,

@@ -137,12 +137,13 @@ fn polyline_knots(waypoints: &[DVector<f64>], spacing: f64) -> JointPath {
     JointPath { s: chord_s(&q), q }
 }
 
+/// A chain check: `Ok((smallest distance, pair))` or `Err((where, distance, pair))` of
+/// the first blocked motion.
+type Checked<W> = Result<(f64, String), (W, f64, String)>;
+
 /// Check a sequence of configurations pairwise with the dense motion check: the first
 /// blocked pair (index, report) or the smallest distance and its pair.
-fn check_chain(
-    world: &SceneWorld,
-    qs: &[DVector<f64>],
-) -> Result<Result<(f64, String), (usize, f64, String)>, PlanError> {
+fn check_chain(world: &SceneWorld, qs: &[DVector<f64>]) -> Result<Checked<usize>, PlanError> {
     let mut min = f64::INFINITY;
     let mut who = String::new();
     for (i, w) in qs.windows(2).enumerate() {
@@ -170,7 +171,7 @@ fn check_spline(
     world: &SceneWorld,
     spline: &CubicSpline,
     samples: usize,
-) -> Result<Result<(f64, String), (f64, f64, String)>, PlanError> {
+) -> Result<Checked<f64>, PlanError> {
     let n = samples.max(2);
     let qs: Vec<DVector<f64>> = (0..=n).map(|k| spline.eval(k as f64 / n as f64)).collect();
     Ok(check_chain(world, &qs)?.map_err(|(i, d, who)| (i as f64 / n as f64, d, who)))
