@@ -145,10 +145,10 @@ fn debris_capture_array_puts_a_solar_array_across_the_straight_approach() {
     let ShapeSpec::Box { size } = array.shape else {
         panic!("box expected")
     };
-    // documented EE start (convention assumption) and the pre-grasp point
+    // documented EE start (IK of q0 on the real layout) and the pre-grasp point
     let (_, pre) = s.task.goal.grasp_poses(&s.bodies).unwrap();
     let inv = array.pose.to_isometry().inverse();
-    let start = inv * Point3::new(2.6, 0.0, 3.0);
+    let start = inv * Point3::new(2.6, 0.0, 5.0);
     let goal = inv * Point3::from(pre.translation.vector);
     assert!(segment_hits_box(start, goal, size));
     // ... and the same approach is free in the plain capture scene
@@ -158,7 +158,7 @@ fn debris_capture_array_puts_a_solar_array_across_the_straight_approach() {
         };
         let inv = b.pose.to_isometry().inverse();
         let (a, c) = (
-            inv * Point3::new(2.6, 0.0, 3.0),
+            inv * Point3::new(2.6, 0.0, 5.0),
             inv * Point3::from(pre.translation.vector),
         );
         assert!(!segment_hits_box(a, c, size), "{} blocks", b.name);
@@ -187,17 +187,15 @@ fn debris_transport_carries_1000_kg_with_wrinkling_binding_margin() {
     assert!(!statics.contains(&"debris") && statics.contains(&"chaser_bus"));
     let moving: Vec<&str> = s.carried_bodies().map(|b| b.name.as_str()).collect();
     assert_eq!(moving, ["debris", "handle"]);
-    // m * a0 * (lever arm >= 4 m) exceeds M_w = 39 N*m at 50 kPa (Sec. 4.3.2): the
-    // EE acceleration limit alone does not protect the links
-    let a0 = s.limits.ee.a0.unwrap();
-    assert!(p.mass * a0 * 4.0 > 39.0);
+    // no linear EE limits: the wrinkling cone alone protects the links (and sets the pace)
+    assert_eq!((s.limits.ee.v0, s.limits.ee.a0), (None, None));
     // goal orientation equals the grasp orientation (pure translation of the debris)
     let Goal::Pose { pose, .. } = &s.task.goal else {
         panic!("pose goal")
     };
     let r = pose.to_isometry().rotation;
     assert!((r * Vector3::z() - Vector3::x()).norm() < 1e-12);
-    assert!((r * Vector3::x() - Vector3::z()).norm() < 1e-12);
+    assert!((r * Vector3::x() + Vector3::z()).norm() < 1e-12);
 }
 
 #[test]
