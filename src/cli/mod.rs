@@ -2,6 +2,7 @@
 //!
 //! | subcommand | file |
 //! |---|---|
+//! | `popup plan` | [`plan`] — plan a scene: trajectory, plan.json, CSV, plots |
 //! | `popup size` | [`size`] — inflatable-link design helpers |
 //! | `popup retime` | [`retime`] — time-optimal scaling of a joint path |
 //! | `popup export` | [`export`] — the joint trajectory the prototype uploads |
@@ -14,6 +15,7 @@ use std::process::ExitCode;
 
 pub mod bench;
 pub mod export;
+pub mod plan;
 pub mod retime;
 pub mod robot_tube;
 pub mod size;
@@ -27,8 +29,12 @@ pub struct Cli {
     pub command: Command,
 }
 
+// Parsed once per run: the size difference between the variants does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Plan a scene: collision-free, time-optimal trajectory under the wrinkling limits.
+    Plan(plan::PlanArgs),
     /// Wrinkling/collapse moments, allowed loads, stiffness, frequency and gas budget of a tube.
     Size(size::SizeArgs),
     /// Time-optimal scaling of a joint path (CSV waypoints) under joint, torque and wrinkling limits.
@@ -44,6 +50,7 @@ pub enum Command {
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
 pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
+        Command::Plan(args) => plan::run(&args),
         Command::Size(args) => size::run(&args),
         Command::Retime(args) => retime::run(&args),
         Command::Export(args) => export::run(&args),
