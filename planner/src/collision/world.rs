@@ -4,6 +4,7 @@
 use std::collections::BTreeSet;
 
 use nalgebra::Isometry3;
+use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::query;
 use popup_model::scene::Body;
 
@@ -230,14 +231,36 @@ impl CollisionWorld {
                 })?;
             world_of.push(to_pose(&(pose * l.local * l.geometry.offset)));
         }
+        // World AABBs: the distance between two boxes is a lower bound of the
+        // distance between the shapes, so a pair whose boxes are already at least
+        // `best` apart cannot lower the minimum and is skipped (exact result).
+        let link_boxes: Vec<Aabb> = self
+            .links
+            .iter()
+            .zip(&world_of)
+            .map(|(l, p)| l.geometry.shape.compute_aabb(p))
+            .collect();
+        let static_poses: Vec<_> = self
+            .statics
+            .iter()
+            .map(|s| to_pose(&(s.pose * s.geometry.offset)))
+            .collect();
+        let static_boxes: Vec<Aabb> = self
+            .statics
+            .iter()
+            .zip(&static_poses)
+            .map(|(s, p)| s.geometry.shape.compute_aabb(p))
+            .collect();
         let mut best = f64::INFINITY;
         let mut pair: Option<(usize, Target)> = None;
         for (i, l) in self.links.iter().enumerate() {
             for (j, s) in self.statics.iter().enumerate() {
-                if self.allowed_link_body.contains(&(l.link, j)) {
+                if self.allowed_link_body.contains(&(l.link, j))
+                    || aabb_distance(&link_boxes[i], &static_boxes[j]) >= best
+                {
                     continue;
                 }
-                let sp = to_pose(&(s.pose * s.geometry.offset));
+                let sp = static_poses[j];
                 let d = signed_distance(&world_of[i], &l.geometry, &sp, &s.geometry).ok_or_else(
                     || CollisionError::Unsupported {
                         a: l.name.clone(),
@@ -250,7 +273,10 @@ impl CollisionWorld {
                 }
             }
             for (k, m) in self.links.iter().enumerate().skip(i + 1) {
-                if m.link == l.link || self.allowed_link_pairs.contains(&ordered(l.link, m.link)) {
+                if m.link == l.link
+                    || self.allowed_link_pairs.contains(&ordered(l.link, m.link))
+                    || aabb_distance(&link_boxes[i], &link_boxes[k]) >= best
+                {
                     continue;
                 }
                 let d = signed_distance(&world_of[i], &l.geometry, &world_of[k], &m.geometry)
@@ -285,6 +311,15 @@ enum Target {
 }
 
 /// Signed distance: separation, or minus the penetration depth.
+/// Euclidean distance between two axis-aligned boxes (0 if they overlap).
+fn aabb_distance(a: &Aabb, b: &Aabb) -> f64 {
+    let gap = |lo1: f64, hi1: f64, lo2: f64, hi2: f64| (lo2 - hi1).max(lo1 - hi2).max(0.0);
+    let dx = gap(a.mins.x, a.maxs.x, b.mins.x, b.maxs.x);
+    let dy = gap(a.mins.y, a.maxs.y, b.mins.y, b.maxs.y);
+    let dz = gap(a.mins.z, a.maxs.z, b.mins.z, b.maxs.z);
+    (dx * dx + dy * dy + dz * dz).sqrt()
+}
+
 fn signed_distance(
     p1: &parry3d_f64::math::Pose,
     g1: &Geometry,
