@@ -310,7 +310,7 @@ fn shipped_debris_scene_world_leaves_the_pre_grasp_point_free() {
     let (_, pre) = scene.task.goal.grasp_poses(&scene.bodies).unwrap();
     let r = w.check(&[pre]).unwrap();
     assert!(!r.in_collision, "{r:?}");
-    // nearest: the handle face (x = 4.63) 0.48 ahead; the array top (z = 3.515) 0.485 below
+    // nearest: the handle face (x = 4.63) 0.48 ahead
     assert!((r.min_distance - (0.48 - 0.05)).abs() < 1e-9, "{r:?}");
     assert_eq!(r.closest.unwrap().b, "handle");
     // the thinnest body (30 mm array) sets the motion-check resolution
@@ -323,8 +323,9 @@ fn shipped_debris_scene_world_leaves_the_pre_grasp_point_free() {
         })
         .fold(f64::INFINITY, f64::min);
     assert!((w.min_thickness() - thinnest).abs() < 1e-12);
-    // a point inside the array wing collides with it
-    let p = Point3::new(3.4, 0.0, 3.5);
+    // a point inside the array wing (centre [3.975, 0, 4.5], 1.55 × 1.6 × 0.03 m)
+    // collides with it
+    let p = Point3::new(3.4, 0.0, 4.5);
     let r = w.check(&[Isometry3::translation(p.x, p.y, p.z)]).unwrap();
     assert!(r.in_collision && r.closest.unwrap().b == "debris_array");
 }
