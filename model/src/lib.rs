@@ -17,9 +17,10 @@
 //!
 //! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
 //! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
-//! [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files).
+//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files).
 
 pub mod beam;
+pub mod camera;
 pub mod dynamics;
 pub mod kinematics;
 pub mod planfile;
