@@ -112,6 +112,14 @@ pub struct TerminalState<'a> {
     /// EE pose in the world (translation, quaternion [x, y, z, w]).
     pub ee_position: [f64; 3],
     pub ee_quaternion: [f64; 4],
+    /// EE linear (m/s) and angular (rad/s) velocity in the world.
+    pub ee_velocity: [f64; 3],
+    pub ee_angular_velocity: [f64; 3],
+    /// Robot base pose in the world (moves with a free-floating spacecraft).
+    pub base_position: [f64; 3],
+    pub base_quaternion: [f64; 4],
+    /// Time step, s.
+    pub dt: f64,
 }
 
 /// A controller that takes over at the plan's end (e.g. visual servoing).
@@ -122,6 +130,14 @@ pub trait TerminalController: Send {
     fn duration(&self) -> f64;
     /// Joint setpoint.
     fn setpoint(&mut self, state: &TerminalState<'_>) -> Setpoint;
+    /// True when the controller is done (e.g. grasped): the run ends early.
+    fn finished(&self) -> bool {
+        false
+    }
+    /// What to put in the report's `capture` entry.
+    fn report(&self) -> Option<crate::report::CaptureReport> {
+        None
+    }
 }
 
 /// Holds the plan's final setpoint (q̇ = 0) for `duration` seconds.

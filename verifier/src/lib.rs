@@ -1,5 +1,6 @@
 //! popup-verifier: rapier flexible multibody replay with defects, monitors, reports.
 //!
+//! - [`capture`] — terminal capture: visual servoing / open loop after the plan.
 //! - [`flex`] — flexible links (distributed and PRBM) in a rapier multibody.
 //! - [`robot`] — the robot builder: description + plan conditions + defects → rapier.
 //! - [`control`] — joint servo loops, the plan reference, [`control::TerminalController`].
@@ -15,6 +16,7 @@
 //! scene, and computes every load from its own rapier model; it never calls
 //! popup-model's dynamics or the planner.
 
+pub mod capture;
 pub mod collision;
 pub mod control;
 pub mod defects;

@@ -252,13 +252,27 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         } else if tn <= t_plan_end {
             reference.at(tn)
         } else {
+            if terminal.finished() {
+                break;
+            }
             let ee = sim.ee_pose();
+            let eb = &sim.world.bodies[sim.body_of[sim.ee_body].0];
+            let c = to_na(eb.center_of_mass());
+            let w = to_na(eb.angvel());
+            let v = to_na(eb.linvel()) + w.cross(&(to_na(ee.translation) - c));
+            let base = kin::to_iso(&sim.link_pose(0));
+            let bq = base.rotation;
             terminal.setpoint(&TerminalState {
                 since_end: tn - t_plan_end,
                 q: &q,
                 qd: &qd,
                 ee_position: [ee.translation.x, ee.translation.y, ee.translation.z],
                 ee_quaternion: [ee.rotation.x, ee.rotation.y, ee.rotation.z, ee.rotation.w],
+                ee_velocity: [v.x, v.y, v.z],
+                ee_angular_velocity: [w.x, w.y, w.z],
+                base_position: base.translation.vector.into(),
+                base_quaternion: [bq.i, bq.j, bq.k, bq.w],
+                dt,
             })
         };
         for (_, b) in sim.world.bodies.iter_mut() {
@@ -503,6 +517,18 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             max_moment_x: p.2,
         })
         .collect();
+    let capture = terminal.report();
+    if let Some(c) = &capture {
+        if !c.grasped {
+            ep.observe(
+                ViolationKind::Grasp,
+                &sim.ee_frame,
+                t0 + simulated,
+                c.position_error,
+                c.tolerance_position,
+            );
+        }
+    }
     let violations = ep.into_violations();
     let report = Report {
         schema_version: REPORT_SCHEMA_VERSION,
@@ -531,6 +557,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         wall_time: wall.elapsed().as_secs_f64(),
         settings: s,
         defects: job.defects.clone(),
+        capture,
     };
     Ok(Outcome {
         report,

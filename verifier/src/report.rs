@@ -30,6 +30,8 @@ pub enum ViolationKind {
     MomentumDrift,
     /// The simulation produced non-finite values.
     Numerical,
+    /// The terminal capture ended without a grasp within the scene's tolerances.
+    Grasp,
 }
 
 /// One violation episode: from `t_start` to `t_end`, worst at `t_worst`.
@@ -136,6 +138,35 @@ pub struct Report {
     pub wall_time: f64,
     pub settings: VerifySettings,
     pub defects: Defects,
+    /// The terminal capture (visual servoing or open loop), when one ran.
+    #[serde(default)]
+    pub capture: Option<CaptureReport>,
+}
+
+/// How the terminal capture went.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaptureReport {
+    /// `visual_servo` or `open_loop`.
+    pub mode: String,
+    /// Whether the grasp conditions held (position, orientation, relative speed).
+    pub grasped: bool,
+    /// Time of the grasp, s (plan clock), if any.
+    pub t_grasp: Option<f64>,
+    /// At the grasp or at the end: EE position error to the grasp pose, m.
+    pub position_error: f64,
+    /// EE orientation error to the grasp pose, rad.
+    pub orientation_error: f64,
+    /// EE speed relative to the handle, m/s.
+    pub relative_speed: f64,
+    /// When the EE camera first saw the handle (switch to EE-frame control), s.
+    pub t_switch: Option<f64>,
+    /// Largest step change of the commanded joint velocity between two control
+    /// updates, rad/s (the switch discontinuity of Sec. 4.3.2; small with the blend).
+    pub max_joint_velocity_jump: f64,
+    /// Tolerances used: position m, orientation rad, relative speed m/s.
+    pub tolerance_position: f64,
+    pub tolerance_orientation: f64,
+    pub tolerance_speed: f64,
 }
 
 impl Report {
