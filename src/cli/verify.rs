@@ -14,6 +14,7 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use popup_model::planfile::{hash::check_inputs, PlanFile};
+use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
 use popup_verifier::replay::{load_inputs, run_all, Job, Outcome};
 use popup_verifier::report::Report;
@@ -49,6 +50,13 @@ pub struct VerifyArgs {
     /// Print the report(s) as JSON instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// After the plan, run the rigid-model control to the goal without the EE
+    /// camera (the open-loop comparison case) instead of visual servoing.
+    #[arg(long, conflicts_with = "no_capture")]
+    pub no_visual_servo: bool,
+    /// After the plan, only hold the final setpoint for `settle_time` (no capture).
+    #[arg(long)]
+    pub no_capture: bool,
 }
 
 struct DefectSet {
@@ -262,6 +270,30 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
     if let Some(d) = &m.max_base_drift {
         s += &format!("  base drift max {:.4} m at t {:.3} s\n", d.value, d.t);
     }
+    if let Some(c) = &r.capture {
+        let when = match c.t_grasp {
+            Some(t) => format!("GRASPED at t {t:.2} s"),
+            None => "NOT grasped".to_string(),
+        };
+        s += &format!(
+            "  capture ({}): {when}; error {:.1} mm / {:.2} deg / {:.1} mm/s (tolerance {:.1} mm / {:.2} deg / {:.1} mm/s)
+",
+            c.mode,
+            c.position_error * 1e3,
+            c.orientation_error.to_degrees(),
+            c.relative_speed * 1e3,
+            c.tolerance_position * 1e3,
+            c.tolerance_orientation.to_degrees(),
+            c.tolerance_speed * 1e3,
+        );
+        if let Some(ts) = c.t_switch {
+            s += &format!(
+                "  EE camera sees the target from t {ts:.2} s; joint-velocity gap at the switch {:.2e} rad/s, largest step {:.2e} rad/s
+",
+                c.switch_velocity_gap, c.max_joint_velocity_jump
+            );
+        }
+    }
     for (i, v) in r.violations.iter().enumerate() {
         if i == 8 {
             s += &format!("  ... {} more in report.json\n", r.violations.len() - 8);
@@ -279,6 +311,13 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
 pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     let settings = load_settings(args)?;
     let sets = load_defect_sets(args)?;
+    let mode = if args.no_capture {
+        CaptureMode::Hold
+    } else if args.no_visual_servo {
+        CaptureMode::OpenLoop
+    } else {
+        CaptureMode::VisualServo
+    };
     let mut jobs = Vec::new();
     let mut meta = Vec::new();
     for plan_path in &args.plans {
@@ -324,7 +363,8 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
                 settings: settings.clone(),
                 changed_inputs: changed.clone(),
                 forced: !changed.is_empty(),
-                terminal: None,
+                terminal: terminal_for(&plan, &model, scene.as_ref(), &settings, mode)
+                    .with_context(|| format!("{}: terminal capture", plan_path.display()))?,
             });
         }
     }

@@ -149,7 +149,13 @@ impl CollisionModel {
     /// The smallest distance between the robot and the scene now.
     /// `world_from_sim`: the scene's world frame from the simulation frame
     /// (the simulation runs in the scene's world frame: identity).
-    pub fn clearance(&self, sim: &RobotSim, model: &Model) -> Option<Clearance> {
+    /// `skip`: a scene body left out (the grasped handle during the capture).
+    pub fn clearance(
+        &self,
+        sim: &RobotSim,
+        model: &Model,
+        skip: Option<&str>,
+    ) -> Option<Clearance> {
         if self.scene.is_empty() {
             return None;
         }
@@ -166,7 +172,7 @@ impl CollisionModel {
             let on_base = sim.body_of[rs.body].0 == sim.base;
             let pose = sim.link_pose(rs.body) * rs.in_link;
             for s in &self.scene {
-                if s.mounted && on_base {
+                if (s.mounted && on_base) || skip == Some(s.name.as_str()) {
                     continue;
                 }
                 if let Ok(d) = query::distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref())
@@ -191,7 +197,7 @@ impl CollisionModel {
             let r = sim_radius(model, l.body);
             for w in pts.windows(2) {
                 let cap = Capsule::new(w[0], w[1], r);
-                for s in &self.scene {
+                for s in self.scene.iter().filter(|s| skip != Some(s.name.as_str())) {
                     if let Ok(d) = query::distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref())
                     {
                         consider(d.distance, &l.name, &s.name);

@@ -102,8 +102,9 @@ impl Reference {
 }
 
 /// What the terminal controller sees.
-#[derive(Debug, Clone)]
 pub struct TerminalState<'a> {
+    /// Plan clock, s.
+    pub t: f64,
     /// Time since the plan's end, s.
     pub since_end: f64,
     /// Measured joint positions and rates.
@@ -120,6 +121,8 @@ pub struct TerminalState<'a> {
     pub base_quaternion: [f64; 4],
     /// Time step, s.
     pub dt: f64,
+    /// The simulated robot (for sensors mounted on it, e.g. the EE camera).
+    pub sim: &'a RobotSim,
 }
 
 /// A controller that takes over at the plan's end (e.g. visual servoing).
@@ -133,6 +136,16 @@ pub trait TerminalController: Send {
     /// True when the controller is done (e.g. grasped): the run ends early.
     fn finished(&self) -> bool {
         false
+    }
+    /// True when the controller closes the loop on the actual EE (visual
+    /// servoing): the EE error vs the plan is then a margin, not a violation.
+    fn corrects_ee(&self) -> bool {
+        false
+    }
+    /// The scene body the controller grasps (left out of the clearance check
+    /// after the plan's end).
+    fn target_body(&self) -> Option<&str> {
+        None
     }
     /// What to put in the report's `capture` entry.
     fn report(&self) -> Option<crate::report::CaptureReport> {

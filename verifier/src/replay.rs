@@ -165,6 +165,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     let ee_tol = s.tolerances.ee_error.unwrap_or_else(|| {
         DEFAULT_EE_TOLERANCE_FRACTION * reach(model, sim.ee_body, &sim.ee_placement)
     });
+    let is_capture = terminal.report().is_some();
     let t0 = reference.start();
     let t_plan_end = reference.end();
     let t_total = t_plan_end + terminal.duration();
@@ -263,6 +264,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             let base = kin::to_iso(&sim.link_pose(0));
             let bq = base.rotation;
             terminal.setpoint(&TerminalState {
+                t: tn,
                 since_end: tn - t_plan_end,
                 q: &q,
                 qd: &qd,
@@ -273,6 +275,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                 base_position: base.translation.vector.into(),
                 base_quaternion: [bq.i, bq.j, bq.k, bq.w],
                 dt,
+                sim: &sim,
             })
         };
         for (_, b) in sim.world.bodies.iter_mut() {
@@ -404,8 +407,16 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         } else {
             f64::INFINITY
         };
-        keep_max(&mut margins.max_ee_error, ee_err, tn, &sim.ee_frame);
-        ep.observe(ViolationKind::EeError, &sim.ee_frame, tn, ee_err, ee_tol);
+        // After the plan's end a capture follows its own target (the grasp
+        // check); a closed-loop capture also makes the approach's EE error a
+        // margin, since the EE camera corrects it.
+        let capturing = tn > t_plan_end + 1e-9 && is_capture;
+        if !capturing {
+            keep_max(&mut margins.max_ee_error, ee_err, tn, &sim.ee_frame);
+            if !terminal.corrects_ee() {
+                ep.observe(ViolationKind::EeError, &sim.ee_frame, tn, ee_err, ee_tol);
+            }
+        }
         // Rigid kinematics (defect origins) at the measured joint state, on the actual base pose.
         let base_now = kin::to_iso(sim.world.bodies[sim.base].position());
         let rigid = kin::link_poses(model, &sim.origins, &q, &base_now);
@@ -421,7 +432,12 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             defl_max[li] = defl_max[li].max(*d);
             keep_max(&mut margins.max_deflection, *d, tn, &sim.links[li].name);
         }
-        let clearance = collisions.clearance(&sim, model);
+        let skip = if capturing {
+            terminal.target_body()
+        } else {
+            None
+        };
+        let clearance = collisions.clearance(&sim, model, skip);
         if let Some(c) = &clearance {
             keep_min(&mut margins.min_clearance, c.distance, tn, &c.pair);
             ep.observe(

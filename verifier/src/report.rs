@@ -160,6 +160,10 @@ pub struct CaptureReport {
     pub relative_speed: f64,
     /// When the EE camera first saw the handle (switch to EE-frame control), s.
     pub t_switch: Option<f64>,
+    /// At the first EE-camera detection: the largest difference between the
+    /// EE-camera and base-camera joint-velocity commands, rad/s — the jump a
+    /// hard switch makes there.
+    pub switch_velocity_gap: f64,
     /// Largest step change of the commanded joint velocity between two control
     /// updates, rad/s (the switch discontinuity of Sec. 4.3.2; small with the blend).
     pub max_joint_velocity_jump: f64,

@@ -77,6 +77,47 @@ impl Default for BaseSettings {
     }
 }
 
+/// Terminal capture by visual servoing (Sec. 4.2–4.3.2; `capture` module).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CaptureSettings {
+    /// Control (and camera frame) rate, Hz: the commanded joint velocity is
+    /// held between updates.
+    pub rate_hz: f64,
+    /// Blend window, s: after the EE camera detects the target, the commanded
+    /// joint velocities move from the base-camera law to the EE-camera law
+    /// over this time (smoothstep weight). 0 = the thesis' hard switch.
+    pub blend_time: f64,
+    /// Longest capture, s (`None`: 1.5 × the trapezoidal-law time over the
+    /// initial distance and angle, + 20 s).
+    pub timeout: Option<f64>,
+    /// Camera measurement latency, s.
+    pub latency: f64,
+    /// Camera noise, 1 σ: position m (each axis), orientation rad (each axis).
+    pub noise_position: f64,
+    pub noise_angle: f64,
+    /// Seed of the camera noise.
+    pub seed: u64,
+    /// Damping λ of the pseudo-inverse J^T (J J^T + λ² I)^-1 (Eq. 4.17 with
+    /// damped least squares; units of J).
+    pub damping: f64,
+}
+
+impl Default for CaptureSettings {
+    fn default() -> Self {
+        Self {
+            rate_hz: 20.0,
+            blend_time: 2.0,
+            timeout: None,
+            latency: 0.0,
+            noise_position: 0.0,
+            noise_angle: 0.0,
+            seed: 0,
+            damping: 1e-3,
+        }
+    }
+}
+
 /// Default EE tolerance as a fraction of the stretched arm length: 3 %, i.e.
 /// 47 mm on the prototype and 0.29 m on the space arm. The static sag of an
 /// inflatable arm is expected and is what terminal visual servoing corrects
@@ -162,6 +203,8 @@ pub struct VerifySettings {
     pub tolerances: Tolerances,
     /// EE frame (`None`: the scene's `robot.ee_frame`, else `ee`, else the last link).
     pub ee_frame: Option<String>,
+    /// Terminal capture (visual servoing).
+    pub capture: CaptureSettings,
 }
 
 impl Default for VerifySettings {
@@ -181,6 +224,7 @@ impl Default for VerifySettings {
             base: BaseSettings::default(),
             tolerances: Tolerances::default(),
             ee_frame: None,
+            capture: CaptureSettings::default(),
         }
     }
 }
@@ -261,6 +305,16 @@ impl VerifySettings {
         pos("tolerances.base_drift", t.base_drift)?;
         pos("tolerances.base_attitude_drift", t.base_attitude_drift)?;
         pos("tolerances.momentum_drift", t.momentum_drift)?;
+        let c = &self.capture;
+        pos("capture.rate_hz", c.rate_hz)?;
+        nonneg("capture.blend_time", c.blend_time)?;
+        if let Some(x) = c.timeout {
+            pos("capture.timeout", x)?;
+        }
+        nonneg("capture.latency", c.latency)?;
+        nonneg("capture.noise_position", c.noise_position)?;
+        nonneg("capture.noise_angle", c.noise_angle)?;
+        nonneg("capture.damping", c.damping)?;
         Ok(())
     }
 }

@@ -27,6 +27,35 @@ pub struct Task {
     pub q0: Vec<f64>,
     /// What to reach.
     pub goal: Goal,
+    /// When the terminal capture counts as done (the verifier's grasp check).
+    #[serde(default)]
+    pub tolerance: CaptureTolerance,
+}
+
+/// `[task.tolerance]`: the EE is at the goal (a grasp succeeds) when it is
+/// within `position` of the goal (or grasp) pose, within `orientation` of its
+/// orientation (pose and grasp goals), and moves slower than `speed`
+/// relative to the (steady) target.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CaptureTolerance {
+    /// m, > 0. Default 5 mm (ASSUMPTION: a gripper's capture range; the
+    /// prototype's gravity sag at target A, 24.4 mm in Sec. 4.2, is well outside).
+    pub position: f64,
+    /// rad, > 0. Default 2 deg.
+    pub orientation: f64,
+    /// m/s, > 0. Default 5 mm/s.
+    pub speed: f64,
+}
+
+impl Default for CaptureTolerance {
+    fn default() -> Self {
+        Self {
+            position: 0.005,
+            orientation: 2f64.to_radians(),
+            speed: 0.005,
+        }
+    }
 }
 
 /// An EE camera that must see the handle at the end of the plan (pinhole model,
@@ -145,6 +174,13 @@ impl Task {
             c.fail("task.q0", "[]", "one value per actuated joint (rad)");
         }
         c.finite_all("task.q0", &self.q0, "rad");
+        c.positive("task.tolerance.position", self.tolerance.position, "m");
+        c.positive(
+            "task.tolerance.orientation",
+            self.tolerance.orientation,
+            "rad",
+        );
+        c.positive("task.tolerance.speed", self.tolerance.speed, "m/s");
         match &self.goal {
             Goal::Position { xyz, .. } => {
                 c.finite_all("task.goal.xyz", xyz, "m");

@@ -1,9 +1,18 @@
 //! Terminal capture after the plan's end (thesis Sec. 4.2–4.3.2): visual
 //! servoing with the base and EE cameras, or the open-loop comparison case.
 //!
-//! Work in progress: [`terminal_for`] is the entry point the CLI and the
-//! campaigns call; it returns the controller for a scene's task.
+//! - [`law`] — Eqs. (4.13)–(4.17): trapezoidal velocity laws, quaternion
+//!   error, right pseudo-inverse.
+//! - [`target`] — the scene's goal as a capture target with tolerances.
+//! - [`servo`] — [`servo::CaptureController`], the [`TerminalController`].
+//!
+//! [`terminal_for`] picks the controller for a plan's scene.
 
+pub mod law;
+pub mod servo;
+pub mod target;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use popup_model::planfile::PlanFile;
 use popup_model::robot::Model;
 use popup_model::scene::Scene;
@@ -13,6 +22,9 @@ use crate::control::TerminalController;
 use crate::error::VerifyError;
 use crate::settings::VerifySettings;
 
+pub use servo::CaptureController;
+pub use target::{target_of, Target};
+
 /// What runs after the plan's last sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -21,21 +33,115 @@ pub enum CaptureMode {
     /// EE camera once it sees the target).
     #[default]
     VisualServo,
-    /// Open loop: the rigid-model motion from the plan's end to the goal,
-    /// without camera feedback (`--no-visual-servo`).
+    /// The rigid-model control of Fig. 4.6 from the plan's end to the goal:
+    /// base camera and rigid kinematics only, no EE camera (`--no-visual-servo`).
     OpenLoop,
     /// Hold the plan's last setpoint for `settle_time` (no capture).
     Hold,
 }
 
+/// Time of the trapezoidal law (4.13) over a distance d: d/v₀ + v₀/a₀, or
+/// 2√(d/a₀) when v₀ is never reached.
+pub fn trapezoid_time(d: f64, v0: f64, a0: f64) -> f64 {
+    if d >= v0 * v0 / a0 {
+        d / v0 + v0 / a0
+    } else {
+        2.0 * (d / a0).sqrt()
+    }
+}
+
+fn plan_err(plan: &PlanFile, message: String) -> VerifyError {
+    VerifyError::Plan {
+        plan: plan.name.clone(),
+        message,
+    }
+}
+
 /// The terminal controller for a plan's scene, or `None` to hold the final
-/// setpoint (no scene, `Hold`, or a goal without a capture target).
+/// setpoint (no scene, [`CaptureMode::Hold`], or a goal without a capture
+/// target: waypoint and joint paths, or no EE limits v₀/a₀ in the scene).
 pub fn terminal_for(
-    _plan: &PlanFile,
-    _model: &Model,
-    _scene: Option<&Scene>,
-    _settings: &VerifySettings,
-    _mode: CaptureMode,
+    plan: &PlanFile,
+    model: &Model,
+    scene: Option<&Scene>,
+    settings: &VerifySettings,
+    mode: CaptureMode,
 ) -> Result<Option<Box<dyn TerminalController>>, VerifyError> {
-    Ok(None)
+    let Some(scene) = scene else { return Ok(None) };
+    if mode == CaptureMode::Hold {
+        return Ok(None);
+    }
+    let Some(target) = target_of(scene) else {
+        return Ok(None);
+    };
+    let Some(last) = plan.samples.last() else {
+        return Ok(None);
+    };
+    let (ee_name, _, _) = crate::robot::build::ee_frame(model, Some(scene), settings)?;
+    let ee = model
+        .frame_id(&ee_name)
+        .ok_or_else(|| plan_err(plan, format!("EE frame `{ee_name}` is not in the robot")))?;
+    let camera = match &target.camera {
+        Some((name, _)) => {
+            let id = model.frame_id(name).ok_or_else(|| {
+                plan_err(
+                    plan,
+                    format!(
+                        "task.goal.camera.frame `{name}` of scene {} is not a frame of the robot",
+                        scene.source.display()
+                    ),
+                )
+            })?;
+            let f = model.frame(id);
+            Some((f.body, f.placement))
+        }
+        None => None,
+    };
+    let duration = match settings.capture.timeout {
+        Some(t) => t,
+        None => {
+            let base = scene.robot.base.to_isometry();
+            let e = &last.ee;
+            let ee_end = base
+                * Isometry3::from_parts(
+                    Translation3::new(e.position[0], e.position[1], e.position[2]),
+                    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                        e.quaternion[3],
+                        e.quaternion[0],
+                        e.quaternion[1],
+                        e.quaternion[2],
+                    )),
+                );
+            let d = (ee_end.translation.vector - target.pose.translation.vector).norm();
+            let mut t = trapezoid_time(d, target.v0, target.a0);
+            if target.orientation {
+                let a = ee_end.rotation.angle_to(&target.pose.rotation);
+                t = t.max(trapezoid_time(a, target.omega0, target.alpha0));
+            }
+            1.5 * t + 20.0
+        }
+    };
+    Ok(Some(Box::new(CaptureController::new(
+        model.clone(),
+        ee,
+        camera,
+        target,
+        settings.capture,
+        mode == CaptureMode::VisualServo,
+        duration,
+        last.q.clone(),
+    ))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trapezoid_time_matches_the_law_integrated() {
+        // cruise reached: 1.5 m at v0 = 0.01, a0 = 0.001 -> 150 + 10 s
+        assert!((trapezoid_time(1.5, 0.01, 0.001) - 160.0).abs() < 1e-12);
+        // triangle: 0.02 m -> 2 sqrt(20) s
+        assert!((trapezoid_time(0.02, 0.01, 0.001) - 2.0 * 20f64.sqrt()).abs() < 1e-12);
+    }
 }

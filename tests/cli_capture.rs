@@ -1,0 +1,181 @@
+//! End-to-end: the terminal capture of `popup verify` (thesis Sec. 4.2–4.3.2).
+//!
+//! - The lab prototype (PRBM links, 2 kg, 60 kPa, gravity) with EE-camera
+//!   visual servoing reaches targets A and B within the scene's 5 mm
+//!   tolerance, where the open-loop (rigid-model) replay misses by the links'
+//!   deflection (Figs. 4.7–4.12).
+//! - The space arm with the 4° misalignment of `misalign_j3_4deg.toml` grasps
+//!   the handle with servoing (exit 0) and misses without (exit 1)
+//!   (Figs. 4.20–4.23), and the blend keeps the joint velocities continuous
+//!   where the hard switch jumps.
+//!
+//! The space-arm runs start at the plan's handover pose (its last sample) and
+//! use a coarser model than `popup verify`'s default to keep the suite fast:
+//! 4 cells per link and dt = 10 ms (the capture moves at 10 mm/s).
+
+mod common;
+
+use common::{json, plan, popup, text, tmp};
+use std::path::{Path, PathBuf};
+
+fn verify(plan: &Path, out: &Path, extra: &[&str]) -> (Option<i32>, serde_json::Value, String) {
+    let mut args = vec![
+        "verify",
+        plan.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = popup(&args);
+    let dir = std::fs::read_dir(out)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("report.json").exists())
+        .unwrap_or(out.to_path_buf());
+    (o.status.code(), json(&dir.join("report.json")), text(&o))
+}
+
+fn lab(scene: &str) {
+    let work = tmp("capture", scene);
+    let p = plan(scene, &work.join("plan"));
+    let (code, r, out) = verify(&p, &work.join("vs"), &[]);
+    assert_eq!(code, Some(0), "{out}");
+    let c = &r["capture"];
+    assert_eq!(c["mode"], "visual_servo");
+    assert_eq!(c["grasped"], true, "{out}");
+    let tol = c["tolerance_position"].as_f64().unwrap();
+    assert!((tol - 0.005).abs() < 1e-12);
+    assert!(c["position_error"].as_f64().unwrap() <= tol);
+
+    let (code, r, out) = verify(&p, &work.join("open"), &["--no-visual-servo"]);
+    assert_eq!(code, Some(1), "{out}");
+    let c = &r["capture"];
+    assert_eq!(c["mode"], "open_loop");
+    assert_eq!(c["grasped"], false);
+    let miss = c["position_error"].as_f64().unwrap();
+    // It misses by the flexible-vs-rigid EE difference at its final joint
+    // state (the rigid model sits on the target): Sec. 4.2's 24.4 / 29.6 mm
+    // with payload-only masses, more with the URDF's link masses.
+    let flex = r["margins"]["final_ee_flex_offset"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!(miss > 4.0 * tol, "{scene}: open loop misses by {miss} m");
+    assert!(
+        (miss - flex).abs() < 0.1 * flex,
+        "{scene}: miss {miss} m vs deflection {flex} m"
+    );
+    let v = r["violations"].as_array().unwrap();
+    assert!(v.iter().any(|v| v["kind"] == "grasp"), "{v:?}");
+}
+
+#[test]
+fn lab_target_a_servoing_reaches_where_open_loop_misses_by_the_deflection() {
+    lab("lab_target_a");
+}
+
+#[test]
+fn lab_target_b_servoing_reaches_where_open_loop_misses_by_the_deflection() {
+    lab("lab_target_b");
+}
+
+/// The debris-capture plan cut to its last sample: the verifier starts at the
+/// handover pose, at rest.
+fn handover(work: &Path) -> PathBuf {
+    let p = plan("debris_capture", &work.join("plan"));
+    let mut v = json(&p);
+    let last = v["samples"].as_array().unwrap().last().unwrap().clone();
+    v["samples"] = serde_json::Value::Array(vec![last]);
+    let h = p.with_file_name("handover.json");
+    std::fs::write(&h, serde_json::to_vec(&v).unwrap()).unwrap();
+    h
+}
+
+fn settings(work: &Path, name: &str, capture: &str) -> String {
+    let p = work.join(format!("{name}.toml"));
+    std::fs::write(
+        &p,
+        format!("n_segments = 4\ndt = 0.01\n[capture]\n{capture}\n"),
+    )
+    .unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+const MISALIGN: &str = "scenes/defects/misalign_j3_4deg.toml";
+
+#[test]
+fn misaligned_space_arm_grasps_with_servoing_and_misses_without() {
+    let work = tmp("capture", "space");
+    let h = handover(&work);
+    let s = settings(&work, "fast", "");
+    let (code, r, out) = verify(
+        &h,
+        &work.join("vs"),
+        &["--defects", MISALIGN, "--settings", &s],
+    );
+    assert_eq!(code, Some(0), "{out}");
+    let c = &r["capture"];
+    assert_eq!(c["grasped"], true, "{out}");
+    assert!(c["position_error"].as_f64().unwrap() <= 0.005);
+    assert!(c["orientation_error"].as_f64().unwrap() <= 2f64.to_radians());
+    // the EE camera sees the handle from the handover on (the planner checks it)
+    let t_switch = c["t_switch"].as_f64().unwrap();
+    let t_end = json(&h)["samples"][0]["t"].as_f64().unwrap();
+    assert!(
+        t_switch - t_end < 0.1,
+        "switch at {t_switch} s, plan end {t_end} s"
+    );
+
+    let (code, r, out) = verify(
+        &h,
+        &work.join("open"),
+        &["--defects", MISALIGN, "--settings", &s, "--no-visual-servo"],
+    );
+    assert_eq!(code, Some(1), "{out}");
+    let c = &r["capture"];
+    assert_eq!(c["grasped"], false);
+    // 4 deg about the shoulder on a ~5 m lever: the open loop misses by decimetres.
+    let miss = c["position_error"].as_f64().unwrap();
+    assert!(miss > 0.2, "open loop misses by {miss} m");
+    assert!(
+        (c["orientation_error"].as_f64().unwrap() - 4f64.to_radians()).abs() < 0.2f64.to_radians(),
+        "{out}"
+    );
+}
+
+#[test]
+fn blend_removes_the_joint_velocity_jump_of_the_camera_switch() {
+    // With a 1 s camera latency the EE camera's first reading arrives while the
+    // arm already moves under the base camera, as in Fig. 4.23; the
+    // misalignment makes the two laws disagree there.
+    let work = tmp("capture", "blend");
+    let h = handover(&work);
+    let hard = settings(&work, "hard", "latency = 1.0\nblend_time = 0.0");
+    let soft = settings(&work, "soft", "latency = 1.0\nblend_time = 2.0");
+    let (code, r_hard, out) = verify(
+        &h,
+        &work.join("hard"),
+        &["--defects", MISALIGN, "--settings", &hard],
+    );
+    assert_eq!(code, Some(0), "{out}");
+    let (code, r_soft, out) = verify(
+        &h,
+        &work.join("soft"),
+        &["--defects", MISALIGN, "--settings", &soft],
+    );
+    assert_eq!(code, Some(0), "{out}");
+    let (ch, cs) = (&r_hard["capture"], &r_soft["capture"]);
+    let gap = ch["switch_velocity_gap"].as_f64().unwrap();
+    let jump_hard = ch["max_joint_velocity_jump"].as_f64().unwrap();
+    let jump_soft = cs["max_joint_velocity_jump"].as_f64().unwrap();
+    // the hard switch jumps by the full gap between the two laws ...
+    assert!(jump_hard >= 0.95 * gap, "hard {jump_hard} vs gap {gap}");
+    // ... the blend spreads it over 2 s
+    assert!(
+        jump_soft < 0.4 * jump_hard,
+        "soft {jump_soft} vs hard {jump_hard}"
+    );
+    assert!(
+        gap > 1e-4,
+        "the laws should disagree at the switch: {gap} rad/s"
+    );
+}

@@ -1,0 +1,101 @@
+//! What the capture goes for: the scene's goal as a world pose, the points
+//! the EE camera must see, and the tolerances of a successful grasp.
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
+use popup_model::camera::Pinhole;
+use popup_model::scene::{Goal, GoalFrame, Scene};
+
+/// The capture target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Target {
+    /// EE pose to reach, world frame (the grasp pose, or the goal position
+    /// with the orientation unused).
+    pub pose: Isometry3<f64>,
+    /// The scene body grasped (the handle): the gripper may touch it during
+    /// the capture, so the clearance check leaves it out after the plan's end.
+    pub body: Option<String>,
+    /// Whether the orientation is controlled and checked (pose / grasp goals).
+    pub orientation: bool,
+    /// Points the EE camera must see to detect the target (world frame): the
+    /// grasp point (the handle's grasp frame origin), or the goal point — a
+    /// point is visible when its pinhole projection falls on the sensor
+    /// (Sec. 4.3.2).
+    pub features: Vec<Point3<f64>>,
+    /// The EE camera (`None`: exact feedback of the target in the EE frame at
+    /// all times, as in the prototype simulation of Sec. 4.2).
+    pub camera: Option<(String, Pinhole)>,
+    /// Grasp tolerances: position m, orientation rad, relative speed m/s.
+    pub tol_position: f64,
+    pub tol_orientation: f64,
+    pub tol_speed: f64,
+    /// EE limits of Eqs. (4.13), (4.15): v₀ m/s, a₀ m/s², ω₀ rad/s, α₀ rad/s².
+    pub v0: f64,
+    pub a0: f64,
+    pub omega0: f64,
+    pub alpha0: f64,
+}
+
+/// Defaults for missing EE limits: ω₀ = v₀ / 1 m, α₀ = a₀ / 1 m.
+fn limits(scene: &Scene) -> Option<(f64, f64, f64, f64)> {
+    let ee = &scene.limits.ee;
+    let (v0, a0) = (ee.v0?, ee.a0?);
+    Some((
+        v0,
+        a0,
+        ee.omega0.unwrap_or(v0 / 1.0),
+        ee.alpha0.unwrap_or(a0 / 1.0),
+    ))
+}
+
+/// The target of a scene's goal, `None` for goals without one (waypoint and
+/// joint paths) or without the EE limits v₀, a₀ the laws need.
+pub fn target_of(scene: &Scene) -> Option<Target> {
+    let (v0, a0, omega0, alpha0) = limits(scene)?;
+    let base = scene.robot.base.to_isometry();
+    let in_world = |frame: &GoalFrame, iso: Isometry3<f64>| match frame {
+        GoalFrame::World => iso,
+        GoalFrame::Base => base * iso,
+    };
+    let tol = &scene.task.tolerance;
+    let (pose, orientation, features, camera, body) = match &scene.task.goal {
+        Goal::Position { xyz, frame } => {
+            let p = in_world(
+                frame,
+                Isometry3::from_parts(
+                    Translation3::new(xyz[0], xyz[1], xyz[2]),
+                    UnitQuaternion::identity(),
+                ),
+            );
+            let f = vec![Point3::from(p.translation.vector)];
+            (p, false, f, None, None)
+        }
+        Goal::Pose { pose, frame } => {
+            let p = in_world(frame, pose.to_isometry());
+            let f = vec![Point3::from(p.translation.vector)];
+            (p, true, f, None, None)
+        }
+        Goal::Grasp { camera, handle, .. } => {
+            let (grasp, _pre) = scene.task.goal.grasp_poses(&scene.bodies)?;
+            let f = vec![Point3::from(grasp.translation.vector)];
+            let cam = camera
+                .as_ref()
+                .map(|c| (c.frame.clone(), Pinhole::from_view(c)));
+            (grasp, true, f, cam, Some(handle.clone()))
+        }
+        Goal::CartesianWaypoints { .. } | Goal::JointPath { .. } => return None,
+    };
+    Some(Target {
+        pose,
+        body,
+        orientation,
+        features,
+        camera,
+        tol_position: tol.position,
+        tol_orientation: tol.orientation,
+        tol_speed: tol.speed,
+        v0,
+        a0,
+        omega0,
+        alpha0,
+    })
+}
