@@ -25,6 +25,12 @@ pub struct BenchArgs {
     /// Repetitions per figure (the median is printed).
     #[arg(long, default_value_t = 7)]
     pub repeat: usize,
+    /// Also plan the debris capture and time one `popup verify` of it (about a minute).
+    #[arg(long)]
+    pub verify: bool,
+    /// Scene for `--verify`.
+    #[arg(long, default_value = "scenes/debris_capture.toml")]
+    pub scene: std::path::PathBuf,
 }
 
 fn median_ms(repeat: usize, mut f: impl FnMut() -> f64) -> (f64, f64) {
@@ -131,6 +137,9 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
         let (ra, d) = median_ms(args.repeat, || solve(Solver::Ra));
         let (socp, _) = median_ms(args.repeat, || solve(Solver::Socp));
         println!("  {label:<34}  {ra:>10.2}  {socp:>10.2}  {d:>12.3}");
+    }
+    if args.verify {
+        super::bench_verify::verify_figures(&args.scene)?;
     }
     Ok(ExitCode::SUCCESS)
 }

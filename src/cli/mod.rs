@@ -14,6 +14,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 pub mod bench;
+pub mod bench_verify;
 pub mod export;
 pub mod plan;
 pub mod retime;

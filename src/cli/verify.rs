@@ -225,6 +225,18 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
             ""
         }
     );
+    if let Some(m) = &r.modal {
+        if let (Some(f), Some(e)) = (m.first_bending_hz, m.bending_frequency_error) {
+            let end = m
+                .first_bending_end_hz
+                .map_or(String::new(), |g| format!(" ({g:.3} Hz at the end)"));
+            s += &format!(
+                "  first bending mode {f:.3} Hz at the start{end}; step {:.2} ms shifts the higher by {:+.2} %\n",
+                m.step * 1e3,
+                100.0 * e
+            );
+        }
+    }
     s += &format!(
         "  verdict: {} ({} violation episode(s))\n",
         r.verdict.to_uppercase(),

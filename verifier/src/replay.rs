@@ -16,9 +16,11 @@ use crate::control::{HoldFinal, Reference, Servo, Setpoint, TerminalController, 
 use crate::defects::Defects;
 use crate::episodes::Episodes;
 use crate::error::VerifyError;
+use crate::flex::modal::{first_bending, implicit_frequency_error, step_for, Mode};
 use crate::flex::StationLoad;
 use crate::report::{
-    LinkReport, Margin, Margins, Report, TimeSeries, ViolationKind, REPORT_SCHEMA_VERSION,
+    LinkReport, Margin, Margins, ModalCheck, Report, TimeSeries, ViolationKind,
+    REPORT_SCHEMA_VERSION,
 };
 use crate::robot::kin::{self, to_na};
 use crate::robot::{build_robot, RobotSim};
@@ -169,14 +171,21 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     let t0 = reference.start();
     let t_plan_end = reference.end();
     let t_total = t_plan_end + terminal.duration();
-    let dt = s.dt;
+    let mut servo = Servo::new(&sim, &s.control);
+    let end_modes = end_pose_modes(&job, &s)?;
+    let (dt, start_modes) = choose_step(
+        &mut sim,
+        &mut servo,
+        &reference.at(t0),
+        end_modes.as_deref(),
+        &s,
+    )?;
     let pre_steps = (s.preroll_time / dt).round() as usize;
     let steps = ((t_total - t0) / dt).ceil().max(1.0) as usize + pre_steps;
     if pre_steps > 0 {
         sim.set_min_link_damping(Some(s.preroll_beta))?;
     }
     let every = ((1.0 / (s.record_rate * dt)).round() as usize).max(1);
-    let mut servo = Servo::new(&sim, &s.control);
     let mut ep = Episodes::default();
     let mut margins = Margins::default();
     let nq = model.nq();
@@ -533,6 +542,11 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             max_moment_x: p.2,
         })
         .collect();
+    let modal = modal_check(
+        start_modes.as_deref(),
+        end_modes.as_deref(),
+        dt / s.substeps as f64,
+    );
     let capture = terminal.report();
     if let Some(c) = &capture {
         if !c.grasped {
@@ -574,11 +588,95 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         settings: s,
         defects: job.defects.clone(),
         capture,
+        modal,
     };
     Ok(Outcome {
         report,
         series,
         final_ee,
+    })
+}
+
+/// The time step: `settings.dt`, reduced until the first bending mode of the
+/// model at the start pose (`flex::modal`) shifts by at most
+/// `max_bending_frequency_error` under rapier's implicit springs
+/// (−(2π f h)²/3, h = dt / substeps). A 1 µs probe step first lets rapier
+/// settle the DoF layout and mass properties (and sets the servo springs);
+/// the modes at the start pose are returned for the report.
+fn choose_step(
+    sim: &mut RobotSim,
+    servo: &mut Servo,
+    start: &Setpoint,
+    end_modes: Option<&[Mode]>,
+    s: &VerifySettings,
+) -> Result<(f64, Option<Vec<Mode>>), VerifyError> {
+    let modes = probe_modes(sim, servo, start)?;
+    let mut dt = s.dt;
+    if s.max_bending_frequency_error > 0.0 {
+        let f = [modes.as_deref(), end_modes]
+            .into_iter()
+            .flatten()
+            .filter_map(|m| first_bending(m, 1e-3))
+            .map(|m| m.frequency)
+            .fold(0.0, f64::max);
+        if f > 0.0 {
+            let h = step_for(f, s.max_bending_frequency_error);
+            dt = dt.min(h * s.substeps as f64).max(1e-4);
+        }
+    }
+    sim.world.integration_parameters.dt = dt;
+    Ok((dt, modes))
+}
+
+/// One 1 µs step with the servo springs set, then the modes.
+fn probe_modes(
+    sim: &mut RobotSim,
+    servo: &mut Servo,
+    sp: &Setpoint,
+) -> Result<Option<Vec<Mode>>, VerifyError> {
+    let (q, qd) = sim.joint_state();
+    servo.apply(sim, sp, &q, &qd, 0.0);
+    sim.world.integration_parameters.dt = 1e-6;
+    sim.world.step();
+    sim.reset_dof_parameters()?;
+    Ok(sim.modes())
+}
+
+/// The modes of the same model built at the plan's last sample (the end pose).
+fn end_pose_modes(job: &Job, s: &VerifySettings) -> Result<Option<Vec<Mode>>, VerifyError> {
+    let Some(last) = job.plan.samples.last() else {
+        return Ok(None);
+    };
+    let mut end = job.plan.clone();
+    end.samples = vec![last.clone()];
+    let mut sim = build_robot(&job.model, &end, job.scene.as_ref(), &job.defects, s)?;
+    let mut servo = Servo::new(&sim, &s.control);
+    let sp = Setpoint {
+        q: last.q.clone(),
+        qd: vec![0.0; last.q.len()],
+    };
+    probe_modes(&mut sim, &mut servo, &sp)
+}
+
+/// The report's modal check: first modes at the start and the end pose, and
+/// the worse frequency error at step `h`.
+fn modal_check(start: Option<&[Mode]>, end: Option<&[Mode]>, h: f64) -> Option<ModalCheck> {
+    let first = |m: Option<&[Mode]>| {
+        m.and_then(|m| m.iter().find(|x| x.frequency > 1e-3).map(|x| x.frequency))
+    };
+    let bend = |m: Option<&[Mode]>| m.and_then(|m| first_bending(m, 1e-3)).map(|x| x.frequency);
+    let (b0, b1) = (bend(start), bend(end));
+    let worst = match (b0, b1) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        (a, b) => a.or(b),
+    };
+    start?;
+    Some(ModalCheck {
+        first_mode_hz: first(start),
+        first_bending_hz: b0,
+        first_bending_end_hz: b1,
+        step: h,
+        bending_frequency_error: worst.map(|f| implicit_frequency_error(f, h)),
     })
 }
 

@@ -141,6 +141,25 @@ pub struct Report {
     /// The terminal capture (visual servoing or open loop), when one ran.
     #[serde(default)]
     pub capture: Option<CaptureReport>,
+    /// The simulated model's modes at the start pose and the time step's effect.
+    #[serde(default)]
+    pub modal: Option<ModalCheck>,
+}
+
+/// Modal check of the replay model (`flex::modal`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModalCheck {
+    /// Lowest non-rigid mode, Hz (servo loops included).
+    pub first_mode_hz: Option<f64>,
+    /// Lowest mode with most of its strain energy in the flexible links: the
+    /// arm's first bending mode, Hz, at the start pose and at the end pose.
+    pub first_bending_hz: Option<f64>,
+    pub first_bending_end_hz: Option<f64>,
+    /// Integration step h = dt / substeps, s.
+    pub step: f64,
+    /// The frequency error of the higher of the two from rapier's implicit
+    /// springs, −(2π f h)²/3.
+    pub bending_frequency_error: Option<f64>,
 }
 
 /// How the terminal capture went.

@@ -180,8 +180,13 @@ pub struct VerifySettings {
     /// PRBM hinge distance from the tube root, m (`None`: L/3). Default 30 mm:
     /// the measured tables (Table 3.2) refer to a hinge at l1 = 30 mm (Sec. 3.1.1).
     pub prbm_hinge: Option<f64>,
-    /// Time step, s.
+    /// Largest time step, s.
     pub dt: f64,
+    /// The step is reduced below `dt` until the model's first bending mode
+    /// (modal analysis at the start pose) shifts by at most this fraction
+    /// under rapier's implicit springs, −(2π f h)²/3 with h = dt / substeps
+    /// (`0` = always `dt`).
+    pub max_bending_frequency_error: f64,
     /// Solver substeps per step (rapier `num_solver_iterations`).
     pub substeps: usize,
     /// Time the final setpoint is held after the plan ends, s.
@@ -214,7 +219,8 @@ impl Default for VerifySettings {
             n_segments: 10,
             virtual_joint: VirtualJointKind::Spherical,
             prbm_hinge: Some(0.03),
-            dt: 1.5e-3,
+            dt: 0.02,
+            max_bending_frequency_error: 0.01,
             substeps: 1,
             settle_time: 2.0,
             preroll_time: 1.0,
@@ -272,6 +278,15 @@ impl VerifySettings {
         }
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.02) {
             return Err(bad("dt", self.dt, "0 < dt <= 0.02 s"));
+        }
+        if !(self.max_bending_frequency_error.is_finite()
+            && (0.0..0.5).contains(&self.max_bending_frequency_error))
+        {
+            return Err(bad(
+                "max_bending_frequency_error",
+                self.max_bending_frequency_error,
+                "a fraction in [0, 0.5)",
+            ));
         }
         if let Some(h) = self.prbm_hinge {
             pos("prbm_hinge", h)?;

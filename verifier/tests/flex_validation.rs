@@ -323,7 +323,7 @@ fn one_substep_settings_keep_first_frequency_within_one_percent() {
         (BendingPair, 5, 1e-3),
         (BendingPair, 5, 1.5e-3),
         (Spherical, 10, 1e-3),
-        // the verifier's default (settings.rs): n = 10, dt = 1.5 ms, 1 substep
+        // the verifier's fixed default before the modal step rule (settings.rs)
         (Spherical, 10, 1.5e-3),
         (Spherical, 5, 1.5e-3),
         (Spherical, 5, 2e-3),
@@ -404,4 +404,59 @@ fn rotated_root_frame_places_link_and_reads_section_frame_moments() {
         let e = rel(v, cantilever_tip_deflection(f, L, spec.ei()));
         assert!(e.abs() < 0.01, "{joint:?}: deflection error {e}");
     }
+}
+
+/// The modal analysis of the built multibody (`flex::modal`: K φ = ω² M φ with
+/// rapier's mass matrix) gives the lumped chain's first bending frequency:
+/// Euler–Bernoulli within the 1/(4n²)-order lumping error at n = 10 (the note
+/// measured +0.18 % by simulation), twice (two bending planes), independent of dt.
+#[test]
+fn modal_analysis_first_bending_frequency_matches_euler_bernoulli() {
+    use popup_verifier::flex::modal;
+    let spec = tube();
+    let f_eb = cantilever_first_frequency(spec.ei(), spec.mass_per_length, L);
+    let r = rig(VirtualJointKind::Spherical, 0.0, 1e-3, 1);
+    let h = r.link.stations[0].elements[0].handle;
+    let modes =
+        modal::modes(&r.world.bodies, &r.world.multibody_joints, h, &|_| true).expect("modes");
+    let first = modal::first_bending(&modes, 1e-3).expect("a bending mode");
+    let e = rel(first.frequency, f_eb);
+    println!(
+        "modal f1 {:.4} Hz vs EB {f_eb:.4} Hz, err {:+.3}%",
+        first.frequency,
+        100.0 * e
+    );
+    assert!(e > 0.0 && e < 0.004, "{e}");
+    // the second mode is the same bending mode in the other plane
+    assert!(rel(modes[1].frequency, first.frequency).abs() < 1e-6);
+    // the step for 1 % by the implicit-integration rule reproduces the measured error
+    let h1 = modal::step_for(first.frequency, 0.01);
+    assert!((modal::implicit_frequency_error(first.frequency, h1) + 0.01).abs() < 1e-12);
+}
+
+/// The verifier's step rule (`max_bending_frequency_error` = 1 %): the step
+/// `flex::modal::step_for` gives for the modal first frequency keeps the
+/// *simulated* first frequency within 1 % of Euler–Bernoulli, and the
+/// simulated shift is the predicted −1 % on top of the lumping's +0.18 %.
+#[test]
+fn modal_step_rule_keeps_the_simulated_first_frequency_within_one_percent() {
+    use popup_verifier::flex::modal;
+    let spec = tube();
+    let f_eb = cantilever_first_frequency(spec.ei(), spec.mass_per_length, L);
+    let r = rig(VirtualJointKind::Spherical, 0.0, 1e-3, 1);
+    let h = r.link.stations[0].elements[0].handle;
+    let modes = modal::modes(&r.world.bodies, &r.world.multibody_joints, h, &|_| true).unwrap();
+    let f_modal = modal::first_bending(&modes, 1e-3).unwrap().frequency;
+    let dt = modal::step_for(f_modal, 0.01);
+    let f = first_frequency_with(VirtualJointKind::Spherical, false, 10, dt, 1);
+    let e = rel(f, f_eb);
+    let predicted = rel(f_modal, f_eb) + modal::implicit_frequency_error(f_modal, dt);
+    println!(
+        "dt {:.3} ms: f1 {f:.4} Hz, err {:+.3}% (predicted {:+.3}%)",
+        dt * 1e3,
+        100.0 * e,
+        100.0 * predicted
+    );
+    assert!(e.abs() < 0.01, "{e}");
+    assert!((e - predicted).abs() < 0.002, "{e} vs {predicted}");
 }

@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 /// `t` is the time since the capture started (the acceleration ramp).
 pub fn trapezoid_velocity(e: &Vector3<f64>, t: f64, v0: f64, a0: f64) -> Vector3<f64> {
     let d = e.norm();
-    if !(d > 0.0) || !d.is_finite() {
+    if d.is_nan() || d <= 0.0 || !d.is_finite() {
         return Vector3::zeros();
     }
     let speed = (a0 * t.max(0.0)).min(v0).min((2.0 * a0 * d).sqrt());

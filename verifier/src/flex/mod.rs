@@ -5,6 +5,7 @@
 //! - [`spec`] — link specs and settings ([`FlexLinkSpec`], [`PrbmSpec`], [`FlexSettings`]).
 //! - [`build`] — attach a link after a rigid parent ([`attach_flexible_link`], [`attach_prbm_link`]).
 //! - [`link`] — the built link ([`FlexLink`]): per-step spring update and load readout.
+//! - [`modal`] — natural frequencies K φ = ω² M φ of a built multibody (time-step choice).
 //! - [`monitor`] — worst M/M_w and M/M_c per link, with time and place.
 //! - [`arm`] — a 7-joint two-link test chain (bench/test fixture).
 //! - [`error`] — [`FlexError`].
@@ -13,6 +14,7 @@ pub mod arm;
 pub mod build;
 pub mod error;
 pub mod link;
+pub mod modal;
 pub mod monitor;
 pub mod section;
 pub mod spec;

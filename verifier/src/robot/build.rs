@@ -805,6 +805,21 @@ impl RobotSim {
         (q, qd)
     }
 
+    /// Natural modes of the whole multibody now (`flex::modal`): virtual-joint
+    /// springs, servo springs as last set, the current configuration.
+    pub fn modes(&self) -> Option<Vec<crate::flex::modal::Mode>> {
+        let j = self.joints.first()?.handle;
+        let flex: std::collections::HashSet<RigidBodyHandle> = self
+            .links
+            .iter()
+            .flat_map(|l| l.flex.stations.iter())
+            .flat_map(|s| s.elements.iter().map(|e| e.body))
+            .collect();
+        crate::flex::modal::modes(&self.world.bodies, &self.world.multibody_joints, j, &|b| {
+            flex.contains(&b)
+        })
+    }
+
     /// Tip deflection of each link: distance of the tip from where a rigid
     /// tube on the same root frame would put it, m.
     pub fn deflections(&self) -> Vec<f64> {
