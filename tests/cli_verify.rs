@@ -116,6 +116,7 @@ fn setup(tag: &str) -> PathBuf {
         margins: PlanMargins {
             max_moment_ratio: None,
             min_clearance: None,
+            camera: None,
         },
         rate: 10.0,
         samples,

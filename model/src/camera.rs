@@ -35,12 +35,20 @@ impl Pinhole {
     /// Negative outside the field of view; −∞ behind the camera (Z ≤ 0) or
     /// for a non-finite point. Range is not part of it ([`Self::in_range`]).
     pub fn angular_margin(&self, p: &Vector3<f64>) -> f64 {
+        let [mx, my] = self.axis_margins(p);
+        mx.min(my)
+    }
+
+    /// The two terms of [`Self::angular_margin`], rad: [fov_x/2 − |atan(X/Z)|,
+    /// fov_y/2 − |atan(Y/Z)|] (horizontal, vertical); both −∞ behind the
+    /// camera (Z ≤ 0) or for a non-finite point. Tells which edge binds.
+    pub fn axis_margins(&self, p: &Vector3<f64>) -> [f64; 2] {
         if !(p.iter().all(|c| c.is_finite()) && p.z > 0.0) {
-            return f64::NEG_INFINITY;
+            return [f64::NEG_INFINITY; 2];
         }
         let ax = p.x.abs().atan2(p.z);
         let ay = p.y.abs().atan2(p.z);
-        (0.5 * self.fov_x - ax).min(0.5 * self.fov_y - ay)
+        [0.5 * self.fov_x - ax, 0.5 * self.fov_y - ay]
     }
 
     /// Whether `p` is within the detection range (|p| ≤ max_range).

@@ -239,6 +239,61 @@ fn grasp_goal_needs_a_handle_body() {
     assert!(parse(&ok).is_ok());
 }
 
+/// `task.goal.camera.margin`: 5° by default, in [0, min(fov_x, fov_y)/2).
+#[test]
+fn camera_margin_defaults_to_5_deg_and_is_below_half_the_smaller_fov() {
+    use popup_model::scene::{Goal, DEFAULT_CAMERA_MARGIN};
+    let goal = "[task.goal]\ntype = \"position\"\nxyz = [0.5, 0.0, 0.5]\n";
+    let body =
+        "[[body]]\nname = \"a\"\nrole = \"handle\"\nshape = { type = \"sphere\", radius = 0.1 }\n";
+    let with_camera = |cam: &str| {
+        let text = edit(
+            goal,
+            &format!("[task.goal]\ntype = \"grasp\"\nhandle = \"a\"\nstandoff = 0.3\ncamera = {{ {cam} }}\n"),
+        );
+        format!("{text}{body}")
+    };
+    // fov_y = 0.4 rad: half the smaller fov is 0.2 rad
+    let s = parse(&with_camera("fov_x = 1.0, fov_y = 0.4, max_range = 3.0")).unwrap();
+    let Goal::Grasp {
+        camera: Some(cam), ..
+    } = &s.task.goal
+    else {
+        panic!("camera expected")
+    };
+    assert!((cam.margin - 0.0872664626).abs() < 1e-10 && cam.margin == DEFAULT_CAMERA_MARGIN);
+    assert_eq!(cam.frame, "camera");
+    assert!(parse(&with_camera(
+        "fov_x = 1.0, fov_y = 0.4, max_range = 3.0, margin = 0.0"
+    ))
+    .is_ok());
+    assert!(parse(&with_camera(
+        "fov_x = 1.0, fov_y = 0.4, max_range = 3.0, margin = 0.199"
+    ))
+    .is_ok());
+    for bad in ["0.2", "0.25", "-0.01", "nan"] {
+        let (k, expected, found) = single_issue(&with_camera(&format!(
+            "fov_x = 1.0, fov_y = 0.4, max_range = 3.0, margin = {bad}"
+        )));
+        assert_eq!(k, "task.goal.camera.margin", "{bad}");
+        if bad != "nan" {
+            assert_eq!(found.parse::<f64>().unwrap(), bad.parse::<f64>().unwrap());
+        }
+        if bad != "-0.01" && bad != "nan" {
+            assert!(
+                expected.contains("[0, 0.2)") && expected.contains("smaller field of view"),
+                "{expected}"
+            );
+        }
+    }
+    // 2° fields of view leave no room for the default 5° margin
+    let (k, expected, _) = single_issue(&with_camera(
+        "fov_x = 0.035, fov_y = 0.035, max_range = 3.0",
+    ));
+    assert_eq!(k, "task.goal.camera.margin");
+    assert!(expected.contains("1.003°"), "{expected}");
+}
+
 #[test]
 fn joint_path_waypoints_must_match_q0_length() {
     let goal = "[task.goal]\ntype = \"position\"\nxyz = [0.5, 0.0, 0.5]\n";

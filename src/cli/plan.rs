@@ -2,7 +2,9 @@
 //! trajectory under the joint, torque, EE and wrinkling limits — and write `plan.json`,
 //! `trajectory.csv` and SVG plots to DIR (default `outputs/<scene-name>/`), then print
 //! a one-screen summary. An infeasible plan writes nothing and exits 2 with the
-//! constraint, where it binds, and the pressure that would make it feasible.
+//! constraint, where it binds, and the pressure that would make it feasible; so does a
+//! grasp plan whose final pose leaves the handle outside the EE camera's field of view
+//! (`task.goal.camera`, with its margin and range).
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -294,6 +296,19 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
             s,
             "  clearance:    min {:.4} m between {} (t = {:.2} s; margin {} m)",
             c.value, c.at, c.t, plan.clearance
+        );
+    }
+    if let Some(c) = &file.margins.camera {
+        let _ = writeln!(
+            s,
+            "  camera:       `{}` sees {} at the end: margin {:.2} deg (required {:.2} deg), \
+             farthest corner {:.3} m (max_range {} m)",
+            c.frame,
+            c.target,
+            c.angular_margin.to_degrees(),
+            c.required_margin.to_degrees(),
+            c.distance,
+            c.max_range
         );
     }
     if file.binding.is_empty() {

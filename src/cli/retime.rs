@@ -501,6 +501,7 @@ fn run_robot(
         margins: PlanMargins {
             max_moment_ratio: r.max_ratio.clone(),
             min_clearance: None,
+            camera: None,
         },
         rate: args.rate,
         samples: r.samples,

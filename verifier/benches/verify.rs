@@ -92,6 +92,7 @@ fn plan(model: &Model) -> PlanFile {
         margins: PlanMargins {
             max_moment_ratio: None,
             min_clearance: None,
+            camera: None,
         },
         rate: 10.0,
         samples,

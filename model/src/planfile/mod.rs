@@ -125,6 +125,29 @@ pub struct PlanMargins {
     pub max_moment_ratio: Option<Margin>,
     /// Smallest distance between robot and scene or robot and itself, m.
     pub min_clearance: Option<Margin>,
+    /// How well the EE camera sees the handle at the end of the plan (grasp goals
+    /// with `task.goal.camera`); absent in plans without a camera and in older plans.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera: Option<CameraMargin>,
+}
+
+/// The end-of-plan camera check (pinhole model, thesis Sec. 4.3.2): the corners of
+/// the target's bounding box in the camera frame at the final configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraMargin {
+    /// URDF frame of the camera (z = optical axis).
+    pub frame: String,
+    /// The scene body it must see (the handle).
+    pub target: String,
+    /// rad, smallest angular margin of a corner to the edge of the field of view.
+    pub angular_margin: f64,
+    /// rad, the margin required (`task.goal.camera.margin`).
+    pub required_margin: f64,
+    /// m, distance of the farthest corner from the camera.
+    pub distance: f64,
+    /// m, the camera's detection range (`task.goal.camera.max_range`).
+    pub max_range: f64,
 }
 
 /// One section's load in a sample.

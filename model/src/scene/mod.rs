@@ -41,7 +41,7 @@ pub use payload::{Payload, PayloadPhase};
 pub use pose::Pose;
 pub use robot::{Environment, FormulationName, Inflation, RobotSpec, Wrinkling};
 pub use settings::{PlannerSettings, SolverName};
-pub use task::{CameraView, CartesianWaypoint, Goal, GoalFrame, Task};
+pub use task::{CameraView, CartesianWaypoint, Goal, GoalFrame, Task, DEFAULT_CAMERA_MARGIN};
 
 /// A scene file. Field names are the TOML keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -43,10 +43,57 @@ pub struct CameraView {
     pub fov_y: f64,
     /// m, farthest distance at which the handle is detected, > 0.
     pub max_range: f64,
+    /// rad, angular margin every corner of the handle's bounding box must keep to the
+    /// edge of the field of view at the end of the plan, in [0, min(fov_x, fov_y)/2);
+    /// default 5° ([`DEFAULT_CAMERA_MARGIN`]).
+    #[serde(default = "default_camera_margin")]
+    pub margin: f64,
 }
+
+/// rad, the default `task.goal.camera.margin`: 5°.
+pub const DEFAULT_CAMERA_MARGIN: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 fn default_camera() -> String {
     "camera".to_string()
+}
+
+fn default_camera_margin() -> f64 {
+    DEFAULT_CAMERA_MARGIN
+}
+
+impl CameraView {
+    fn validate(&self, c: &mut Checker) {
+        c.name("task.goal.camera.frame", &self.frame);
+        let mut fov_ok = true;
+        for (k, v) in [("fov_x", self.fov_x), ("fov_y", self.fov_y)] {
+            if !(v.is_finite() && v > 0.0 && v < std::f64::consts::PI) {
+                fov_ok = false;
+                c.fail(
+                    &format!("task.goal.camera.{k}"),
+                    v,
+                    "a finite angle in (0, π) (rad)",
+                );
+            }
+        }
+        c.positive("task.goal.camera.max_range", self.max_range, "m");
+        // A margin of half the smaller FOV or more leaves no direction inside the
+        // field of view (the optical axis itself has margin min(fov)/2).
+        let half = 0.5 * self.fov_x.min(self.fov_y);
+        let m = self.margin;
+        if !(m.is_finite() && m >= 0.0) {
+            c.fail("task.goal.camera.margin", m, "a finite angle >= 0 (rad)");
+        } else if fov_ok && m >= half {
+            c.fail(
+                "task.goal.camera.margin",
+                m,
+                format!(
+                    "an angle in [0, {half}) rad: below half the smaller field of view \
+                     (min(fov_x, fov_y)/2 = {:.3}°)",
+                    half.to_degrees()
+                ),
+            );
+        }
+    }
 }
 
 /// One Cartesian waypoint: a position, with an orientation or not.
@@ -175,17 +222,7 @@ impl Task {
                 c.non_negative("task.goal.standoff", *standoff, "m");
                 offset.validate("task.goal.offset", c);
                 if let Some(cam) = camera {
-                    c.name("task.goal.camera.frame", &cam.frame);
-                    for (k, v) in [("fov_x", cam.fov_x), ("fov_y", cam.fov_y)] {
-                        if !(v.is_finite() && v > 0.0 && v < std::f64::consts::PI) {
-                            c.fail(
-                                &format!("task.goal.camera.{k}"),
-                                v,
-                                "a finite angle in (0, π) (rad)",
-                            );
-                        }
-                    }
-                    c.positive("task.goal.camera.max_range", cam.max_range, "m");
+                    cam.validate(c);
                 }
             }
             Goal::CartesianWaypoints { waypoints, .. } => {

@@ -196,6 +196,35 @@ impl Shape {
     }
 }
 
+impl Shape {
+    /// The local axis-aligned bounding box, m: (min, max) corners in the shape frame
+    /// (cylinders and capsules along z; a capsule's hemispheres included). None for a
+    /// hull without points or with a non-finite point.
+    pub fn local_aabb(&self) -> Option<([f64; 3], [f64; 3])> {
+        let sym = |h: [f64; 3]| Some(([-h[0], -h[1], -h[2]], h));
+        match self {
+            Shape::Box { size } => sym([size[0] / 2.0, size[1] / 2.0, size[2] / 2.0]),
+            Shape::Cylinder { radius, length } => sym([*radius, *radius, length / 2.0]),
+            Shape::Sphere { radius } => sym([*radius; 3]),
+            Shape::Capsule { radius, length } => sym([*radius, *radius, length / 2.0 + radius]),
+            Shape::ConvexHull { points } => {
+                if points.is_empty() || points.iter().flatten().any(|c| !c.is_finite()) {
+                    return None;
+                }
+                let mut lo = [f64::INFINITY; 3];
+                let mut hi = [f64::NEG_INFINITY; 3];
+                for p in points {
+                    for i in 0..3 {
+                        lo[i] = lo[i].min(p[i]);
+                        hi[i] = hi[i].max(p[i]);
+                    }
+                }
+                Some((lo, hi))
+            }
+        }
+    }
+}
+
 /// Lower bound on the width of a convex polyhedron: twice the distance from the vertex
 /// centroid (an interior point) to the nearest face plane — the ball of that radius
 /// fits inside, so every width is at least its diameter.
@@ -235,6 +264,40 @@ mod tests {
         }
         let g = Shape::ConvexHull { points }.geometry("cube").unwrap();
         assert!((g.thickness - 1.0).abs() < 1e-9, "{}", g.thickness);
+    }
+
+    #[test]
+    fn local_aabb_of_each_primitive() {
+        let b = |s: Shape| s.local_aabb().unwrap();
+        assert_eq!(
+            b(Shape::Box {
+                size: [0.04, 0.4, 0.2]
+            }),
+            ([-0.02, -0.2, -0.1], [0.02, 0.2, 0.1])
+        );
+        assert_eq!(
+            b(Shape::Cylinder {
+                radius: 0.1,
+                length: 1.0
+            }),
+            ([-0.1, -0.1, -0.5], [0.1, 0.1, 0.5])
+        );
+        assert_eq!(
+            b(Shape::Capsule {
+                radius: 0.1,
+                length: 1.0
+            }),
+            ([-0.1, -0.1, -0.6], [0.1, 0.1, 0.6])
+        );
+        assert_eq!(
+            b(Shape::Sphere { radius: 0.3 }),
+            ([-0.3, -0.3, -0.3], [0.3, 0.3, 0.3])
+        );
+        let hull = Shape::ConvexHull {
+            points: vec![[1.0, -2.0, 0.5], [0.0, 3.0, -1.0], [2.0, 0.0, 0.0]],
+        };
+        assert_eq!(b(hull), ([0.0, -2.0, -1.0], [2.0, 3.0, 0.5]));
+        assert!(Shape::ConvexHull { points: vec![] }.local_aabb().is_none());
     }
 
     #[test]

@@ -1,8 +1,10 @@
-//! Errors of scene planning: bad input, an unreachable goal, no collision-free path.
+//! Errors of scene planning: bad input, an unreachable goal, no collision-free path, a
+//! final pose from which the EE camera does not see the handle.
 //! An infeasible time scaling is not an error but an outcome ([`super::ScenePlan`]).
 
 use thiserror::Error;
 
+use super::camera_check::CameraMiss;
 use crate::assemble::AssembleError;
 use crate::collision::{CollisionError, MotionError, ShapeError};
 use crate::path::PathError;
@@ -51,6 +53,12 @@ pub enum PlanError {
         b: String,
         distance: f64,
         s: f64,
+    },
+    #[error("scene {file}: key `task.goal.camera`: {miss}")]
+    CameraView {
+        file: String,
+        /// What the camera saw and what would help (boxed: the error stays small).
+        miss: Box<CameraMiss>,
     },
     #[error(transparent)]
     Assemble(#[from] AssembleError),

@@ -110,6 +110,7 @@ pub fn plan_file(
         margins: PlanMargins {
             max_moment_ratio: r.max_ratio.clone(),
             min_clearance: plan.min_clearance.clone(),
+            camera: plan.camera.clone(),
         },
         rate: plan.settings.sampling.rate_hz,
         samples: r.samples.clone(),

@@ -1,9 +1,11 @@
-//! [`plan_scene`]: a scene file in, a retimed collision-free trajectory out.
+//! [`plan_scene`]: a scene file in, a retimed collision-free trajectory out (ending
+//! where the EE camera sees the handle, for grasp goals with a camera).
 
-use popup_model::planfile::Margin;
+use popup_model::planfile::{CameraMargin, Margin};
 use popup_model::scene::{Scene, SolverName};
 use serde::Serialize;
 
+use super::camera_check::check_camera;
 use super::error::PlanError;
 use super::goal::{request, Request};
 use super::route::{route, BoundedKinematics, Route, RouteSettings};
@@ -84,6 +86,8 @@ pub struct ScenePlan {
     pub min_clearance: Option<Margin>,
     /// m, the clearance margin the route keeps.
     pub clearance: f64,
+    /// How the EE camera sees the handle at the end (grasp goals with a camera).
+    pub camera: Option<CameraMargin>,
 }
 
 /// EE arc length (m) and accumulated rotation angle (rad) along a spline.
@@ -118,6 +122,8 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
     let start = kin.ee_pose(&setup.q0);
     let req = request(scene, &start, &setup.q0)?;
     let route = route(&kin, &world, &req, &setup.q0, &settings.route)?;
+    // The path ends where the plan ends: check the camera before the retiming.
+    let camera = check_camera(scene, model, &route.spline.eval(1.0))?;
 
     let law = settings.thesis_law;
     let rotation_limited = setup.limits.ee_omega0.is_some() || setup.limits.ee_alpha0.is_some();
@@ -183,5 +189,6 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
         thesis_law_duration,
         min_clearance,
         clearance: scene.planner.clearance,
+        camera,
     })
 }

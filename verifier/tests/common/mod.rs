@@ -109,6 +109,7 @@ pub fn hold_plan(
         margins: PlanMargins {
             max_moment_ratio: None,
             min_clearance: None,
+            camera: None,
         },
         rate: 10.0,
         samples,
