@@ -97,12 +97,13 @@ fn debris_capture_uses_thesis_limits_and_ends_in_front_of_the_handle() {
     );
     assert!(s.payload.is_none());
     let (grasp, pre) = s.task.goal.grasp_poses(&s.bodies).expect("grasp goal");
-    // the handle faces the chaser: approach along +x world, standoff 0.5 m
+    // the handle faces the chaser: approach along +x world, handover standoff 1.0 m
     let z_ee = grasp.rotation * Vector3::z();
     assert!((z_ee - Vector3::x()).norm() < 1e-12, "EE z at grasp {z_ee}");
     assert!((grasp.translation.vector - Vector3::new(4.65, 0.0, 4.0)).norm() < 1e-12);
-    assert!((pre.translation.vector - Vector3::new(4.15, 0.0, 4.0)).norm() < 1e-12);
-    // the camera looks along EE z at the handle from 0.5 m: inside a 60 x 45 deg FOV
+    assert!((pre.translation.vector - Vector3::new(3.65, 0.0, 4.0)).norm() < 1e-12);
+    // the camera looks along EE z at the handle from 1.0 m: the bar (along the
+    // grasp frame y, i.e. camera y) inside the 45 deg vertical field of view
     let Goal::Grasp {
         camera: Some(cam), ..
     } = &s.task.goal
@@ -110,8 +111,8 @@ fn debris_capture_uses_thesis_limits_and_ends_in_front_of_the_handle() {
         panic!("camera expected")
     };
     let half_bar = 0.2_f64; // m, half the handle length
-    assert!((half_bar / 0.5).atan() < cam.fov_x / 2.0);
-    assert!(cam.max_range > 0.5);
+    assert!((half_bar / 1.0f64).atan() < cam.fov_y / 2.0);
+    assert!(cam.max_range > 1.0);
     // the pre-grasp point is outside every body (with the planner clearance)
     for b in &s.bodies {
         let local = b.pose.to_isometry().inverse() * Point3::from(pre.translation.vector);
@@ -148,7 +149,7 @@ fn debris_capture_array_puts_a_solar_array_across_the_straight_approach() {
     // documented EE start (IK of q0 on the real layout) and the pre-grasp point
     let (_, pre) = s.task.goal.grasp_poses(&s.bodies).unwrap();
     let inv = array.pose.to_isometry().inverse();
-    let start = inv * Point3::new(2.6, 0.0, 5.0);
+    let start = inv * Point3::new(2.98, 0.0, 5.67);
     let goal = inv * Point3::from(pre.translation.vector);
     assert!(segment_hits_box(start, goal, size));
     // ... and the same approach is free in the plain capture scene
@@ -158,7 +159,7 @@ fn debris_capture_array_puts_a_solar_array_across_the_straight_approach() {
         };
         let inv = b.pose.to_isometry().inverse();
         let (a, c) = (
-            inv * Point3::new(2.6, 0.0, 5.0),
+            inv * Point3::new(2.98, 0.0, 5.67),
             inv * Point3::from(pre.translation.vector),
         );
         assert!(!segment_hits_box(a, c, size), "{} blocks", b.name);
