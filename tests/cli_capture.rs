@@ -179,3 +179,23 @@ fn blend_removes_the_joint_velocity_jump_of_the_camera_switch() {
         "the laws should disagree at the switch: {gap} rad/s"
     );
 }
+
+/// The "done when": the clean debris-capture plan passes `popup verify`
+/// with the default model (n = 10 spherical virtual joints, the modal step),
+/// plan and capture, and writes the capture picture.
+#[test]
+fn debris_capture_plan_and_capture_pass_with_the_default_model() {
+    let work = tmp("capture", "debris_full");
+    let p = plan("debris_capture", &work.join("plan"));
+    let (code, r, out) = verify(&p, &work.join("v"), &[]);
+    assert_eq!(code, Some(0), "{out}");
+    assert_eq!(r["capture"]["grasped"], true, "{out}");
+    assert_eq!(r["settings"]["n_segments"], 10);
+    let m = &r["modal"];
+    let f = m["first_bending_hz"].as_f64().unwrap();
+    assert!(f > 1.0 && f < 5.0, "first bending mode {f} Hz");
+    assert!(m["bending_frequency_error"].as_f64().unwrap().abs() <= 0.01 + 1e-12);
+    assert!(work.join("v/capture.svg").exists());
+    let ratio = r["margins"]["max_moment_ratio"]["value"].as_f64().unwrap();
+    assert!(ratio < 0.1, "{ratio}");
+}

@@ -5,7 +5,8 @@
 //! Output per run, into DIR (default `<plan dir>/verify/`; with several plans
 //! and `-o`, `DIR/<plan name>/`; with `--defects`, one subfolder per defect
 //! set named after its files): `report.json`, `timeseries.csv`,
-//! `moment_ratio.svg`, `ee_error.svg`, `deflection.svg`. All written atomically.
+//! `moment_ratio.svg`, `ee_error.svg`, `deflection.svg`, and `capture.svg` after a
+//! capture (EE distance to the target). All written atomically.
 //!
 //! Exit: 0 every run passed, 1 some run failed, 2 bad input (a plan whose
 //! recorded input hashes no longer match, unless `--force`; unreadable
@@ -196,6 +197,34 @@ fn write_outputs(dir: &Path, out: &Outcome) -> Result<()> {
         .collect();
     let svg = chart_svg("Link tip deflection", "deflection [mm]", defl, Vec::new())?;
     write_atomic(&dir.join("deflection.svg"), svg.as_bytes())?;
+    if let Some(c) = &r.capture {
+        let d: Vec<(f64, f64)> = out
+            .series
+            .series("target_distance")
+            .into_iter()
+            .filter(|(_, v)| v.is_finite())
+            .map(|(t, v)| (t, v * 1e3))
+            .collect();
+        let title = format!(
+            "Capture ({}): EE distance to the target{}{}",
+            c.mode,
+            c.t_switch
+                .map_or(String::new(), |t| format!(", EE camera from t = {t:.1} s")),
+            c.t_grasp.map_or(", not grasped".to_string(), |t| format!(
+                ", grasped at t = {t:.1} s"
+            ))
+        );
+        let svg = chart_svg(
+            &title,
+            "distance [mm]",
+            vec![("EE to target".into(), d)],
+            vec![Limit {
+                name: "grasp tolerance".into(),
+                value: c.tolerance_position * 1e3,
+            }],
+        )?;
+        write_atomic(&dir.join("capture.svg"), svg.as_bytes())?;
+    }
     Ok(())
 }
 

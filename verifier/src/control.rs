@@ -147,6 +147,10 @@ pub trait TerminalController: Send {
     fn target_body(&self) -> Option<&str> {
         None
     }
+    /// World position of the capture target (`target_distance` in the time series).
+    fn target_position(&self) -> Option<[f64; 3]> {
+        None
+    }
     /// What to put in the report's `capture` entry.
     fn report(&self) -> Option<crate::report::CaptureReport> {
         None

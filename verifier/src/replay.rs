@@ -214,6 +214,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             "ee_flex_offset",
             "clearance",
             "base_drift",
+            "target_distance",
         ]
         .iter()
         .map(|c| c.to_string()),
@@ -521,6 +522,10 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             flex_off,
             clearance.map_or(f64::NAN, |c| c.distance),
             drift,
+            match terminal.target_position() {
+                Some(p) if capturing => (ee_w - Vector3::from(p)).norm(),
+                _ => f64::NAN,
+            },
         ]);
         series.rows.push(row);
     }

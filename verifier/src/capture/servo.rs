@@ -392,6 +392,10 @@ impl TerminalController for CaptureController {
         self.use_ee_camera
     }
 
+    fn target_position(&self) -> Option<[f64; 3]> {
+        Some(self.target.pose.translation.vector.into())
+    }
+
     fn target_body(&self) -> Option<&str> {
         self.target.body.as_deref()
     }
