@@ -128,25 +128,96 @@ impl Default for Defects {
     }
 }
 
-fn in_range(
-    file: &Path,
-    key: String,
-    v: f64,
-    lo: f64,
-    hi: f64,
-    lo_open: bool,
-    unit: &str,
-) -> Result<(), VerifyError> {
-    let ok = v.is_finite() && (if lo_open { v > lo } else { v >= lo }) && v <= hi;
-    if ok {
+/// The admissible range of one defect value: `[lo, hi]`, or `(lo, hi]` when
+/// `lo_open`. Campaign specs (`crate::campaign::spec`) check their
+/// distributions against the same ranges.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub lo: f64,
+    pub hi: f64,
+    pub lo_open: bool,
+    /// Unit for messages.
+    pub unit: &'static str,
+}
+
+impl Range {
+    const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            hi,
+            lo_open: false,
+            unit,
+        }
+    }
+
+    const fn lo_open(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            hi,
+            lo_open: true,
+            unit,
+        }
+    }
+
+    /// Whether `v` is admissible (finite and inside).
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite()
+            && (if self.lo_open {
+                v > self.lo
+            } else {
+                v >= self.lo
+            })
+            && v <= self.hi
+    }
+
+    /// "(lo, hi] unit".
+    pub fn interval(&self) -> String {
+        let open = if self.lo_open { "(" } else { "[" };
+        format!("{open}{}, {}] {}", self.lo, self.hi, self.unit)
+    }
+
+    /// "a value in (lo, hi] unit".
+    pub fn describe(&self) -> String {
+        format!("a value in {}", self.interval())
+    }
+}
+
+/// The admissible ranges of the defect keys (`scenes/defects/README.md`).
+pub mod ranges {
+    use super::Range;
+    /// `misalignment[].angle_deg`, deg.
+    pub const MISALIGNMENT_ANGLE_DEG: Range = Range::closed(-45.0, 45.0, "deg");
+    /// `length_error[].scale`, -.
+    pub const LENGTH_SCALE: Range = Range::closed(0.5, 2.0, "-");
+    /// `length_error[].delta`, m.
+    pub const LENGTH_DELTA: Range = Range::closed(-1.0, 1.0, "m");
+    /// `stiffness_scale`, -.
+    pub const STIFFNESS_SCALE: Range = Range::lo_open(0.0, 10.0, "-");
+    /// `pressure_scale`, -.
+    pub const PRESSURE_SCALE: Range = Range::lo_open(0.0, 10.0, "-");
+    /// `payload.mass_scale`, -.
+    pub const PAYLOAD_MASS_SCALE: Range = Range::closed(0.0, 10.0, "-");
+    /// `payload.mass_delta`, kg.
+    pub const PAYLOAD_MASS_DELTA: Range = Range::closed(-1e4, 1e4, "kg");
+    /// `payload.com_offset[k]`, m.
+    pub const PAYLOAD_COM_OFFSET: Range = Range::closed(-10.0, 10.0, "m");
+    /// `encoder_offset[].offset`, rad.
+    pub const ENCODER_OFFSET: Range = Range::closed(-0.5, 0.5, "rad");
+    /// `friction[].viscous`, N·m·s/rad.
+    pub const FRICTION_VISCOUS: Range = Range::closed(0.0, 1e6, "N*m*s/rad");
+    /// `friction[].coulomb`, N·m.
+    pub const FRICTION_COULOMB: Range = Range::closed(0.0, 1e6, "N*m");
+}
+
+fn in_range(file: &Path, key: String, v: f64, range: Range) -> Result<(), VerifyError> {
+    if range.contains(v) {
         Ok(())
     } else {
-        let open = if lo_open { "(" } else { "[" };
         Err(VerifyError::Defect {
             file: file.to_path_buf(),
             key,
             value: format!("{v}"),
-            expected: format!("a value in {open}{lo}, {hi}] {unit}"),
+            expected: range.describe(),
         })
     }
 }
@@ -188,10 +259,7 @@ impl DefectFile {
                 file,
                 format!("misalignment[{i}].angle_deg"),
                 m.angle_deg,
-                -45.0,
-                45.0,
-                false,
-                "deg",
+                ranges::MISALIGNMENT_ANGLE_DEG,
             )?;
         }
         for (i, l) in self.length_error.iter().enumerate() {
@@ -200,19 +268,13 @@ impl DefectFile {
                     file,
                     format!("length_error[{i}].scale"),
                     s,
-                    0.5,
-                    2.0,
-                    false,
-                    "-",
+                    ranges::LENGTH_SCALE,
                 )?,
                 (None, Some(d)) => in_range(
                     file,
                     format!("length_error[{i}].delta"),
                     d,
-                    -1.0,
-                    1.0,
-                    false,
-                    "m",
+                    ranges::LENGTH_DELTA,
                 )?,
                 _ => {
                     return Err(VerifyError::Defect {
@@ -225,17 +287,27 @@ impl DefectFile {
             }
         }
         if let Some(s) = self.stiffness_scale {
-            in_range(file, "stiffness_scale".into(), s, 0.0, 10.0, true, "-")?;
+            in_range(file, "stiffness_scale".into(), s, ranges::STIFFNESS_SCALE)?;
         }
         if let Some(s) = self.pressure_scale {
-            in_range(file, "pressure_scale".into(), s, 0.0, 10.0, true, "-")?;
+            in_range(file, "pressure_scale".into(), s, ranges::PRESSURE_SCALE)?;
         }
         if let Some(p) = &self.payload {
             if let Some(s) = p.mass_scale {
-                in_range(file, "payload.mass_scale".into(), s, 0.0, 10.0, false, "-")?;
+                in_range(
+                    file,
+                    "payload.mass_scale".into(),
+                    s,
+                    ranges::PAYLOAD_MASS_SCALE,
+                )?;
             }
             if let Some(d) = p.mass_delta {
-                in_range(file, "payload.mass_delta".into(), d, -1e4, 1e4, false, "kg")?;
+                in_range(
+                    file,
+                    "payload.mass_delta".into(),
+                    d,
+                    ranges::PAYLOAD_MASS_DELTA,
+                )?;
             }
             if let Some(c) = p.com_offset {
                 for (k, v) in c.iter().enumerate() {
@@ -243,10 +315,7 @@ impl DefectFile {
                         file,
                         format!("payload.com_offset[{k}]"),
                         *v,
-                        -10.0,
-                        10.0,
-                        false,
-                        "m",
+                        ranges::PAYLOAD_COM_OFFSET,
                     )?;
                 }
             }
@@ -256,10 +325,7 @@ impl DefectFile {
                 file,
                 format!("encoder_offset[{i}].offset"),
                 e.offset,
-                -0.5,
-                0.5,
-                false,
-                "rad",
+                ranges::ENCODER_OFFSET,
             )?;
         }
         for (i, f) in self.friction.iter().enumerate() {
@@ -267,19 +333,13 @@ impl DefectFile {
                 file,
                 format!("friction[{i}].viscous"),
                 f.viscous,
-                0.0,
-                1e6,
-                false,
-                "N*m*s/rad",
+                ranges::FRICTION_VISCOUS,
             )?;
             in_range(
                 file,
                 format!("friction[{i}].coulomb"),
                 f.coulomb,
-                0.0,
-                1e6,
-                false,
-                "N*m",
+                ranges::FRICTION_COULOMB,
             )?;
         }
         Ok(())

@@ -1,5 +1,6 @@
 //! popup-verifier: rapier flexible multibody replay with defects, monitors, reports.
 //!
+//! - [`campaign`] — Monte-Carlo campaigns: defect distributions, shards, summaries, JUnit.
 //! - [`capture`] — terminal capture: visual servoing / open loop after the plan.
 //! - [`flex`] — flexible links (distributed and PRBM) in a rapier multibody.
 //! - [`robot`] — the robot builder: description + plan conditions + defects → rapier.
@@ -16,6 +17,7 @@
 //! scene, and computes every load from its own rapier model; it never calls
 //! popup-model's dynamics or the planner.
 
+pub mod campaign;
 pub mod capture;
 pub mod collision;
 pub mod control;

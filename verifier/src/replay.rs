@@ -582,6 +582,29 @@ fn plan_ee_at(plan: &PlanFile, t: f64) -> Vector3<f64> {
     v(i) * (1.0 - a) + v(i + 1) * a
 }
 
+/// The plan reduced to its last sample (the handover pose at the plan's end),
+/// at rest: a run of it starts there in static equilibrium (the pre-roll
+/// settles the flexible links) and goes straight to the terminal controller.
+/// [`Reference::at`] holds a one-sample plan; the EE reference is the plan's
+/// final EE. Time stays on the plan's clock (the sample keeps its `t`).
+pub fn handover_plan(plan: &PlanFile) -> PlanFile {
+    let mut p = plan.clone();
+    if let Some(mut last) = p.samples.pop() {
+        last.qd.iter_mut().for_each(|v| *v = 0.0);
+        last.qdd.iter_mut().for_each(|v| *v = 0.0);
+        last.ee.speed = 0.0;
+        last.ee.angular_speed = 0.0;
+        last.ee.accel = 0.0;
+        last.ee.angular_accel = 0.0;
+        p.samples = vec![last];
+    }
+    p.name = format!("{}_handover", plan.name);
+    p.duration = 0.0;
+    p.thesis_law_duration = None;
+    p.binding.clear();
+    p
+}
+
 /// Runs jobs in parallel (rayon); results in job order.
 pub fn run_all(jobs: Vec<Job>) -> Vec<Result<Outcome, VerifyError>> {
     jobs.into_par_iter().map(run).collect()

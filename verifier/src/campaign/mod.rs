@@ -1,0 +1,47 @@
+//! Monte-Carlo campaigns (`popup campaign`): sample defect distributions,
+//! verify every sample of one plan in parallel, summarise.
+//!
+//! - [`spec`] — the defects spec (`scenes/campaigns/*.toml`): defect keys with distributions.
+//! - [`distribution`] — fixed / uniform / (truncated) normal values and their draws.
+//! - [`sample`] — deterministic sampling: sample seeds (SplitMix64), one ChaCha8 stream per key.
+//! - [`run`] — [`run::CampaignContext`]: the job of a sample ([`run::sample_job`]), rayon runs.
+//! - [`summary`] — `campaign.json`: records, pass rate with the Wilson interval, worst margins.
+//! - [`shard`] — `--shard i/n` slices and [`shard::merge`].
+//! - [`junit`] — JUnit XML of campaigns and verify runs.
+//! - [`error`] — [`error::CampaignError`].
+
+pub mod distribution;
+pub mod error;
+pub mod junit;
+pub mod run;
+pub mod sample;
+pub mod shard;
+pub mod spec;
+pub mod summary;
+
+pub use error::CampaignError;
+pub use run::{sample_job, CampaignContext, CampaignStart};
+pub use shard::{merge, Shard};
+pub use spec::CampaignSpec;
+pub use summary::{CampaignHeader, CampaignSummary, SampleRecord, SampleVerdict};
+
+use popup_model::planfile::hash::sha256_hex;
+use popup_model::planfile::PlanFile;
+
+/// SHA-256 of a plan's content, independent of where the plan was written:
+/// the plan's JSON with the input paths blanked (their SHA-256 kept).
+pub fn plan_sha256(plan: &PlanFile) -> String {
+    let mut p = plan.clone();
+    for h in [
+        p.inputs.scene.as_mut(),
+        Some(&mut p.inputs.urdf),
+        Some(&mut p.inputs.sidecar),
+        p.inputs.path.as_mut(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        h.path.clear();
+    }
+    sha256_hex(serde_json::to_string(&p).unwrap_or_default().as_bytes())
+}
