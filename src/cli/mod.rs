@@ -8,12 +8,14 @@
 //! | `popup export` | [`export`] — the joint trajectory the prototype uploads |
 //! | `popup bench` | [`bench`] — timing figures on this machine |
 //! | `popup verify` | [`verify`] — replay plans in the flexible model with defects |
+//! | `popup campaign` | [`campaign`] — Monte-Carlo defect campaigns, shards, merge, JUnit |
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 pub mod bench;
+pub mod campaign;
 pub mod export;
 pub mod plan;
 pub mod retime;
@@ -45,6 +47,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Replay plans in the flexible rapier model (defects, monitors, report).
     Verify(verify::VerifyArgs),
+    /// Monte-Carlo campaign: plan once, verify N defect samples in parallel (or `merge` shards).
+    Campaign(campaign::CampaignArgs),
 }
 
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
@@ -56,5 +60,6 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Export(args) => export::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Verify(args) => verify::run(&args),
+        Command::Campaign(args) => campaign::run(&args),
     }
 }

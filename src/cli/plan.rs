@@ -31,23 +31,32 @@ pub struct PlanArgs {
 /// Run `popup plan`.
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let scene = Scene::load(&args.scene)?;
-    let plan =
-        plan_scene(&scene).with_context(|| format!("{}: planning failed", args.scene.display()))?;
-    if let Some(message) = infeasible(&plan) {
-        bail!(
-            "{}: no feasible trajectory: {message}",
-            args.scene.display()
-        );
-    }
     let dir = args
         .output
         .clone()
         .unwrap_or_else(|| Path::new("outputs").join(&scene.name));
+    let (_, summary) = plan_into(&args.scene, &scene, &dir)?;
+    print!("{summary}");
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Plans a loaded scene (read from `scene_path`) and writes `plan.json`,
+/// `trajectory.csv` and the plots into `dir`; the plan and the one-screen summary.
+pub fn plan_into(scene_path: &Path, scene: &Scene, dir: &Path) -> Result<(PlanFile, String)> {
+    let plan =
+        plan_scene(scene).with_context(|| format!("{}: planning failed", scene_path.display()))?;
+    if let Some(message) = infeasible(&plan) {
+        bail!(
+            "{}: no feasible trajectory: {message}",
+            scene_path.display()
+        );
+    }
+    let dir = dir.to_path_buf();
     std::fs::create_dir_all(&dir)
         .with_context(|| format!("cannot create directory {}", dir.display()))?;
     let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
-    let file = plan_file(&plan, &scene, &dir, &generator)
-        .with_context(|| format!("cannot hash the inputs of {}", args.scene.display()))?;
+    let file = plan_file(&plan, scene, &dir, &generator)
+        .with_context(|| format!("cannot hash the inputs of {}", scene_path.display()))?;
     let mut json = serde_json::to_string_pretty(&file)?;
     json.push('\n');
     let prismatic: Vec<bool> = plan
@@ -65,8 +74,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     for (name, svg) in plots(&file)? {
         write_atomic(&dir.join(name), svg.as_bytes())?;
     }
-    print!("{}", summary(&plan, &file, &dir));
-    Ok(ExitCode::SUCCESS)
+    let text = summary(&plan, &file, &dir);
+    Ok((file, text))
 }
 
 /// The reason a plan is infeasible (None if optimal).

@@ -7,6 +7,9 @@
 //! set named after its files): `report.json`, `timeseries.csv`,
 //! `moment_ratio.svg`, `ee_error.svg`, `deflection.svg`. All written atomically.
 //!
+//! `--junit FILE` also writes JUnit XML: one test case per plan × defect set
+//! (classname = plan name, name = defect set), a failure with the violations.
+//!
 //! Exit: 0 every run passed, 1 some run failed, 2 bad input (a plan whose
 //! recorded input hashes no longer match, unless `--force`; unreadable
 //! files; invalid settings or defects).
@@ -14,6 +17,7 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use popup_model::planfile::{hash::check_inputs, PlanFile};
+use popup_verifier::campaign::junit::{self, CaseOutcome, TestCase, TestSuite};
 use popup_verifier::defects::Defects;
 use popup_verifier::replay::{load_inputs, run_all, Job, Outcome};
 use popup_verifier::report::Report;
@@ -46,6 +50,9 @@ pub struct VerifyArgs {
     /// Verifier settings (TOML; keys of `VerifySettings`, missing keys take defaults).
     #[arg(long, value_name = "FILE")]
     pub settings: Option<PathBuf>,
+    /// Also write JUnit XML (one test case per plan x defect set) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
     /// Print the report(s) as JSON instead of the summary.
     #[arg(long)]
     pub json: bool,
@@ -56,8 +63,13 @@ struct DefectSet {
     defects: Defects,
 }
 
-fn load_settings(args: &VerifyArgs) -> Result<VerifySettings> {
-    let mut s = match &args.settings {
+/// The verifier settings of a settings file (missing keys default) with
+/// `--segments` applied, validated.
+pub(crate) fn load_settings(
+    file: Option<&Path>,
+    segments: Option<usize>,
+) -> Result<VerifySettings> {
+    let mut s = match file {
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .with_context(|| format!("cannot read settings {}", p.display()))?;
@@ -66,7 +78,7 @@ fn load_settings(args: &VerifyArgs) -> Result<VerifySettings> {
         }
         None => VerifySettings::default(),
     };
-    if let Some(n) = args.segments {
+    if let Some(n) = segments {
         s.n_segments = n;
     }
     s.validate().context("verifier settings")?;
@@ -277,7 +289,7 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
 
 /// Run `popup verify`.
 pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
-    let settings = load_settings(args)?;
+    let settings = load_settings(args.settings.as_deref(), args.segments)?;
     let sets = load_defect_sets(args)?;
     let mut jobs = Vec::new();
     let mut meta = Vec::new();
@@ -313,6 +325,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
                 dir,
                 set.as_ref()
                     .map_or("nominal".to_string(), |s| s.name.clone()),
+                plan.name.clone(),
             ));
             jobs.push(Job {
                 plan_path: plan_path.clone(),
@@ -331,9 +344,11 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     let results = run_all(jobs);
     let mut code = 0u8;
     let mut reports = Vec::new();
-    for (res, (dir, set)) in results.into_iter().zip(meta) {
+    let mut cases = Vec::new();
+    for (res, (dir, set, plan_name)) in results.into_iter().zip(meta) {
         match res {
             Ok(out) => {
+                cases.push(junit::case_from_report(&plan_name, &set, &out.report));
                 write_outputs(&dir, &out)?;
                 if !out.report.passed() {
                     code = code.max(1);
@@ -345,9 +360,25 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
             }
             Err(e) => {
                 eprintln!("popup verify: error: {e}");
+                cases.push(TestCase {
+                    classname: plan_name,
+                    name: set,
+                    outcome: CaseOutcome::Error {
+                        message: e.to_string(),
+                    },
+                    output: String::new(),
+                });
                 code = 2;
             }
         }
+    }
+    if let Some(file) = &args.junit {
+        let suite = TestSuite {
+            name: "popup verify".into(),
+            properties: Vec::new(),
+            cases,
+        };
+        write_atomic(file, junit::to_xml("popup verify", &[suite]).as_bytes())?;
     }
     if args.json {
         let text = if reports.len() == 1 {

@@ -1,0 +1,588 @@
+//! `popup campaign SCENE --samples N --seed S [--defects-spec FILE] [-o DIR] [--shard i/n]
+//! [--junit FILE] [--no-visual-servo] [--from start|handover] [--segments N]
+//! [--settings FILE] [--json]`: plan the scene once, draw N defect samples
+//! from the spec, verify each (rayon), and write into DIR (default
+//! `outputs/campaign_<scene>/`, with `--shard i/n` `…/shard_<i>_of_<n>/`):
+//!
+//! - `plan/` — the plan (`popup plan`'s files) and, from the handover,
+//!   `plan/handover_plan.json` (the plan every sample verifies);
+//! - `campaign.json` — [`popup_verifier::campaign::summary`]: byte-identical for
+//!   a single run and the merge of its shards;
+//! - `timing.json` — wall time, samples per second (not in campaign.json);
+//! - `hist_max_moment_ratio.svg`, `hist_ee_error.svg`, `hist_min_clearance.svg`;
+//! - `worst_<margin>.defects.toml` — the defects of the sample with the worst
+//!   value of each margin, for `popup verify PLAN --defects FILE`;
+//! - `settings.toml` (the verifier settings used), `defects_spec.toml` (the spec).
+//!
+//! `popup campaign merge DIR... -o DIR [--junit FILE] [--json]` merges shards.
+//! Everything is written atomically. Exit 0 every sample passed, 1 some
+//! failed, 2 bad input (or a sample the verifier refused).
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use popup_model::scene::Scene;
+use popup_verifier::campaign::junit::campaign_xml;
+use popup_verifier::campaign::sample::draw;
+use popup_verifier::campaign::summary::{SampleVerdict, METRICS};
+use popup_verifier::campaign::{
+    merge, plan_sha256, CampaignContext, CampaignHeader, CampaignSpec, CampaignStart,
+    CampaignSummary, Shard,
+};
+use popup_verifier::capture::CaptureMode;
+use popup_verifier::replay::{handover_plan, load_inputs};
+use popup_verifier::settings::VerifySettings;
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use crate::fsutil::write_atomic;
+use crate::plot::{render_histogram_svg, Histogram, Limit};
+
+/// Monte-Carlo campaign of a scene (or `merge` of shards).
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct CampaignArgs {
+    #[command(subcommand)]
+    pub command: Option<CampaignCommand>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// `popup campaign merge`.
+#[derive(Debug, Subcommand)]
+pub enum CampaignCommand {
+    /// Merge shard outputs into the campaign.json a single run gives.
+    Merge(MergeArgs),
+}
+
+/// Where each sample starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FromArg {
+    /// The plan's start: the whole plan, then the terminal capture.
+    Start,
+    /// The plan's end (handover pose) at rest: the terminal capture only.
+    Handover,
+}
+
+/// `popup campaign SCENE ...`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scene file (TOML, see scenes/README.md).
+    #[arg(required = true)]
+    pub scene: Option<PathBuf>,
+    /// Number of samples N (indices 0..N).
+    #[arg(long, required = true)]
+    pub samples: Option<usize>,
+    /// Campaign seed (sample i's seed derives from it: verifier/src/campaign/sample.rs).
+    #[arg(long, required = true)]
+    pub seed: Option<u64>,
+    /// Defects spec (TOML, scenes/campaigns/README.md) [default: campaigns/<scene name>.toml beside the scene].
+    #[arg(long = "defects-spec", value_name = "FILE")]
+    pub defects_spec: Option<PathBuf>,
+    /// Output directory [default: outputs/campaign_<scene name>/, with --shard .../shard_<i>_of_<n>/].
+    #[arg(short = 'o', long = "out", value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Run only shard i of n (1-based): samples i-1, i-1+n, i-1+2n, ...
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<String>,
+    /// Also write JUnit XML (one test case per sample) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
+    /// Open-loop terminal capture instead of visual servoing.
+    #[arg(long)]
+    pub no_visual_servo: bool,
+    /// Where each sample starts.
+    #[arg(long, value_enum, default_value = "handover")]
+    pub from: FromArg,
+    /// Cells per inflatable link of the distributed model [default: 10].
+    #[arg(long)]
+    pub segments: Option<usize>,
+    /// Verifier settings (TOML; keys of `VerifySettings`, missing keys take defaults).
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
+    /// Print campaign.json instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `popup campaign merge DIR... -o DIR`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Shard output directories (or their campaign.json files).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory of the merged campaign.
+    #[arg(short = 'o', long = "out", value_name = "DIR", required = true)]
+    pub out: PathBuf,
+    /// Also write JUnit XML (one test case per sample) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
+    /// Print campaign.json instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run `popup campaign`.
+pub fn run(args: &CampaignArgs) -> Result<ExitCode> {
+    match &args.command {
+        Some(CampaignCommand::Merge(m)) => run_merge(m),
+        None => run_campaign(&args.run),
+    }
+}
+
+fn exit_code(s: &CampaignSummary) -> ExitCode {
+    ExitCode::from(if s.errors > 0 {
+        2
+    } else if s.failed > 0 {
+        1
+    } else {
+        0
+    })
+}
+
+fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
+    let scene_path = args.scene.as_deref().context("missing SCENE")?;
+    let n = args.samples.context("missing --samples")?;
+    let seed = args.seed.context("missing --seed")?;
+    if n == 0 {
+        bail!("--samples 0: expected at least 1 sample");
+    }
+    let scene = Scene::load(scene_path)?;
+    let spec_path = match &args.defects_spec {
+        Some(p) => p.clone(),
+        None => {
+            let p = scene_path
+                .parent()
+                .unwrap_or(Path::new("."))
+                .join("campaigns")
+                .join(format!("{}.toml", scene.name));
+            if !p.exists() {
+                bail!(
+                    "no defects spec for scene `{}`: {} does not exist; pass --defects-spec FILE",
+                    scene.name,
+                    p.display()
+                );
+            }
+            p
+        }
+    };
+    let spec = CampaignSpec::load(&spec_path)?;
+    let settings = super::verify::load_settings(args.settings.as_deref(), args.segments)?;
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let from = match args.from {
+        FromArg::Start => CampaignStart::Start,
+        FromArg::Handover => CampaignStart::Handover,
+    };
+    let mode = if args.no_visual_servo {
+        CaptureMode::OpenLoop
+    } else {
+        CaptureMode::VisualServo
+    };
+    let dir = args.out.clone().unwrap_or_else(|| {
+        let d = Path::new("outputs").join(format!("campaign_{}", scene.name));
+        match shard {
+            Some(s) => d.join(format!("shard_{}_of_{}", s.index, s.count)),
+            None => d,
+        }
+    });
+
+    // Plan once.
+    let plan_dir = dir.join("plan");
+    let (full, _) = super::plan::plan_into(scene_path, &scene, &plan_dir)?;
+    let (plan_path, plan) = match from {
+        CampaignStart::Start => (plan_dir.join("plan.json"), full.clone()),
+        CampaignStart::Handover => {
+            let p = handover_plan(&full);
+            let path = plan_dir.join("handover_plan.json");
+            let mut json = serde_json::to_string_pretty(&p)?;
+            json.push('\n');
+            write_atomic(&path, json.as_bytes())?;
+            (path, p)
+        }
+    };
+    let (model, urdf, scene_loaded) = load_inputs(&plan_path, &plan)?;
+    let header = CampaignHeader {
+        scene: scene.name.clone(),
+        scene_sha256: full.inputs.scene.as_ref().map(|h| h.sha256.clone()),
+        plan_name: full.name.clone(),
+        plan_sha256: plan_sha256(&full),
+        from,
+        capture_mode: mode,
+        seed,
+        n_samples: n,
+        spec: spec.clone(),
+        settings: settings.clone(),
+    };
+    let ctx = CampaignContext {
+        plan_path: plan_path.clone(),
+        plan,
+        model,
+        urdf: Some(urdf),
+        scene: scene_loaded,
+        settings,
+        mode,
+        spec,
+        spec_file: spec_path.clone(),
+        seed,
+    };
+    ctx.check()
+        .with_context(|| format!("{}: the spec does not fit the scene", spec_path.display()))?;
+
+    let indices: Vec<usize> = match shard {
+        Some(s) => s.indices(n),
+        None => (0..n).collect(),
+    };
+    let bar = if std::io::stderr().is_terminal() && !args.json {
+        let b =
+            ProgressBar::with_draw_target(Some(indices.len() as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} samples, {msg}, ETA {eta}",
+        ) {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let failed = AtomicUsize::new(0);
+    let wall = Instant::now();
+    let records = ctx.run_samples(&indices, &|r| {
+        if r.verdict != SampleVerdict::Pass {
+            failed.fetch_add(1, Ordering::Relaxed);
+        }
+        bar.set_message(format!("{} not passed", failed.load(Ordering::Relaxed)));
+        bar.inc(1);
+    });
+    let wall = wall.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let summary = CampaignSummary::build(header, shard, records);
+
+    let sim: f64 = summary
+        .samples
+        .iter()
+        .filter_map(|s| s.simulated_time)
+        .sum();
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+    let k = summary.evaluated.max(1) as f64;
+    let timing = serde_json::json!({
+        "wall_time": wall,
+        "samples": summary.evaluated,
+        "samples_per_second": summary.evaluated as f64 / wall.max(1e-9),
+        "wall_per_sample": wall / k,
+        "simulated_time_per_sample": sim / k,
+        "threads": threads,
+    });
+    write_atomic(
+        &dir.join("timing.json"),
+        format!("{}\n", serde_json::to_string_pretty(&timing)?).as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("defects_spec.toml"),
+        ctx.spec.to_toml()?.as_bytes(),
+    )?;
+    let written = write_outputs(&dir, &summary, args.junit.as_deref(), &spec_path)?;
+    if args.json {
+        print!("{}", summary.to_json());
+    } else {
+        let mut text = summary_text(&summary, &dir, Some(&plan_path), &written);
+        let _ = writeln!(
+            text,
+            "  wall {wall:.1} s: {:.2} samples/s, {:.2} s per sample on {threads} thread(s) ({:.2} s simulated per sample)",
+            summary.evaluated as f64 / wall.max(1e-9),
+            wall / k,
+            sim / k
+        );
+        print!("{text}");
+    }
+    Ok(exit_code(&summary))
+}
+
+fn run_merge(args: &MergeArgs) -> Result<ExitCode> {
+    let mut shards = Vec::new();
+    for d in &args.dirs {
+        let file = if d.is_dir() {
+            d.join("campaign.json")
+        } else {
+            d.clone()
+        };
+        let text = std::fs::read_to_string(&file)
+            .with_context(|| format!("cannot read {}", file.display()))?;
+        let s: CampaignSummary = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not a popup campaign.json", file.display()))?;
+        shards.push((file, s));
+    }
+    // The verified plan of the first shard, for the reproduce hint.
+    let plan = args.dirs.first().and_then(|d| {
+        ["plan/handover_plan.json", "plan/plan.json"]
+            .iter()
+            .map(|p| d.join(p))
+            .find(|p| p.exists())
+    });
+    let from_handover = shards
+        .first()
+        .is_some_and(|(_, s)| s.campaign.from == CampaignStart::Handover);
+    let plan = plan.filter(|p| from_handover == p.ends_with("handover_plan.json"));
+    let summary = merge(shards)?;
+    let written = write_outputs(
+        &args.out,
+        &summary,
+        args.junit.as_deref(),
+        Path::new("campaign.json"),
+    )?;
+    write_atomic(
+        &args.out.join("defects_spec.toml"),
+        summary.campaign.spec.to_toml()?.as_bytes(),
+    )?;
+    if args.json {
+        print!("{}", summary.to_json());
+    } else {
+        print!(
+            "{}",
+            summary_text(&summary, &args.out, plan.as_deref(), &written)
+        );
+    }
+    Ok(exit_code(&summary))
+}
+
+/// Writes campaign.json, the histograms, the worst samples' defect files,
+/// settings.toml and the JUnit file; returns the file names written in `dir`.
+fn write_outputs(
+    dir: &Path,
+    s: &CampaignSummary,
+    junit: Option<&Path>,
+    spec_file: &Path,
+) -> Result<Vec<String>> {
+    let mut names = Vec::new();
+    let mut put = |name: &str, bytes: &[u8]| -> Result<()> {
+        write_atomic(&dir.join(name), bytes)?;
+        names.push(name.to_string());
+        Ok(())
+    };
+    put("campaign.json", s.to_json().as_bytes())?;
+    let settings = settings_toml(&s.campaign.settings)?;
+    put("settings.toml", settings.as_bytes())?;
+    for (name, svg) in histograms(s)? {
+        put(name, svg.as_bytes())?;
+    }
+    let c = &s.campaign;
+    for (metric, w) in &s.worst {
+        let sample = draw(&c.spec, c.seed, w.index, spec_file)?;
+        let header = format!(
+            "popup campaign {} (seed {}, {} samples): sample {} (seed {}), the worst {metric} = {}\n\
+             ({:?}). Reproduce: popup verify <campaign dir>/plan/{} --defects <this file> \
+             --settings <campaign dir>/settings.toml",
+            c.scene,
+            c.seed,
+            c.n_samples,
+            w.index,
+            w.seed,
+            w.value,
+            w.verdict,
+            match c.from {
+                CampaignStart::Handover => "handover_plan.json",
+                CampaignStart::Start => "plan.json",
+            }
+        );
+        put(
+            &format!("worst_{metric}.defects.toml"),
+            sample.to_toml(&header)?.as_bytes(),
+        )?;
+    }
+    if let Some(j) = junit {
+        write_atomic(j, campaign_xml(s).as_bytes())?;
+    }
+    Ok(names)
+}
+
+/// The settings as TOML that `--settings` reads back to the same values.
+fn settings_toml(s: &VerifySettings) -> Result<String> {
+    let text = toml::to_string(s).context("cannot write the verifier settings as TOML")?;
+    let back: VerifySettings =
+        toml::from_str(&text).context("the written verifier settings do not parse back")?;
+    if &back != s {
+        bail!("the verifier settings do not round-trip through TOML (an unset option with a non-empty default?)");
+    }
+    Ok(text)
+}
+
+fn histograms(s: &CampaignSummary) -> Result<Vec<(&'static str, String)>> {
+    let n = s.samples.len();
+    let bins = ((n as f64).sqrt().ceil() as usize).clamp(5, 40);
+    let values = |f: &dyn Fn(&popup_verifier::campaign::SampleRecord) -> Option<f64>| -> Vec<f64> {
+        s.samples.iter().map(|r| f(r).unwrap_or(f64::NAN)).collect()
+    };
+    let ratio = values(&|r| r.margins.max_moment_ratio);
+    let capture = s
+        .samples
+        .iter()
+        .any(|r| r.margins.capture_position_error.is_some());
+    let (ee, ee_title) = if capture {
+        (
+            values(&|r| r.margins.capture_position_error.map(|v| v * 1e3)),
+            "Capture position error at the end",
+        )
+    } else {
+        (
+            values(&|r| r.margins.max_ee_error.map(|v| v * 1e3)),
+            "Largest EE error vs plan",
+        )
+    };
+    let ee_tol = s.samples.iter().find_map(|r| r.ee_tolerance);
+    let clearance = values(&|r| r.margins.min_clearance);
+    let title = |t: &str| format!("{}: {t} ({} samples)", s.campaign.scene, n);
+    let out = vec![
+        (
+            "hist_max_moment_ratio.svg",
+            render_histogram_svg(
+                &Histogram {
+                    title: title("largest M/M_w"),
+                    x_label: "max M / M_w [-]".into(),
+                    values: &ratio,
+                    bins,
+                    limits: vec![Limit {
+                        name: "wrinkling".into(),
+                        value: 1.0,
+                    }],
+                },
+                900,
+                500,
+            )?,
+        ),
+        (
+            "hist_ee_error.svg",
+            render_histogram_svg(
+                &Histogram {
+                    title: title(ee_title),
+                    x_label: "error [mm]".into(),
+                    values: &ee,
+                    bins,
+                    limits: ee_tol
+                        .filter(|_| !capture)
+                        .map(|t| Limit {
+                            name: "tolerance".into(),
+                            value: t * 1e3,
+                        })
+                        .into_iter()
+                        .collect(),
+                },
+                900,
+                500,
+            )?,
+        ),
+        (
+            "hist_min_clearance.svg",
+            render_histogram_svg(
+                &Histogram {
+                    title: title("smallest clearance to the scene"),
+                    x_label: "clearance [m]".into(),
+                    values: &clearance,
+                    bins,
+                    limits: vec![Limit {
+                        name: "tolerance".into(),
+                        value: s.campaign.settings.tolerances.clearance,
+                    }],
+                },
+                900,
+                500,
+            )?,
+        ),
+    ];
+    Ok(out)
+}
+
+fn kind(v: &impl serde::Serialize) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// The one-screen summary.
+fn summary_text(
+    s: &CampaignSummary,
+    dir: &Path,
+    plan: Option<&Path>,
+    written: &[String],
+) -> String {
+    let c = &s.campaign;
+    let mut t = String::new();
+    let shard = s.shard.map_or(String::new(), |sh| format!(", shard {sh}"));
+    let _ = writeln!(
+        t,
+        "popup campaign: {} — {} of {} samples{shard} (seed {}), from {}, capture {} -> {}",
+        c.scene,
+        s.evaluated,
+        c.n_samples,
+        c.seed,
+        kind(&c.from),
+        kind(&c.capture_mode),
+        dir.display()
+    );
+    let _ = writeln!(
+        t,
+        "  plan {} (sha256 {}), {} cells/link, dt {} s",
+        c.plan_name,
+        &c.plan_sha256[..c.plan_sha256.len().min(12)],
+        c.settings.n_segments,
+        c.settings.dt
+    );
+    let _ = writeln!(
+        t,
+        "  pass rate {} ({}/{}), 95 % CI [{:.3}, {:.3}] (Wilson){}",
+        s.pass_rate.map_or("n/a".into(), |p| format!("{p:.3}")),
+        s.passed,
+        s.evaluated,
+        s.pass_rate_ci95[0],
+        s.pass_rate_ci95[1],
+        if s.errors > 0 {
+            format!("; {} sample(s) REFUSED by the verifier", s.errors)
+        } else {
+            String::new()
+        }
+    );
+    if !s.failures_by_kind.is_empty() {
+        let f: Vec<String> = s
+            .failures_by_kind
+            .iter()
+            .map(|(k, n)| format!("{} {n}", kind(k)))
+            .collect();
+        let _ = writeln!(t, "  failing samples by kind: {}", f.join(", "));
+    }
+    if let Some(g) = s.grasped {
+        let _ = writeln!(t, "  grasped: {g}/{}", s.evaluated);
+    }
+    if let Some(e) = s.samples.iter().find_map(|r| r.error.as_ref()) {
+        let _ = writeln!(t, "  first error: {e}");
+    }
+    let _ = writeln!(t, "  worst margins (value, sample, seed, verdict):");
+    for (name, _, _) in METRICS {
+        if let Some(w) = s.worst.get(name) {
+            let _ = writeln!(
+                t,
+                "    {name:<24} {:>12.5}  sample {:<5} seed {:<20} {}",
+                w.value,
+                w.index,
+                w.seed,
+                kind(&w.verdict)
+            );
+        }
+    }
+    let focus = ["max_moment_ratio", "capture_position_error", "max_ee_error"]
+        .iter()
+        .find(|m| s.worst.contains_key(**m));
+    if let (Some(m), Some(p)) = (focus, plan) {
+        let _ = writeln!(
+            t,
+            "  reproduce the worst {m} sample:\n    popup verify {} --defects {} --settings {}",
+            p.display(),
+            dir.join(format!("worst_{m}.defects.toml")).display(),
+            dir.join("settings.toml").display()
+        );
+    }
+    let _ = writeln!(t, "  wrote {}/{{{}}}", dir.display(), written.join(", "));
+    t
+}

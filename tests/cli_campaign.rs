@@ -1,0 +1,392 @@
+//! `popup campaign` end to end on the lab prototype (3-DOF, PRBM links: fast),
+//! from the handover pose with short settings: a campaign, its shards and
+//! their merge give byte-identical campaign.json; same seed → same bytes,
+//! another seed → other samples; the worst sample's defect file reproduces
+//! its margin through `popup verify`; JUnit output; bad input exits 2.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn popup(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run popup");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("popup-cli-campaign-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Short verifier settings and a spec wide enough that some samples fail
+/// (pressure down to 60 %: the handover pose of the lab plan wrinkles below
+/// about 80 %).
+fn inputs(dir: &Path) -> (String, String) {
+    let settings = dir.join("settings.toml");
+    std::fs::write(&settings, "settle_time = 0.3\npreroll_time = 0.5\n").unwrap();
+    let spec = dir.join("spec.toml");
+    std::fs::write(
+        &spec,
+        r#"description = "test: pressure drops"
+pressure_scale = { uniform = [0.6, 1.2] }
+stiffness_scale = { normal = [1.0, 0.1], truncate = [0.8, 1.2] }
+[payload]
+mass_scale = { uniform = [0.9, 1.1] }
+[[encoder_offset]]
+joint = "joint2"
+offset = 0.001
+"#,
+    )
+    .unwrap();
+    (
+        settings.to_string_lossy().into_owned(),
+        spec.to_string_lossy().into_owned(),
+    )
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap()
+}
+
+fn campaign(dir: &Path, settings: &str, spec: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
+        "campaign",
+        "scenes/lab_target_a.toml",
+        "--samples",
+        "6",
+        "--defects-spec",
+        spec,
+        "--settings",
+        settings,
+        "-o",
+        s(dir),
+    ];
+    args.extend_from_slice(extra);
+    popup(&args)
+}
+
+#[test]
+fn campaign_shards_and_merge_give_identical_summaries() {
+    let w = tmp("shards");
+    let (settings, spec) = inputs(&w);
+    let full = w.join("full");
+    let junit = w.join("full.xml");
+    let (code, out, err) = campaign(
+        &full,
+        &settings,
+        &spec,
+        &["--seed", "1", "--junit", s(&junit)],
+    );
+    println!("{out}{err}");
+    let c = json(&full.join("campaign.json"));
+    assert_eq!(c["schema_version"], 1);
+    assert_eq!(c["evaluated"], 6);
+    let samples = c["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 6);
+    let failed = c["failed"].as_u64().unwrap();
+    let passed = c["passed"].as_u64().unwrap();
+    assert_eq!(passed + failed, 6, "{out}{err}");
+    assert_eq!(code, if failed > 0 { 1 } else { 0 }, "{out}{err}");
+    // The spec reaches down to 60 % pressure: both verdicts occur with this seed.
+    assert!(
+        failed >= 1 && passed >= 1,
+        "passed {passed}, failed {failed}"
+    );
+    assert!(c["failures_by_kind"]["wrinkling"].as_u64().unwrap() >= 1);
+    // Failing samples are those at low pressure.
+    for smp in samples {
+        let p = smp["drawn"]["pressure_scale"].as_f64().unwrap();
+        assert!((0.6..=1.2).contains(&p));
+        if smp["verdict"] == "fail" {
+            assert!(smp["margins"]["max_moment_ratio"].as_f64().unwrap() >= 1.0);
+        }
+        // From the handover: the monitored run is the 0.3 s settle only.
+        let t = smp["simulated_time"].as_f64().unwrap();
+        assert!((t - 0.3).abs() < 0.01, "simulated {t} s");
+    }
+    let rate = c["pass_rate"].as_f64().unwrap();
+    assert!((rate - passed as f64 / 6.0).abs() < 1e-12);
+    let ci = c["pass_rate_ci95"].as_array().unwrap();
+    assert!(ci[0].as_f64().unwrap() < rate && rate < ci[1].as_f64().unwrap());
+    assert!(
+        out.contains("pass rate") && out.contains("95 % CI"),
+        "{out}"
+    );
+    for f in [
+        "timing.json",
+        "hist_max_moment_ratio.svg",
+        "hist_ee_error.svg",
+        "hist_min_clearance.svg",
+        "worst_max_moment_ratio.defects.toml",
+        "settings.toml",
+        "defects_spec.toml",
+        "plan/plan.json",
+        "plan/handover_plan.json",
+    ] {
+        assert!(full.join(f).exists(), "{f} missing");
+    }
+    let bytes = std::fs::read(full.join("campaign.json")).unwrap();
+    assert!(!String::from_utf8_lossy(&bytes).contains("wall"));
+
+    // JUnit: one test case per sample, failures as the summary says.
+    let x = std::fs::read_to_string(&junit).unwrap();
+    assert!(x.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites "));
+    assert!(x.contains("tests=\"6\"") && x.contains(&format!("failures=\"{failed}\"")));
+    assert_eq!(x.matches("<testcase ").count(), 6);
+    assert_eq!(
+        x.matches("<failure type=\"wrinkling\"").count() as u64,
+        failed
+    );
+    assert!(x.trim_end().ends_with("</testsuites>"));
+
+    // Same seed: the same bytes.
+    let again = w.join("again");
+    campaign(&again, &settings, &spec, &["--seed", "1"]);
+    assert_eq!(std::fs::read(again.join("campaign.json")).unwrap(), bytes);
+
+    // Three shards and their merge: the same bytes (and the same JUnit).
+    let mut dirs = Vec::new();
+    for i in 1..=3 {
+        let d = w.join(format!("shard{i}"));
+        let shard = format!("{i}/3");
+        let (code, out, err) = campaign(&d, &settings, &spec, &["--seed", "1", "--shard", &shard]);
+        assert!(code == 0 || code == 1, "{out}{err}");
+        let sc = json(&d.join("campaign.json"));
+        assert_eq!(sc["evaluated"], 2);
+        assert_eq!(sc["shard"]["index"], i);
+        let ix: Vec<u64> = sc["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["index"].as_u64().unwrap())
+            .collect();
+        assert_eq!(ix, [i - 1, i + 2]);
+        dirs.push(d);
+    }
+    let merged = w.join("merged");
+    let mjunit = w.join("merged.xml");
+    let (code, out, err) = popup(&[
+        "campaign",
+        "merge",
+        s(&dirs[0]),
+        s(&dirs[1]),
+        s(&dirs[2]),
+        "-o",
+        s(&merged),
+        "--junit",
+        s(&mjunit),
+    ]);
+    assert_eq!(code, if failed > 0 { 1 } else { 0 }, "{out}{err}");
+    assert_eq!(
+        std::fs::read(merged.join("campaign.json")).unwrap(),
+        bytes,
+        "merged campaign.json differs from the single run"
+    );
+    assert_eq!(std::fs::read_to_string(&mjunit).unwrap(), x);
+    assert_eq!(
+        std::fs::read(merged.join("worst_max_moment_ratio.defects.toml")).unwrap(),
+        std::fs::read(full.join("worst_max_moment_ratio.defects.toml")).unwrap()
+    );
+
+    // A missing shard: exit 2 naming the missing indices.
+    let (code, out, err) = popup(&[
+        "campaign",
+        "merge",
+        s(&dirs[0]),
+        s(&dirs[2]),
+        "-o",
+        s(&w.join("broken")),
+    ]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("missing 2 sample(s): 1, 4"), "{err}");
+    // A shard given twice: duplicates named.
+    let (code, _, err) = popup(&[
+        "campaign",
+        "merge",
+        s(&dirs[0]),
+        s(&dirs[1]),
+        s(&dirs[2]),
+        s(&dirs[1]),
+        "-o",
+        s(&w.join("broken")),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("duplicate sample(s): 1, 4"), "{err}");
+
+    // Another seed: other samples.
+    let other = w.join("other");
+    campaign(&other, &settings, &spec, &["--seed", "2", "--shard", "1/3"]);
+    let o = json(&other.join("campaign.json"));
+    assert_ne!(o["samples"][0]["seed"], c["samples"][0]["seed"]);
+    assert_ne!(
+        o["samples"][0]["drawn"]["pressure_scale"],
+        c["samples"][0]["drawn"]["pressure_scale"]
+    );
+    // ... which do not merge with seed 1's shards.
+    let (code, _, err) = popup(&[
+        "campaign",
+        "merge",
+        s(&other),
+        s(&dirs[1]),
+        s(&dirs[2]),
+        "-o",
+        s(&w.join("broken")),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("campaign.seed"), "{err}");
+
+    // The worst sample's defect file reproduces its margin and verdict through popup verify.
+    let worst = &c["worst"]["max_moment_ratio"];
+    let index = worst["index"].as_u64().unwrap() as usize;
+    let repro = w.join("repro");
+    let (code, out, err) = popup(&[
+        "verify",
+        s(&full.join("plan/handover_plan.json")),
+        "--defects",
+        s(&full.join("worst_max_moment_ratio.defects.toml")),
+        "--settings",
+        s(&full.join("settings.toml")),
+        "-o",
+        s(&repro),
+    ]);
+    let verdict = samples[index]["verdict"].as_str().unwrap();
+    assert_eq!(code, if verdict == "pass" { 0 } else { 1 }, "{out}{err}");
+    let r = json(&repro.join("worst_max_moment_ratio.defects/report.json"));
+    assert_eq!(r["verdict"], verdict);
+    let got = r["margins"]["max_moment_ratio"]["value"].as_f64().unwrap();
+    let want = worst["value"].as_f64().unwrap();
+    assert!(
+        (got - want).abs() <= 1e-12 * want.abs(),
+        "verify gives {got}, the campaign {want}"
+    );
+    let _ = std::fs::remove_dir_all(&w);
+}
+
+#[test]
+fn verify_junit_has_one_case_per_plan_and_defect_set() {
+    let w = tmp("vjunit");
+    let (settings, _) = inputs(&w);
+    let plan = w.join("plan");
+    let (code, out, err) = popup(&["plan", "scenes/lab_target_a.toml", "-o", s(&plan)]);
+    assert_eq!(code, 0, "{out}{err}");
+    // The handover plan of a 1-sample campaign is enough here, and fast.
+    let c = w.join("c");
+    let spec = w.join("nominal.toml");
+    std::fs::write(&spec, "pressure_scale = 1.0\n").unwrap();
+    let (code, out, err) = popup(&[
+        "campaign",
+        "scenes/lab_target_a.toml",
+        "--samples",
+        "1",
+        "--seed",
+        "3",
+        "--defects-spec",
+        s(&spec),
+        "--settings",
+        &settings,
+        "-o",
+        s(&c),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let junit = w.join("verify.xml");
+    let (code, out, err) = popup(&[
+        "verify",
+        s(&c.join("plan/handover_plan.json")),
+        "--settings",
+        &settings,
+        "--defects",
+        "scenes/defects/underpressure_third.toml",
+        "--defects",
+        s(&spec),
+        "-o",
+        s(&w.join("v")),
+        "--junit",
+        s(&junit),
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    let x = std::fs::read_to_string(&junit).unwrap();
+    assert!(
+        x.contains("<testsuites name=\"popup verify\" tests=\"2\" failures=\"1\" errors=\"0\">"),
+        "{x}"
+    );
+    assert!(x.contains(
+        "<testcase classname=\"lab_target_a_handover\" name=\"underpressure_third\">\n      <failure type=\"wrinkling\""
+    ), "{x}");
+    assert!(
+        x.contains("<testcase classname=\"lab_target_a_handover\" name=\"nominal\"/>"),
+        "{x}"
+    );
+    let _ = std::fs::remove_dir_all(&w);
+}
+
+#[test]
+fn bad_input_exits_2_naming_file_and_key() {
+    let w = tmp("bad");
+    let (settings, _) = inputs(&w);
+    let run = |spec_text: &str, extra: &[&str]| {
+        let spec = w.join("bad_spec.toml");
+        std::fs::write(&spec, spec_text).unwrap();
+        let mut args = vec![
+            "campaign",
+            "scenes/lab_target_a.toml",
+            "--samples",
+            "2",
+            "--seed",
+            "1",
+            "--defects-spec",
+            s(&spec),
+            "--settings",
+            &settings,
+            "-o",
+            s(&w),
+        ];
+        args.extend_from_slice(extra);
+        popup(&args)
+    };
+    let (code, _, err) = run("pressure_scale = { uniform = [0.9, 20.0] }\n", &[]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bad_spec.toml")
+            && err.contains("`pressure_scale`")
+            && err.contains("(0, 10]"),
+        "{err}"
+    );
+    let (code, _, err) = run("presure_scale = 1.0\n", &[]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bad_spec.toml") && err.contains("presure_scale"),
+        "{err}"
+    );
+    let (code, _, err) = run(
+        "[[encoder_offset]]\njoint = \"joint9\"\noffset = { uniform = [0.0, 0.01] }\n",
+        &[],
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("joint9") && err.contains("encoder_offset"),
+        "{err}"
+    );
+    let (code, _, err) = run("pressure_scale = 1.0\n", &["--shard", "4/3"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--shard `4/3`"), "{err}");
+    // Nothing was planned or written for the refused inputs but the plan of the last one.
+    assert!(!w.join("campaign.json").exists());
+    let _ = std::fs::remove_dir_all(&w);
+}
