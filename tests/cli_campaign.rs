@@ -390,3 +390,42 @@ fn bad_input_exits_2_naming_file_and_key() {
     assert!(!w.join("campaign.json").exists());
     let _ = std::fs::remove_dir_all(&w);
 }
+
+#[test]
+fn from_start_replays_the_whole_plan() {
+    let w = tmp("start");
+    let (settings, _) = inputs(&w);
+    let spec = w.join("spec.toml");
+    std::fs::write(&spec, "stiffness_scale = { uniform = [0.9, 1.1] }\n").unwrap();
+    let dir = w.join("c");
+    let (code, out, err) = popup(&[
+        "campaign",
+        "scenes/lab_target_a.toml",
+        "--samples",
+        "2",
+        "--seed",
+        "5",
+        "--from",
+        "start",
+        "--defects-spec",
+        s(&spec),
+        "--settings",
+        &settings,
+        "-o",
+        s(&dir),
+    ]);
+    assert!(code == 0 || code == 1, "{out}{err}");
+    let c = json(&dir.join("campaign.json"));
+    assert_eq!(c["campaign"]["from"], "start");
+    let plan = json(&dir.join("plan/plan.json"));
+    let duration = plan["duration"].as_f64().unwrap();
+    assert!(duration > 5.0, "{duration}");
+    for smp in c["samples"].as_array().unwrap() {
+        // The whole plan, then the 0.3 s settle.
+        let t = smp["simulated_time"].as_f64().unwrap();
+        assert!((t - (duration + 0.3)).abs() < 0.01, "{t} vs {duration}");
+    }
+    assert!(!dir.join("plan/handover_plan.json").exists());
+    assert!(out.contains("plan/plan.json --defects"), "{out}");
+    let _ = std::fs::remove_dir_all(&w);
+}

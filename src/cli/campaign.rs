@@ -230,7 +230,7 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         seed,
     };
     ctx.check()
-        .with_context(|| format!("{}: the spec does not fit the scene", spec_path.display()))?;
+        .with_context(|| format!("{}: cannot set up the campaign's runs", spec_path.display()))?;
 
     let indices: Vec<usize> = match shard {
         Some(s) => s.indices(n),
@@ -501,6 +501,15 @@ fn kind(v: &impl serde::Serialize) -> String {
         .unwrap_or_default()
 }
 
+/// 5 decimals, or 4 significant digits in exponent form when tiny or huge.
+fn number(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        format!("{v:.5}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
 /// The one-screen summary.
 fn summary_text(
     s: &CampaignSummary,
@@ -526,7 +535,7 @@ fn summary_text(
         t,
         "  plan {} (sha256 {}), {} cells/link, dt {} s",
         c.plan_name,
-        &c.plan_sha256[..c.plan_sha256.len().min(12)],
+        c.plan_sha256.chars().take(12).collect::<String>(),
         c.settings.n_segments,
         c.settings.dt
     );
@@ -563,17 +572,28 @@ fn summary_text(
         if let Some(w) = s.worst.get(name) {
             let _ = writeln!(
                 t,
-                "    {name:<24} {:>12.5}  sample {:<5} seed {:<20} {}",
-                w.value,
+                "    {name:<24} {:>12}  sample {:<5} seed {:<20} {}",
+                number(w.value),
                 w.index,
                 w.seed,
                 kind(&w.verdict)
             );
         }
     }
-    let focus = ["max_moment_ratio", "capture_position_error", "max_ee_error"]
+    // The worst sample to show: the first margin whose worst sample failed, else the moment ratio.
+    let focus = METRICS
         .iter()
-        .find(|m| s.worst.contains_key(**m));
+        .map(|(name, _, _)| *name)
+        .find(|m| {
+            s.worst
+                .get(*m)
+                .is_some_and(|w| w.verdict == SampleVerdict::Fail)
+        })
+        .or_else(|| {
+            ["max_moment_ratio", "capture_position_error", "max_ee_error"]
+                .into_iter()
+                .find(|m| s.worst.contains_key(*m))
+        });
     if let (Some(m), Some(p)) = (focus, plan) {
         let _ = writeln!(
             t,
