@@ -630,3 +630,88 @@ pub fn load_inputs(
     };
     Ok((model, urdf, scene))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use popup_model::planfile::{
+        EeSample, HashedFile, PlanConditions, PlanInputs, PlanMargins, PlanSample,
+        PLAN_SCHEMA_VERSION,
+    };
+
+    fn sample(t: f64, q: f64) -> PlanSample {
+        PlanSample {
+            t,
+            q: vec![q; 2],
+            qd: vec![0.1; 2],
+            qdd: vec![0.2; 2],
+            tau: vec![0.0; 2],
+            sections: Vec::new(),
+            ee: EeSample {
+                position: [q, 0.0, 0.0],
+                quaternion: [0.0, 0.0, 0.0, 1.0],
+                speed: 0.3,
+                angular_speed: 0.0,
+                accel: 0.0,
+                angular_accel: 0.0,
+            },
+        }
+    }
+
+    #[test]
+    fn handover_plan_keeps_the_last_sample_at_rest() {
+        let file = |p: &str| HashedFile {
+            path: p.into(),
+            sha256: "x".into(),
+        };
+        let plan = PlanFile {
+            schema_version: PLAN_SCHEMA_VERSION,
+            generator: "test".into(),
+            name: "p".into(),
+            inputs: PlanInputs {
+                scene: None,
+                urdf: file("r.urdf"),
+                sidecar: file("r.toml"),
+                path: None,
+            },
+            robot: "r".into(),
+            joint_names: vec!["a".into(), "b".into()],
+            conditions: PlanConditions {
+                gravity: [0.0; 3],
+                base_xyz: [0.0; 3],
+                base_rpy: [0.0; 3],
+                payload: None,
+                pressures: Vec::new(),
+                formulation: "wielgosz".into(),
+                safety_factor: 1.0,
+            },
+            sections: Vec::new(),
+            limits: serde_json::Value::Null,
+            settings: serde_json::Value::Null,
+            status: "optimal".into(),
+            duration: 2.0,
+            thesis_law_duration: Some(3.0),
+            binding: Vec::new(),
+            margins: PlanMargins {
+                max_moment_ratio: None,
+                min_clearance: None,
+            },
+            rate: 1.0,
+            samples: vec![sample(0.0, 0.0), sample(1.0, 0.5), sample(2.0, 1.0)],
+        };
+        let h = handover_plan(&plan);
+        assert_eq!(h.samples.len(), 1);
+        let s = &h.samples[0];
+        assert_eq!((s.t, s.q.clone()), (2.0, vec![1.0; 2]));
+        assert_eq!((s.qd.clone(), s.qdd.clone()), (vec![0.0; 2], vec![0.0; 2]));
+        assert_eq!(s.ee.speed, 0.0);
+        assert_eq!(h.name, "p_handover");
+        assert_eq!(h.inputs, plan.inputs);
+        // The replay reference holds it: start = end = the plan's end, at rest.
+        let r = Reference::from_plan(&h);
+        assert_eq!((r.start(), r.end()), (2.0, 2.0));
+        let sp = r.at(5.0);
+        assert_eq!((sp.q, sp.qd), (vec![1.0; 2], vec![0.0; 2]));
+        assert_eq!(plan_ee_at(&h, 0.0), Vector3::new(1.0, 0.0, 0.0));
+    }
+}

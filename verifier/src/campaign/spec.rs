@@ -345,13 +345,28 @@ viscous = 0.5
     }
 
     #[test]
-    fn the_shipped_debris_capture_spec_is_valid() {
-        let f =
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/campaigns/debris_capture.toml");
-        let s = CampaignSpec::load(&f).unwrap();
+    fn the_shipped_specs_and_settings_are_valid() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/campaigns");
+        let s = CampaignSpec::load(&dir.join("debris_capture.toml")).unwrap();
         let keys: Vec<String> = s.keys().into_iter().map(|k| k.key).collect();
-        assert!(keys.contains(&"misalignment[0].angle_deg".to_string()));
-        assert!(keys.contains(&"pressure_scale".to_string()));
-        assert!(keys.contains(&"stiffness_scale".to_string()));
+        assert_eq!(
+            keys,
+            [
+                "misalignment[0].angle_deg",
+                "stiffness_scale",
+                "pressure_scale"
+            ]
+        );
+        assert_eq!(s.misalignment[0].joint, "link1_mount_to_tube");
+        assert_eq!(
+            s.misalignment[0].angle_deg,
+            Distribution::Uniform { lo: -4.0, hi: 4.0 }
+        );
+        let s = CampaignSpec::load(&dir.join("lab_target_a.toml")).unwrap();
+        assert_eq!(s.keys().len(), 4);
+        let text = std::fs::read_to_string(dir.join("verify_fast.toml")).unwrap();
+        let v: crate::settings::VerifySettings = toml::from_str(&text).unwrap();
+        v.validate().unwrap();
+        assert_eq!((v.n_segments, v.dt), (5, 2e-3));
     }
 }
