@@ -117,9 +117,14 @@ fn campaign_shards_and_merge_give_identical_summaries() {
         if smp["verdict"] == "fail" {
             assert!(smp["margins"]["max_moment_ratio"].as_f64().unwrap() >= 1.0);
         }
-        // From the handover: the monitored run is the 0.3 s settle only.
+        // From the handover: the monitored run is the visual-servo capture only,
+        // which ends at the grasp (the lab arm sags ~34 mm at target A; the
+        // capture closes that within seconds at v0 = 0.1 m/s).
         let t = smp["simulated_time"].as_f64().unwrap();
-        assert!((t - 0.3).abs() < 0.01, "simulated {t} s");
+        assert!(t > 0.0 && t < 20.0, "simulated {t} s");
+        if smp["verdict"] == "pass" {
+            assert_eq!(smp["grasped"], true, "{smp}");
+        }
     }
     let rate = c["pass_rate"].as_f64().unwrap();
     assert!((rate - passed as f64 / 6.0).abs() < 1e-12);
@@ -421,9 +426,9 @@ fn from_start_replays_the_whole_plan() {
     let duration = plan["duration"].as_f64().unwrap();
     assert!(duration > 5.0, "{duration}");
     for smp in c["samples"].as_array().unwrap() {
-        // The whole plan, then the 0.3 s settle.
+        // The whole plan, then the capture.
         let t = smp["simulated_time"].as_f64().unwrap();
-        assert!((t - (duration + 0.3)).abs() < 0.01, "{t} vs {duration}");
+        assert!(t > duration && t < duration + 20.0, "{t} vs {duration}");
     }
     assert!(!dir.join("plan/handover_plan.json").exists());
     assert!(out.contains("plan/plan.json --defects"), "{out}");
