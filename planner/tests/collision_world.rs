@@ -310,9 +310,10 @@ fn shipped_debris_scene_world_leaves_the_pre_grasp_point_free() {
     let (_, pre) = scene.task.goal.grasp_poses(&scene.bodies).unwrap();
     let r = w.check(&[pre]).unwrap();
     assert!(!r.in_collision, "{r:?}");
-    // nearest: the handle face (x = 4.63) 0.48 ahead
-    assert!((r.min_distance - (0.48 - 0.05)).abs() < 1e-9, "{r:?}");
-    assert_eq!(r.closest.unwrap().b, "handle");
+    // nearest: the array wing's underside (z = 4.5 - 0.015) 0.485 m above the
+    // pre-grasp point 1.0 m in front of the handle (the handle face is 0.98 m ahead)
+    assert!((r.min_distance - (0.485 - 0.05)).abs() < 1e-9, "{r:?}");
+    assert_eq!(r.closest.unwrap().b, "debris_array");
     // the thinnest body (30 mm array) sets the motion-check resolution
     let thinnest = scene
         .bodies

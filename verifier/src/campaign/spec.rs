@@ -367,6 +367,8 @@ viscous = 0.5
         let text = std::fs::read_to_string(dir.join("verify_fast.toml")).unwrap();
         let v: crate::settings::VerifySettings = toml::from_str(&text).unwrap();
         v.validate().unwrap();
-        assert_eq!((v.n_segments, v.dt), (5, 2e-3));
+        assert_eq!(v.n_segments, 2);
+        assert_eq!(v.max_bending_frequency_error, 0.03);
+        assert_eq!(v.record_rate, 10.0);
     }
 }
