@@ -256,7 +256,8 @@ impl CaptureController {
         let t = st.since_end;
         // The rigid-model kinematics run on the joint reference the controller
         // integrates (the motors track it): the kinematic loop closes without the
-        // servo lag, so the sampled loop does not limit-cycle at the target.
+        // servo lag (with the measured joints and no gain cap, a first version
+        // limit-cycled at the lab target).
         let q = DVector::from_column_slice(&self.q_ref);
         forward_kinematics(&self.model, &mut self.data, &q);
         let x_e = frame_pose_by_id(&self.model, &self.data, self.ee);
