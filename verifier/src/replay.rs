@@ -172,7 +172,14 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     let t_plan_end = reference.end();
     let t_total = t_plan_end + terminal.duration();
     let mut servo = Servo::new(&sim, &s.control);
-    let end_modes = end_pose_modes(&job, &s)?;
+    // A one-sample plan (a handover start) ends where it starts: its start
+    // modes are the end modes, so the second model is not built.
+    let single = job.plan.samples.len() == 1;
+    let end_modes = if single {
+        None
+    } else {
+        end_pose_modes(&job, &s)?
+    };
     let (dt, start_modes) = choose_step(
         &mut sim,
         &mut servo,
@@ -180,6 +187,11 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         end_modes.as_deref(),
         &s,
     )?;
+    let end_modes = if single {
+        start_modes.clone()
+    } else {
+        end_modes
+    };
     let pre_steps = (s.preroll_time / dt).round() as usize;
     let steps = ((t_total - t0) / dt).ceil().max(1.0) as usize + pre_steps;
     if pre_steps > 0 {

@@ -246,6 +246,8 @@ impl CaptureController {
 
     fn update(&mut self, st: &TerminalState<'_>) {
         let now = self.read(st);
+        // The rigid-model EE pose at the current joint reference (computed by `read`).
+        let x_e = now.x_e;
         self.readings.push_back(now);
         // The newest reading at least `latency` old.
         let due = st.since_end - self.settings.latency;
@@ -259,8 +261,6 @@ impl CaptureController {
         // servo lag (with the measured joints and no gain cap, a first version
         // limit-cycled at the lab target).
         let q = DVector::from_column_slice(&self.q_ref);
-        forward_kinematics(&self.model, &mut self.data, &q);
-        let x_e = frame_pose_by_id(&self.model, &self.data, self.ee);
         let jb = frame_jacobian(
             &self.model,
             &mut self.data,
