@@ -5,14 +5,9 @@
 //! record rate). Each iteration simulates 2 s + 0.2 s settle, so
 //! sim-s per wall-s = 2.2 / (reported time).
 //!
-//! Bench ids: `n<n>/dt<dt µs>/sub<substeps>`. f1 errors of each setting
-//! (tests/flex_validation.rs `one_substep_settings_keep_first_frequency_within_one_percent`,
-//! 4 m cantilever, f1 = 15.39 Hz): n10/dt1500/sub1 −0.52 %, n5/dt2000/sub1 −0.4 %.
-//!
-//! Measured (`--profile dev`, deps opt-level 2, 2 shared cores at load
-//! 5.7–7.3), wall per iteration / sim-s per wall-s: n10/dt1500 13.6 s / 0.16,
-//! n10/dt1000 17.8 s / 0.12, n5/dt2000 1.53 s / 1.44, n5/dt1500 1.87 s / 1.17.
-//! Analysis in the verifier README ("Speed").
+//! Bench ids: `n<n>/dt<dt µs>/sub<substeps>`; `modal` is the default step rule
+//! (the largest step ≤ 20 ms that shifts the arm's first bending mode by ≤ 1 %),
+//! the others force a fixed step. Figures in the verifier README ("Speed").
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use popup_model::planfile::{
@@ -105,16 +100,30 @@ fn bench(c: &mut Criterion) {
     let p = plan(&model);
     let mut g = c.benchmark_group("space7_verify_2.2s");
     g.sample_size(10);
-    for (n, dt, sub) in [(10, 1.5e-3, 1), (10, 1e-3, 1), (5, 2e-3, 1), (5, 1.5e-3, 1)] {
+    for (n, dt, sub) in [
+        (10, None, 1),
+        (10, Some(1.5e-3), 1),
+        (10, Some(1e-3), 1),
+        (5, Some(2e-3), 1),
+    ] {
+        let defaults = VerifySettings::default();
         let settings = VerifySettings {
             n_segments: n,
-            dt,
+            dt: dt.unwrap_or(defaults.dt),
+            max_bending_frequency_error: if dt.is_some() {
+                0.0
+            } else {
+                defaults.max_bending_frequency_error
+            },
             substeps: sub,
             settle_time: 0.2,
             preroll_time: 0.0,
-            ..VerifySettings::default()
+            ..defaults
         };
-        let id = format!("n{n}/dt{}/sub{sub}", (dt * 1e6).round());
+        let id = match dt {
+            Some(dt) => format!("n{n}/dt{}/sub{sub}", (dt * 1e6).round()),
+            None => format!("n{n}/modal/sub{sub}"),
+        };
         g.bench_function(id, |b| {
             b.iter(|| {
                 let out = run(Job {

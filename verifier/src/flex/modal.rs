@@ -38,29 +38,10 @@ pub fn modes(
 ) -> Option<Vec<Mode>> {
     let (mb, _) = joints.get(joint)?;
     let n = mb.ndofs();
-    let mut m = DMatrix::<f64>::zeros(n, n);
+    let m = mass_matrix(bodies, mb)?;
     let mut k = DVector::<f64>::zeros(n);
     let mut flex = vec![false; n];
-    for (i, link) in mb.links().enumerate() {
-        let h = link.rigid_body_handle();
-        let rb = bodies.get(h)?;
-        let mp = &rb.mass_properties().local_mprops;
-        let rot = rb.position().rotation * mp.principal_inertia_local_frame;
-        let pi = mp.principal_inertia();
-        let mut iw = Matrix3::zeros();
-        for c in 0..3 {
-            let e = Vector3::ith(c, 1.0);
-            let el = rot.inverse() * rapier3d_f64::math::Vector::new(e.x, e.y, e.z);
-            let col = rot * (pi * el);
-            iw.set_column(c, &Vector3::new(col.x, col.y, col.z));
-        }
-        let mut mi = Matrix6::zeros();
-        for d in 0..3 {
-            mi[(d, d)] = rb.mass();
-        }
-        mi.fixed_view_mut::<3, 3>(3, 3).copy_from(&iw);
-        let j = mb.body_jacobian(i);
-        m += j.transpose() * mi * j;
+    for link in mb.links() {
         let locked = link.joint.data.locked_axes;
         let mut dof = link.assembly_id();
         for axis in 0..6 {
@@ -71,7 +52,7 @@ pub fn modes(
                 return None;
             }
             k[dof] = link.joint.spring(axis).0;
-            flex[dof] = flexible(h);
+            flex[dof] = flexible(link.rigid_body_handle());
             dof += 1;
         }
     }
@@ -101,6 +82,38 @@ pub fn modes(
         .collect();
     out.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
     Some(out)
+}
+
+/// The generalized mass matrix of `mb` in its current configuration,
+/// `M = Σᵢ Jᵢᵀ diag(mᵢ 1₃, I_w,i) Jᵢ` over its links, from rapier's body
+/// Jacobians (generalized velocities → centre-of-mass linear and angular
+/// velocity) and world-frame inertias, with full `ndofs × ndofs` products.
+/// Independent of rapier's own assembly, so it also checks it. `None` if a
+/// link's body is missing.
+pub fn mass_matrix(bodies: &RigidBodySet, mb: &Multibody) -> Option<DMatrix<f64>> {
+    let n = mb.ndofs();
+    let mut m = DMatrix::<f64>::zeros(n, n);
+    for (i, link) in mb.links().enumerate() {
+        let rb = bodies.get(link.rigid_body_handle())?;
+        let mp = &rb.mass_properties().local_mprops;
+        let rot = rb.position().rotation * mp.principal_inertia_local_frame;
+        let pi = mp.principal_inertia();
+        let mut iw = Matrix3::zeros();
+        for c in 0..3 {
+            let e = Vector3::ith(c, 1.0);
+            let el = rot.inverse() * rapier3d_f64::math::Vector::new(e.x, e.y, e.z);
+            let col = rot * (pi * el);
+            iw.set_column(c, &Vector3::new(col.x, col.y, col.z));
+        }
+        let mut mi = Matrix6::zeros();
+        for d in 0..3 {
+            mi[(d, d)] = rb.mass();
+        }
+        mi.fixed_view_mut::<3, 3>(3, 3).copy_from(&iw);
+        let j = mb.body_jacobian(i);
+        m += j.transpose() * mi * j;
+    }
+    Some(m)
 }
 
 /// The lowest mode with at least half its strain energy in the flexible links
