@@ -17,7 +17,7 @@
 //!
 //! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
 //! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
-//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files).
+//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law).
 
 pub mod beam;
 pub mod camera;
@@ -27,3 +27,4 @@ pub mod planfile;
 pub mod robot;
 pub mod scene;
 pub mod spatial;
+pub mod trapezoid;

@@ -11,7 +11,7 @@ use super::error::PathError;
 /// `min(a₀t, v₀, √(2a₀‖d‖))`, with `t` the time since the start and
 /// `remaining = ‖d(t)‖` the distance (or angle) still to go.
 pub fn thesis_speed(t: f64, remaining: f64, v0: f64, a0: f64) -> f64 {
-    (a0 * t).min(v0).min((2.0 * a0 * remaining.max(0.0)).sqrt())
+    popup_model::trapezoid::speed(t, remaining, v0, a0)
 }
 
 /// Duration and shape of one trapezoidal motion.
@@ -50,19 +50,12 @@ pub fn trapezoid(distance: f64, v0: f64, a0: f64) -> Result<Trapezoid, PathError
     check("distance", distance, true)?;
     check("v0", v0, false)?;
     check("a0", a0, false)?;
-    if distance >= v0 * v0 / a0 {
-        Ok(Trapezoid {
-            duration: distance / v0 + v0 / a0,
-            peak_speed: v0,
-            triangular: false,
-        })
-    } else {
-        Ok(Trapezoid {
-            duration: 2.0 * (distance / a0).sqrt(),
-            peak_speed: (a0 * distance).sqrt(),
-            triangular: true,
-        })
-    }
+    let (duration, peak_speed, triangular) = popup_model::trapezoid::duration(distance, v0, a0);
+    Ok(Trapezoid {
+        duration,
+        peak_speed,
+        triangular,
+    })
 }
 
 /// What "distance still to go" the angular law (Eq. 4.15) brakes on.

@@ -12,8 +12,7 @@ pub fn trapezoid_velocity(e: &Vector3<f64>, t: f64, v0: f64, a0: f64) -> Vector3
     if d.is_nan() || d <= 0.0 || !d.is_finite() {
         return Vector3::zeros();
     }
-    let speed = (a0 * t.max(0.0)).min(v0).min((2.0 * a0 * d).sqrt());
-    e * (speed / d)
+    e * (popup_model::trapezoid::speed(t, d, v0, a0) / d)
 }
 
 /// Eq. (4.14): orientation error from quaternions Q = (η, ε),

@@ -43,11 +43,7 @@ pub enum CaptureMode {
 /// Time of the trapezoidal law (4.13) over a distance d: d/v₀ + v₀/a₀, or
 /// 2√(d/a₀) when v₀ is never reached.
 pub fn trapezoid_time(d: f64, v0: f64, a0: f64) -> f64 {
-    if d >= v0 * v0 / a0 {
-        d / v0 + v0 / a0
-    } else {
-        2.0 * (d / a0).sqrt()
-    }
+    popup_model::trapezoid::duration(d, v0, a0).0
 }
 
 fn plan_err(plan: &PlanFile, message: String) -> VerifyError {
@@ -131,17 +127,4 @@ pub fn terminal_for(
         duration,
         last.q.clone(),
     ))))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn trapezoid_time_matches_the_law_integrated() {
-        // cruise reached: 1.5 m at v0 = 0.01, a0 = 0.001 -> 150 + 10 s
-        assert!((trapezoid_time(1.5, 0.01, 0.001) - 160.0).abs() < 1e-12);
-        // triangle: 0.02 m -> 2 sqrt(20) s
-        assert!((trapezoid_time(0.02, 0.01, 0.001) - 2.0 * 20f64.sqrt()).abs() < 1e-12);
-    }
 }
