@@ -9,7 +9,7 @@
 //!   (Figs. 4.20–4.23), and the blend keeps the joint velocities continuous
 //!   where the hard switch jumps.
 //!
-//! The space-arm runs start at the plan's handover pose (its last sample) and
+//! The space-arm runs start at the plan's handover pose (`--from handover`) and
 //! use a coarser model than `popup verify`'s default to keep the suite fast:
 //! 4 cells per link and dt = 10 ms (the capture moves at 10 mm/s).
 
@@ -78,16 +78,10 @@ fn lab_target_b_servoing_reaches_where_open_loop_misses_by_the_deflection() {
     lab("lab_target_b");
 }
 
-/// The debris-capture plan cut to its last sample: the verifier starts at the
-/// handover pose, at rest.
+/// The debris-capture plan; the space-arm runs replay it with `--from
+/// handover`: the verifier starts at its last pose, at rest.
 fn handover(work: &Path) -> PathBuf {
-    let p = plan("debris_capture", &work.join("plan"));
-    let mut v = json(&p);
-    let last = v["samples"].as_array().unwrap().last().unwrap().clone();
-    v["samples"] = serde_json::Value::Array(vec![last]);
-    let h = p.with_file_name("handover.json");
-    std::fs::write(&h, serde_json::to_vec(&v).unwrap()).unwrap();
-    h
+    plan("debris_capture", &work.join("plan"))
 }
 
 fn settings(work: &Path, name: &str, capture: &str) -> String {
@@ -110,16 +104,29 @@ fn misaligned_space_arm_grasps_with_servoing_and_misses_without() {
     let (code, r, out) = verify(
         &h,
         &work.join("vs"),
-        &["--defects", MISALIGN, "--settings", &s],
+        &[
+            "--defects",
+            MISALIGN,
+            "--settings",
+            &s,
+            "--from",
+            "handover",
+        ],
     );
     assert_eq!(code, Some(0), "{out}");
+    assert!(
+        r["plan_name"].as_str().unwrap().ends_with("_handover"),
+        "{out}"
+    );
+    assert!(r["simulated_time"].as_f64().unwrap() < 150.0, "{out}");
     let c = &r["capture"];
     assert_eq!(c["grasped"], true, "{out}");
     assert!(c["position_error"].as_f64().unwrap() <= 0.005);
     assert!(c["orientation_error"].as_f64().unwrap() <= 2f64.to_radians());
     // the EE camera sees the handle from the handover on (the planner checks it)
     let t_switch = c["t_switch"].as_f64().unwrap();
-    let t_end = json(&h)["samples"][0]["t"].as_f64().unwrap();
+    let samples = json(&h)["samples"].as_array().unwrap().clone();
+    let t_end = samples.last().unwrap()["t"].as_f64().unwrap();
     assert!(
         t_switch - t_end < 0.1,
         "switch at {t_switch} s, plan end {t_end} s"
@@ -128,7 +135,15 @@ fn misaligned_space_arm_grasps_with_servoing_and_misses_without() {
     let (code, r, out) = verify(
         &h,
         &work.join("open"),
-        &["--defects", MISALIGN, "--settings", &s, "--no-visual-servo"],
+        &[
+            "--defects",
+            MISALIGN,
+            "--settings",
+            &s,
+            "--no-visual-servo",
+            "--from",
+            "handover",
+        ],
     );
     assert_eq!(code, Some(1), "{out}");
     let c = &r["capture"];
@@ -154,13 +169,27 @@ fn blend_removes_the_joint_velocity_jump_of_the_camera_switch() {
     let (code, r_hard, out) = verify(
         &h,
         &work.join("hard"),
-        &["--defects", MISALIGN, "--settings", &hard],
+        &[
+            "--defects",
+            MISALIGN,
+            "--settings",
+            &hard,
+            "--from",
+            "handover",
+        ],
     );
     assert_eq!(code, Some(0), "{out}");
     let (code, r_soft, out) = verify(
         &h,
         &work.join("soft"),
-        &["--defects", MISALIGN, "--settings", &soft],
+        &[
+            "--defects",
+            MISALIGN,
+            "--settings",
+            &soft,
+            "--from",
+            "handover",
+        ],
     );
     assert_eq!(code, Some(0), "{out}");
     let (ch, cs) = (&r_hard["capture"], &r_soft["capture"]);

@@ -8,6 +8,9 @@
 //! `moment_ratio.svg`, `ee_error.svg`, `deflection.svg`, and `capture.svg` after a
 //! capture (EE distance to the target). All written atomically.
 //!
+//! `--from handover` replays only the terminal capture, from the plan's last
+//! pose at rest (`replay::handover_plan`), as `popup campaign --from handover`.
+//!
 //! `--junit FILE` also writes JUnit XML: one test case per plan × defect set
 //! (classname = plan name, name = defect set), a failure with the violations.
 //!
@@ -21,12 +24,13 @@ use popup_model::planfile::{hash::check_inputs, PlanFile};
 use popup_verifier::campaign::junit::{self, CaseOutcome, TestCase, TestSuite};
 use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
-use popup_verifier::replay::{load_inputs, run_all, Job, Outcome};
+use popup_verifier::replay::{handover_plan, load_inputs, run_all, Job, Outcome};
 use popup_verifier::report::Report;
 use popup_verifier::settings::VerifySettings;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use super::campaign::FromArg;
 use crate::fsutil::write_atomic;
 use crate::plot::{render_svg, Chart, Limit, Series};
 
@@ -65,6 +69,11 @@ pub struct VerifyArgs {
     /// After the plan, only hold the final setpoint for `settle_time` (no capture).
     #[arg(long)]
     pub no_capture: bool,
+    /// Where the replay starts: `start` (the whole plan, then the capture) or
+    /// `handover` (the plan's last pose at rest, in static equilibrium: the
+    /// capture only; the report's plan name gets `_handover`).
+    #[arg(long, value_enum, default_value = "start")]
+    pub from: FromArg,
 }
 
 struct DefectSet {
@@ -399,6 +408,10 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
             .map(|c| c.path.display().to_string())
             .collect();
         let (model, urdf, scene) = load_inputs(plan_path, &plan)?;
+        let plan = match args.from {
+            FromArg::Start => plan,
+            FromArg::Handover => handover_plan(&plan),
+        };
         for set in &sets {
             let dir = out_dir(args, plan_path, &plan, set);
             meta.push((
