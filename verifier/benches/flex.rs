@@ -5,36 +5,37 @@
 //!
 //! Bench ids: `<joint>/n<n>/<stub>/sub<substeps>/dt<dt in µs>`.
 //!
-//! Measured (2 shared cores, load average 2.4–3.7 from other jobs, so
-//! ~1.6× slower than the quiet-machine figures of the rapier note; ranges
-//! over two runs), wall-s per sim-s:
+//! Measured (release, `cargo bench -p popup-verifier --bench flex`, with the
+//! rapier patch of `vendor/README.md`; 2 shared cores with 17 % of the CPU
+//! time stolen by the host), wall-s per sim-s; the previous figures, before
+//! the patch and at load 2.4–3.7, in brackets:
 //!
-//! | joint        | n  | stub   | substeps | dt     | wall/sim  |
-//! |--------------|----|--------|----------|--------|-----------|
-//! | spherical    | 10 | body   | 4        | 1 ms   | 4.1–5.2   |
-//! | spherical    | 10 | body   | 1        | 1 ms   | 0.99–1.45 |
-//! | spherical    | 10 | merged | 1        | 1.5 ms | 0.81      |
-//! | spherical    | 5  | merged | 1        | 1.5 ms | 0.24      |
-//! | cardan       | 10 | body   | 1        | 1 ms   | 2.7–3.7   |
-//! | bending pair | 10 | body   | 4        | 1 ms   | 5.0–5.5   |
-//! | bending pair | 10 | body   | 1        | 1 ms   | 1.15–1.23 |
-//! | bending pair | 10 | merged | 1        | 1.5 ms | 0.63–1.08 |
-//! | bending pair | 5  | merged | 1        | 1 ms   | 0.31–0.46 |
-//! | bending pair | 5  | merged | 1        | 1.5 ms | 0.14–0.32 |
-//! | planar       | 10 | merged | 1        | 1 ms   | 0.30–0.44 |
-//! | planar       | 10 | merged | 1        | 1.5 ms | 0.16–0.28 |
+//! | joint        | n  | stub   | substeps | dt     | wall/sim | (before)    |
+//! |--------------|----|--------|----------|--------|----------|-------------|
+//! | spherical    | 10 | body   | 4        | 1 ms   | 1.96     | (4.1–5.2)   |
+//! | spherical    | 10 | body   | 1        | 1 ms   | 0.53     | (0.99–1.45) |
+//! | spherical    | 10 | merged | 1        | 1 ms   | 0.53     |             |
+//! | spherical    | 10 | merged | 1        | 1.5 ms | 0.34     | (0.81)      |
+//! | spherical    | 5  | merged | 1        | 1.5 ms | 0.125    | (0.24)      |
+//! | cardan       | 10 | body   | 1        | 1 ms   | 1.03     | (2.7–3.7)   |
+//! | bending pair | 10 | body   | 4        | 1 ms   | 1.88     | (5.0–5.5)   |
+//! | bending pair | 10 | body   | 1        | 1 ms   | 0.51     | (1.15–1.23) |
+//! | bending pair | 10 | merged | 1        | 1.5 ms | 0.34     | (0.63–1.08) |
+//! | bending pair | 5  | merged | 1        | 1 ms   | 0.18     | (0.31–0.46) |
+//! | bending pair | 5  | merged | 1        | 1.5 ms | 0.12     | (0.14–0.32) |
+//! | planar       | 10 | merged | 1        | 1 ms   | 0.16     | (0.30–0.44) |
+//! | planar       | 10 | merged | 1        | 1.5 ms | 0.078    | (0.16–0.28) |
 //!
-//! What sets the cost: `perf` puts 91 % of the time in rapier's dense
-//! multibody mass matrix (nalgebra `quadform` JᵀMJ 51 %, Coriolis terms in
-//! `update_mass_matrix` 32 %, LU 8 %): per substep ∝ bodies × DoFs², so
-//! ∝ substeps/dt × n³. Motor constraints are negligible (removing them
-//! changed nothing measurable). Levers, in order: substeps 4 → 1 (×4; f1
-//! error stays −0.18 % at dt = 1 ms), n (10 → 5: ×4–5; f1 +0.5 %), dt 1 → 1.5 ms
-//! (×1.5; f1 −0.6 % at n = 10, +0.09 % at n = 5 where the two errors
-//! cancel), ghost bodies (revolute stacks cost as much as spherical DoFs).
-//! 10× real time at n = 10 with 3-D bending is out of reach of rapier's
-//! dense multibody on this machine; it needs an O(n) articulated-body
-//! solver with implicit joint springs, or n = 5 / planar bending.
+//! What sets the cost: rapier's multibody dynamics per substep. Before the
+//! patch `perf` put 91 % of the time in its dense mass matrix (nalgebra
+//! `quadform` JᵀMJ 51 %, Coriolis terms 32 %, LU 8 %), ∝ bodies × DoFs²; the
+//! patch assembles each body's block over its ancestors' DoFs only, as
+//! matrix products, which leaves the LU (∝ DoFs³) a larger share. Motor
+//! constraints are negligible. Levers, in order: the step (the verifier
+//! takes the largest with ≤ 1 % on the arm's first bending mode, ~12 ms on
+//! the debris capture, see `benches/verify.rs`), substeps 4 → 1 (×4), n
+//! (10 → 5: ×3–4; f1 +0.5 %), ghost bodies (revolute stacks cost as much as
+//! spherical DoFs).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use popup_verifier::flex::arm::ArmFixture;
