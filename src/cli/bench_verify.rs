@@ -32,6 +32,7 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
         &settings,
         CaptureMode::VisualServo,
     )?;
+    let cpu_before = super::cpu_steal::now();
     let out = run(Job {
         plan_path: plan_path.clone(),
         plan: file,
@@ -44,6 +45,9 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
         forced: false,
         terminal,
     })?;
+    let steal = cpu_before
+        .zip(super::cpu_steal::now())
+        .and_then(|(a, b)| super::cpu_steal::steal_share(a, b));
     let r = &out.report;
     if r.wall_time <= 0.0 {
         bail!("no wall time measured");
@@ -64,6 +68,12 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
         r.simulated_time / r.wall_time,
         r.verdict
     );
+    if let Some(st) = steal {
+        println!(
+            "  CPU time stolen by the host during the replay: {:.0} % (/proc/stat; the figure scales with it)",
+            100.0 * st
+        );
+    }
     if let Some(m) = m {
         println!(
             "  step {:.2} ms; first bending mode {:.3} Hz (start) / {:.3} Hz (end); frequency error {:+.2} %",

@@ -9,6 +9,10 @@
 //! | `popup bench` | [`bench`] — timing figures on this machine |
 //! | `popup verify` | [`verify`] — replay plans in the flexible model with defects |
 //! | `popup campaign` | [`campaign`] — Monte-Carlo defect campaigns, shards, merge, JUnit |
+//!
+//! Beside them: [`bench_verify`] (`popup bench --verify`), [`robot_tube`] (a
+//! robot's link for `popup size`),
+//! [`cpu_steal`] (the host's CPU steal during a measurement).
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -17,6 +21,7 @@ use std::process::ExitCode;
 pub mod bench;
 pub mod bench_verify;
 pub mod campaign;
+pub mod cpu_steal;
 pub mod export;
 pub mod plan;
 pub mod retime;
