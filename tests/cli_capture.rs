@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{json, plan, popup, text, tmp};
+use common::{json, plan, popup, root, text, tmp};
 use std::path::{Path, PathBuf};
 
 fn verify(plan: &Path, out: &Path, extra: &[&str]) -> (Option<i32>, serde_json::Value, String) {
@@ -46,6 +46,14 @@ fn lab(scene: &str) {
     let tol = c["tolerance_position"].as_f64().unwrap();
     assert!((tol - 0.005).abs() < 1e-12);
     assert!(c["position_error"].as_f64().unwrap() <= tol);
+    // The grasp counts after the EE stayed inside for the hold (the gripper closing).
+    let hold = c["tolerance_hold"].as_f64().unwrap();
+    assert!((hold - 1.0).abs() < 1e-12);
+    let (t_in, t_grasp) = (
+        c["t_within"].as_f64().unwrap(),
+        c["t_grasp"].as_f64().unwrap(),
+    );
+    assert!(t_grasp - t_in >= hold - 1e-6, "{t_in} -> {t_grasp}");
 
     let (code, r, out) = verify(&p, &work.join("open"), &["--no-visual-servo"]);
     assert_eq!(code, Some(1), "{out}");
@@ -76,6 +84,60 @@ fn lab_target_a_servoing_reaches_where_open_loop_misses_by_the_deflection() {
 #[test]
 fn lab_target_b_servoing_reaches_where_open_loop_misses_by_the_deflection() {
     lab("lab_target_b");
+}
+
+/// A copy of `scenes/<scene>.toml` (a lab scene) with `extra` appended, in
+/// `dir/scenes/`, with the prototype's robot files in `dir/urdf/`.
+fn lab_scene_with(dir: &Path, scene: &str, extra: &str) -> PathBuf {
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    std::fs::create_dir_all(dir.join("urdf")).unwrap();
+    for f in ["popup_prototype.urdf", "popup_prototype.toml"] {
+        std::fs::copy(root().join("urdf").join(f), dir.join("urdf").join(f)).unwrap();
+    }
+    let text = std::fs::read_to_string(root().join(format!("scenes/{scene}.toml"))).unwrap();
+    let path = dir.join(format!("scenes/{scene}.toml"));
+    std::fs::write(&path, format!("{text}\n{extra}\n")).unwrap();
+    path
+}
+
+/// Regression: the capture law's gain near the target was capped only at the
+/// sampled-data limit (rate/2 = 10/s), close to the lab arm's 2 Hz first
+/// bending mode (13 rad/s); seen through the EE camera (non-collocated) the
+/// loop drove the mode into a growing ±12 mm oscillation right after the EE
+/// first came within 5 mm. With `capture.gain` = 1/s the EE stays within the
+/// tolerance for a 10 s hold; with the old cap it cannot hold for 10 s.
+#[test]
+fn lab_capture_settles_instead_of_driving_the_bending_mode() {
+    let work = tmp("capture", "settle");
+    let scene = lab_scene_with(&work, "lab_target_a", "[task.tolerance]\nhold = 10.0");
+    let out = popup(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "-o",
+        work.join("plan").to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let p = work.join("plan/plan.json");
+    let (code, r, out) = verify(&p, &work.join("gain1"), &[]);
+    assert_eq!(code, Some(0), "{out}");
+    let c = &r["capture"];
+    assert_eq!(c["grasped"], true, "{out}");
+    let (t_in, t_grasp) = (
+        c["t_within"].as_f64().unwrap(),
+        c["t_grasp"].as_f64().unwrap(),
+    );
+    assert!(t_grasp - t_in >= 10.0 - 1e-6, "{t_in} -> {t_grasp}");
+    assert!(c["position_error"].as_f64().unwrap() < 0.001, "{out}");
+
+    let old = work.join("gain10.toml");
+    std::fs::write(&old, "[capture]\ngain = 10.0\n").unwrap();
+    let (code, r, out) = verify(
+        &p,
+        &work.join("gain10"),
+        &["--settings", old.to_str().unwrap()],
+    );
+    assert_eq!(code, Some(1), "{out}");
+    assert_eq!(r["capture"]["grasped"], false, "{out}");
 }
 
 /// The debris-capture plan; the space-arm runs replay it with `--from

@@ -132,6 +132,20 @@ fn non_positive_pressure_is_invalid() {
 }
 
 #[test]
+fn negative_grasp_hold_is_invalid_and_the_hold_defaults_to_one_second() {
+    let text = format!("{MINIMAL}[task.tolerance]\nhold = -0.5\n");
+    let (key, expected, found) = single_issue(&text);
+    assert_eq!(key, "task.tolerance.hold");
+    assert!(
+        expected.contains(">= 0") && expected.contains('s'),
+        "{expected}"
+    );
+    assert_eq!(found, "-0.5");
+    let scene = parse(MINIMAL).expect("minimal scene");
+    assert_eq!(scene.task.tolerance.hold, 1.0);
+}
+
+#[test]
 fn safety_factor_below_one_is_invalid() {
     let text = format!("{MINIMAL}[wrinkling]\nsafety_factor = 0.5\n");
     let (key, expected, _) = single_issue(&text);

@@ -190,6 +190,14 @@ pub struct CaptureReport {
     pub tolerance_position: f64,
     pub tolerance_orientation: f64,
     pub tolerance_speed: f64,
+    /// Time the EE had to stay within the tolerances before the grasp (the
+    /// gripper closing), s.
+    #[serde(default)]
+    pub tolerance_hold: f64,
+    /// Start of the EE's last continuous stay within the tolerances, s (the
+    /// hold ran from here to `t_grasp`), if it was inside at the end.
+    #[serde(default)]
+    pub t_within: Option<f64>,
 }
 
 impl Report {

@@ -84,6 +84,15 @@ pub struct CaptureSettings {
     /// Control (and camera frame) rate, Hz: the commanded joint velocity is
     /// held between updates.
     pub rate_hz: f64,
+    /// Largest proportional gain of the capture laws, 1/s: the commanded EE
+    /// velocity is at most `gain` × the error (angular: × the angle error), on
+    /// top of the trapezoidal law, whose √(2 a₀ ‖e‖) branch has unbounded gain
+    /// at zero error. The camera sees the EE at the tip of the flexible links
+    /// (non-collocated): a loop gain near the first bending mode (2π × 2 Hz
+    /// ≈ 13 rad/s on both shipped arms) drives the mode, and the lab arm's
+    /// capture then grows a ±12 mm oscillation instead of settling. Default
+    /// 1/s, about a tenth of that mode.
+    pub gain: f64,
     /// Blend window, s: after the EE camera detects the target, the commanded
     /// joint velocities move from the base-camera law to the EE-camera law
     /// over this time (smoothstep weight). 0 = the thesis' hard switch.
@@ -107,6 +116,7 @@ impl Default for CaptureSettings {
     fn default() -> Self {
         Self {
             rate_hz: 20.0,
+            gain: 1.0,
             blend_time: 2.0,
             timeout: None,
             latency: 0.0,
@@ -322,6 +332,7 @@ impl VerifySettings {
         pos("tolerances.momentum_drift", t.momentum_drift)?;
         let c = &self.capture;
         pos("capture.rate_hz", c.rate_hz)?;
+        pos("capture.gain", c.gain)?;
         nonneg("capture.blend_time", c.blend_time)?;
         if let Some(x) = c.timeout {
             pos("capture.timeout", x)?;

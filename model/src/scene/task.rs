@@ -46,6 +46,12 @@ pub struct CaptureTolerance {
     pub orientation: f64,
     /// m/s, > 0. Default 5 mm/s.
     pub speed: f64,
+    /// s, ≥ 0: how long the EE must stay within all three tolerances before
+    /// the grasp counts — the gripper closing on the handle. The grasp time
+    /// and errors are those at the end of it. Default 1 s (ASSUMPTION; the
+    /// thesis grasps "when the target pose is reached"); 0 grasps at the
+    /// first instant inside.
+    pub hold: f64,
 }
 
 impl Default for CaptureTolerance {
@@ -54,6 +60,7 @@ impl Default for CaptureTolerance {
             position: 0.005,
             orientation: 2f64.to_radians(),
             speed: 0.005,
+            hold: 1.0,
         }
     }
 }
@@ -228,6 +235,7 @@ impl Task {
             "rad",
         );
         c.positive("task.tolerance.speed", self.tolerance.speed, "m/s");
+        c.non_negative("task.tolerance.hold", self.tolerance.hold, "s");
         match &self.goal {
             Goal::Position { xyz, .. } => {
                 c.finite_all("task.goal.xyz", xyz, "m");

@@ -22,7 +22,8 @@
 //! The joint reference integrates the commanded velocity; the servo loops of
 //! [`crate::control`] track it. The grasp succeeds when the actual EE is
 //! within the scene's tolerances of the target pose and its speed is below
-//! the tolerance; the run then ends. `open_loop` never uses the EE camera:
+//! the tolerance, and has stayed so for `task.tolerance.hold` (the gripper
+//! closing, default 1 s); the run then ends. `open_loop` never uses the EE camera:
 //! the rigid-model control of Fig. 4.6, which misses by the links'
 //! deflection and any misalignment.
 
@@ -83,6 +84,8 @@ pub struct CaptureController {
     // outcome
     t_switch: Option<f64>,
     t_grasp: Option<f64>,
+    /// Since when the EE has been within every tolerance (the hold running).
+    t_inside: Option<f64>,
     max_jump: f64,
     switch_gap: f64,
     last_errors: (f64, f64, f64),
@@ -148,6 +151,7 @@ impl CaptureController {
             updates: 0,
             t_switch: None,
             t_grasp: None,
+            t_inside: None,
             max_jump: 0.0,
             switch_gap: 0.0,
             last_errors: (f64::INFINITY, f64::INFINITY, f64::INFINITY),
@@ -213,10 +217,11 @@ impl CaptureController {
         t: f64,
     ) -> DVector<f64> {
         let tg = &self.target;
-        // Sampled-data limit: never ask for more than half the remaining error
-        // per control period (loop gain ≤ rate/2), so the law's infinite gain
-        // at zero error (√(2 a₀ ‖e‖)) does not make the held command overshoot.
-        let gain = 0.5 * self.settings.rate_hz;
+        // The law's gain is unbounded at zero error (√(2 a₀ ‖e‖)): cap it at
+        // `capture.gain`, below the first bending mode, and at half the
+        // remaining error per control period (sampled-data limit, rate/2), so
+        // the held command neither drives the links nor overshoots.
+        let gain = self.settings.gain.min(0.5 * self.settings.rate_hz);
         let cap = |v: Vector3<f64>, e: &Vector3<f64>| {
             let lim = gain * e.norm();
             if v.norm() > lim {
@@ -352,7 +357,12 @@ impl CaptureController {
         let speed = Vector3::from(st.ee_velocity).norm();
         self.last_errors = (ep, eo, speed);
         if ep <= tg.tol_position && eo <= tg.tol_orientation && speed <= tg.tol_speed {
-            self.t_grasp = Some(st.t);
+            let since = *self.t_inside.get_or_insert(st.t);
+            if st.t - since >= tg.tol_hold - 1e-9 {
+                self.t_grasp = Some(st.t);
+            }
+        } else {
+            self.t_inside = None;
         }
     }
 }
@@ -416,6 +426,8 @@ impl TerminalController for CaptureController {
             tolerance_position: self.target.tol_position,
             tolerance_orientation: self.target.tol_orientation,
             tolerance_speed: self.target.tol_speed,
+            tolerance_hold: self.target.tol_hold,
+            t_within: self.t_inside,
         })
     }
 }

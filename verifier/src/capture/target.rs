@@ -24,10 +24,12 @@ pub struct Target {
     /// The EE camera (`None`: exact feedback of the target in the EE frame at
     /// all times, as in the prototype simulation of Sec. 4.2).
     pub camera: Option<(String, Pinhole)>,
-    /// Grasp tolerances: position m, orientation rad, relative speed m/s.
+    /// Grasp tolerances: position m, orientation rad, relative speed m/s, and
+    /// the time the EE must stay within them, s.
     pub tol_position: f64,
     pub tol_orientation: f64,
     pub tol_speed: f64,
+    pub tol_hold: f64,
     /// EE limits of Eqs. (4.13), (4.15): v₀ m/s, a₀ m/s², ω₀ rad/s, α₀ rad/s².
     pub v0: f64,
     pub a0: f64,
@@ -93,6 +95,7 @@ pub fn target_of(scene: &Scene) -> Option<Target> {
         tol_position: tol.position,
         tol_orientation: tol.orientation,
         tol_speed: tol.speed,
+        tol_hold: tol.hold,
         v0,
         a0,
         omega0,
