@@ -3,9 +3,11 @@
 //! every sample, a collision re-check of every sample, the input hashes, byte-identical
 //! reruns, and the debris-transport story (wrinkling binds, faster than the thesis law).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::{Path, PathBuf};
+
+use common::{popup_plan, root};
 use popup_model::planfile::hash::check_inputs;
 use popup_model::planfile::PlanFile;
 use popup_model::robot::load_robot;
@@ -16,26 +18,8 @@ use popup_planner::plan::{RobotSetup, SceneWorld};
 /// rounding of the samples).
 const TOL: f64 = 2e-3;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("popup-cli-plan-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn popup_plan(scene: &Path, out: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_popup"))
-        .arg("plan")
-        .arg(scene)
-        .arg("-o")
-        .arg(out)
-        .current_dir(root())
-        .output()
-        .expect("run popup")
+    common::tmp("cli-plan", name)
 }
 
 /// Plan `scene` into `out`, expecting success; the plan file.

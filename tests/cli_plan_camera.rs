@@ -4,9 +4,11 @@
 //! file and the plan's last sample. A copy of the scene with a 2° camera is refused
 //! like any infeasible plan: exit 2, the key named, nothing written.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::{Path, PathBuf};
+
+use common::{json, popup_plan, root};
 use nalgebra::{Point3, Vector3};
 use popup_model::camera::Pinhole;
 use popup_model::kinematics::{forward_kinematics, frame_pose};
@@ -14,29 +16,8 @@ use popup_model::planfile::PlanFile;
 use popup_model::robot::{load_robot, Data};
 use popup_model::scene::{Goal, Scene, ShapeSpec, DEFAULT_CAMERA_MARGIN};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "popup-cli-plan-camera-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn popup_plan(scene: &Path, out: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_popup"))
-        .arg("plan")
-        .arg(scene)
-        .arg("-o")
-        .arg(out)
-        .current_dir(root())
-        .output()
-        .expect("run popup")
+    common::tmp("cli-plan-camera", name)
 }
 
 /// A copy of `scenes/debris_capture.toml` with `edit` applied, in `dir/scenes/`, with the
@@ -135,8 +116,7 @@ fn debris_capture_ends_with_the_handle_in_the_camera_view_with_the_margin() {
     );
 
     // Plans without the field (older plans) still load.
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+    let mut v = json(&dir.join("plan.json"));
     assert!(v["margins"]
         .as_object_mut()
         .unwrap()

@@ -4,13 +4,18 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// Runs the `popup` binary in the repository root.
-pub fn popup(args: &[&str]) -> Output {
+/// Runs the `popup` binary in `dir`.
+pub fn popup_in(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_popup"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(dir)
         .output()
         .expect("run popup")
+}
+
+/// Runs the `popup` binary in the repository root.
+pub fn popup(args: &[&str]) -> Output {
+    popup_in(root(), args)
 }
 
 /// A fresh temporary directory for one test.
@@ -43,14 +48,24 @@ pub fn text(out: &Output) -> String {
     )
 }
 
+/// Runs `popup plan <scene> -o <out>` in the repository root, whatever its exit code.
+pub fn popup_plan(scene: &Path, out: &Path) -> Output {
+    popup(&["plan", scene.to_str().unwrap(), "-o", out.to_str().unwrap()])
+}
+
+/// Plans the scene file `scene` into `dir`, expecting success; returns the plan path.
+pub fn plan_scene(scene: &Path, dir: &Path) -> PathBuf {
+    let out = popup_plan(scene, dir);
+    assert!(
+        out.status.success(),
+        "plan {}: {}",
+        scene.display(),
+        text(&out)
+    );
+    dir.join("plan.json")
+}
+
 /// Plans a shipped scene into `dir`; returns the plan path.
 pub fn plan(scene: &str, dir: &Path) -> PathBuf {
-    let out = popup(&[
-        "plan",
-        &format!("scenes/{scene}.toml"),
-        "-o",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "plan {scene}: {}", text(&out));
-    dir.join("plan.json")
+    plan_scene(Path::new(&format!("scenes/{scene}.toml")), dir)
 }
