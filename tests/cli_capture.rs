@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{json, plan, popup, text, tmp};
+use common::{json, plan, popup, report, text, tmp};
 use std::path::{Path, PathBuf};
 
 fn verify(plan: &Path, out: &Path, extra: &[&str]) -> (Option<i32>, serde_json::Value, String) {
@@ -27,12 +27,7 @@ fn verify(plan: &Path, out: &Path, extra: &[&str]) -> (Option<i32>, serde_json::
     ];
     args.extend_from_slice(extra);
     let o = popup(&args);
-    let dir = std::fs::read_dir(out)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.join("report.json").exists())
-        .unwrap_or(out.to_path_buf());
-    (o.status.code(), json(&dir.join("report.json")), text(&o))
+    (o.status.code(), report(out), text(&o))
 }
 
 fn lab(scene: &str) {

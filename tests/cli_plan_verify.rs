@@ -2,60 +2,24 @@
 //! lab plan passes, the under-pressured replay fails with a wrinkling violation,
 //! and an edited scene is refused unless `--force`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn popup(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_popup"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run popup")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("popup-cli-pv-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn report(dir: &Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap()
-}
+use common::{json, plan_scene, popup, report, root, text};
 
 #[test]
 fn lab_plan_passes_fails_underpressured_and_refuses_an_edited_scene() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let work = tmp("lab");
+    let work = common::tmp("cli-pv", "lab");
     // A copy of the scene beside the repository's robots, so it can be edited.
-    let scene = root
+    let scene = root()
         .join("scenes")
         .join(format!("lab_target_a.pv-{}.toml", std::process::id()));
-    std::fs::copy(root.join("scenes/lab_target_a.toml"), &scene).unwrap();
-    let out_dir = work.join("plan");
-    let out = popup(&[
-        "plan",
-        scene.to_str().unwrap(),
-        "-o",
-        out_dir.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "plan: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let plan = out_dir.join("plan.json");
+    std::fs::copy(root().join("scenes/lab_target_a.toml"), &scene).unwrap();
+    let plan = plan_scene(&scene, &work.join("plan"));
 
     let v = work.join("nominal");
     let out = popup(&["verify", plan.to_str().unwrap(), "-o", v.to_str().unwrap()]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    let r = report(&v);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    let r = json(&v.join("report.json"));
     assert_eq!(r["verdict"], "pass");
 
     let u = work.join("under");
@@ -68,12 +32,7 @@ fn lab_plan_passes_fails_underpressured_and_refuses_an_edited_scene() {
         u.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(1));
-    let found = std::fs::read_dir(&u)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.join("report.json").exists())
-        .unwrap_or(u.clone());
-    let r = report(&found);
+    let r = report(&u);
     assert_eq!(r["verdict"], "fail");
     let violations = r["violations"].as_array().unwrap();
     assert!(
@@ -84,9 +43,9 @@ fn lab_plan_passes_fails_underpressured_and_refuses_an_edited_scene() {
     );
 
     // Edit the scene: the plan's recorded hash no longer matches.
-    let mut text = std::fs::read_to_string(&scene).unwrap();
-    text.push_str("\n# edited after planning\n");
-    std::fs::write(&scene, text).unwrap();
+    let mut edited = std::fs::read_to_string(&scene).unwrap();
+    edited.push_str("\n# edited after planning\n");
+    std::fs::write(&scene, edited).unwrap();
     let out = popup(&[
         "verify",
         plan.to_str().unwrap(),
@@ -94,11 +53,6 @@ fn lab_plan_passes_fails_underpressured_and_refuses_an_edited_scene() {
         work.join("edited").to_str().unwrap(),
     ]);
     let _ = std::fs::remove_file(&scene);
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(String::from_utf8_lossy(&out.stderr).contains("lab_target_a.pv-"));
 }

@@ -69,3 +69,14 @@ pub fn plan_scene(scene: &Path, dir: &Path) -> PathBuf {
 pub fn plan(scene: &str, dir: &Path) -> PathBuf {
     plan_scene(Path::new(&format!("scenes/{scene}.toml")), dir)
 }
+
+/// The `report.json` of a `popup verify -o out` run: in the first sub-directory of
+/// `out` that holds one (a run with defect sets writes one per set), else in `out`.
+pub fn report(out: &Path) -> serde_json::Value {
+    let dir = std::fs::read_dir(out)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("report.json").exists())
+        .unwrap_or(out.to_path_buf());
+    json(&dir.join("report.json"))
+}
