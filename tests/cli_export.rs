@@ -1,44 +1,17 @@
 //! End-to-end: `popup export` of a retimed plan.
 
-use std::process::Command;
+mod common;
 
-fn popup(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_popup"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run popup")
-}
+use common::{popup, popup_ok, retime_prototype, root, text, tmp};
 
 #[test]
 fn export_resamples_the_plan_at_the_motor_side() {
-    let d = std::env::temp_dir().join(format!("popup-cli-export-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = tmp("cli-export", "motor");
     let plan = d.join("plan.json");
-    let out = popup(&[
-        "retime",
-        "scenes/paths/prototype_q0_to_a.csv",
-        "--robot",
-        "urdf/popup_prototype.urdf",
-        "--payload",
-        "2",
-        "--gravity",
-        "0,0,-9.81",
-        "--grid",
-        "100",
-        "--rate",
-        "200",
-        "-o",
-        plan.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = retime_prototype(&["--rate", "200", "-o", plan.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out));
     let csv = d.join("upload.csv");
-    let out = popup(&[
+    popup_ok(&[
         "export",
         plan.to_str().unwrap(),
         "--rate",
@@ -47,11 +20,6 @@ fn export_resamples_the_plan_at_the_motor_side() {
         "-o",
         csv.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<Vec<f64>> = text
         .lines()
@@ -61,11 +29,7 @@ fn export_resamples_the_plan_at_the_motor_side() {
     // 50 Hz steps, starting at rest at q0 ≈ [0, 60, -120] deg times the 80:1 gear.
     assert!((rows[1][0] - rows[0][0] - 0.02).abs() < 1e-9);
     // The first waypoint of the path file (q0 = [0, 60, -120] deg to 4 digits).
-    let path = std::fs::read_to_string(format!(
-        "{}/scenes/paths/prototype_q0_to_a.csv",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
+    let path = std::fs::read_to_string(root().join("scenes/paths/prototype_q0_to_a.csv")).unwrap();
     let q0: Vec<f64> = path
         .lines()
         .find(|l| l.starts_with(|c: char| c.is_ascii_digit() || c == '-'))

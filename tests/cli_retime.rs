@@ -1,21 +1,32 @@
 //! End-to-end: `popup retime`.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn popup(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_popup"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run popup")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use common::{popup, popup_json, retime_prototype, text};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("popup-cli-retime-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("cli-retime", name)
+}
+
+/// Retimes the space arm's sweep with 1000 kg on a 200-point grid at 10 Hz into `plan`.
+fn retime_space7(plan: &Path) -> Output {
+    popup(&[
+        "retime",
+        "scenes/paths/space7_sweep.csv",
+        "--robot",
+        "urdf/popup_space7.urdf",
+        "--payload",
+        "1000",
+        "--grid",
+        "200",
+        "--rate",
+        "10",
+        "-o",
+        plan.to_str().unwrap(),
+    ])
 }
 
 /// A straight 1-DOF move of L = 2 rad under |q̇| ≤ 0.5, |q̈| ≤ 0.25: the
@@ -26,7 +37,7 @@ fn straight_line_matches_the_trapezoid_closed_form() {
     let csv = d.join("line.csv");
     std::fs::write(&csv, "q\n0.0\n2.0\n").unwrap();
     for solver in ["socp", "ra"] {
-        let out = popup(&[
+        let v = popup_json(&[
             "retime",
             csv.to_str().unwrap(),
             "--vmax",
@@ -39,12 +50,6 @@ fn straight_line_matches_the_trapezoid_closed_form() {
             solver,
             "--json",
         ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         assert_eq!(v["status"], "optimal");
         let t = v["duration"].as_f64().unwrap();
         assert!((t - 6.0).abs() < 6e-3, "{solver}: {t}");
@@ -59,25 +64,8 @@ fn straight_line_matches_the_trapezoid_closed_form() {
 fn robot_plan_file_binds_wrinkling_and_records_inputs() {
     let d = tmp("robot");
     let plan = d.join("plan.json");
-    let out = popup(&[
-        "retime",
-        "scenes/paths/space7_sweep.csv",
-        "--robot",
-        "urdf/popup_space7.urdf",
-        "--payload",
-        "1000",
-        "--grid",
-        "200",
-        "--rate",
-        "10",
-        "-o",
-        plan.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = retime_space7(&plan);
+    assert!(out.status.success(), "{}", text(&out));
     let p = popup_model::planfile::PlanFile::load(&plan).unwrap();
     assert!(
         p.binding
@@ -96,20 +84,7 @@ fn robot_plan_file_binds_wrinkling_and_records_inputs() {
     assert!(popup_model::planfile::hash::check_inputs(&plan, &p).is_empty());
     // Same inputs, same bytes.
     let again = d.join("again.json");
-    let out = popup(&[
-        "retime",
-        "scenes/paths/space7_sweep.csv",
-        "--robot",
-        "urdf/popup_space7.urdf",
-        "--payload",
-        "1000",
-        "--grid",
-        "200",
-        "--rate",
-        "10",
-        "-o",
-        again.to_str().unwrap(),
-    ]);
+    let out = retime_space7(&again);
     assert!(out.status.success());
     assert_eq!(
         std::fs::read(&plan).unwrap(),
@@ -121,27 +96,8 @@ fn robot_plan_file_binds_wrinkling_and_records_inputs() {
 fn csv_output_has_a_header_with_units() {
     let d = tmp("csv");
     let file = d.join("traj.csv");
-    let out = popup(&[
-        "retime",
-        "scenes/paths/prototype_q0_to_a.csv",
-        "--robot",
-        "urdf/popup_prototype.urdf",
-        "--payload",
-        "2",
-        "--gravity",
-        "0,0,-9.81",
-        "--grid",
-        "100",
-        "--rate",
-        "100",
-        "-o",
-        file.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = retime_prototype(&["--rate", "100", "-o", file.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out));
     let text = std::fs::read_to_string(&file).unwrap();
     let header = text.lines().next().unwrap();
     assert!(
@@ -159,22 +115,7 @@ fn csv_output_has_a_header_with_units() {
 fn underpressure_is_infeasible_with_pressure_advice_and_no_file() {
     let d = tmp("infeasible");
     let file = d.join("plan.json");
-    let out = popup(&[
-        "retime",
-        "scenes/paths/prototype_q0_to_a.csv",
-        "--robot",
-        "urdf/popup_prototype.urdf",
-        "--payload",
-        "2",
-        "--gravity",
-        "0,0,-9.81",
-        "--pressure",
-        "10000",
-        "--grid",
-        "100",
-        "-o",
-        file.to_str().unwrap(),
-    ]);
+    let out = retime_prototype(&["--pressure", "10000", "-o", file.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

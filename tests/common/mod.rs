@@ -18,6 +18,18 @@ pub fn popup(args: &[&str]) -> Output {
     popup_in(root(), args)
 }
 
+/// Runs the `popup` binary in the repository root, expecting exit 0.
+pub fn popup_ok(args: &[&str]) -> Output {
+    let out = popup(args);
+    assert!(out.status.success(), "popup {args:?}: {}", text(&out));
+    out
+}
+
+/// Runs the `popup` binary in the repository root, expecting exit 0; its stdout as JSON.
+pub fn popup_json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_slice(&popup_ok(args).stdout).expect("JSON on stdout")
+}
+
 /// A fresh temporary directory for one test.
 pub fn tmp(prefix: &str, name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("popup-{prefix}-{}-{name}", std::process::id()));
@@ -79,4 +91,23 @@ pub fn report(out: &Path) -> serde_json::Value {
         .find(|p| p.join("report.json").exists())
         .unwrap_or(out.to_path_buf());
     json(&dir.join("report.json"))
+}
+
+/// Runs `popup retime` on the prototype's path from q0 to target A with 2 kg on the
+/// EE under gravity, on a 100-point grid; `extra` adds flags (`--rate`, `-o`, ...).
+pub fn retime_prototype(extra: &[&str]) -> Output {
+    let mut args = vec![
+        "retime",
+        "scenes/paths/prototype_q0_to_a.csv",
+        "--robot",
+        "urdf/popup_prototype.urdf",
+        "--payload",
+        "2",
+        "--gravity",
+        "0,0,-9.81",
+        "--grid",
+        "100",
+    ];
+    args.extend_from_slice(extra);
+    popup(&args)
 }
