@@ -1,29 +1,13 @@
 //! End-to-end: `popup size`.
 
-use std::process::Command;
+mod common;
 
-fn popup(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_popup"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run popup")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = popup(args);
-    assert!(
-        out.status.success(),
-        "popup {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
+use common::{popup, popup_json};
 
 /// Issue acceptance: the prototype's link 2 at 60 kPa (Sec. 3.2.1, Table 3.1).
 #[test]
 fn prototype_link2_wielgosz_moment_and_tip_force() {
-    let v = json(&[
+    let v = popup_json(&[
         "size",
         "--radius",
         "0.055",
@@ -63,7 +47,7 @@ fn prototype_link2_wielgosz_moment_and_tip_force() {
 /// The pressure a tip load needs is the one at which the allowed force equals it.
 #[test]
 fn pressure_for_tip_load_round_trips() {
-    let v = json(&[
+    let v = popup_json(&[
         "size",
         "--radius",
         "0.055",
@@ -78,7 +62,7 @@ fn pressure_for_tip_load_round_trips() {
         "--json",
     ]);
     let p = v["tip_load"]["pressure_needed"].as_f64().unwrap();
-    let back = json(&[
+    let back = popup_json(&[
         "size",
         "--radius",
         "0.055",
@@ -101,7 +85,7 @@ fn pressure_for_tip_load_round_trips() {
 /// at a0 = 1e-3 m/s² (lever: the stretched chain from the link-1 root to the EE).
 #[test]
 fn space_arm_payload_order_of_magnitude() {
-    let v = json(&[
+    let v = popup_json(&[
         "size",
         "--robot",
         "urdf/popup_space7.urdf",
