@@ -4,31 +4,14 @@
 //! another seed → other samples; the worst sample's defect file reproduces
 //! its margin through `popup verify`; JUnit output; bad input exits 2.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn popup(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run popup");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{json, run};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("popup-cli-campaign-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("cli-campaign", name)
 }
 
 /// Short verifier settings and a spec wide enough that some samples fail
@@ -61,10 +44,6 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-fn json(p: &Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap()
-}
-
 fn campaign(dir: &Path, settings: &str, spec: &str, extra: &[&str]) -> (i32, String, String) {
     let mut args = vec![
         "campaign",
@@ -79,7 +58,7 @@ fn campaign(dir: &Path, settings: &str, spec: &str, extra: &[&str]) -> (i32, Str
         s(dir),
     ];
     args.extend_from_slice(extra);
-    popup(&args)
+    run(&args)
 }
 
 #[test]
@@ -187,7 +166,7 @@ fn campaign_shards_and_merge_give_identical_summaries() {
     }
     let merged = w.join("merged");
     let mjunit = w.join("merged.xml");
-    let (code, out, err) = popup(&[
+    let (code, out, err) = run(&[
         "campaign",
         "merge",
         s(&dirs[0]),
@@ -211,7 +190,7 @@ fn campaign_shards_and_merge_give_identical_summaries() {
     );
 
     // A missing shard: exit 2 naming the missing indices.
-    let (code, out, err) = popup(&[
+    let (code, out, err) = run(&[
         "campaign",
         "merge",
         s(&dirs[0]),
@@ -222,7 +201,7 @@ fn campaign_shards_and_merge_give_identical_summaries() {
     assert_eq!(code, 2, "{out}{err}");
     assert!(err.contains("missing 2 sample(s): 1, 4"), "{err}");
     // A shard given twice: duplicates named.
-    let (code, _, err) = popup(&[
+    let (code, _, err) = run(&[
         "campaign",
         "merge",
         s(&dirs[0]),
@@ -245,7 +224,7 @@ fn campaign_shards_and_merge_give_identical_summaries() {
         c["samples"][0]["drawn"]["pressure_scale"]
     );
     // ... which do not merge with seed 1's shards.
-    let (code, _, err) = popup(&[
+    let (code, _, err) = run(&[
         "campaign",
         "merge",
         s(&other),
@@ -261,7 +240,7 @@ fn campaign_shards_and_merge_give_identical_summaries() {
     let worst = &c["worst"]["max_moment_ratio"];
     let index = worst["index"].as_u64().unwrap() as usize;
     let repro = w.join("repro");
-    let (code, out, err) = popup(&[
+    let (code, out, err) = run(&[
         "verify",
         s(&full.join("plan/handover_plan.json")),
         "--defects",
@@ -289,13 +268,13 @@ fn verify_junit_has_one_case_per_plan_and_defect_set() {
     let w = tmp("vjunit");
     let (settings, _) = inputs(&w);
     let plan = w.join("plan");
-    let (code, out, err) = popup(&["plan", "scenes/lab_target_a.toml", "-o", s(&plan)]);
+    let (code, out, err) = run(&["plan", "scenes/lab_target_a.toml", "-o", s(&plan)]);
     assert_eq!(code, 0, "{out}{err}");
     // The handover plan of a 1-sample campaign is enough here, and fast.
     let c = w.join("c");
     let spec = w.join("nominal.toml");
     std::fs::write(&spec, "pressure_scale = 1.0\n").unwrap();
-    let (code, out, err) = popup(&[
+    let (code, out, err) = run(&[
         "campaign",
         "scenes/lab_target_a.toml",
         "--samples",
@@ -311,7 +290,7 @@ fn verify_junit_has_one_case_per_plan_and_defect_set() {
     ]);
     assert_eq!(code, 0, "{out}{err}");
     let junit = w.join("verify.xml");
-    let (code, out, err) = popup(&[
+    let (code, out, err) = run(&[
         "verify",
         s(&c.join("plan/handover_plan.json")),
         "--settings",
@@ -345,7 +324,7 @@ fn verify_junit_has_one_case_per_plan_and_defect_set() {
 fn bad_input_exits_2_naming_file_and_key() {
     let w = tmp("bad");
     let (settings, _) = inputs(&w);
-    let run = |spec_text: &str, extra: &[&str]| {
+    let with_spec = |spec_text: &str, extra: &[&str]| {
         let spec = w.join("bad_spec.toml");
         std::fs::write(&spec, spec_text).unwrap();
         let mut args = vec![
@@ -363,9 +342,9 @@ fn bad_input_exits_2_naming_file_and_key() {
             s(&w),
         ];
         args.extend_from_slice(extra);
-        popup(&args)
+        run(&args)
     };
-    let (code, _, err) = run("pressure_scale = { uniform = [0.9, 20.0] }\n", &[]);
+    let (code, _, err) = with_spec("pressure_scale = { uniform = [0.9, 20.0] }\n", &[]);
     assert_eq!(code, 2);
     assert!(
         err.contains("bad_spec.toml")
@@ -373,13 +352,13 @@ fn bad_input_exits_2_naming_file_and_key() {
             && err.contains("(0, 10]"),
         "{err}"
     );
-    let (code, _, err) = run("presure_scale = 1.0\n", &[]);
+    let (code, _, err) = with_spec("presure_scale = 1.0\n", &[]);
     assert_eq!(code, 2);
     assert!(
         err.contains("bad_spec.toml") && err.contains("presure_scale"),
         "{err}"
     );
-    let (code, _, err) = run(
+    let (code, _, err) = with_spec(
         "[[encoder_offset]]\njoint = \"joint9\"\noffset = { uniform = [0.0, 0.01] }\n",
         &[],
     );
@@ -388,7 +367,7 @@ fn bad_input_exits_2_naming_file_and_key() {
         err.contains("joint9") && err.contains("encoder_offset"),
         "{err}"
     );
-    let (code, _, err) = run("pressure_scale = 1.0\n", &["--shard", "4/3"]);
+    let (code, _, err) = with_spec("pressure_scale = 1.0\n", &["--shard", "4/3"]);
     assert_eq!(code, 2);
     assert!(err.contains("--shard `4/3`"), "{err}");
     // Nothing was planned or written for the refused inputs but the plan of the last one.
@@ -403,7 +382,7 @@ fn from_start_replays_the_whole_plan() {
     let spec = w.join("spec.toml");
     std::fs::write(&spec, "stiffness_scale = { uniform = [0.9, 1.1] }\n").unwrap();
     let dir = w.join("c");
-    let (code, out, err) = popup(&[
+    let (code, out, err) = run(&[
         "campaign",
         "scenes/lab_target_a.toml",
         "--samples",

@@ -30,6 +30,23 @@ pub fn popup_json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&popup_ok(args).stdout).expect("JSON on stdout")
 }
 
+/// Runs the `popup` binary in `dir`; its exit code (-1 if killed by a signal),
+/// stdout and stderr.
+pub fn run_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = popup_in(dir, args);
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Runs the `popup` binary in the repository root; its exit code (-1 if killed by a
+/// signal), stdout and stderr.
+pub fn run(args: &[&str]) -> (i32, String, String) {
+    run_in(root(), args)
+}
+
 /// A fresh temporary directory for one test.
 pub fn tmp(prefix: &str, name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("popup-{prefix}-{}-{name}", std::process::id()));
