@@ -1,9 +1,11 @@
 //! `popup verify` end to end: a hand-built plan pointing to copies of the
 //! prototype's URDF files in a temporary directory.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::PathBuf;
+
+use common::{json, root, run_in};
 use nalgebra::Isometry3;
 use popup_model::planfile::hash::hashed_file;
 use popup_model::planfile::{
@@ -13,32 +15,13 @@ use popup_model::planfile::{
 use popup_model::robot::load_robot;
 use popup_verifier::robot::kin;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn popup(args: &[&str], dir: &Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run popup");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 /// A temp dir with robot copies, a plan holding q = [0, 30, 30]° (link 1
 /// raised, link 2 hanging) with 2 kg on the EE at 60 kPa, and short settings.
 fn setup(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("popup-cli-verify-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::tmp("cli-verify", tag);
     for ext in ["urdf", "toml"] {
         std::fs::copy(
-            repo().join(format!("urdf/popup_prototype.{ext}")),
+            root().join(format!("urdf/popup_prototype.{ext}")),
             dir.join(format!("robot.{ext}")),
         )
         .unwrap();
@@ -134,16 +117,12 @@ fn setup(tag: &str) -> PathBuf {
     dir
 }
 
-fn report(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 #[test]
 fn verify_passes_writes_outputs_and_is_deterministic() {
     let dir = setup("pass");
-    let (code, out, err) = popup(
-        &["verify", "plan.json", "--settings", "settings.toml"],
+    let (code, out, err) = run_in(
         &dir,
+        &["verify", "plan.json", "--settings", "settings.toml"],
     );
     println!("{out}{err}");
     assert_eq!(code, 0, "{out}{err}");
@@ -158,12 +137,13 @@ fn verify_passes_writes_outputs_and_is_deterministic() {
     ] {
         assert!(v.join(f).is_file(), "{f} missing");
     }
-    let r = report(&v.join("report.json"));
+    let r = json(&v.join("report.json"));
     assert_eq!(r["verdict"], "pass");
     assert_eq!(r["forced"], false);
     assert!(r["simulated_time"].as_f64().unwrap() > 0.49);
     let csv1 = std::fs::read(v.join("timeseries.csv")).unwrap();
-    let (code, _, _) = popup(
+    let (code, _, _) = run_in(
+        &dir,
         &[
             "verify",
             "plan.json",
@@ -172,7 +152,6 @@ fn verify_passes_writes_outputs_and_is_deterministic() {
             "-o",
             "again",
         ],
-        &dir,
     );
     assert_eq!(code, 0);
     assert_eq!(
@@ -181,8 +160,9 @@ fn verify_passes_writes_outputs_and_is_deterministic() {
         "not deterministic"
     );
     // a defect set that fails: a third of the pressure wrinkles link 1 (exit 1)
-    let def = repo().join("scenes/defects/underpressure_third.toml");
-    let (code, out, _) = popup(
+    let def = root().join("scenes/defects/underpressure_third.toml");
+    let (code, out, _) = run_in(
+        &dir,
         &[
             "verify",
             "plan.json",
@@ -191,10 +171,9 @@ fn verify_passes_writes_outputs_and_is_deterministic() {
             "--defects",
             def.to_str().unwrap(),
         ],
-        &dir,
     );
     assert_eq!(code, 1, "{out}");
-    let r = report(&dir.join("verify/underpressure_third/report.json"));
+    let r = json(&dir.join("verify/underpressure_third/report.json"));
     assert_eq!(r["verdict"], "fail");
     assert_eq!(r["violations"][0]["kind"], "wrinkling");
     assert_eq!(r["violations"][0]["at"], "link1");
@@ -207,9 +186,9 @@ fn edited_input_is_refused_with_exit_2_unless_forced() {
     let mut urdf = std::fs::read_to_string(dir.join("robot.urdf")).unwrap();
     urdf.push_str("\n<!-- edited after planning -->\n");
     std::fs::write(dir.join("robot.urdf"), urdf).unwrap();
-    let (code, out, err) = popup(
-        &["verify", "plan.json", "--settings", "settings.toml"],
+    let (code, out, err) = run_in(
         &dir,
+        &["verify", "plan.json", "--settings", "settings.toml"],
     );
     assert_eq!(code, 2, "{out}{err}");
     assert!(
@@ -217,7 +196,8 @@ fn edited_input_is_refused_with_exit_2_unless_forced() {
         "{err}"
     );
     assert!(!dir.join("verify/report.json").exists());
-    let (code, out, err) = popup(
+    let (code, out, err) = run_in(
+        &dir,
         &[
             "verify",
             "plan.json",
@@ -225,11 +205,10 @@ fn edited_input_is_refused_with_exit_2_unless_forced() {
             "settings.toml",
             "--force",
         ],
-        &dir,
     );
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("FORCED"), "{out}");
-    let r = report(&dir.join("verify/report.json"));
+    let r = json(&dir.join("verify/report.json"));
     assert_eq!(r["forced"], true);
     assert!(r["changed_inputs"][0]
         .as_str()
@@ -237,9 +216,9 @@ fn edited_input_is_refused_with_exit_2_unless_forced() {
         .ends_with("robot.urdf"));
     // bad input: a defect file with an unknown key -> exit 2 naming the key
     std::fs::write(dir.join("bad.toml"), "pressure_scal = 0.5\n").unwrap();
-    let (code, _, err) = popup(
-        &["verify", "plan.json", "--force", "--defects", "bad.toml"],
+    let (code, _, err) = run_in(
         &dir,
+        &["verify", "plan.json", "--force", "--defects", "bad.toml"],
     );
     assert_eq!(code, 2);
     assert!(
