@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{json, plan, popup, root, text, tmp};
+use common::{json, plan, plan_scene, popup, report, root, text, tmp};
 use std::path::{Path, PathBuf};
 
 fn verify(plan: &Path, out: &Path, extra: &[&str]) -> (Option<i32>, serde_json::Value, String) {
@@ -27,12 +27,7 @@ fn verify(plan: &Path, out: &Path, extra: &[&str]) -> (Option<i32>, serde_json::
     ];
     args.extend_from_slice(extra);
     let o = popup(&args);
-    let dir = std::fs::read_dir(out)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.join("report.json").exists())
-        .unwrap_or(out.to_path_buf());
-    (o.status.code(), json(&dir.join("report.json")), text(&o))
+    (o.status.code(), report(out), text(&o))
 }
 
 fn lab(scene: &str) {
@@ -110,14 +105,7 @@ fn lab_scene_with(dir: &Path, scene: &str, extra: &str) -> PathBuf {
 fn lab_capture_settles_instead_of_driving_the_bending_mode() {
     let work = tmp("capture", "settle");
     let scene = lab_scene_with(&work, "lab_target_a", "[task.tolerance]\nhold = 10.0");
-    let out = popup(&[
-        "plan",
-        scene.to_str().unwrap(),
-        "-o",
-        work.join("plan").to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out));
-    let p = work.join("plan/plan.json");
+    let p = plan_scene(&scene, &work.join("plan"));
     let (code, r, out) = verify(&p, &work.join("gain1"), &[]);
     assert_eq!(code, Some(0), "{out}");
     let c = &r["capture"];

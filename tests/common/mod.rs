@@ -4,13 +4,47 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// Runs the `popup` binary in the repository root.
-pub fn popup(args: &[&str]) -> Output {
+/// Runs the `popup` binary in `dir`.
+pub fn popup_in(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_popup"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(dir)
         .output()
         .expect("run popup")
+}
+
+/// Runs the `popup` binary in the repository root.
+pub fn popup(args: &[&str]) -> Output {
+    popup_in(root(), args)
+}
+
+/// Runs the `popup` binary in the repository root, expecting exit 0.
+pub fn popup_ok(args: &[&str]) -> Output {
+    let out = popup(args);
+    assert!(out.status.success(), "popup {args:?}: {}", text(&out));
+    out
+}
+
+/// Runs the `popup` binary in the repository root, expecting exit 0; its stdout as JSON.
+pub fn popup_json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_slice(&popup_ok(args).stdout).expect("JSON on stdout")
+}
+
+/// Runs the `popup` binary in `dir`; its exit code (-1 if killed by a signal),
+/// stdout and stderr.
+pub fn run_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = popup_in(dir, args);
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Runs the `popup` binary in the repository root; its exit code (-1 if killed by a
+/// signal), stdout and stderr.
+pub fn run(args: &[&str]) -> (i32, String, String) {
+    run_in(root(), args)
 }
 
 /// A fresh temporary directory for one test.
@@ -43,14 +77,54 @@ pub fn text(out: &Output) -> String {
     )
 }
 
+/// Runs `popup plan <scene> -o <out>` in the repository root, whatever its exit code.
+pub fn popup_plan(scene: &Path, out: &Path) -> Output {
+    popup(&["plan", scene.to_str().unwrap(), "-o", out.to_str().unwrap()])
+}
+
+/// Plans the scene file `scene` into `dir`, expecting success; returns the plan path.
+pub fn plan_scene(scene: &Path, dir: &Path) -> PathBuf {
+    let out = popup_plan(scene, dir);
+    assert!(
+        out.status.success(),
+        "plan {}: {}",
+        scene.display(),
+        text(&out)
+    );
+    dir.join("plan.json")
+}
+
 /// Plans a shipped scene into `dir`; returns the plan path.
 pub fn plan(scene: &str, dir: &Path) -> PathBuf {
-    let out = popup(&[
-        "plan",
-        &format!("scenes/{scene}.toml"),
-        "-o",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "plan {scene}: {}", text(&out));
-    dir.join("plan.json")
+    plan_scene(Path::new(&format!("scenes/{scene}.toml")), dir)
+}
+
+/// The `report.json` of a `popup verify -o out` run: in the first sub-directory of
+/// `out` that holds one (a run with defect sets writes one per set), else in `out`.
+pub fn report(out: &Path) -> serde_json::Value {
+    let dir = std::fs::read_dir(out)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("report.json").exists())
+        .unwrap_or(out.to_path_buf());
+    json(&dir.join("report.json"))
+}
+
+/// Runs `popup retime` on the prototype's path from q0 to target A with 2 kg on the
+/// EE under gravity, on a 100-point grid; `extra` adds flags (`--rate`, `-o`, ...).
+pub fn retime_prototype(extra: &[&str]) -> Output {
+    let mut args = vec![
+        "retime",
+        "scenes/paths/prototype_q0_to_a.csv",
+        "--robot",
+        "urdf/popup_prototype.urdf",
+        "--payload",
+        "2",
+        "--gravity",
+        "0,0,-9.81",
+        "--grid",
+        "100",
+    ];
+    args.extend_from_slice(extra);
+    popup(&args)
 }
