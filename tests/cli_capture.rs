@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{json, plan, plan_scene, popup, report, root, text, tmp};
+use common::{edited_scene, json, plan, plan_scene, popup, report, text, tmp};
 use std::path::{Path, PathBuf};
 
 fn verify(plan: &Path, out: &Path, extra: &[&str]) -> (Option<i32>, serde_json::Value, String) {
@@ -81,20 +81,6 @@ fn lab_target_b_servoing_reaches_where_open_loop_misses_by_the_deflection() {
     lab("lab_target_b");
 }
 
-/// A copy of `scenes/<scene>.toml` (a lab scene) with `extra` appended, in
-/// `dir/scenes/`, with the prototype's robot files in `dir/urdf/`.
-fn lab_scene_with(dir: &Path, scene: &str, extra: &str) -> PathBuf {
-    std::fs::create_dir_all(dir.join("scenes")).unwrap();
-    std::fs::create_dir_all(dir.join("urdf")).unwrap();
-    for f in ["popup_prototype.urdf", "popup_prototype.toml"] {
-        std::fs::copy(root().join("urdf").join(f), dir.join("urdf").join(f)).unwrap();
-    }
-    let text = std::fs::read_to_string(root().join(format!("scenes/{scene}.toml"))).unwrap();
-    let path = dir.join(format!("scenes/{scene}.toml"));
-    std::fs::write(&path, format!("{text}\n{extra}\n")).unwrap();
-    path
-}
-
 /// Regression: the capture law's gain near the target was capped only at the
 /// sampled-data limit (rate/2 = 10/s), close to the lab arm's 2 Hz first
 /// bending mode (13 rad/s); seen through the EE camera (non-collocated) the
@@ -104,7 +90,9 @@ fn lab_scene_with(dir: &Path, scene: &str, extra: &str) -> PathBuf {
 #[test]
 fn lab_capture_settles_instead_of_driving_the_bending_mode() {
     let work = tmp("capture", "settle");
-    let scene = lab_scene_with(&work, "lab_target_a", "[task.tolerance]\nhold = 10.0");
+    let scene = edited_scene(&work, "lab_target_a", "popup_prototype", |t| {
+        format!("{t}\n[task.tolerance]\nhold = 10.0\n")
+    });
     let p = plan_scene(&scene, &work.join("plan"));
     let (code, r, out) = verify(&p, &work.join("gain1"), &[]);
     assert_eq!(code, Some(0), "{out}");

@@ -8,7 +8,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{json, popup_plan, root};
+use common::{edited_scene, json, popup_plan, root};
 use nalgebra::{Point3, Vector3};
 use popup_model::camera::Pinhole;
 use popup_model::kinematics::{forward_kinematics, frame_pose};
@@ -20,20 +20,9 @@ fn tmp(name: &str) -> PathBuf {
     common::tmp("cli-plan-camera", name)
 }
 
-/// A copy of `scenes/debris_capture.toml` with `edit` applied, in `dir/scenes/`, with the
-/// robot files in `dir/urdf/` so that the scene's `../urdf/popup_space7.urdf` resolves.
+/// A copy of `scenes/debris_capture.toml` with `edit` applied, in `dir/scenes/`.
 fn edited_copy(dir: &Path, edit: impl Fn(&str) -> String) -> PathBuf {
-    std::fs::create_dir_all(dir.join("scenes")).unwrap();
-    std::fs::create_dir_all(dir.join("urdf")).unwrap();
-    for f in ["popup_space7.urdf", "popup_space7.toml"] {
-        std::fs::copy(root().join("urdf").join(f), dir.join("urdf").join(f)).unwrap();
-    }
-    let text = std::fs::read_to_string(root().join("scenes/debris_capture.toml")).unwrap();
-    let edited = edit(&text);
-    assert_ne!(edited, text, "the edit changed nothing");
-    let path = dir.join("scenes/debris_capture_edited.toml");
-    std::fs::write(&path, edited).unwrap();
-    path
+    edited_scene(dir, "debris_capture", "popup_space7", edit)
 }
 
 #[test]

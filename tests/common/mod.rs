@@ -128,3 +128,27 @@ pub fn retime_prototype(extra: &[&str]) -> Output {
     args.extend_from_slice(extra);
     popup(&args)
 }
+
+/// A copy of the shipped `scenes/<scene>.toml` with `edit` applied, written to
+/// `dir/scenes/<scene>_edited.toml`, with the robot's files `urdf/<robot>.urdf`
+/// and `urdf/<robot>.toml` copied to `dir/urdf/` so that the scene's
+/// `../urdf/<robot>.urdf` resolves. Panics if the edit changes nothing.
+pub fn edited_scene(
+    dir: &Path,
+    scene: &str,
+    robot: &str,
+    edit: impl Fn(&str) -> String,
+) -> PathBuf {
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    std::fs::create_dir_all(dir.join("urdf")).unwrap();
+    for ext in ["urdf", "toml"] {
+        let f = format!("{robot}.{ext}");
+        std::fs::copy(root().join("urdf").join(&f), dir.join("urdf").join(&f)).unwrap();
+    }
+    let text = std::fs::read_to_string(root().join(format!("scenes/{scene}.toml"))).unwrap();
+    let edited = edit(&text);
+    assert_ne!(edited, text, "the edit changed nothing");
+    let path = dir.join(format!("scenes/{scene}_edited.toml"));
+    std::fs::write(&path, edited).unwrap();
+    path
+}
