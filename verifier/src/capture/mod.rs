@@ -16,6 +16,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use popup_model::planfile::PlanFile;
 use popup_model::robot::Model;
 use popup_model::scene::Scene;
+use popup_model::trapezoid;
 use serde::{Deserialize, Serialize};
 
 use crate::control::TerminalController;
@@ -38,12 +39,6 @@ pub enum CaptureMode {
     OpenLoop,
     /// Hold the plan's last setpoint for `settle_time` (no capture).
     Hold,
-}
-
-/// Time of the trapezoidal law (4.13) over a distance d: d/v₀ + v₀/a₀, or
-/// 2√(d/a₀) when v₀ is never reached.
-pub fn trapezoid_time(d: f64, v0: f64, a0: f64) -> f64 {
-    popup_model::trapezoid::duration(d, v0, a0).0
 }
 
 fn plan_err(plan: &PlanFile, message: String) -> VerifyError {
@@ -109,10 +104,10 @@ pub fn terminal_for(
                     )),
                 );
             let d = (ee_end.translation.vector - target.pose.translation.vector).norm();
-            let mut t = trapezoid_time(d, target.v0, target.a0);
+            let mut t = trapezoid::duration(d, target.v0, target.a0).0;
             if target.orientation {
                 let a = ee_end.rotation.angle_to(&target.pose.rotation);
-                t = t.max(trapezoid_time(a, target.omega0, target.alpha0));
+                t = t.max(trapezoid::duration(a, target.omega0, target.alpha0).0);
             }
             1.5 * t + 20.0
         }
