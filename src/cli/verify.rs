@@ -276,16 +276,35 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
         }
     );
     if let Some(m) = &r.modal {
-        if let (Some(f), Some(e)) = (m.first_bending_hz, m.bending_frequency_error) {
-            let end = m
-                .first_bending_end_hz
-                .map_or(String::new(), |g| format!(" ({g:.3} Hz at the end)"));
-            s += &format!(
-                "  first bending mode {f:.3} Hz at the start{end}; step {:.2} ms shifts the higher by {:+.2} %\n",
+        let first = m.first_mode_hz.map_or("-".to_string(), |f| format!("{f:.3} Hz"));
+        let resolved = match (m.resolved_hz, m.resolved_frequency_error) {
+            (Some(f), Some(e)) => format!(
+                "; step {:.2} ms resolves the modes up to {f:.3} Hz to {:+.2} %",
                 m.step * 1e3,
                 100.0 * e
-            );
-        }
+            ),
+            _ => format!("; step {:.2} ms", m.step * 1e3),
+        };
+        let cutoff = m
+            .cutoff_hz
+            .map_or(String::new(), |c| format!(" (none rings above {c:.2} Hz)"));
+        s += &format!("  first mode {first}{resolved}{cutoff}\n");
+    }
+    if let Some(n) = &r.numerical {
+        s += &format!(
+            "  numerics: step doubling ({:.2} / {:.2} ms{}): moment ratio +-{:.4}, EE error +-{:.1} mm ({:.2} % of its tolerance){}\n",
+            n.step * 1e3,
+            n.coarse_step * 1e3,
+            if n.refinements > 0 {
+                format!(", {} refinement(s)", n.refinements)
+            } else {
+                String::new()
+            },
+            n.max_moment_ratio_error,
+            n.ee_error_error * 1e3,
+            100.0 * n.ee_error_fraction,
+            if n.converged { "" } else { ": NOT CONVERGED" }
+        );
     }
     s += &format!(
         "  verdict: {} ({} violation episode(s))\n",

@@ -6,12 +6,22 @@
 //! τ = K_p (q_ref − q_meas) + K_i ∫(q_ref − q_meas) dt + K_d (q̇_ref − q̇),
 //! saturated at the sidecar's peak torque, with q_meas = q + encoder offset.
 //!
+//! The drive: the loop closes on the motor side, so its gains are sized on
+//! the drive's own inertia — the rotor reflected to the output, J_r·N²
+//! (sidecar `rotor_inertia`, `gear_ratio`; rapier's per-DoF armature), plus
+//! the bodies the joint moves rigidly up to the first flexible link — not on
+//! a payload that sits behind a flexible link:
+//! K_p = J ω², K_d = 2 ζ J ω, K_i = K_p / T_i, ω = 2π·bandwidth.
+//!
 //! Realisation in rapier: K_p and K_d are the joint's implicit spring and
 //! per-DoF damping (rest = q_ref − offset + K_i∫e/K_p), so the loop is stable
 //! at any gain; K_d q̇_ref and the friction defect are explicit torque
-//! couples on the two bodies. When the loop would exceed the peak torque,
-//! the joint gets the saturated constant torque instead (spring and damper
-//! off for that step; the integral is frozen).
+//! couples on the two bodies. The peak torque holds at every step: when the
+//! loop asks for more at the step's start, or its torque at the end of the
+//! step would exceed the peak ([`Servo::over_limit`]; the replay then takes
+//! the step again from a snapshot), the joint gets the constant peak torque
+//! for that step (spring and damper off, the integral frozen). The torque
+//! reported is the torque simulated.
 //!
 //! After the plan's last sample a [`TerminalController`] gives the setpoints
 //! (default [`HoldFinal`]: hold the final q for the settle time).
@@ -129,6 +139,9 @@ pub struct TerminalState<'a> {
 pub trait TerminalController: Send {
     /// Short name for the report.
     fn name(&self) -> &str;
+    /// A copy in its current state (the convergence check runs the same
+    /// replay at two steps).
+    fn boxed_clone(&self) -> Box<dyn TerminalController>;
     /// How long it runs after the plan's end, s.
     fn duration(&self) -> f64;
     /// Joint setpoint.
@@ -168,6 +181,9 @@ impl TerminalController for HoldFinal {
     fn name(&self) -> &str {
         "hold_final"
     }
+    fn boxed_clone(&self) -> Box<dyn TerminalController> {
+        Box::new(self.clone())
+    }
     fn duration(&self) -> f64 {
         self.duration
     }
@@ -188,7 +204,8 @@ pub struct Gains {
 }
 
 impl Gains {
-    /// K_p = I ω², K_d = 2 ζ I ω, K_i = K_p / T_i (0 without integral).
+    /// K_p = J ω², K_d = 2 ζ J ω, K_i = K_p / T_i (0 without integral), J
+    /// the drive's inertia ([`crate::robot::SimJoint::inertia`]).
     pub fn from_inertia(inertia: f64, s: &ControlSettings) -> Self {
         let w = 2.0 * std::f64::consts::PI * s.bandwidth_hz;
         let kp = inertia * w * w;
@@ -209,7 +226,10 @@ impl Gains {
 pub struct Servo {
     pub gains: Vec<Gains>,
     integral: Vec<f64>,
-    saturated: Vec<bool>,
+    /// The integral after the step being taken (committed by [`Servo::record`]).
+    integral_next: Vec<f64>,
+    /// Saturated in the step being taken: the sign of the peak torque applied.
+    saturated: Vec<Option<f64>>,
     /// Torque applied in the last step, N·m (joint order of q).
     pub torque: Vec<f64>,
     /// Explicit torque of the last step (for the post-step torque estimate).
@@ -234,7 +254,8 @@ impl Servo {
         Self {
             gains,
             integral: vec![0.0; n],
-            saturated: vec![false; n],
+            integral_next: vec![0.0; n],
+            saturated: vec![None; n],
             torque: vec![0.0; n],
             explicit: vec![0.0; n],
             rest: vec![0.0; n],
@@ -243,26 +264,49 @@ impl Servo {
 
     /// Whether joint `i` was saturated in the last step.
     pub fn is_saturated(&self, i: usize) -> bool {
-        self.saturated[i]
+        self.saturated[i].is_some()
+    }
+
+    /// The closed-loop poles of the drives, rad/s: ω = 2π·bandwidth on each
+    /// drive's own inertia (critically damped at ζ = 1).
+    pub fn pole(s: &ControlSettings) -> f64 {
+        2.0 * std::f64::consts::PI * s.bandwidth_hz
     }
 
     /// Before a physics step: writes springs/damping and torque couples.
-    pub fn apply(&mut self, sim: &mut RobotSim, sp: &Setpoint, q: &[f64], qd: &[f64], dt: f64) {
+    /// `force[i]`: joint `i` saturated at `force[i]`·peak for this step
+    /// whatever its loop asks (set when the unsaturated step would exceed
+    /// the peak torque, see [`Servo::over_limit`]). Idempotent: calling it
+    /// again from the same state (after restoring a snapshot) gives the same
+    /// step; the integral advances only in [`Servo::record`].
+    pub fn apply(
+        &mut self,
+        sim: &mut RobotSim,
+        sp: &Setpoint,
+        q: &[f64],
+        qd: &[f64],
+        dt: f64,
+        force: &[Option<f64>],
+    ) {
         for j in &sim.joints {
             let i = j.q_index;
             let g = self.gains[i];
             let e = sp.q[i] - (q[i] + j.encoder_offset);
             let fric = -j.viscous * qd[i] - j.coulomb * (qd[i] / 1e-3).tanh();
             let tau_pid = g.kp * e + g.ki * self.integral[i] + g.kd * (sp.qd[i] - qd[i]);
-            let sat = tau_pid.abs() > j.peak_torque;
+            let sat = force.get(i).copied().flatten().or_else(|| {
+                (tau_pid.abs() > j.peak_torque).then_some(1f64.copysign(tau_pid))
+            });
             self.saturated[i] = sat;
-            let (k, c, rest, explicit) = if sat {
-                (0.0, 0.0, q[i], j.peak_torque.copysign(tau_pid) + fric)
+            let (k, c, rest, explicit) = if let Some(sign) = sat {
+                // The integral is frozen while saturated (anti-windup).
+                self.integral_next[i] = self.integral[i];
+                (0.0, 0.0, q[i], j.peak_torque * sign + fric)
             } else {
-                self.integral[i] += e * dt;
+                self.integral_next[i] = self.integral[i] + e * dt;
                 let rest = sp.q[i] - j.encoder_offset
                     + if g.kp > 0.0 {
-                        g.ki * self.integral[i] / g.kp
+                        g.ki * self.integral_next[i] / g.kp
                     } else {
                         0.0
                     };
@@ -271,8 +315,9 @@ impl Servo {
             self.explicit[i] = explicit;
             self.rest[i] = rest;
             if let Some((mb, id)) = sim.world.multibody_joints.get_mut(j.handle) {
-                let a = mb.link(id).map(|l| l.assembly_id()).unwrap_or(0);
-                mb.damping_mut()[a] = c;
+                if let Some(a) = mb.link(id).map(|l| l.assembly_id()) {
+                    mb.damping_mut()[a] = c;
+                }
                 if let Some(l) = mb.link_mut(id) {
                     l.joint.set_spring(3, k, rest);
                 }
@@ -283,18 +328,43 @@ impl Servo {
         }
     }
 
+    /// The joints whose loop torque after the step (implicit part at the new
+    /// state) exceeds their peak, with the sign to saturate them at. The
+    /// replay then takes the step again from its snapshot with these joints
+    /// saturated, so the torque simulated (and reported) never exceeds it.
+    pub fn over_limit(&self, sim: &RobotSim, q: &[f64], qd: &[f64]) -> Vec<(usize, f64)> {
+        let mut out = Vec::new();
+        for j in &sim.joints {
+            let i = j.q_index;
+            if self.saturated[i].is_some() {
+                continue;
+            }
+            let t = self.loop_torque(i, q[i], qd[i]);
+            if t.abs() > j.peak_torque * (1.0 + 1e-9) {
+                out.push((i, 1f64.copysign(t)));
+            }
+        }
+        out
+    }
+
+    /// Loop torque of unsaturated joint `i` at the state after the step, N·m.
+    fn loop_torque(&self, i: usize, q: f64, qd: f64) -> f64 {
+        let g = self.gains[i];
+        g.kp * (self.rest[i] - q) - g.kd * qd + self.explicit[i]
+    }
+
     /// After a physics step: the torque the loop applied (implicit part
-    /// evaluated at the new state).
+    /// evaluated at the new state), and the integral advanced.
     pub fn record(&mut self, sim: &RobotSim, q: &[f64], qd: &[f64]) {
         for j in &sim.joints {
             let i = j.q_index;
-            let g = self.gains[i];
             let fric = -j.viscous * qd[i] - j.coulomb * (qd[i] / 1e-3).tanh();
-            self.torque[i] = if self.saturated[i] {
+            self.torque[i] = if self.saturated[i].is_some() {
                 self.explicit[i] - fric
             } else {
-                g.kp * (self.rest[i] - q[i]) - g.kd * qd[i] + self.explicit[i] - fric
+                self.loop_torque(i, q[i], qd[i]) - fric
             };
+            self.integral[i] = self.integral_next[i];
         }
     }
 }

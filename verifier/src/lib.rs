@@ -9,6 +9,7 @@
 //! - [`collision`] — robot ↔ scene clearance.
 //! - [`episodes`] — violation intervals.
 //! - [`replay`] — [`replay::run`]: one verification; [`replay::run_all`] in parallel.
+//! - [`convergence`] — the step-doubling estimate every verdict carries.
 //! - [`report`] — `report.json` and the time series.
 //! - [`settings`] — [`settings::VerifySettings`].
 //! - [`error`] — [`error::VerifyError`].
@@ -21,6 +22,7 @@ pub mod campaign;
 pub mod capture;
 pub mod collision;
 pub mod control;
+pub mod convergence;
 pub mod defects;
 pub mod episodes;
 pub mod error;

@@ -12,6 +12,7 @@ use popup_model::scene::Scene;
 use rayon::prelude::*;
 
 use crate::collision::CollisionModel;
+use crate::convergence;
 use crate::control::{HoldFinal, Reference, Servo, Setpoint, TerminalController, TerminalState};
 use crate::defects::Defects;
 use crate::episodes::Episodes;
@@ -147,8 +148,86 @@ struct BaseCtl {
     r0: nalgebra::UnitQuaternion<f64>,
 }
 
-/// Runs one job.
-pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
+impl Job {
+    /// The same job again, with the terminal controller in its current
+    /// (unstarted) state.
+    pub fn duplicate(&self) -> Job {
+        Job {
+            plan_path: self.plan_path.clone(),
+            plan: self.plan.clone(),
+            model: self.model.clone(),
+            urdf: self.urdf.clone(),
+            scene: self.scene.clone(),
+            defects: self.defects.clone(),
+            settings: self.settings.clone(),
+            changed_inputs: self.changed_inputs.clone(),
+            forced: self.forced,
+            terminal: self.terminal.as_ref().map(|t| t.boxed_clone()),
+        }
+    }
+}
+
+/// Runs one job, with its numerical error checked by step doubling
+/// ([`crate::convergence`]): the replay at the chosen step h and at 2h run in
+/// parallel; while the estimate is above the tolerance the step is halved.
+/// The outcome is the finest run, its report carrying the estimate
+/// (`numerical`); a run that does not converge fails with a `numerical`
+/// violation.
+pub fn run(job: Job) -> Result<Outcome, VerifyError> {
+    job.settings.validate()?;
+    let c = job.settings.convergence;
+    if !c.check {
+        return simulate(job, 1.0);
+    }
+    let wall = Instant::now();
+    let spare = job.duplicate();
+    let coarse_job = job.duplicate();
+    let (fine, coarse) = rayon::join(|| simulate(job, 1.0), || simulate(coarse_job, 2.0));
+    let (mut fine, mut coarse) = (fine?, coarse?);
+    let mut scale = 1.0;
+    let mut refinements = 0;
+    loop {
+        let step = fine.report.modal.as_ref().map_or(0.0, |m| m.step);
+        let check = convergence::estimate(
+            &fine.report,
+            &coarse.report,
+            step,
+            refinements,
+            c.tolerance,
+        );
+        let done = check.converged || refinements >= c.max_refinements;
+        if done {
+            if !check.converged {
+                let worst = check
+                    .max_moment_ratio_error
+                    .max(check.ee_error_fraction);
+                fine.report.violations.push(crate::report::Violation {
+                    kind: ViolationKind::Numerical,
+                    at: format!(
+                        "step-doubling estimate at h = {:.3e} s (moment ratio {:.2e}, EE {:.2e} of its tolerance)",
+                        step, check.max_moment_ratio_error, check.ee_error_fraction
+                    ),
+                    t_start: 0.0,
+                    t_end: fine.report.simulated_time,
+                    t_worst: 0.0,
+                    value: worst,
+                    limit: c.tolerance,
+                });
+                fine.report.verdict = "fail".into();
+            }
+            fine.report.numerical = Some(check);
+            fine.report.wall_time = wall.elapsed().as_secs_f64();
+            return Ok(fine);
+        }
+        refinements += 1;
+        scale *= 0.5;
+        coarse = fine;
+        fine = simulate(spare.duplicate(), scale)?;
+    }
+}
+
+/// One replay at `step_scale` × the step [`choose_step`] picks.
+fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     let wall = Instant::now();
     let s = job.settings.clone();
     s.validate()?;
@@ -192,6 +271,8 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     } else {
         end_modes
     };
+    let dt = (dt * step_scale).max(1e-5);
+    sim.world.integration_parameters.dt = dt;
     let pre_steps = (s.preroll_time / dt).round() as usize;
     let steps = ((t_total - t0) / dt).ceil().max(1.0) as usize + pre_steps;
     if pre_steps > 0 {
@@ -300,12 +381,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                 sim: &sim,
             })
         };
-        for (_, b) in sim.world.bodies.iter_mut() {
-            b.reset_forces(false);
-            b.reset_torques(false);
-        }
-        servo.apply(&mut sim, &sp, &q, &qd, dt);
-        if let Some(bc) = base_ctl.as_mut() {
+        let base_wrench = base_ctl.as_mut().map(|bc| {
             if step == 1 {
                 let b = &sim.world.bodies[sim.base];
                 let mp = &b.mass_properties().local_mprops;
@@ -321,26 +397,51 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             let e_rot = (pose.rotation * bc.r0.inverse()).scaled_axis();
             let f_cmd = -bc.kp * (pose.translation.vector - bc.p0) - bc.kd * v;
             let t_cmd = -bc.kp_rot * e_rot - bc.kd_rot * w;
-            let a = (dt / bc.lag).min(1.0);
+            // First-order thruster lag, exact for a command held over the step.
+            let a = 1.0 - (-dt / bc.lag).exp();
             bc.force += (f_cmd - bc.force) * a;
             bc.torque += (t_cmd - bc.torque) * a;
             let c = to_na(b.center_of_mass());
             impulse.0 += bc.force * dt;
             impulse.1 += (bc.torque + c.cross(&bc.force)) * dt;
-            let (f, tq) = (kin::to_vec(&bc.force), kin::to_vec(&bc.torque));
-            let b = &mut sim.world.bodies[sim.base];
-            b.add_force(f, true);
-            b.add_torque(tq, true);
-        }
-        for l in &sim.links {
-            l.flex.prepare_step(&mut sim.world.multibody_joints)?;
-        }
-        sim.world.step();
-        if step == 0 {
-            // The free root's DoF layout is final after the first step.
-            sim.reset_dof_parameters()?;
-            if pre_steps > 0 {
-                sim.set_min_link_damping(Some(s.preroll_beta))?;
+            (kin::to_vec(&bc.force), kin::to_vec(&bc.torque))
+        });
+        // The step, taken again from its snapshot with the joints whose
+        // torque would exceed the peak saturated (at most once per joint).
+        let snapshot = sim.snapshot();
+        let mut force: Vec<Option<f64>> = vec![None; nq];
+        for attempt in 0..=nq {
+            if attempt > 0 {
+                sim.restore(&snapshot);
+            }
+            for (_, b) in sim.world.bodies.iter_mut() {
+                b.reset_forces(false);
+                b.reset_torques(false);
+            }
+            servo.apply(&mut sim, &sp, &q, &qd, dt, &force);
+            if let Some((f, tq)) = base_wrench {
+                let b = &mut sim.world.bodies[sim.base];
+                b.add_force(f, true);
+                b.add_torque(tq, true);
+            }
+            for l in &sim.links {
+                l.flex.prepare_step(&mut sim.world.multibody_joints)?;
+            }
+            sim.world.step();
+            if step == 0 {
+                // The free root's DoF layout is final after the first step.
+                sim.reset_dof_parameters()?;
+                if pre_steps > 0 {
+                    sim.set_min_link_damping(Some(s.preroll_beta))?;
+                }
+            }
+            let (q1, qd1) = sim.joint_state();
+            let over = servo.over_limit(&sim, &q1, &qd1);
+            if over.is_empty() {
+                break;
+            }
+            for (i, sign) in over {
+                force[i] = Some(sign);
             }
         }
         if pre_steps > 0 && step + 1 == pre_steps {
@@ -563,6 +664,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         start_modes.as_deref(),
         end_modes.as_deref(),
         dt / s.substeps as f64,
+        ringing_cutoff(&sim, &s),
     );
     let capture = terminal.report();
     if let Some(c) = &capture {
@@ -606,6 +708,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         defects: job.defects.clone(),
         capture,
         modal,
+        numerical: None,
     };
     Ok(Outcome {
         report,
@@ -614,12 +717,27 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     })
 }
 
-/// The time step: `settings.dt`, reduced until the first bending mode of the
-/// model at the start pose (`flex::modal`) shifts by at most
-/// `max_bending_frequency_error` under rapier's implicit springs
-/// (−(2π f h)²/3, h = dt / substeps). A 1 µs probe step first lets rapier
-/// settle the DoF layout and mass properties (and sets the servo springs);
-/// the modes at the start pose are returned for the report.
+/// The time step: `settings.dt`, reduced until every dynamic of the
+/// simulated system that can ring is resolved:
+///
+/// - every mode of the model at the start and end poses (`flex::modal`,
+///   drives included) below the cutoff f_c shifts by at most
+///   `max_bending_frequency_error` under rapier's implicit springs
+///   (−(2π f h)²/3, h = dt / substeps). Above f_c nothing rings: the links'
+///   damping D = βK makes a link mode of frequency f critically damped at
+///   ζ = β·2πf/2 = 1, i.e. f = 1/(πβ) (the smallest β of any link spring), and
+///   modes above the drives' bandwidth are held by their critically damped
+///   loops. f_c = min(1/(πβ_min), drive bandwidth);
+/// - the drives' own critically damped pole ω_s = 2π·bandwidth: ω_s·h ≤ 1
+///   (backward Euler, L-stable; the loop's decay per step is then within ωh/2
+///   of the exact one, and the step-doubling estimate of [`run`] checks what
+///   it does to the figures);
+/// - the base controller's pole likewise (the thruster lag is integrated
+///   exactly for a command held over the step, so it sets no bound).
+///
+/// A 1 µs probe step first lets rapier settle the DoF layout and mass
+/// properties (and sets the servo springs); the modes at the start pose are
+/// returned for the report.
 fn choose_step(
     sim: &mut RobotSim,
     servo: &mut Servo,
@@ -629,20 +747,54 @@ fn choose_step(
 ) -> Result<(f64, Option<Vec<Mode>>), VerifyError> {
     let modes = probe_modes(sim, servo, start)?;
     let mut dt = s.dt;
+    let substeps = s.substeps as f64;
     if s.max_bending_frequency_error > 0.0 {
+        let cutoff = ringing_cutoff(sim, s);
         let f = [modes.as_deref(), end_modes]
             .into_iter()
             .flatten()
-            .filter_map(|m| first_bending(m, 1e-3))
+            .flat_map(|m| m.iter())
             .map(|m| m.frequency)
+            .filter(|f| *f > 1e-3 && *f <= cutoff)
             .fold(0.0, f64::max);
         if f > 0.0 {
             let h = step_for(f, s.max_bending_frequency_error);
-            dt = dt.min(h * s.substeps as f64).max(1e-4);
+            dt = dt.min(h * substeps);
         }
+        let w_servo = Servo::pole(&s.control);
+        let w_base = if sim.free_base {
+            2.0 * std::f64::consts::PI * s.base.bandwidth_hz
+        } else {
+            0.0
+        };
+        let w = w_servo.max(w_base);
+        if w > 0.0 {
+            dt = dt.min(substeps / w);
+        }
+        dt = dt.max(1e-4);
     }
     sim.world.integration_parameters.dt = dt;
     Ok((dt, modes))
+}
+
+/// The frequency above which no mode of the model rings, Hz:
+/// min(1/(π β_min), drive bandwidth), β = c/k of every link spring DoF.
+fn ringing_cutoff(sim: &RobotSim, s: &VerifySettings) -> f64 {
+    let beta = sim
+        .links
+        .iter()
+        .flat_map(|l| l.flex.stations.iter())
+        .flat_map(|st| st.elements.iter())
+        .flat_map(|el| el.dofs.iter())
+        .filter(|d| d.law.stiffness > 0.0)
+        .map(|d| d.law.damping / d.law.stiffness)
+        .fold(f64::INFINITY, f64::min);
+    let link = if beta > 0.0 {
+        1.0 / (std::f64::consts::PI * beta)
+    } else {
+        f64::INFINITY
+    };
+    link.min(s.control.bandwidth_hz)
 }
 
 /// One 1 µs step with the servo springs set, then the modes.
@@ -652,7 +804,7 @@ fn probe_modes(
     sp: &Setpoint,
 ) -> Result<Option<Vec<Mode>>, VerifyError> {
     let (q, qd) = sim.joint_state();
-    servo.apply(sim, sp, &q, &qd, 0.0);
+    servo.apply(sim, sp, &q, &qd, 0.0, &[]);
     sim.world.integration_parameters.dt = 1e-6;
     sim.world.step();
     sim.reset_dof_parameters()?;
@@ -677,7 +829,19 @@ fn end_pose_modes(job: &Job, s: &VerifySettings) -> Result<Option<Vec<Mode>>, Ve
 
 /// The report's modal check: first modes at the start and the end pose, and
 /// the worse frequency error at step `h`.
-fn modal_check(start: Option<&[Mode]>, end: Option<&[Mode]>, h: f64) -> Option<ModalCheck> {
+fn modal_check(
+    start: Option<&[Mode]>,
+    end: Option<&[Mode]>,
+    h: f64,
+    cutoff: f64,
+) -> Option<ModalCheck> {
+    let resolved = [start, end]
+        .into_iter()
+        .flatten()
+        .flat_map(|m| m.iter())
+        .map(|m| m.frequency)
+        .filter(|f| *f > 1e-3 && *f <= cutoff)
+        .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))));
     let first = |m: Option<&[Mode]>| {
         m.and_then(|m| m.iter().find(|x| x.frequency > 1e-3).map(|x| x.frequency))
     };
@@ -694,6 +858,9 @@ fn modal_check(start: Option<&[Mode]>, end: Option<&[Mode]>, h: f64) -> Option<M
         first_bending_end_hz: b1,
         step: h,
         bending_frequency_error: worst.map(|f| implicit_frequency_error(f, h)),
+        cutoff_hz: cutoff.is_finite().then_some(cutoff),
+        resolved_hz: resolved,
+        resolved_frequency_error: resolved.map(|f| implicit_frequency_error(f, h)),
     })
 }
 

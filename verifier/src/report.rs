@@ -144,6 +144,10 @@ pub struct Report {
     /// The simulated model's modes at the start pose and the time step's effect.
     #[serde(default)]
     pub modal: Option<ModalCheck>,
+    /// The step-doubling estimate of the figures' numerical error
+    /// ([`crate::convergence`]; `None` when the check is off).
+    #[serde(default)]
+    pub numerical: Option<crate::convergence::NumericalCheck>,
 }
 
 /// Modal check of the replay model (`flex::modal`).
@@ -160,6 +164,16 @@ pub struct ModalCheck {
     /// The frequency error of the higher of the two from rapier's implicit
     /// springs, −(2π f h)²/3.
     pub bending_frequency_error: Option<f64>,
+    /// Above this frequency no mode rings (links critically damped by
+    /// D = βK, or held by the drives), Hz; the step resolves every mode below.
+    #[serde(default)]
+    pub cutoff_hz: Option<f64>,
+    /// The highest mode below the cutoff (start or end pose), Hz, and its
+    /// frequency error at the step.
+    #[serde(default)]
+    pub resolved_hz: Option<f64>,
+    #[serde(default)]
+    pub resolved_frequency_error: Option<f64>,
 }
 
 /// How the terminal capture went.

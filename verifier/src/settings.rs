@@ -39,7 +39,7 @@ pub struct ControlSettings {
 impl Default for ControlSettings {
     fn default() -> Self {
         Self {
-            bandwidth_hz: 5.0,
+            bandwidth_hz: 20.0,
             damping_ratio: 1.0,
             integral_time: 0.3,
         }
@@ -177,6 +177,29 @@ impl Default for Tolerances {
     }
 }
 
+/// The step-doubling check of every verdict ([`crate::convergence`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ConvergenceSettings {
+    /// Run the replay at h and 2h and estimate the figures' error.
+    pub check: bool,
+    /// Admissible estimated error, as a fraction of each figure's limit
+    /// (moment ratio: of 1; EE error: of the EE tolerance), -.
+    pub tolerance: f64,
+    /// Halvings of the step while the estimate is above the tolerance.
+    pub max_refinements: usize,
+}
+
+impl Default for ConvergenceSettings {
+    fn default() -> Self {
+        Self {
+            check: true,
+            tolerance: 0.01,
+            max_refinements: 2,
+        }
+    }
+}
+
 /// Everything a verification run can be told.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -220,6 +243,8 @@ pub struct VerifySettings {
     pub ee_frame: Option<String>,
     /// Terminal capture (visual servoing).
     pub capture: CaptureSettings,
+    /// Step-doubling check of the verdict.
+    pub convergence: ConvergenceSettings,
 }
 
 impl Default for VerifySettings {
@@ -241,6 +266,7 @@ impl Default for VerifySettings {
             tolerances: Tolerances::default(),
             ee_frame: None,
             capture: CaptureSettings::default(),
+            convergence: ConvergenceSettings::default(),
         }
     }
 }
@@ -330,6 +356,14 @@ impl VerifySettings {
         pos("tolerances.base_drift", t.base_drift)?;
         pos("tolerances.base_attitude_drift", t.base_attitude_drift)?;
         pos("tolerances.momentum_drift", t.momentum_drift)?;
+        pos("convergence.tolerance", self.convergence.tolerance)?;
+        if self.convergence.max_refinements > 6 {
+            return Err(bad(
+                "convergence.max_refinements",
+                self.convergence.max_refinements as f64,
+                "at most 6 (each halves the step: 64x the steps)",
+            ));
+        }
         let c = &self.capture;
         pos("capture.rate_hz", c.rate_hz)?;
         pos("capture.gain", c.gain)?;

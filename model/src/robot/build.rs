@@ -362,6 +362,7 @@ impl Model {
                                 peak_torque: 0.0,
                                 gear_ratio: 0.0,
                                 max_acceleration: 0.0,
+                                rotor_inertia: 0.0,
                             },
                         });
                     }

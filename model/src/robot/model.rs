@@ -73,6 +73,15 @@ pub struct Actuator {
     pub gear_ratio: f64,
     /// rad/s² (m/s²).
     pub max_acceleration: f64,
+    /// Motor-side rotor inertia, kg·m² (the sidecar's `rotor_inertia`).
+    pub rotor_inertia: f64,
+}
+
+impl Actuator {
+    /// Rotor inertia reflected to the joint output, `J_r·N²`, kg·m².
+    pub fn reflected_inertia(&self) -> f64 {
+        self.rotor_inertia * self.gear_ratio * self.gear_ratio
+    }
 }
 
 impl From<&JointEntry> for Actuator {
@@ -82,6 +91,7 @@ impl From<&JointEntry> for Actuator {
             peak_torque: j.peak_torque,
             gear_ratio: j.gear_ratio,
             max_acceleration: j.max_acceleration,
+            rotor_inertia: j.rotor_inertia,
         }
     }
 }

@@ -47,6 +47,13 @@ pub struct JointEntry {
     pub gear_ratio: f64,
     /// rad/s² (m/s² for prismatic).
     pub max_acceleration: f64,
+    /// Rotor inertia on the motor side (motor rotor plus the gear's input
+    /// stage), kg·m² (kg for prismatic). The joint output sees it as the
+    /// reflected inertia `rotor_inertia · gear_ratio²`; the verifier's drive
+    /// model closes its servo on that inertia. Default 0 (a drive without
+    /// rotor inertia: the servo then acts on the rigid bodies next to it).
+    #[serde(default)]
+    pub rotor_inertia: f64,
 }
 
 /// One point of a measured stiffness-vs-pressure table (Table 3.2).
@@ -164,6 +171,14 @@ impl Sidecar {
             ] {
                 finite(file, &el, field, v)?;
                 positive(file, &format!("joint.{}.{field}", j.name), v)?;
+            }
+            finite(file, &el, "rotor_inertia", j.rotor_inertia)?;
+            if j.rotor_inertia < 0.0 {
+                return Err(invalid(
+                    format!("joint.{}.rotor_inertia", j.name),
+                    j.rotor_inertia,
+                    "a value >= 0 kg*m^2",
+                ));
             }
             if j.peak_torque < j.rated_torque {
                 return Err(invalid(

@@ -55,6 +55,7 @@ struct Reading {
 }
 
 /// The capture controller.
+#[derive(Clone)]
 pub struct CaptureController {
     model: Model,
     data: Data,
@@ -368,6 +369,9 @@ impl CaptureController {
 }
 
 impl TerminalController for CaptureController {
+    fn boxed_clone(&self) -> Box<dyn TerminalController> {
+        Box::new(self.clone())
+    }
     fn name(&self) -> &str {
         if self.use_ee_camera {
             "visual_servo"

@@ -68,8 +68,14 @@ pub struct SimJoint {
     pub child: RigidBodyHandle,
     /// Joint axis in the child body frame.
     pub axis_in_child: Vector,
-    /// Rigid inertia the joint drives at the start pose, kg·m².
+    /// The drive's inertia at the start pose, kg·m²: the rotor reflected to
+    /// the output ([`SimJoint::armature`]) plus the bodies the joint moves
+    /// rigidly, up to the first flexible link ([`kin::rigid_inertia`]). The
+    /// servo gains are sized on it.
     pub inertia: f64,
+    /// Reflected rotor inertia `J_r·N²` (sidecar `rotor_inertia`,
+    /// `gear_ratio`), kg·m²: rapier's per-DoF armature of the joint.
+    pub armature: f64,
     /// Peak torque (sidecar), N·m.
     pub peak_torque: f64,
     /// Defects: viscous, Coulomb friction, encoder offset.
@@ -442,7 +448,10 @@ pub fn build_robot(
     let mut body_of: Vec<(RigidBodyHandle, Pose)> = Vec::with_capacity(model.nbodies());
     let mut links = Vec::new();
     let mut joints = Vec::new();
-    let inertias = kin::driven_inertia(model, &origins, q0, &extra);
+    let flexible: Vec<bool> = (0..model.nbodies())
+        .map(|b| inflatable_of(b).is_some())
+        .collect();
+    let inertias = kin::rigid_inertia(model, &origins, q0, &extra, &flexible);
     let mut motor_q = Vec::new();
 
     for (i, b) in model.bodies().iter().enumerate() {
@@ -648,7 +657,8 @@ pub fn build_robot(
                     parent: ph,
                     child: h,
                     axis_in_child: kin::to_vec(&axis),
-                    inertia: inertias[qi].max(1e-6),
+                    inertia: (inertias[qi] + aj.actuator.reflected_inertia()).max(1e-6),
+                    armature: aj.actuator.reflected_inertia(),
                     peak_torque: aj.actuator.peak_torque,
                     viscous: fr(&aj.name).0,
                     coulomb: fr(&aj.name).1,
@@ -732,7 +742,31 @@ pub fn build_robot(
     Ok(sim)
 }
 
+/// The dynamic state of a [`RobotSim`]'s world (bodies, multibodies,
+/// islands), to take a step again ([`RobotSim::restore`]).
+pub struct Snapshot {
+    bodies: rapier3d_f64::dynamics::RigidBodySet,
+    multibody_joints: rapier3d_f64::dynamics::MultibodyJointSet,
+    islands: rapier3d_f64::dynamics::IslandManager,
+}
+
 impl RobotSim {
+    /// A copy of the world's state before a step.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            bodies: self.world.bodies.clone(),
+            multibody_joints: self.world.multibody_joints.clone(),
+            islands: self.world.islands.clone(),
+        }
+    }
+
+    /// Back to a [`RobotSim::snapshot`].
+    pub fn restore(&mut self, s: &Snapshot) {
+        self.world.bodies.clone_from(&s.bodies);
+        self.world.multibody_joints.clone_from(&s.multibody_joints);
+        self.world.islands.clone_from(&s.islands);
+    }
+
     /// (Re)writes link springs and damping, zeroes rapier's default damping
     /// on the free root and the motor joints (the servo writes its own).
     pub fn reset_dof_parameters(&mut self) -> Result<(), VerifyError> {
@@ -749,6 +783,7 @@ impl RobotSim {
             if let Some((mb, id)) = mbj.get_mut(j.handle) {
                 let a = mb.link(id).map(|l| l.assembly_id()).unwrap_or(0);
                 mb.damping_mut()[a] = 0.0;
+                mb.armature_mut()[a] = j.armature;
             }
         }
         for l in &self.links {

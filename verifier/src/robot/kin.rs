@@ -98,15 +98,35 @@ pub fn nominal_origins(model: &Model) -> Vec<Isometry3<f64>> {
     model.bodies().iter().map(|b| b.joint.origin).collect()
 }
 
-/// Rigid inertia driven by each actuated joint at `q`: the inertia of every
-/// body distal of the joint (link inertias plus `extra` per body) about the
-/// joint axis, kg·m² (prismatic: the distal mass, kg).
-pub fn driven_inertia(
+/// The inertia each actuated joint drives rigidly: about its axis at `q`,
+/// the bodies of its subtree (link inertias plus `extra` per body) that are
+/// not a flexible link body (`flexible[b]`) or beyond one, kg·m² (kg for a
+/// prismatic joint). This is what a drive's servo feels at its own
+/// frequencies: a flexible link decouples the payload beyond it, while a
+/// payload held rigidly (e.g. behind the wrist joints) counts.
+pub fn rigid_inertia(
     model: &Model,
     origins: &[Isometry3<f64>],
     q: &[f64],
     extra: &[SpatialInertia],
+    flexible: &[bool],
 ) -> Vec<f64> {
+    let n = model.nbodies();
+    let mut behind = vec![false; n];
+    for b in 0..n {
+        behind[b] = flexible[b] || model.bodies()[b].parent.is_some_and(|p| p < b && behind[p]);
+    }
+    inertia_about_joints(model, origins, q, extra, &behind)
+}
+
+fn inertia_about_joints(
+    model: &Model,
+    origins: &[Isometry3<f64>],
+    q: &[f64],
+    extra: &[SpatialInertia],
+    skip: &[bool],
+) -> Vec<f64> {
+    // Sum of m·d⊥² + aᵀ I a over the subtree bodies not skipped.
     let poses = link_poses(model, origins, q, &Isometry3::identity());
     let n = model.nbodies();
     // descendant test: walk up from each body
@@ -129,7 +149,7 @@ pub fn driven_inertia(
             let p_w = poses[jb].translation.vector;
             let mut total = 0.0;
             for b in 0..n {
-                if !is_desc(b, jb) {
+                if skip[b] || !is_desc(b, jb) {
                     continue;
                 }
                 let si = model.bodies()[b].link_inertia.combined(&extra[b]);
