@@ -3,6 +3,7 @@
 //! Exit codes: 0 success (or PASS), 1 a verification FAIL, 2 bad input or an error.
 
 mod cli;
+mod flex_check;
 mod fsutil;
 mod plot;
 

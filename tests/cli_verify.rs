@@ -100,6 +100,7 @@ fn setup(tag: &str) -> PathBuf {
             max_moment_ratio: None,
             min_clearance: None,
             camera: None,
+            flexible: None,
         },
         rate: 10.0,
         samples,

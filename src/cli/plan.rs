@@ -11,12 +11,15 @@ use clap::Args;
 use popup_model::planfile::PlanFile;
 use popup_model::robot::JointKind;
 use popup_model::scene::Scene;
-use popup_planner::plan::{plan_file, plan_scene, trajectory_csv, RouteKind, ScenePlan};
-use popup_planner::timescale::Status;
+use popup_planner::plan::{
+    plan_file, plan_scene_with, trajectory_csv, PlanSettings, RouteKind, ScenePlan,
+};
+use popup_planner::timescale::{Solver, Status};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use crate::flex_check;
 use crate::fsutil::write_atomic;
 use crate::plot::{render_svg, Chart, Limit, Series};
 
@@ -28,6 +31,15 @@ pub struct PlanArgs {
     /// Output directory [default: outputs/<scene-name>/].
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// Skip the flexible check (the plan is not verified in the flexible
+    /// model and may fail `popup verify`; its file has no `margins.flexible`).
+    #[arg(long)]
+    pub no_flex_check: bool,
+    /// Start from the dynamic limits scaled by this factor (0 < x <= 1):
+    /// joint and EE accelerations, pseudo-jerk and the allowed wrinkling
+    /// moment (the flexible check scales them further while it fails).
+    #[arg(long, default_value_t = 1.0)]
+    pub dynamic_scale: f64,
 }
 
 /// Run `popup plan`.
@@ -37,28 +49,123 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         .output
         .clone()
         .unwrap_or_else(|| Path::new("outputs").join(&scene.name));
-    let (_, summary) = plan_into(&args.scene, &scene, &dir)?;
+    if !(args.dynamic_scale > 0.0 && args.dynamic_scale <= 1.0) {
+        bail!(
+            "--dynamic-scale must be in (0, 1], got {}",
+            args.dynamic_scale
+        );
+    }
+    let (_, summary) = plan_into_with(
+        &args.scene,
+        &scene,
+        &dir,
+        !args.no_flex_check,
+        args.dynamic_scale,
+    )?;
     print!("{summary}");
     Ok(ExitCode::SUCCESS)
 }
 
 /// Plans a loaded scene (read from `scene_path`) and writes `plan.json`,
-/// `trajectory.csv` and the plots into `dir`; the plan and the one-screen summary.
+/// `trajectory.csv` and the plots into `dir`; the plan and the one-screen
+/// summary. The plan is verified in the flexible model at `popup verify`'s
+/// defaults and re-planned with tighter dynamic limits until it passes
+/// ([`crate::flex_check`]); `flex_check = false` skips that (the plan file
+/// then has no `margins.flexible`).
 pub fn plan_into(scene_path: &Path, scene: &Scene, dir: &Path) -> Result<(PlanFile, String)> {
-    let plan =
-        plan_scene(scene).with_context(|| format!("{}: planning failed", scene_path.display()))?;
-    if let Some(message) = infeasible(&plan) {
-        bail!(
-            "{}: no feasible trajectory: {message}",
-            scene_path.display()
-        );
-    }
+    plan_into_with(scene_path, scene, dir, true, 1.0)
+}
+
+/// [`plan_into`], with the flexible check on or off.
+pub fn plan_into_with(
+    scene_path: &Path,
+    scene: &Scene,
+    dir: &Path,
+    flex_check: bool,
+    dynamic_scale: f64,
+) -> Result<(PlanFile, String)> {
     let dir = dir.to_path_buf();
     std::fs::create_dir_all(&dir)
         .with_context(|| format!("cannot create directory {}", dir.display()))?;
     let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
-    let file = plan_file(&plan, scene, &dir, &generator)
-        .with_context(|| format!("cannot hash the inputs of {}", scene_path.display()))?;
+    let mut settings = PlanSettings::of_scene(scene);
+    settings.dynamic_scale = dynamic_scale;
+    let mut rounds = Vec::new();
+    let (plan, file) = loop {
+        let mut plan = plan_scene_with(scene, settings.clone())
+            .with_context(|| format!("{}: planning failed", scene_path.display()))?;
+        if matches!(
+            plan.retimed.checked.outcome.status,
+            Status::SolverFailure { .. }
+        ) && settings.time_scaling.solver == Solver::Socp
+        {
+            // The convex program can fail numerically where reachability
+            // answers (the same constraints, exact): use it, and say so.
+            let mut ra = settings.clone();
+            ra.time_scaling.solver = Solver::Ra;
+            plan = plan_scene_with(scene, ra)
+                .with_context(|| format!("{}: planning failed", scene_path.display()))?;
+            rounds.push(format!(
+                "scale {:.3}: the convex solver failed, reachability (ra) used",
+                settings.dynamic_scale
+            ));
+        }
+        if let Some(message) = infeasible(&plan) {
+            let tightened = if settings.dynamic_scale < 1.0 {
+                format!(
+                    " (after {} flexible-check round(s) that scaled the dynamic limits to {:.3}: {})",
+                    rounds.len(),
+                    settings.dynamic_scale,
+                    rounds.join("; ")
+                )
+            } else {
+                String::new()
+            };
+            bail!(
+                "{}: no feasible trajectory: {message}{tightened}",
+                scene_path.display()
+            );
+        }
+        let mut file = plan_file(&plan, scene, &dir, &generator)
+            .with_context(|| format!("cannot hash the inputs of {}", scene_path.display()))?;
+        if !flex_check {
+            break (plan, file);
+        }
+        let report = flex_check::verify_default(&dir.join("plan.json"), &file)
+            .with_context(|| format!("{}: verifying the plan", scene_path.display()))?;
+        let m = flex_check::margin(&report, settings.dynamic_scale, rounds.len() + 1);
+        let pass = report.verdict == "pass";
+        rounds.push(format!(
+            "scale {:.3}: {:.1} s, flexible M/M_w {:.3}{}",
+            settings.dynamic_scale,
+            file.duration,
+            m.max_moment_ratio,
+            if pass {
+                String::new()
+            } else {
+                format!(" FAIL ({})", flex_check::failures(&report))
+            }
+        ));
+        eprintln!(
+            "  flexible check round {}: {} ({:.1} s wall)",
+            rounds.len(),
+            rounds.last().map_or("", |r| r.as_str()),
+            report.wall_time
+        );
+        file.margins.flexible = Some(m);
+        if pass {
+            break (plan, file);
+        }
+        if rounds.len() >= flex_check::MAX_ROUNDS {
+            bail!(
+                "{}: no plan that the flexible model accepts after {} rounds of plan and verify: {}",
+                scene_path.display(),
+                rounds.len(),
+                rounds.join("; ")
+            );
+        }
+        settings.dynamic_scale = flex_check::next_scale(settings.dynamic_scale, &report);
+    };
     let mut json = serde_json::to_string_pretty(&file)?;
     json.push('\n');
     let prismatic: Vec<bool> = plan
@@ -292,13 +399,31 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
         Some(m) => {
             let _ = writeln!(
                 s,
-                "  wrinkling:    max M/M_allowed = {:.4} at {} (t = {:.2} s)",
+                "  wrinkling:    max M/M_allowed = {:.4} at {} (t = {:.2} s; rigid model, allowed moment x dynamic scale)",
                 m.value, m.at, m.t
             );
         }
         None => {
             let _ = writeln!(s, "  wrinkling:    no sections");
         }
+    }
+    if let Some(f) = &file.margins.flexible {
+        let _ = writeln!(
+            s,
+            "  flexible:     popup verify (defaults) {}: max M/M_w = {:.4} at {}{}; {} round(s), dynamic limits x{:.3}{}",
+            f.verdict.to_uppercase(),
+            f.max_moment_ratio,
+            f.at,
+            f.numerical_error
+                .map_or(String::new(), |e| format!(" (+-{e:.4})")),
+            f.rounds,
+            f.dynamic_scale,
+            if f.dynamic_scale < 1.0 {
+                " (the rigid-model optimum excites the bending modes)"
+            } else {
+                ""
+            }
+        );
     }
     if let Some(c) = &file.margins.min_clearance {
         let _ = writeln!(

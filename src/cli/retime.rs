@@ -80,6 +80,10 @@ pub struct RetimeArgs {
     /// Print status, duration, solve_time and grid as JSON.
     #[arg(long)]
     pub json: bool,
+    /// With `-o FILE.json`: skip the flexible check (the plan is not verified
+    /// and may fail `popup verify`; its file has no `margins.flexible`).
+    #[arg(long)]
+    pub no_flex_check: bool,
 }
 
 /// The solvers as a command-line value.
@@ -383,44 +387,167 @@ fn run_robot(
         w.pressures.iter_mut().for_each(|x| *x = p);
     }
     let gravity = Vector3::new(args.gravity[0], args.gravity[1], args.gravity[2]);
-    let input = RetimeInput {
-        model: &model,
-        ee,
-        gravity,
-        limits: limits.clone(),
-        grid_intervals: args.grid,
-        settings: ts.clone(),
-        sampling: sampling.clone(),
+    // With `-o FILE.json` the plan is verified in the flexible model at
+    // `popup verify`'s defaults and retimed with tighter dynamic limits until
+    // it passes (crate::flex_check), as `popup plan` does.
+    let plan_out = args
+        .output
+        .as_ref()
+        .filter(|o| o.extension().and_then(|e| e.to_str()) != Some("csv"));
+    let check = plan_out.is_some() && !args.no_flex_check;
+    let mut sigma = 1.0;
+    let mut rounds: Vec<String> = Vec::new();
+    let (r, solve_time, plan) = loop {
+        let input = RetimeInput {
+            model: &model,
+            ee,
+            gravity,
+            limits: limits.scaled(sigma),
+            grid_intervals: args.grid,
+            settings: ts.clone(),
+            sampling: sampling.clone(),
+        };
+        let t0 = Instant::now();
+        let r = retime(&input, &path)?;
+        let solve_time = t0.elapsed().as_secs_f64();
+        if !r.checked.outcome.is_optimal() {
+            let advice = match &r.pressure_advice {
+                Some(a) => format!(
+                    "; feasible from {} (×{:.3} the pressure, duration {:.3} s)",
+                    a.pressures
+                        .iter()
+                        .map(|(l, p)| format!("{l} at {p:.0} Pa"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    a.scale,
+                    a.duration
+                ),
+                None => String::new(),
+            };
+            bail!(
+                "{}: {}{advice}{}",
+                args.path.display(),
+                status_text(&r.checked.outcome.status),
+                if rounds.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " (after flexible-check rounds that scaled the dynamic limits to {sigma:.3}: {})",
+                        rounds.join("; ")
+                    )
+                }
+            );
+        }
+        let Some(o) = plan_out else {
+            break (r, solve_time, None);
+        };
+        let dir = o
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let sidecar = robot.with_extension("toml");
+        let hashed = |f: &Path| {
+            hash::hashed_file(dir, f).with_context(|| format!("cannot hash {}", f.display()))
+        };
+        let mut plan = PlanFile {
+            schema_version: PLAN_SCHEMA_VERSION,
+            generator: format!("popup {}", env!("CARGO_PKG_VERSION")),
+            name: args
+                .path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            inputs: PlanInputs {
+                scene: None,
+                urdf: hashed(robot)?,
+                sidecar: hashed(&sidecar)?,
+                path: Some(hashed(&args.path)?),
+            },
+            robot: model.name().to_string(),
+            joint_names: model.joint_names().iter().map(|s| s.to_string()).collect(),
+            conditions: PlanConditions {
+                gravity: [gravity.x, gravity.y, gravity.z],
+                base_xyz: [0.0; 3],
+                base_rpy: [0.0; 3],
+                payload: payload.clone(),
+                pressures: model
+                    .inflatables()
+                    .iter()
+                    .zip(
+                        limits
+                            .wrinkling
+                            .as_ref()
+                            .map(|w| w.pressures.clone())
+                            .unwrap_or_default(),
+                    )
+                    .map(|(i, p)| LinkPressure {
+                        link: model.bodies()[i.body].name.clone(),
+                        pressure: p,
+                    })
+                    .collect(),
+                formulation: Formulation::from(args.formulation).name().to_string(),
+                safety_factor: args.safety_factor,
+            },
+            sections: r.sections.clone(),
+            limits: serde_json::to_value(&limits)?,
+            settings: json!({ "grid": args.grid, "time_scaling": ts, "sampling": sampling }),
+            status: "optimal".into(),
+            duration: r.checked.outcome.duration,
+            thesis_law_duration: None,
+            binding: r.binding.clone(),
+            margins: PlanMargins {
+                max_moment_ratio: r.max_ratio.clone(),
+                min_clearance: None,
+                camera: None,
+                flexible: None,
+            },
+            rate: args.rate,
+            samples: r.samples.clone(),
+        };
+        if !check {
+            break (r, solve_time, Some(plan));
+        }
+        let report = crate::flex_check::verify_default(o, &plan)
+            .with_context(|| format!("{}: verifying the plan", args.path.display()))?;
+        let m = crate::flex_check::margin(&report, sigma, rounds.len() + 1);
+        let pass = report.verdict == "pass";
+        rounds.push(format!(
+            "scale {sigma:.3}: {:.1} s, flexible M/M_w {:.3}{}",
+            plan.duration,
+            m.max_moment_ratio,
+            if pass {
+                String::new()
+            } else {
+                format!(" FAIL ({})", crate::flex_check::failures(&report))
+            }
+        ));
+        eprintln!(
+            "flexible check round {}: {} ({:.1} s wall)",
+            rounds.len(),
+            rounds.last().map_or("", |r| r.as_str()),
+            report.wall_time
+        );
+        plan.margins.flexible = Some(m);
+        if pass {
+            break (r, solve_time, Some(plan));
+        }
+        if rounds.len() >= crate::flex_check::MAX_ROUNDS {
+            bail!(
+                "{}: no trajectory that the flexible model accepts after {} rounds of retime and verify: {}",
+                args.path.display(),
+                rounds.len(),
+                rounds.join("; ")
+            );
+        }
+        sigma = crate::flex_check::next_scale(sigma, &report);
     };
-    let t0 = Instant::now();
-    let r = retime(&input, &path)?;
-    let solve_time = t0.elapsed().as_secs_f64();
     report(
         args,
         &r.checked.outcome,
         solve_time,
         r.checked.outcome.grid.len() - 1,
     )?;
-    if !r.checked.outcome.is_optimal() {
-        let advice = match &r.pressure_advice {
-            Some(a) => format!(
-                "; feasible from {} (×{:.3} the pressure, duration {:.3} s)",
-                a.pressures
-                    .iter()
-                    .map(|(l, p)| format!("{l} at {p:.0} Pa"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                a.scale,
-                a.duration
-            ),
-            None => String::new(),
-        };
-        bail!(
-            "{}: {}{advice}",
-            args.path.display(),
-            status_text(&r.checked.outcome.status)
-        );
-    }
     if !args.json {
         for b in &r.binding {
             println!(
@@ -435,6 +562,18 @@ fn run_robot(
             );
         }
     }
+    if !args.json {
+        if let Some(f) = plan.as_ref().and_then(|p| p.margins.flexible.as_ref()) {
+            println!(
+                "flexible  popup verify (defaults) {}: max M/M_w {:.4} at {}; {} round(s), dynamic limits x{:.3}",
+                f.verdict.to_uppercase(),
+                f.max_moment_ratio,
+                f.at,
+                f.rounds,
+                f.dynamic_scale
+            );
+        }
+    }
     let Some(o) = &args.output else {
         return Ok(ExitCode::SUCCESS);
     };
@@ -443,68 +582,10 @@ fn run_robot(
         return write_trajectory(o, &names, &r.checked.trajectory, Some(&r.sections))
             .map(|_| ExitCode::SUCCESS);
     }
-    let dir = o
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let sidecar = robot.with_extension("toml");
-    let hashed = |f: &Path| {
-        hash::hashed_file(dir, f).with_context(|| format!("cannot hash {}", f.display()))
-    };
-    let plan = PlanFile {
-        schema_version: PLAN_SCHEMA_VERSION,
-        generator: format!("popup {}", env!("CARGO_PKG_VERSION")),
-        name: args
-            .path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        inputs: PlanInputs {
-            scene: None,
-            urdf: hashed(robot)?,
-            sidecar: hashed(&sidecar)?,
-            path: Some(hashed(&args.path)?),
-        },
-        robot: model.name().to_string(),
-        joint_names: model.joint_names().iter().map(|s| s.to_string()).collect(),
-        conditions: PlanConditions {
-            gravity: [gravity.x, gravity.y, gravity.z],
-            base_xyz: [0.0; 3],
-            base_rpy: [0.0; 3],
-            payload,
-            pressures: model
-                .inflatables()
-                .iter()
-                .zip(
-                    limits
-                        .wrinkling
-                        .as_ref()
-                        .map(|w| w.pressures.clone())
-                        .unwrap_or_default(),
-                )
-                .map(|(i, p)| LinkPressure {
-                    link: model.bodies()[i.body].name.clone(),
-                    pressure: p,
-                })
-                .collect(),
-            formulation: Formulation::from(args.formulation).name().to_string(),
-            safety_factor: args.safety_factor,
-        },
-        sections: r.sections.clone(),
-        limits: serde_json::to_value(&limits)?,
-        settings: json!({ "grid": args.grid, "time_scaling": ts, "sampling": sampling }),
-        status: "optimal".into(),
-        duration: r.checked.outcome.duration,
-        thesis_law_duration: None,
-        binding: r.binding.clone(),
-        margins: PlanMargins {
-            max_moment_ratio: r.max_ratio.clone(),
-            min_clearance: None,
-            camera: None,
-        },
-        rate: args.rate,
-        samples: r.samples,
+    let Some(plan) = plan else {
+        let names: Vec<String> = model.joint_names().iter().map(|s| s.to_string()).collect();
+        return write_trajectory(o, &names, &r.checked.trajectory, Some(&r.sections))
+            .map(|_| ExitCode::SUCCESS);
     };
     write_atomic(o, serde_json::to_string_pretty(&plan)?.as_bytes())?;
     println!("wrote     {}", o.display());

@@ -88,6 +88,7 @@ fn plan(model: &Model) -> PlanFile {
             max_moment_ratio: None,
             min_clearance: None,
             camera: None,
+            flexible: None,
         },
         rate: 10.0,
         samples,

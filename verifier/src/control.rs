@@ -8,9 +8,10 @@
 //!
 //! The drive: the loop closes on the motor side, so its gains are sized on
 //! the drive's own inertia — the rotor reflected to the output, J_r·N²
-//! (sidecar `rotor_inertia`, `gear_ratio`; rapier's per-DoF armature), plus
-//! the bodies the joint moves rigidly up to the first flexible link — not on
-//! a payload that sits behind a flexible link:
+//! (sidecar `rotor_inertia`, `gear_ratio`; rapier's per-DoF armature) — and
+//! the links and payload it moves are its load, not part of its tuning (a
+//! sidecar without `rotor_inertia`: the bodies the joint moves rigidly, up to
+//! the first flexible link):
 //! K_p = J ω², K_d = 2 ζ J ω, K_i = K_p / T_i, ω = 2π·bandwidth.
 //!
 //! Realisation in rapier: K_p and K_d are the joint's implicit spring and
@@ -206,17 +207,20 @@ pub struct Gains {
 impl Gains {
     /// K_p = J ω², K_d = 2 ζ J ω, K_i = K_p / T_i (0 without integral), J
     /// the drive's inertia ([`crate::robot::SimJoint::inertia`]).
-    pub fn from_inertia(inertia: f64, s: &ControlSettings) -> Self {
+    ///
+    /// The integral acts no faster than a tenth of the loop's rigid-body
+    /// crossover with its whole load: T_i ≥ 10/ω_L, ω_L = √(K_p / J_load)
+    /// (the collocated PD alone is passive, hence stable with any flexible
+    /// load; an integral faster than that crossover destabilises it).
+    pub fn from_inertia(inertia: f64, load: f64, s: &ControlSettings) -> Self {
         let w = 2.0 * std::f64::consts::PI * s.bandwidth_hz;
         let kp = inertia * w * w;
+        let w_load = (kp / load.max(inertia)).sqrt();
+        let ti = s.integral_time.max(10.0 / w_load);
         Self {
             kp,
             kd: 2.0 * s.damping_ratio * inertia * w,
-            ki: if s.integral_time > 0.0 {
-                kp / s.integral_time
-            } else {
-                0.0
-            },
+            ki: if s.integral_time > 0.0 { kp / ti } else { 0.0 },
         }
     }
 }
@@ -249,7 +253,7 @@ impl Servo {
             n
         ];
         for j in &sim.joints {
-            gains[j.q_index] = Gains::from_inertia(j.inertia, s);
+            gains[j.q_index] = Gains::from_inertia(j.inertia, j.load_inertia, s);
         }
         Self {
             gains,

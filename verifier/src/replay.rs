@@ -994,6 +994,7 @@ mod tests {
                 max_moment_ratio: None,
                 min_clearance: None,
                 camera: None,
+                flexible: None,
             },
             rate: 1.0,
             samples: vec![sample(0.0, 0.0), sample(1.0, 0.5), sample(2.0, 1.0)],

@@ -129,6 +129,28 @@ pub struct PlanMargins {
     /// with `task.goal.camera`); absent in plans without a camera and in older plans.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera: Option<CameraMargin>,
+    /// The flexible model's verdict on this plan (`popup plan` verifies its
+    /// own plan at the verifier's defaults and tightens its dynamic limits
+    /// until it passes); absent in plans not checked so.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flexible: Option<FlexibleMargin>,
+}
+
+/// What the flexible model said of a plan when it was made.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlexibleMargin {
+    /// `pass` or `fail` of `popup verify` at its defaults.
+    pub verdict: String,
+    /// Largest flexible bending moment / M_w over the links, and where.
+    pub max_moment_ratio: f64,
+    pub at: String,
+    /// Step-doubling estimate of that ratio's numerical error.
+    pub numerical_error: Option<f64>,
+    /// The factor the planner's dynamic limits (wrinkling moment, joint and
+    /// EE accelerations, pseudo-jerk) were scaled by to get there (1 = none).
+    pub dynamic_scale: f64,
+    /// Plan-and-verify rounds it took.
+    pub rounds: usize,
 }
 
 /// The end-of-plan camera check (pinhole model, thesis Sec. 4.3.2): the corners of

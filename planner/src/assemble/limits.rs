@@ -42,6 +42,27 @@ pub struct RobotLimits {
 }
 
 impl RobotLimits {
+    /// The dynamic limits scaled by σ (0 < σ ≤ 1): joint and EE
+    /// accelerations, pseudo-jerk and the allowed wrinkling moment M_w/SF
+    /// (SF/σ) times σ; velocities and torques as they are. Every inertial
+    /// load of a time scaling bound by these is at most σ times the
+    /// original's: what the flexible check of `popup plan` uses to take the
+    /// excitation of the bending modes down.
+    pub fn scaled(&self, sigma: f64) -> Self {
+        let mut l = self.clone();
+        if sigma == 1.0 || !(sigma > 0.0) {
+            return l;
+        }
+        l.joint_acceleration.iter_mut().for_each(|a| *a *= sigma);
+        l.ee_a0 = l.ee_a0.map(|a| a * sigma);
+        l.ee_alpha0 = l.ee_alpha0.map(|a| a * sigma);
+        l.pseudo_jerk = l.pseudo_jerk.map(|j| j * sigma);
+        if let Some(w) = l.wrinkling.as_mut() {
+            w.safety_factor /= sigma;
+        }
+        l
+    }
+
     /// The robot's own limits: URDF joint velocities, sidecar accelerations and
     /// rated torques; no EE, jerk or wrinkling limits.
     pub fn of_model(model: &Model) -> Self {

@@ -111,6 +111,7 @@ pub fn plan_file(
             max_moment_ratio: r.max_ratio.clone(),
             min_clearance: plan.min_clearance.clone(),
             camera: plan.camera.clone(),
+            flexible: None,
         },
         rate: plan.settings.sampling.rate_hz,
         samples: r.samples.clone(),

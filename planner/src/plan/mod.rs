@@ -28,6 +28,6 @@ pub use error::PlanError;
 pub use file::{plan_file, trajectory_csv};
 pub use goal::{request, Request};
 pub use route::{route, BoundedKinematics, Route, RouteKind, RouteSettings};
-pub use scene_plan::{plan_scene, PlanSettings, ScenePlan};
+pub use scene_plan::{plan_scene, plan_scene_with, PlanSettings, ScenePlan};
 pub use setup::{formulation, RobotSetup};
 pub use world::{link_poses, SceneWorld};

@@ -30,6 +30,10 @@ pub struct PlanSettings {
     /// The thesis law the duration is compared with: the scene's EE limits where given,
     /// else the Sec. 4.3.2 values.
     pub thesis_law: ThesisLaw,
+    /// Factor on the dynamic limits (0 < σ ≤ 1, see [`RobotLimits::scaled`]):
+    /// how the flexible check of `popup plan` tightens a plan the flexible
+    /// model rejects. 1 = the scene's limits.
+    pub dynamic_scale: f64,
 }
 
 impl PlanSettings {
@@ -69,6 +73,7 @@ impl PlanSettings {
                 alpha0: e.alpha0.unwrap_or(d.alpha0),
                 angular_measure: d.angular_measure,
             },
+            dynamic_scale: 1.0,
         }
     }
 }
@@ -157,7 +162,7 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
         model,
         ee: setup.ee,
         gravity: setup.gravity,
-        limits: setup.limits.clone(),
+        limits: setup.limits.scaled(settings.dynamic_scale),
         grid_intervals: settings.grid_intervals,
         settings: settings.time_scaling.clone(),
         sampling: settings.sampling.clone(),

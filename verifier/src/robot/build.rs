@@ -68,11 +68,16 @@ pub struct SimJoint {
     pub child: RigidBodyHandle,
     /// Joint axis in the child body frame.
     pub axis_in_child: Vector,
-    /// The drive's inertia at the start pose, kg·m²: the rotor reflected to
-    /// the output ([`SimJoint::armature`]) plus the bodies the joint moves
-    /// rigidly, up to the first flexible link ([`kin::rigid_inertia`]). The
-    /// servo gains are sized on it.
+    /// The drive's inertia, kg·m², on which the servo gains are sized: the
+    /// rotor reflected to the output ([`SimJoint::armature`]) — the loop
+    /// closes on the motor side, and the links and payload beyond are its
+    /// load. A sidecar without `rotor_inertia` gets the bodies the joint
+    /// moves rigidly at the start pose, up to the first flexible link
+    /// ([`kin::rigid_inertia`]).
     pub inertia: f64,
+    /// Everything the joint moves, rigid (payload included), about its axis
+    /// at the start pose, kg·m²: the load of the loop at low frequency.
+    pub load_inertia: f64,
     /// Reflected rotor inertia `J_r·N²` (sidecar `rotor_inertia`,
     /// `gear_ratio`), kg·m²: rapier's per-DoF armature of the joint.
     pub armature: f64,
@@ -452,6 +457,7 @@ pub fn build_robot(
         .map(|b| inflatable_of(b).is_some())
         .collect();
     let inertias = kin::rigid_inertia(model, &origins, q0, &extra, &flexible);
+    let loads = kin::rigid_inertia(model, &origins, q0, &extra, &vec![false; model.nbodies()]);
     let mut motor_q = Vec::new();
 
     for (i, b) in model.bodies().iter().enumerate() {
@@ -657,8 +663,13 @@ pub fn build_robot(
                     parent: ph,
                     child: h,
                     axis_in_child: kin::to_vec(&axis),
-                    inertia: (inertias[qi] + aj.actuator.reflected_inertia()).max(1e-6),
+                    inertia: if aj.actuator.reflected_inertia() > 0.0 {
+                        aj.actuator.reflected_inertia()
+                    } else {
+                        inertias[qi].max(1e-6)
+                    },
                     armature: aj.actuator.reflected_inertia(),
+                    load_inertia: loads[qi] + aj.actuator.reflected_inertia(),
                     peak_torque: aj.actuator.peak_torque,
                     viscous: fr(&aj.name).0,
                     coulomb: fr(&aj.name).1,

@@ -110,6 +110,7 @@ pub fn hold_plan(
             max_moment_ratio: None,
             min_clearance: None,
             camera: None,
+            flexible: None,
         },
         rate: 10.0,
         samples,

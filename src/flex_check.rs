@@ -1,0 +1,90 @@
+//! The flexible check of `popup plan`: the planner's wrinkling bound is a
+//! rigid-model bound, and the flexible arm exceeds it where the motion
+//! excites its bending modes (a moment ramp of duration T overshoots by
+//! |sin(ωT/2)|/(ωT/2); DESIGN.md, "When the arm is flexible"). So `popup plan`
+//! verifies its own plan with `popup verify`'s defaults (the same replay, the
+//! same capture, the same tolerances) and, while the flexible model rejects
+//! it, plans again with its dynamic limits scaled down
+//! ([`popup_planner::assemble::RobotLimits::scaled`]): by 0.9/r when the
+//! flexible moment ratio r exceeds 1, by 0.6 for any other failure (EE
+//! error, base drift, torque saturation all scale with the accelerations).
+//! A plan is called feasible only when the verifier passes it.
+
+use anyhow::Result;
+use popup_model::planfile::{FlexibleMargin, PlanFile};
+use popup_verifier::capture::{terminal_for, CaptureMode};
+use popup_verifier::defects::Defects;
+use popup_verifier::replay::{load_inputs, run, Job};
+use popup_verifier::report::Report;
+use popup_verifier::settings::VerifySettings;
+use std::path::Path;
+
+/// Plan-and-verify rounds before `popup plan` gives up.
+pub const MAX_ROUNDS: usize = 6;
+
+/// `popup verify`'s default run of `file` (as if written at `plan_path`).
+pub fn verify_default(plan_path: &Path, file: &PlanFile) -> Result<Report> {
+    let (model, urdf, scene) = load_inputs(plan_path, file)?;
+    let settings = VerifySettings::default();
+    let terminal = terminal_for(
+        file,
+        &model,
+        scene.as_ref(),
+        &settings,
+        CaptureMode::VisualServo,
+    )?;
+    let out = run(Job {
+        plan_path: plan_path.to_path_buf(),
+        plan: file.clone(),
+        model,
+        urdf: Some(urdf),
+        scene,
+        defects: Defects::default(),
+        settings,
+        changed_inputs: Vec::new(),
+        forced: false,
+        terminal,
+    })?;
+    Ok(out.report)
+}
+
+/// What the flexible model said (for the plan file).
+pub fn margin(report: &Report, dynamic_scale: f64, rounds: usize) -> FlexibleMargin {
+    let m = report.margins.max_moment_ratio.as_ref();
+    FlexibleMargin {
+        verdict: report.verdict.clone(),
+        max_moment_ratio: m.map_or(0.0, |m| m.value),
+        at: m.map_or_else(String::new, |m| format!("{} (t = {:.2} s)", m.at, m.t)),
+        numerical_error: report.numerical.as_ref().map(|n| n.max_moment_ratio_error),
+        dynamic_scale,
+        rounds,
+    }
+}
+
+/// The next dynamic scale after a failed round at `sigma`.
+pub fn next_scale(sigma: f64, report: &Report) -> f64 {
+    let r = report
+        .margins
+        .max_moment_ratio
+        .as_ref()
+        .map_or(0.0, |m| m.value);
+    let f = if r > 1.0 { 0.9 / r } else { 0.6 };
+    sigma * f.clamp(0.05, 0.8)
+}
+
+/// The failures of a report, one short phrase each (the first few).
+pub fn failures(report: &Report) -> String {
+    let mut seen: Vec<String> = Vec::new();
+    for v in &report.violations {
+        let s = format!("{:?} at {}", v.kind, v.at);
+        if !seen.contains(&s) {
+            seen.push(s);
+        }
+    }
+    let n = seen.len();
+    seen.truncate(4);
+    if n > 4 {
+        seen.push(format!("{} more", n - 4));
+    }
+    seen.join(", ")
+}
