@@ -276,7 +276,9 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
         }
     );
     if let Some(m) = &r.modal {
-        let first = m.first_mode_hz.map_or("-".to_string(), |f| format!("{f:.3} Hz"));
+        let first = m
+            .first_mode_hz
+            .map_or("-".to_string(), |f| format!("{f:.3} Hz"));
         let resolved = match (m.resolved_hz, m.resolved_frequency_error) {
             (Some(f), Some(e)) => format!(
                 "; step {:.2} ms resolves the modes up to {f:.3} Hz to {:+.2} %",

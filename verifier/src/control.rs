@@ -298,9 +298,11 @@ impl Servo {
             let e = sp.q[i] - (q[i] + j.encoder_offset);
             let fric = -j.viscous * qd[i] - j.coulomb * (qd[i] / 1e-3).tanh();
             let tau_pid = g.kp * e + g.ki * self.integral[i] + g.kd * (sp.qd[i] - qd[i]);
-            let sat = force.get(i).copied().flatten().or_else(|| {
-                (tau_pid.abs() > j.peak_torque).then_some(1f64.copysign(tau_pid))
-            });
+            let sat = force
+                .get(i)
+                .copied()
+                .flatten()
+                .or_else(|| (tau_pid.abs() > j.peak_torque).then_some(1f64.copysign(tau_pid)));
             self.saturated[i] = sat;
             let (k, c, rest, explicit) = if let Some(sign) = sat {
                 // The integral is frozen while saturated (anti-windup).

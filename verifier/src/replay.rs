@@ -12,8 +12,8 @@ use popup_model::scene::Scene;
 use rayon::prelude::*;
 
 use crate::collision::CollisionModel;
-use crate::convergence;
 use crate::control::{HoldFinal, Reference, Servo, Setpoint, TerminalController, TerminalState};
+use crate::convergence;
 use crate::defects::Defects;
 use crate::episodes::Episodes;
 use crate::error::VerifyError;
@@ -188,19 +188,12 @@ pub fn run(job: Job) -> Result<Outcome, VerifyError> {
     let mut refinements = 0;
     loop {
         let step = fine.report.modal.as_ref().map_or(0.0, |m| m.step);
-        let check = convergence::estimate(
-            &fine.report,
-            &coarse.report,
-            step,
-            refinements,
-            c.tolerance,
-        );
+        let check =
+            convergence::estimate(&fine.report, &coarse.report, step, refinements, c.tolerance);
         let done = check.converged || refinements >= c.max_refinements;
         if done {
             if !check.converged {
-                let worst = check
-                    .max_moment_ratio_error
-                    .max(check.ee_error_fraction);
+                let worst = check.max_moment_ratio_error.max(check.ee_error_fraction);
                 fine.report.violations.push(crate::report::Violation {
                     kind: ViolationKind::Numerical,
                     at: format!(
@@ -724,14 +717,13 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
 ///   drives included) below the cutoff f_c shifts by at most
 ///   `max_bending_frequency_error` under rapier's implicit springs
 ///   (−(2π f h)²/3, h = dt / substeps). Above f_c nothing rings: the links'
-///   damping D = βK makes a link mode of frequency f critically damped at
-///   ζ = β·2πf/2 = 1, i.e. f = 1/(πβ) (the smallest β of any link spring), and
-///   modes above the drives' bandwidth are held by their critically damped
-///   loops. f_c = min(1/(πβ_min), drive bandwidth);
-/// - the drives' own critically damped pole ω_s = 2π·bandwidth: ω_s·h ≤ 1
-///   (backward Euler, L-stable; the loop's decay per step is then within ωh/2
-///   of the exact one, and the step-doubling estimate of [`run`] checks what
-///   it does to the figures);
+///   damping D = βK gives a link mode of frequency f the damping ratio
+///   ζ = β·2πf/2, at least 0.5 above f = 0.5/(πβ) (the smallest β of any link
+///   spring), and modes above the drives' bandwidth are held by their
+///   critically damped loops. f_c = min(0.5/(πβ_min), drive bandwidth);
+/// - the drives' own critically damped pole ω_s = 2π·bandwidth: ω_s·h ≤ 1.5
+///   (backward Euler, L-stable; the step-doubling estimate of [`run`] checks
+///   what the step does to the figures);
 /// - the base controller's pole likewise (the thruster lag is integrated
 ///   exactly for a command held over the step, so it sets no bound).
 ///
@@ -769,7 +761,7 @@ fn choose_step(
         };
         let w = w_servo.max(w_base);
         if w > 0.0 {
-            dt = dt.min(substeps / w);
+            dt = dt.min(MAX_POLE_STEP * substeps / w);
         }
         dt = dt.max(1e-4);
     }
@@ -777,8 +769,18 @@ fn choose_step(
     Ok((dt, modes))
 }
 
+/// Largest ω·h for the drives' and the base controller's critically damped
+/// poles (backward Euler: stable at any step; the step-doubling estimate
+/// checks the figures).
+const MAX_POLE_STEP: f64 = 1.5;
+
+/// Damping ratio from which a link mode counts as not ringing: with D = βK a
+/// mode of frequency f has ζ = π β f (overshoot of a step below 16 % at 0.5).
+const RINGING_DAMPING: f64 = 0.5;
+
 /// The frequency above which no mode of the model rings, Hz:
-/// min(1/(π β_min), drive bandwidth), β = c/k of every link spring DoF.
+/// min(ζ_r/(π β_min), drive bandwidth), β = c/k of every link spring DoF,
+/// ζ_r = [`RINGING_DAMPING`].
 fn ringing_cutoff(sim: &RobotSim, s: &VerifySettings) -> f64 {
     let beta = sim
         .links
@@ -790,7 +792,7 @@ fn ringing_cutoff(sim: &RobotSim, s: &VerifySettings) -> f64 {
         .map(|d| d.law.damping / d.law.stiffness)
         .fold(f64::INFINITY, f64::min);
     let link = if beta > 0.0 {
-        1.0 / (std::f64::consts::PI * beta)
+        RINGING_DAMPING / (std::f64::consts::PI * beta)
     } else {
         f64::INFINITY
     };

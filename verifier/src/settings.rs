@@ -22,9 +22,15 @@ pub enum FlexModel {
     Prbm,
 }
 
-/// Joint servo loops (Sec. "Control" of the verifier README): position PID with
-/// velocity feedforward, gains from the rigid inertia each joint drives at the
-/// start pose: K_p = I ω², K_d = 2 ζ I ω, K_i = K_p / T_i, ω = 2π·bandwidth.
+/// Joint servo loops (Sec. "Control" of the verifier README): position PD
+/// (optionally PID) with velocity feedforward on the motor side, gains from
+/// the drive's reflected rotor inertia J = J_r·N²: K_p = J ω², K_d = 2 ζ J ω,
+/// K_i = K_p / T_i, ω = 2π·bandwidth. Default: 20 Hz, ζ = 1, no integral.
+/// The collocated PD is passive, so stable with any flexible load; an
+/// integral is slowed to a tenth of the load crossover
+/// ([`crate::control::Gains::from_inertia`]), and even then it destabilised
+/// the lab arm's visual-servo capture (two integrators in series: a growing
+/// 0.6 Hz oscillation after the grasp point was reached), so it is off.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ControlSettings {
@@ -41,7 +47,7 @@ impl Default for ControlSettings {
         Self {
             bandwidth_hz: 20.0,
             damping_ratio: 1.0,
-            integral_time: 0.3,
+            integral_time: 0.0,
         }
     }
 }

@@ -1,0 +1,69 @@
+//! Plans that hold on the flexible arm (issue 11): the README's retime sweep
+//! with 1000 kg passes `popup verify` at its defaults, and the verifier's
+//! default figures are converged — within 2 % of a fixed 0.5 ms-step
+//! reference on every link's largest moment ratio.
+
+mod common;
+
+use common::{json, popup_ok, run, tmp};
+
+#[test]
+fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
+    let dir = tmp("flexcheck", "sweep");
+    let plan = dir.join("plan.json");
+    let p = plan.to_str().unwrap();
+    popup_ok(&[
+        "retime",
+        "scenes/paths/space7_sweep.csv",
+        "--robot",
+        "urdf/popup_space7.urdf",
+        "--payload",
+        "1000",
+        "-o",
+        p,
+    ]);
+    let file = json(&plan);
+    let flex = &file["margins"]["flexible"];
+    assert_eq!(flex["verdict"], "pass", "{flex}");
+    // The defaults pass (exit 0) and carry their own error estimate.
+    let out = dir.join("v");
+    let (code, stdout, stderr) = run(&["verify", p, "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let r = json(&out.join("report.json"));
+    let est = r["numerical"]["max_moment_ratio_error"].as_f64().unwrap();
+    assert!(est < 0.01, "step-doubling estimate {est}");
+    // The reference: a fixed 0.5 ms step, no self-check.
+    let settings = dir.join("ref.toml");
+    std::fs::write(
+        &settings,
+        "dt = 0.0005\nmax_bending_frequency_error = 0.0\n[convergence]\ncheck = false\n",
+    )
+    .unwrap();
+    let ref_out = dir.join("ref");
+    let (code, stdout, stderr) = run(&[
+        "verify",
+        p,
+        "-o",
+        ref_out.to_str().unwrap(),
+        "--settings",
+        settings.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let rr = json(&ref_out.join("report.json"));
+    assert!(rr["modal"]["step"].as_f64().unwrap() <= 0.0005 + 1e-12);
+    let links = r["links"].as_array().unwrap();
+    let ref_links = rr["links"].as_array().unwrap();
+    assert_eq!(links.len(), 2);
+    for (a, b) in links.iter().zip(ref_links) {
+        let ratio = |l: &serde_json::Value| {
+            l["max_moment"].as_f64().unwrap() / l["wrinkling_moment"].as_f64().unwrap()
+        };
+        let (x, y) = (ratio(a), ratio(b));
+        assert!(
+            (x - y).abs() <= 0.02 * y,
+            "{}: default {x:.4} vs 0.5 ms reference {y:.4}",
+            a["link"]
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
