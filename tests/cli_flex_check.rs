@@ -67,3 +67,39 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn plan_verifies_its_own_plan_and_records_the_flexible_verdict() {
+    let dir = tmp("flexcheck", "lab");
+    let (code, stdout, stderr) = run(&[
+        "plan",
+        "scenes/lab_target_a.toml",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(
+        stdout.contains("flexible:     popup verify (defaults) PASS"),
+        "{stdout}"
+    );
+    let file = json(&dir.join("plan.json"));
+    let f = &file["margins"]["flexible"];
+    assert_eq!(f["verdict"], "pass");
+    assert_eq!(f["dynamic_scale"], 1.0);
+    let r = f["max_moment_ratio"].as_f64().unwrap();
+    assert!(r > 0.5 && r < 1.0, "flexible ratio {r}");
+    // `--no-flex-check` writes the same trajectory without the verdict.
+    let dir2 = tmp("flexcheck", "lab-nocheck");
+    popup_ok(&[
+        "plan",
+        "scenes/lab_target_a.toml",
+        "-o",
+        dir2.to_str().unwrap(),
+        "--no-flex-check",
+    ]);
+    let file2 = json(&dir2.join("plan.json"));
+    assert!(file2["margins"].get("flexible").is_none());
+    assert_eq!(file["samples"], file2["samples"]);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&dir2);
+}

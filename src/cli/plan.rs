@@ -91,6 +91,7 @@ pub fn plan_into_with(
     let mut settings = PlanSettings::of_scene(scene);
     settings.dynamic_scale = dynamic_scale;
     let mut rounds = Vec::new();
+    let mut verifies = 0usize;
     let (plan, file) = loop {
         let mut plan = plan_scene_with(scene, settings.clone())
             .with_context(|| format!("{}: planning failed", scene_path.display()))?;
@@ -133,7 +134,8 @@ pub fn plan_into_with(
         }
         let report = flex_check::verify_default(&dir.join("plan.json"), &file)
             .with_context(|| format!("{}: verifying the plan", scene_path.display()))?;
-        let m = flex_check::margin(&report, settings.dynamic_scale, rounds.len() + 1);
+        verifies += 1;
+        let m = flex_check::margin(&report, settings.dynamic_scale, verifies);
         let pass = report.verdict == "pass";
         rounds.push(format!(
             "scale {:.3}: {:.1} s, flexible M/M_w {:.3}{}",
@@ -148,7 +150,7 @@ pub fn plan_into_with(
         ));
         eprintln!(
             "  flexible check round {}: {} ({:.1} s wall)",
-            rounds.len(),
+            verifies,
             rounds.last().map_or("", |r| r.as_str()),
             report.wall_time
         );
@@ -156,11 +158,11 @@ pub fn plan_into_with(
         if pass {
             break (plan, file);
         }
-        if rounds.len() >= flex_check::MAX_ROUNDS {
+        if verifies >= flex_check::MAX_ROUNDS {
             bail!(
                 "{}: no plan that the flexible model accepts after {} rounds of plan and verify: {}",
                 scene_path.display(),
-                rounds.len(),
+                verifies,
                 rounds.join("; ")
             );
         }

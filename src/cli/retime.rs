@@ -397,6 +397,7 @@ fn run_robot(
     let check = plan_out.is_some() && !args.no_flex_check;
     let mut sigma = 1.0;
     let mut rounds: Vec<String> = Vec::new();
+    let mut verifies = 0usize;
     let (r, solve_time, plan) = loop {
         let input = RetimeInput {
             model: &model,
@@ -408,7 +409,30 @@ fn run_robot(
             sampling: sampling.clone(),
         };
         let t0 = Instant::now();
-        let r = retime(&input, &path)?;
+        let mut r = retime(&input, &path)?;
+        if check
+            && matches!(r.checked.outcome.status, Status::SolverFailure { .. })
+            && input.settings.solver == Solver::Socp
+        {
+            // As `popup plan`: where the convex program fails numerically,
+            // reachability (the same constraints, exact) answers; say so.
+            let ra = RetimeInput {
+                model: input.model,
+                ee: input.ee,
+                gravity: input.gravity,
+                limits: input.limits.clone(),
+                grid_intervals: input.grid_intervals,
+                settings: TimeScalingSettings {
+                    solver: Solver::Ra,
+                    ..input.settings.clone()
+                },
+                sampling: input.sampling.clone(),
+            };
+            r = retime(&ra, &path)?;
+            rounds.push(format!(
+                "scale {sigma:.3}: the convex solver failed, reachability (ra) used"
+            ));
+        }
         let solve_time = t0.elapsed().as_secs_f64();
         if !r.checked.outcome.is_optimal() {
             let advice = match &r.pressure_advice {
@@ -510,7 +534,8 @@ fn run_robot(
         }
         let report = crate::flex_check::verify_default(o, &plan)
             .with_context(|| format!("{}: verifying the plan", args.path.display()))?;
-        let m = crate::flex_check::margin(&report, sigma, rounds.len() + 1);
+        verifies += 1;
+        let m = crate::flex_check::margin(&report, sigma, verifies);
         let pass = report.verdict == "pass";
         rounds.push(format!(
             "scale {sigma:.3}: {:.1} s, flexible M/M_w {:.3}{}",
@@ -524,7 +549,7 @@ fn run_robot(
         ));
         eprintln!(
             "flexible check round {}: {} ({:.1} s wall)",
-            rounds.len(),
+            verifies,
             rounds.last().map_or("", |r| r.as_str()),
             report.wall_time
         );
@@ -532,11 +557,11 @@ fn run_robot(
         if pass {
             break (r, solve_time, Some(plan));
         }
-        if rounds.len() >= crate::flex_check::MAX_ROUNDS {
+        if verifies >= crate::flex_check::MAX_ROUNDS {
             bail!(
                 "{}: no trajectory that the flexible model accepts after {} rounds of retime and verify: {}",
                 args.path.display(),
-                rounds.len(),
+                verifies,
                 rounds.join("; ")
             );
         }

@@ -77,9 +77,17 @@ pub fn text(out: &Output) -> String {
     )
 }
 
-/// Runs `popup plan <scene> -o <out>` in the repository root, whatever its exit code.
+/// Runs `popup plan <scene> -o <out> --no-flex-check` in the repository root,
+/// whatever its exit code. The tests that use it are about the plan itself
+/// (or verify it themselves); `cli_flex_check` tests the flexible check.
 pub fn popup_plan(scene: &Path, out: &Path) -> Output {
-    popup(&["plan", scene.to_str().unwrap(), "-o", out.to_str().unwrap()])
+    popup(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--no-flex-check",
+    ])
 }
 
 /// Plans the scene file `scene` into `dir`, expecting success; returns the plan path.

@@ -50,7 +50,7 @@ impl RobotLimits {
     /// excitation of the bending modes down.
     pub fn scaled(&self, sigma: f64) -> Self {
         let mut l = self.clone();
-        if sigma == 1.0 || !(sigma > 0.0) {
+        if sigma == 1.0 || sigma.is_nan() || sigma <= 0.0 {
             return l;
         }
         l.joint_acceleration.iter_mut().for_each(|a| *a *= sigma);
