@@ -97,10 +97,11 @@ fn campaign_shards_and_merge_give_identical_summaries() {
             assert!(smp["margins"]["max_moment_ratio"].as_f64().unwrap() >= 1.0);
         }
         // From the handover: the monitored run is the visual-servo capture only,
-        // which ends at the grasp (the lab arm sags ~34 mm at target A; the
-        // capture closes that within seconds at v0 = 0.1 m/s).
+        // which ends at the grasp or at the capture timeout (1.5 x the
+        // trapezoid-law time + 20 s; the lab arm's PD drives sag at target A,
+        // and the capture closes that in ~13-18 s at v0 = 0.1 m/s).
         let t = smp["simulated_time"].as_f64().unwrap();
-        assert!(t > 0.0 && t < 20.0, "simulated {t} s");
+        assert!(t > 0.0 && t < 25.0, "simulated {t} s");
         if smp["verdict"] == "pass" {
             assert_eq!(smp["grasped"], true, "{smp}");
         }

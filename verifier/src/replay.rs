@@ -662,12 +662,17 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     let capture = terminal.report();
     if let Some(c) = &capture {
         if !c.grasped {
+            // Not grasped is a failure even when the last position error is
+            // inside its tolerance (the hold, the orientation or the speed
+            // did not hold): the value is the error over its tolerance, at
+            // least just above 1.
+            let ratio = c.position_error / c.tolerance_position.max(1e-12);
             ep.observe(
                 ViolationKind::Grasp,
                 &sim.ee_frame,
                 t0 + simulated,
-                c.position_error,
-                c.tolerance_position,
+                ratio.max(1.0 + 1e-9),
+                1.0,
             );
         }
     }

@@ -25,7 +25,8 @@ pub enum FlexModel {
 /// Joint servo loops (Sec. "Control" of the verifier README): position PD
 /// (optionally PID) with velocity feedforward on the motor side, gains from
 /// the drive's reflected rotor inertia J = J_r·N²: K_p = J ω², K_d = 2 ζ J ω,
-/// K_i = K_p / T_i, ω = 2π·bandwidth. Default: 20 Hz, ζ = 1, no integral.
+/// K_i = K_p / T_i, ω = 2π·bandwidth. Default: 20 Hz, ζ = 1, no integral
+/// (measured: the lab arm's capture went unstable at 50 Hz PD as well).
 /// The collocated PD is passive, so stable with any flexible load; an
 /// integral is slowed to a tenth of the load crossover
 /// ([`crate::control::Gains::from_inertia`]), and even then it destabilised
