@@ -8,6 +8,7 @@
 //! - [`defects`] — defect files and their combination.
 //! - [`collision`] — robot ↔ scene clearance.
 //! - [`episodes`] — violation intervals.
+//! - [`momentum`] — momentum of the free-floating system and its conservation check.
 //! - [`replay`] — [`replay::run`]: one verification; [`replay::run_all`] in parallel.
 //! - [`report`] — `report.json` and the time series.
 //! - [`settings`] — [`settings::VerifySettings`].
@@ -25,6 +26,7 @@ pub mod defects;
 pub mod episodes;
 pub mod error;
 pub mod flex;
+pub mod momentum;
 pub mod replay;
 pub mod report;
 pub mod robot;

@@ -18,6 +18,7 @@ use crate::episodes::Episodes;
 use crate::error::VerifyError;
 use crate::flex::modal::{first_bending, implicit_frequency_error, step_for, Mode};
 use crate::flex::StationLoad;
+use crate::momentum::{momentum, MomentumMonitor};
 use crate::report::{
     LinkReport, Margin, Margins, ModalCheck, Report, TimeSeries, ViolationKind,
     REPORT_SCHEMA_VERSION,
@@ -110,29 +111,6 @@ pub fn reach(model: &Model, ee_body: usize, ee_placement: &nalgebra::Isometry3<f
         .collect();
     pts.push((poses[ee_body] * ee_placement).translation.vector);
     pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
-}
-
-/// Total linear and angular momentum (about the world origin) and the sum of
-/// the parts' linear momentum magnitudes.
-fn momentum(sim: &RobotSim) -> (Vector3<f64>, Vector3<f64>, f64) {
-    let (mut p, mut l, mut scale) = (Vector3::zeros(), Vector3::zeros(), 0.0);
-    for (_, b) in sim.world.bodies.iter() {
-        if !b.is_dynamic() {
-            continue;
-        }
-        let m = b.mass();
-        let v = to_na(b.linvel());
-        let c = to_na(b.center_of_mass());
-        let mp = &b.mass_properties().local_mprops;
-        let rot = b.position().rotation * mp.principal_inertia_local_frame;
-        let w = b.angvel();
-        let wl = rot.inverse() * w;
-        let lw = rot * (mp.principal_inertia() * wl);
-        p += v * m;
-        l += to_na(lw) + c.cross(&(v * m));
-        scale += m * v.norm() + to_na(lw).norm();
-    }
-    (p, l, scale)
 }
 
 struct BaseCtl {
@@ -257,9 +235,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     } else {
         None
     };
-    let mut impulse = (Vector3::zeros(), Vector3::zeros());
-    let mut mom0: Option<(Vector3<f64>, Vector3<f64>)> = None;
-    let mut mom_scale: f64 = 0.0;
+    let mut mom = MomentumMonitor::default();
     let mut ratio_now = vec![0.0; sim.links.len()];
     let mut defl_max = vec![0.0f64; sim.links.len()];
     let mut final_ee = [0.0; 3];
@@ -324,9 +300,9 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             let a = (dt / bc.lag).min(1.0);
             bc.force += (f_cmd - bc.force) * a;
             bc.torque += (t_cmd - bc.torque) * a;
-            let c = to_na(b.center_of_mass());
-            impulse.0 += bc.force * dt;
-            impulse.1 += (bc.torque + c.cross(&bc.force)) * dt;
+            // The thrusters' impulse over the step, about the COM at its start
+            // (where rapier's J(q)ᵀ applies it).
+            mom.book(bc.force, to_na(b.center_of_mass()), bc.torque, dt);
             let (f, tq) = (kin::to_vec(&bc.force), kin::to_vec(&bc.torque));
             let b = &mut sim.world.bodies[sim.base];
             b.add_force(f, true);
@@ -362,7 +338,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                     bc.p0 = pose.translation.vector;
                     bc.r0 = pose.rotation;
                 }
-                impulse = (Vector3::zeros(), Vector3::zeros());
+                mom.reset();
             }
             continue;
         }
@@ -494,26 +470,27 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                 );
             }
             if zero_g && step > 0 {
-                let (p, l, sc) = momentum(&sim);
-                mom_scale = mom_scale.max(sc);
-                let (p0, l0) = *mom0.get_or_insert((p - impulse.0, l - impulse.1));
-                let dp = (p - p0 - impulse.0).norm() / mom_scale.max(1e-9);
-                let dl = (l - l0 - impulse.1).norm() / mom_scale.max(1e-9);
-                if mom_scale > 1e-6 {
-                    keep_max(&mut margins.linear_momentum_drift, dp, tn, "linear");
-                    keep_max(&mut margins.angular_momentum_drift, dl, tn, "angular");
+                let d = mom.check(&momentum(&sim, &[]));
+                if d.meaningful {
+                    keep_max(&mut margins.linear_momentum_drift, d.linear, tn, "linear");
+                    keep_max(
+                        &mut margins.angular_momentum_drift,
+                        d.angular,
+                        tn,
+                        "angular",
+                    );
                     ep.observe(
                         ViolationKind::MomentumDrift,
                         "linear",
                         tn,
-                        dp,
+                        d.linear,
                         tol.momentum_drift,
                     );
                     ep.observe(
                         ViolationKind::MomentumDrift,
                         "angular",
                         tn,
-                        dl,
+                        d.angular,
                         tol.momentum_drift,
                     );
                 }
