@@ -155,8 +155,26 @@ pub struct Tolerances {
     pub base_drift: f64,
     /// Base attitude drift (free base), rad.
     pub base_attitude_drift: f64,
-    /// Momentum drift (free base) relative to the largest |momentum| of the
-    /// arm's parts seen in the run, -.
+    /// Momentum drift (free base, zero gravity), -: the residuals of
+    /// linear and angular momentum after booking the thrusters' impulse,
+    /// each relative to the largest sum of its parts' magnitudes seen in the
+    /// run (`crate::momentum`, equations there; angular about the system COM).
+    ///
+    /// Default 0.02. A correct run drifts only by rapier's first-order
+    /// integration error: on the space arm's test motion (thrusters off, 4
+    /// cells per link, `tests/momentum_conservation.rs`) 2.2e-3 linear and
+    /// 3.2e-3 angular at dt = 2 ms, 1.4e-3 / 2.1e-3 at 1 ms, below
+    /// `momentum::DRIFT_PER_STEP`·dt; 0.02 leaves a factor 6 above that at
+    /// 2 ms. A leak of the bookkeeping is of order one: the former readout
+    /// (rigid-body velocities of the previous step, the root's velocity at its
+    /// frame origin, angular residual about the world origin over a linear
+    /// scale) reported 0.10 / 0.32 on `debris_transport` at dt = 0.5 ms; in the
+    /// test an unbooked torque of 2 N·m on the base for 1.3 s already reads
+    /// 0.017 (against 0.003 booked), 5 N·m reads above 0.02.
+    /// Larger drifts of a run with a large payload are the integrator's and
+    /// shrink fast with dt (debris_transport, first 12 s, thrusters off:
+    /// 0.071 / 0.148 at 0.5 ms, 0.008 / 0.017 at 0.25 ms); the monitor then
+    /// says the step is too coarse for the run.
     pub momentum_drift: f64,
     /// Compare bending moments with M_w / safety factor instead of M_w.
     pub apply_safety_factor: bool,
@@ -171,7 +189,7 @@ impl Default for Tolerances {
             tracking: None,
             base_drift: 0.1,
             base_attitude_drift: 2f64.to_radians(),
-            momentum_drift: 0.05,
+            momentum_drift: 0.02,
             apply_safety_factor: false,
         }
     }
