@@ -94,7 +94,12 @@ fn campaign_shards_and_merge_give_identical_summaries() {
         let p = smp["drawn"]["pressure_scale"].as_f64().unwrap();
         assert!((0.6..=1.2).contains(&p));
         if smp["verdict"] == "fail" {
-            assert!(smp["margins"]["max_moment_ratio"].as_f64().unwrap() >= 1.0);
+            // Wrinkled, or the capture timed out before the grasp held.
+            assert!(
+                smp["margins"]["max_moment_ratio"].as_f64().unwrap() >= 1.0
+                    || smp["grasped"] == false,
+                "{smp}"
+            );
         }
         // From the handover: the monitored run is the visual-servo capture only,
         // which ends at the grasp or at the capture timeout (1.5 x the

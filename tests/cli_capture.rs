@@ -63,8 +63,11 @@ fn lab(scene: &str) {
         .as_f64()
         .unwrap();
     assert!(miss > 4.0 * tol, "{scene}: open loop misses by {miss} m");
+    // At least the deflection; more by the drives' static error under
+    // gravity (PD drives on the motor side, no integral: the joints sit
+    // τ_g/K_p off their set points, ~14-18 mm more at the EE).
     assert!(
-        (miss - flex).abs() < 0.1 * flex,
+        miss > 0.9 * flex && miss < flex + 0.03,
         "{scene}: miss {miss} m vs deflection {flex} m"
     );
     let v = r["violations"].as_array().unwrap();
@@ -258,10 +261,17 @@ fn debris_capture_plan_and_capture_pass_with_the_default_model() {
     assert_eq!(code, Some(0), "{out}");
     assert_eq!(r["capture"]["grasped"], true, "{out}");
     assert_eq!(r["settings"]["n_segments"], 10);
+    // The step resolves every mode that rings (below the cutoff) to 1 %.
     let m = &r["modal"];
-    let f = m["first_bending_hz"].as_f64().unwrap();
-    assert!(f > 1.0 && f < 5.0, "first bending mode {f} Hz");
-    assert!(m["bending_frequency_error"].as_f64().unwrap().abs() <= 0.01 + 1e-12);
+    let f = m["resolved_hz"].as_f64().unwrap();
+    let cutoff = m["cutoff_hz"].as_f64().unwrap();
+    assert!(
+        f > 1.0 && f <= cutoff,
+        "highest resolved mode {f} Hz (cutoff {cutoff})"
+    );
+    assert!(m["resolved_frequency_error"].as_f64().unwrap().abs() <= 0.01 + 1e-12);
+    let e = r["numerical"]["max_moment_ratio_error"].as_f64().unwrap();
+    assert!(e < 0.01, "step-doubling estimate {e}");
     assert!(work.join("v/capture.svg").exists());
     let ratio = r["margins"]["max_moment_ratio"]["value"].as_f64().unwrap();
     assert!(ratio < 0.1, "{ratio}");

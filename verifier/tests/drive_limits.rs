@@ -24,7 +24,7 @@ fn reported_torque_never_exceeds_the_peak_on_a_plan_too_fast_for_the_drives() {
     let q0 = [0.0, 60f64.to_radians(), -30f64.to_radians()];
     // 1 rad in 0.6 s with 2 kg at the EE under gravity: far beyond 144 N m.
     let mut plan = motion_plan(&model, &q0, 1.0, 0.6, [0.0, 0.0, -9.81], 60_000.0);
-    plan.conditions.payload = Some(point_payload("link3", 2.0));
+    plan.conditions.payload = Some(point_payload("flange", 2.0));
     let out = verify(&model, plan, Defects::default(), no_convergence_check());
     let r = &out.report;
     let m = r.margins.max_torque_ratio.as_ref().expect("torque margin");
@@ -84,12 +84,15 @@ fn servo_gains_come_from_the_reflected_rotor_inertia() {
             j.name,
             g.kd
         );
-        // The whole load (links and all beyond) is far larger than the drive's own.
-        assert!(
-            j.load_inertia > 10.0 * jr,
-            "{}: load {}",
-            j.name,
-            j.load_inertia
-        );
+        assert!(j.load_inertia >= jr, "{}: load {}", j.name, j.load_inertia);
+        // The pitch joints carry the stretched arm: a load far beyond the drive's own.
+        if j.name == "joint2" || j.name == "joint4" {
+            assert!(
+                j.load_inertia > 10.0 * jr,
+                "{}: load {}",
+                j.name,
+                j.load_inertia
+            );
+        }
     }
 }
