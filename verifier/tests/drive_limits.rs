@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{motion_plan, point_payload, robot, verify};
+use common::{motion_plan, robot, verify};
 use popup_verifier::defects::Defects;
 use popup_verifier::settings::VerifySettings;
 
@@ -20,12 +20,16 @@ fn no_convergence_check() -> VerifySettings {
 /// must now saturate at exactly the peak, never above.
 #[test]
 fn reported_torque_never_exceeds_the_peak_on_a_plan_too_fast_for_the_drives() {
-    let (_, model) = robot("popup_prototype");
-    let q0 = [0.0, 60f64.to_radians(), -30f64.to_radians()];
-    // 1 rad in 0.6 s with 2 kg at the EE under gravity: far beyond 144 N m.
-    let mut plan = motion_plan(&model, &q0, 1.0, 0.6, [0.0, 0.0, -9.81], 60_000.0);
-    plan.conditions.payload = Some(point_payload("flange", 2.0));
-    let out = verify(&model, plan, Defects::default(), no_convergence_check());
+    let (_, model) = robot("popup_space7");
+    let q0 = vec![0.0, 0.5, 0.0, 1.0, 0.0, 0.0, 0.0];
+    // 0.5 rad on every joint in 2 s, in orbit: the shoulder (~1.7e3 kg m^2)
+    // would need ~1000 N m, its drive peaks at 180 N m. The distributed links
+    // are linear springs, so nothing but the drive limits the torque.
+    let plan = motion_plan(&model, &q0, 0.5, 2.0, [0.0; 3], 50_000.0);
+    let mut s = no_convergence_check();
+    s.control.bandwidth_hz = 100.0;
+    s.n_segments = 3;
+    let out = verify(&model, plan, Defects::default(), s);
     let r = &out.report;
     let m = r.margins.max_torque_ratio.as_ref().expect("torque margin");
     // It did saturate (the case is meaningful) ...

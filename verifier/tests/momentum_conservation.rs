@@ -85,9 +85,15 @@ fn free_base_momentum_is_conserved_to_the_first_order_bound() {
             "{what} drift {d:.3e} not far below the tolerance {tol}"
         );
     }
-    // First order: halving the step about halves the drift.
-    assert!(a2 < 0.7 * a1, "angular drift {a1:.3e} -> {a2:.3e}");
-    assert!(l2 < 0.7 * l1, "linear drift {l1:.3e} -> {l2:.3e}");
+    // First order: halving the step about halves the drift — down to a
+    // step-independent floor: the drives' armature (reflected rotor inertia
+    // J_r·N², rapier's per-DoF armature) is generalized inertia with no body
+    // behind it, so the bodies' momentum misses the rotors' share (measured
+    // 4.7e-5 angular at both steps here, ~400x below the tolerance).
+    const ARMATURE_FLOOR: f64 = 1e-4;
+    let first_order = |d1: f64, d2: f64| d2 < 0.7 * d1 || d1.max(d2) < ARMATURE_FLOOR;
+    assert!(first_order(a1, a2), "angular drift {a1:.3e} -> {a2:.3e}");
+    assert!(first_order(l1, l2), "linear drift {l1:.3e} -> {l2:.3e}");
 }
 
 /// The replay's loop, reduced: servo, links, an external torque `leak` (N·m,
@@ -110,7 +116,7 @@ fn run_with_base_torque(leak: Vector3<f64>, booked: bool) -> Drift {
             b.reset_forces(false);
             b.reset_torques(false);
         }
-        servo.apply(&mut sim, &reference.at(t), &q, &qd, dt);
+        servo.apply(&mut sim, &reference.at(t), &q, &qd, dt, &[]);
         let b = &mut sim.world.bodies[sim.base];
         let c = to_na(b.center_of_mass());
         b.add_torque(to_vec(&leak), true);
