@@ -72,6 +72,20 @@ pub fn next_scale(sigma: f64, report: &Report) -> f64 {
     sigma * f.clamp(0.05, 0.8)
 }
 
+/// One round for the progress line and the error message: scale, duration,
+/// flexible ratio and, on a failure, what failed.
+pub fn round_line(scale: f64, duration: f64, m: &FlexibleMargin, report: &Report) -> String {
+    let failed = if report.verdict == "pass" {
+        String::new()
+    } else {
+        format!(" FAIL ({})", failures(report))
+    };
+    format!(
+        "scale {scale:.3}: {duration:.1} s, flexible M/M_w {:.3}{failed}",
+        m.max_moment_ratio
+    )
+}
+
 /// The failures of a report, one short phrase each (the first few).
 pub fn failures(report: &Report) -> String {
     let mut seen: Vec<String> = Vec::new();

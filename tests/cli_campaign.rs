@@ -140,10 +140,13 @@ fn campaign_shards_and_merge_give_identical_summaries() {
     assert!(x.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites "));
     assert!(x.contains("tests=\"6\"") && x.contains(&format!("failures=\"{failed}\"")));
     assert_eq!(x.matches("<testcase ").count(), 6);
+    // Failing samples wrinkled or timed out before the grasp held.
     assert_eq!(
-        x.matches("<failure type=\"wrinkling\"").count() as u64,
+        (x.matches("<failure type=\"wrinkling\"").count()
+            + x.matches("<failure type=\"grasp\"").count()) as u64,
         failed
     );
+    assert!(x.matches("<failure type=\"wrinkling\"").count() >= 1);
     assert!(x.trim_end().ends_with("</testsuites>"));
 
     // Same seed: the same bytes.

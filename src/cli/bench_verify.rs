@@ -2,7 +2,8 @@
 //! (issue "popup verify", Speed): the shipped scene is planned, then the plan
 //! and its visual-servo capture are replayed with the verifier's default
 //! model — 3-D (spherical) virtual joints, n = 10 cells per link, one
-//! substep, the step chosen so the arm's first bending mode shifts by ≤ 1 %.
+//! substep, the step chosen so every mode that rings shifts by ≤ 1 %, with
+//! the step-doubling twin at 2h running on the other core.
 
 use anyhow::{bail, Context, Result};
 use popup_model::scene::Scene;
@@ -76,11 +77,11 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
     }
     if let Some(m) = m {
         println!(
-            "  step {:.2} ms; first bending mode {:.3} Hz (start) / {:.3} Hz (end); frequency error {:+.2} %",
+            "  step {:.2} ms; modes resolved up to {:.3} Hz (none rings above {:.2} Hz); frequency error {:+.2} %",
             m.step * 1e3,
-            m.first_bending_hz.unwrap_or(f64::NAN),
-            m.first_bending_end_hz.unwrap_or(f64::NAN),
-            100.0 * m.bending_frequency_error.unwrap_or(f64::NAN)
+            m.resolved_hz.unwrap_or(f64::NAN),
+            m.cutoff_hz.unwrap_or(f64::NAN),
+            100.0 * m.resolved_frequency_error.unwrap_or(f64::NAN)
         );
     }
     Ok(())

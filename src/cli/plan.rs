@@ -137,21 +137,15 @@ pub fn plan_into_with(
         verifies += 1;
         let m = flex_check::margin(&report, settings.dynamic_scale, verifies);
         let pass = report.verdict == "pass";
-        rounds.push(format!(
-            "scale {:.3}: {:.1} s, flexible M/M_w {:.3}{}",
+        rounds.push(flex_check::round_line(
             settings.dynamic_scale,
             file.duration,
-            m.max_moment_ratio,
-            if pass {
-                String::new()
-            } else {
-                format!(" FAIL ({})", flex_check::failures(&report))
-            }
+            &m,
+            &report,
         ));
         eprintln!(
-            "  flexible check round {}: {} ({:.1} s wall)",
-            verifies,
-            rounds.last().map_or("", |r| r.as_str()),
+            "  flexible check round {verifies}: {} ({:.1} s wall)",
+            rounds[rounds.len() - 1],
             report.wall_time
         );
         file.margins.flexible = Some(m);

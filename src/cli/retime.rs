@@ -537,20 +537,15 @@ fn run_robot(
         verifies += 1;
         let m = crate::flex_check::margin(&report, sigma, verifies);
         let pass = report.verdict == "pass";
-        rounds.push(format!(
-            "scale {sigma:.3}: {:.1} s, flexible M/M_w {:.3}{}",
+        rounds.push(crate::flex_check::round_line(
+            sigma,
             plan.duration,
-            m.max_moment_ratio,
-            if pass {
-                String::new()
-            } else {
-                format!(" FAIL ({})", crate::flex_check::failures(&report))
-            }
+            &m,
+            &report,
         ));
         eprintln!(
-            "flexible check round {}: {} ({:.1} s wall)",
-            verifies,
-            rounds.last().map_or("", |r| r.as_str()),
+            "flexible check round {verifies}: {} ({:.1} s wall)",
+            rounds[rounds.len() - 1],
             report.wall_time
         );
         plan.margins.flexible = Some(m);

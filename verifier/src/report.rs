@@ -155,8 +155,11 @@ pub struct Report {
 pub struct ModalCheck {
     /// Lowest non-rigid mode, Hz (servo loops included).
     pub first_mode_hz: Option<f64>,
-    /// Lowest mode with most of its strain energy in the flexible links: the
-    /// arm's first bending mode, Hz, at the start pose and at the end pose.
+    /// Lowest mode with most of its strain energy in the flexible links, Hz,
+    /// at the start pose and at the end pose. (With the drives on the motor
+    /// side the lowest modes are shared by drives and links, so this can be
+    /// far above the first mode that bends the links; the step uses
+    /// `resolved_hz`.)
     pub first_bending_hz: Option<f64>,
     pub first_bending_end_hz: Option<f64>,
     /// Integration step h = dt / substeps, s.
