@@ -379,7 +379,8 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         // torque would exceed the peak saturated (at most once per joint).
         let snapshot = sim.snapshot();
         let mut force: Vec<Option<f64>> = vec![None; nq];
-        for attempt in 0..=nq {
+        let mut attempt = 0;
+        let (q, qd) = loop {
             if attempt > 0 {
                 sim.restore(&snapshot);
             }
@@ -406,17 +407,17 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
             }
             let (q1, qd1) = sim.joint_state();
             let over = servo.over_limit(&sim, &q1, &qd1);
-            if over.is_empty() {
-                break;
+            if over.is_empty() || attempt == nq {
+                break (q1, qd1);
             }
             for (i, sign) in over {
                 force[i] = Some(sign);
             }
-        }
+            attempt += 1;
+        };
         if pre_steps > 0 && step + 1 == pre_steps {
             sim.set_min_link_damping(None)?;
         }
-        let (q, qd) = sim.joint_state();
         servo.record(&sim, &q, &qd);
         let finite = q.iter().chain(qd.iter()).all(|v| v.is_finite())
             && sim.ee_pose().translation.is_finite();
@@ -723,15 +724,7 @@ fn choose_step(
     let mut dt = s.dt;
     let substeps = s.substeps as f64;
     if s.max_bending_frequency_error > 0.0 {
-        let cutoff = ringing_cutoff(sim, s);
-        let f = [modes.as_deref(), end_modes]
-            .into_iter()
-            .flatten()
-            .flat_map(|m| m.iter())
-            .map(|m| m.frequency)
-            .filter(|f| *f > 1e-3 && *f <= cutoff)
-            .fold(0.0, f64::max);
-        if f > 0.0 {
+        if let Some(f) = highest_ringing(modes.as_deref(), end_modes, ringing_cutoff(sim, s)) {
             let h = step_for(f, s.max_bending_frequency_error);
             dt = dt.min(h * substeps);
         }
@@ -759,6 +752,18 @@ const MAX_POLE_STEP: f64 = 1.5;
 /// Damping ratio from which a link mode counts as not ringing: with D = βK a
 /// mode of frequency f has ζ = π β f (overshoot of a step below 16 % at 0.5).
 const RINGING_DAMPING: f64 = 0.5;
+
+/// The highest mode of the start- and end-pose models (rigid-body modes
+/// skipped) at or below `cutoff`, Hz: the one the step must resolve.
+fn highest_ringing(start: Option<&[Mode]>, end: Option<&[Mode]>, cutoff: f64) -> Option<f64> {
+    [start, end]
+        .into_iter()
+        .flatten()
+        .flat_map(|m| m.iter())
+        .map(|m| m.frequency)
+        .filter(|f| *f > 1e-3 && *f <= cutoff)
+        .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))))
+}
 
 /// The frequency above which no mode of the model rings, Hz:
 /// min(ζ_r/(π β_min), drive bandwidth), β = c/k of every link spring DoF,
@@ -819,13 +824,7 @@ fn modal_check(
     h: f64,
     cutoff: f64,
 ) -> Option<ModalCheck> {
-    let resolved = [start, end]
-        .into_iter()
-        .flatten()
-        .flat_map(|m| m.iter())
-        .map(|m| m.frequency)
-        .filter(|f| *f > 1e-3 && *f <= cutoff)
-        .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))));
+    let resolved = highest_ringing(start, end, cutoff);
     let first = |m: Option<&[Mode]>| {
         m.and_then(|m| m.iter().find(|x| x.frequency > 1e-3).map(|x| x.frequency))
     };
