@@ -398,3 +398,130 @@ fn error_messages_read_well() {
         "{msg}"
     );
 }
+
+/// MINIMAL mounted on a spacecraft bus with the given extra body lines.
+fn on_bus(body_keys: &str) -> String {
+    let text = edit("[robot]\n", "[robot]\nmounted_on = \"bus\"\n");
+    format!(
+        "{text}[[body]]\nname = \"bus\"\nrole = \"spacecraft_bus\"\n\
+         shape = {{ type = \"box\", size = [2.0, 2.0, 2.0] }}\n{body_keys}"
+    )
+}
+
+const BUS_KEYS: &str = "mass = 1500.0\ninertia = [1000.0, 1000.0, 1000.0, 0.0, 0.0, 0.0]\n\
+[body.station_keeping]\nthruster_force = 44.0\nthruster_torque = 44.0\nbandwidth = 0.1\n\
+thruster_lag = 0.05\nposition_tolerance = 0.1\nattitude_tolerance = 0.0349\n";
+
+#[test]
+fn mounted_bus_keys_load_and_resolve() {
+    let s = parse(&on_bus(BUS_KEYS)).expect("bus scene");
+    let bus = s.bus().expect("mounted bus");
+    assert_eq!(bus.name, "bus");
+    assert_eq!(bus.mass, 1500.0);
+    assert_eq!(bus.inertia[(1, 1)], 1000.0);
+    assert_eq!(bus.com, nalgebra::Vector3::zeros());
+    assert_eq!(bus.station_keeping.thruster_lag, 0.05);
+    assert!((bus.station_keeping.omega() - 0.2 * std::f64::consts::PI).abs() < 1e-12);
+    // a fixed base has no bus
+    assert!(parse(MINIMAL).unwrap().bus().is_none());
+}
+
+#[test]
+fn mounted_bus_requires_mass_inertia_and_station_keeping() {
+    let err = parse(&on_bus("")).unwrap_err();
+    let keys: Vec<&str> = err.issues().iter().map(|i| i.key.as_str()).collect();
+    assert_eq!(
+        keys,
+        ["body[0].mass", "body[0].inertia", "body[0].station_keeping"],
+        "{err}"
+    );
+    let msg = err.to_string();
+    assert!(msg.contains("test_scene.toml") && msg.contains("missing"), "{msg}");
+    assert!(msg.contains("kg > 0") && msg.contains("thruster_force N"), "{msg}");
+    // an unmounted bus (another spacecraft as an obstacle) needs none of them
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"other\"\nrole = \"spacecraft_bus\"\n\
+         shape = {{ type = \"box\", size = [2.0, 2.0, 2.0] }}\n"
+    );
+    assert!(parse(&text).unwrap().bus().is_none());
+}
+
+#[test]
+fn bus_values_are_range_checked_with_units() {
+    for (from, to, key, expect) in [
+        ("mass = 1500.0", "mass = -1.0", "body[0].mass", "> 0 (kg)"),
+        (
+            "inertia = [1000.0, 1000.0, 1000.0, 0.0, 0.0, 0.0]",
+            "inertia = [1000.0, 1000.0, 3000.0, 0.0, 0.0, 0.0]",
+            "body[0].inertia",
+            "physical inertia",
+        ),
+        (
+            "inertia = [1000.0, 1000.0, 1000.0, 0.0, 0.0, 0.0]",
+            "inertia = [0.0, 1000.0, 1000.0, 0.0, 0.0, 0.0]",
+            "body[0].inertia",
+            "principal moments > 0",
+        ),
+        (
+            "thruster_force = 44.0",
+            "thruster_force = 0.0",
+            "body[0].station_keeping.thruster_force",
+            "> 0 (N)",
+        ),
+        (
+            "thruster_torque = 44.0",
+            "thruster_torque = inf",
+            "body[0].station_keeping.thruster_torque",
+            "> 0 (N*m)",
+        ),
+        (
+            "bandwidth = 0.1",
+            "bandwidth = 0.0",
+            "body[0].station_keeping.bandwidth",
+            "> 0 (Hz)",
+        ),
+        (
+            "thruster_lag = 0.05",
+            "thruster_lag = 4.0",
+            "body[0].station_keeping.thruster_lag",
+            "1/(pi*bandwidth) = 3.1831 s",
+        ),
+        (
+            "position_tolerance = 0.1",
+            "position_tolerance = 0.0",
+            "body[0].station_keeping.position_tolerance",
+            "> 0 (m)",
+        ),
+        (
+            "attitude_tolerance = 0.0349",
+            "attitude_tolerance = 4.0",
+            "body[0].station_keeping.attitude_tolerance",
+            "(0, 3.14",
+        ),
+    ] {
+        assert!(BUS_KEYS.contains(from), "{from}");
+        let (k, expected, _) = single_issue(&on_bus(&BUS_KEYS.replacen(from, to, 1)));
+        assert_eq!(k, key);
+        assert!(expected.contains(expect), "{key}: {expected}");
+    }
+}
+
+#[test]
+fn bus_keys_on_another_body_and_incomplete_station_keeping_are_rejected() {
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"rock\"\nrole = \"debris\"\n\
+         shape = {{ type = \"sphere\", radius = 0.5 }}\nmass = 10.0\n"
+    );
+    let (k, expected, _) = single_issue(&text);
+    assert_eq!(k, "body[0].mass");
+    assert!(expected.contains("spacecraft_bus"), "{expected}");
+    // a station-keeping table without its lag: a parse error naming the table
+    let text = on_bus(&BUS_KEYS.replacen("thruster_lag = 0.05\n", "", 1));
+    match parse(&text) {
+        Err(SceneError::Parse { key, message, .. }) => {
+            assert!(key.contains("station_keeping"), "{key}: {message}");
+            assert!(message.contains("thruster_lag"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

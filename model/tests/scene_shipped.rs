@@ -214,3 +214,23 @@ fn the_reference_block_of_scenes_readme_is_a_valid_scene() {
     assert_eq!(s.inflation.pressure_of("link1"), 55000.0);
     assert_eq!(s.inflation.pressure_of("link2"), 50000.0);
 }
+
+#[test]
+fn debris_scenes_state_their_bus_explicitly() {
+    for name in [
+        "debris_capture.toml",
+        "debris_capture_array.toml",
+        "debris_transport.toml",
+    ] {
+        let s = load(name);
+        let bus = s.bus().unwrap_or_else(|| panic!("{name}: no bus"));
+        assert_eq!(bus.name, "chaser_bus");
+        assert_eq!(bus.mass, 1500.0, "{name}");
+        let sk = &bus.station_keeping;
+        // the one number the thesis gives: tau_s = 50 ms (Sec. 4.3.2)
+        assert_eq!(sk.thruster_lag, 0.05, "{name}");
+        assert!((sk.attitude_tolerance - 2f64.to_radians()).abs() < 1e-12);
+    }
+    // the lab scenes are fixed-base
+    assert!(load("lab_target_a.toml").bus().is_none());
+}

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use super::bus::StationKeeping;
 use super::check::Checker;
 use super::pose::Pose;
 
@@ -117,4 +118,18 @@ pub struct Body {
     pub pose: Pose,
     /// Geometry in the body frame.
     pub shape: ShapeSpec,
+    /// kg, mass of a `spacecraft_bus` (required on the bus the robot is mounted on; see
+    /// [`super::bus`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// m, centre of mass of a `spacecraft_bus` in the body frame (default the origin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub com: Option<[f64; 3]>,
+    /// kg*m^2, inertia of a `spacecraft_bus` about its COM in body axes,
+    /// `[ixx, iyy, izz, ixy, ixz, iyz]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<[f64; 6]>,
+    /// `[body.station_keeping]` of a `spacecraft_bus`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub station_keeping: Option<StationKeeping>,
 }

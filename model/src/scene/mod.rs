@@ -14,10 +14,12 @@
 //! - [`limits`]: section `limits`
 //! - [`payload`]: section `payload`
 //! - [`body`]: the `body` array and shapes
+//! - [`bus`]: the mounted spacecraft bus: mass properties and station keeping
 //! - [`task`]: section `task` and goals
 //! - [`settings`]: section `planner`
 
 pub mod body;
+pub mod bus;
 pub mod check;
 pub mod error;
 pub mod limits;
@@ -34,6 +36,7 @@ use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 pub use body::{Body, BodyRole, ShapeSpec};
+pub use bus::{Bus, StationKeeping};
 pub use check::Checker;
 pub use error::{Issue, Issues, SceneError};
 pub use limits::{EeLimits, JointLimits, JointOverride, Limits, TorqueLimits, TorqueRating};
@@ -163,6 +166,8 @@ impl Scene {
             }
             b.pose.validate(&format!("{k}.pose"), c);
             b.shape.validate(&format!("{k}.shape"), c);
+            let mounted = self.robot.mounted_on.as_deref() == Some(b.name.as_str());
+            bus::validate_body(&k, b, mounted, c);
         }
         let names: Vec<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
         if let Some(m) = &self.robot.mounted_on {
@@ -187,6 +192,18 @@ impl Scene {
         }
         self.task.validate(&self.bodies, c);
         self.planner.validate(c);
+    }
+
+    /// The spacecraft bus the robot is mounted on (`robot.mounted_on` naming a
+    /// `spacecraft_bus` body), with its mass properties and station keeping; None for a
+    /// fixed base (no `mounted_on`, or a body of another role).
+    pub fn bus(&self) -> Option<Bus> {
+        let name = self.robot.mounted_on.as_deref()?;
+        let b = self
+            .bodies
+            .iter()
+            .find(|b| b.name == name && b.role == BodyRole::SpacecraftBus)?;
+        bus::resolve(b)
     }
 
     /// World pose of the robot base (`robot.base`).
