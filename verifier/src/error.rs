@@ -33,6 +33,9 @@ pub enum VerifyError {
     /// The robot cannot be modelled.
     #[error("robot `{robot}`: {message}")]
     Robot { robot: String, message: String },
+    /// The free-floating base cannot be set up (no bus, a missing or bad bus value).
+    #[error("free base: {0}")]
+    Base(String),
     /// Building a flexible link failed.
     #[error(transparent)]
     Flex(#[from] FlexError),

@@ -17,6 +17,7 @@
 //! scene, and computes every load from its own rapier model; it never calls
 //! popup-model's dynamics or the planner.
 
+pub mod base_control;
 pub mod campaign;
 pub mod capture;
 pub mod collision;

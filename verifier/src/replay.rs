@@ -11,6 +11,7 @@ use popup_model::robot::Model;
 use popup_model::scene::Scene;
 use rayon::prelude::*;
 
+use crate::base_control::BaseController;
 use crate::collision::CollisionModel;
 use crate::control::{HoldFinal, Reference, Servo, Setpoint, TerminalController, TerminalState};
 use crate::defects::Defects;
@@ -135,18 +136,6 @@ fn momentum(sim: &RobotSim) -> (Vector3<f64>, Vector3<f64>, f64) {
     (p, l, scale)
 }
 
-struct BaseCtl {
-    kp: f64,
-    kd: f64,
-    kp_rot: f64,
-    kd_rot: f64,
-    lag: f64,
-    force: Vector3<f64>,
-    torque: Vector3<f64>,
-    p0: Vector3<f64>,
-    r0: nalgebra::UnitQuaternion<f64>,
-}
-
 /// Runs one job.
 pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
     let wall = Instant::now();
@@ -236,27 +225,10 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         rows: Vec::new(),
     };
 
-    let mut base_ctl = if sim.free_base {
-        let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
-        let b = &sim.world.bodies[sim.base];
-        let m = s.base.mass;
-        let pose = kin::to_iso(b.position());
-        Some(BaseCtl {
-            kp: m * w * w,
-            kd: 2.0 * m * w,
-            // attitude gains from the base inertia, set at the second step
-            // (rapier computes the mass properties during it)
-            kp_rot: 0.0,
-            kd_rot: 0.0,
-            lag: s.base.thruster_lag,
-            force: Vector3::zeros(),
-            torque: Vector3::zeros(),
-            p0: pose.translation.vector,
-            r0: pose.rotation,
-        })
-    } else {
-        None
-    };
+    let mut base_ctl = sim.bus.as_ref().map(|bus| {
+        let pose = kin::to_iso(sim.world.bodies[sim.base].position());
+        BaseController::new(bus, &pose, &s)
+    });
     let mut impulse = (Vector3::zeros(), Vector3::zeros());
     let mut mom0: Option<(Vector3<f64>, Vector3<f64>)> = None;
     let mut mom_scale: f64 = 0.0;
@@ -306,31 +278,15 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         }
         servo.apply(&mut sim, &sp, &q, &qd, dt);
         if let Some(bc) = base_ctl.as_mut() {
-            if step == 1 {
-                let b = &sim.world.bodies[sim.base];
-                let mp = &b.mass_properties().local_mprops;
-                let i = mp.principal_inertia().max_element().max(1e-6);
-                let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
-                bc.kp_rot = i * w * w;
-                bc.kd_rot = 2.0 * i * w;
-            }
             let b = &sim.world.bodies[sim.base];
             let pose = kin::to_iso(b.position());
-            let v = to_na(b.linvel());
-            let w = to_na(b.angvel());
-            let e_rot = (pose.rotation * bc.r0.inverse()).scaled_axis();
-            let f_cmd = -bc.kp * (pose.translation.vector - bc.p0) - bc.kd * v;
-            let t_cmd = -bc.kp_rot * e_rot - bc.kd_rot * w;
-            let a = (dt / bc.lag).min(1.0);
-            bc.force += (f_cmd - bc.force) * a;
-            bc.torque += (t_cmd - bc.torque) * a;
+            let (f, tq) = bc.step(&pose, &to_na(b.linvel()), &to_na(b.angvel()), dt);
             let c = to_na(b.center_of_mass());
-            impulse.0 += bc.force * dt;
-            impulse.1 += (bc.torque + c.cross(&bc.force)) * dt;
-            let (f, tq) = (kin::to_vec(&bc.force), kin::to_vec(&bc.torque));
+            impulse.0 += f * dt;
+            impulse.1 += (tq + c.cross(&f)) * dt;
             let b = &mut sim.world.bodies[sim.base];
-            b.add_force(f, true);
-            b.add_torque(tq, true);
+            b.add_force(kin::to_vec(&f), true);
+            b.add_torque(kin::to_vec(&tq), true);
         }
         for l in &sim.links {
             l.flex.prepare_step(&mut sim.world.multibody_joints)?;
@@ -358,9 +314,7 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
             if sim.free_base {
                 // Momentum bookkeeping and base set point start after the pre-roll.
                 if let Some(bc) = base_ctl.as_mut() {
-                    let pose = kin::to_iso(sim.world.bodies[sim.base].position());
-                    bc.p0 = pose.translation.vector;
-                    bc.r0 = pose.rotation;
+                    bc.set_reference(&kin::to_iso(sim.world.bodies[sim.base].position()));
                 }
                 impulse = (Vector3::zeros(), Vector3::zeros());
             }
@@ -472,8 +426,10 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
         }
         let mut drift = 0.0;
         if sim.free_base {
-            let bc = base_ctl.as_ref().map(|b| (b.p0, b.r0));
-            if let Some((p0, r0)) = bc {
+            let bc = base_ctl.as_ref();
+            if let Some((p0, r0, tol_p, tol_r)) =
+                bc.map(|b| (b.p0, b.r0, b.position_tolerance, b.attitude_tolerance))
+            {
                 drift = (base_now.translation.vector - p0).norm();
                 let ang = (base_now.rotation * r0.inverse()).angle();
                 keep_max(&mut margins.max_base_drift, drift, tn, "base");
@@ -483,14 +439,14 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                     "base position",
                     tn,
                     drift,
-                    tol.base_drift,
+                    tol_p,
                 );
                 ep.observe(
                     ViolationKind::BaseDrift,
                     "base attitude",
                     tn,
                     ang,
-                    tol.base_attitude_drift,
+                    tol_r,
                 );
             }
             if zero_g && step > 0 {

@@ -46,35 +46,24 @@ impl Default for ControlSettings {
     }
 }
 
-/// Free-floating spacecraft base (used when the plan's gravity is zero and
-/// the scene mounts the robot on a `spacecraft_bus` body, or when forced).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// Free-floating spacecraft base. The bus, its mass properties and its station keeping
+/// come from the scene (`[[body]]` with `role = "spacecraft_bus"` named by
+/// `robot.mounted_on`, scenes/README.md); these settings only override them (a study
+/// of another bus), so no bus number is hidden here.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BaseSettings {
     /// `None`: free when the scene's `robot.mounted_on` body is a
     /// `spacecraft_bus`, fixed otherwise.
     pub free: Option<bool>,
-    /// Spacecraft mass, kg (the scene gives none; ASSUMPTION: a 500 kg chaser).
-    pub mass: f64,
-    /// Uniform density-free inertia: the bus shape of the scene as a solid of
-    /// `mass`; without a bus body a 2 m cube of `mass`.
-    pub default_size: f64,
-    /// Pose/velocity PID bandwidth of the attitude and position control, Hz.
-    pub bandwidth_hz: f64,
-    /// Thruster first-order lag τ_s, s (Sec. 4.3.2: 50 ms).
-    pub thruster_lag: f64,
-}
-
-impl Default for BaseSettings {
-    fn default() -> Self {
-        Self {
-            free: None,
-            mass: 500.0,
-            default_size: 2.0,
-            bandwidth_hz: 0.1,
-            thruster_lag: 0.05,
-        }
-    }
+    /// Override of the bus mass, kg.
+    pub mass: Option<f64>,
+    /// Override of the bus inertia about its COM, kg*m^2 `[ixx, iyy, izz, ixy, ixz, iyz]`
+    /// (bus body axes).
+    pub inertia: Option<[f64; 6]>,
+    /// Override of the whole station-keeping table (authority, bandwidth, lag,
+    /// tolerances).
+    pub station_keeping: Option<popup_model::scene::StationKeeping>,
 }
 
 /// Terminal capture by visual servoing (Sec. 4.2–4.3.2; `capture` module).
@@ -151,10 +140,12 @@ pub struct Tolerances {
     pub clearance: f64,
     /// Joint tracking error that counts as a violation, rad (`None`: reported only).
     pub tracking: Option<f64>,
-    /// Base position drift (free base), m.
-    pub base_drift: f64,
-    /// Base attitude drift (free base), rad.
-    pub base_attitude_drift: f64,
+    /// Base position drift (free base), m (`None`: the scene bus's
+    /// `station_keeping.position_tolerance`).
+    pub base_drift: Option<f64>,
+    /// Base attitude drift (free base), rad (`None`: the scene bus's
+    /// `station_keeping.attitude_tolerance`).
+    pub base_attitude_drift: Option<f64>,
     /// Momentum drift (free base) relative to the largest |momentum| of the
     /// arm's parts seen in the run, -.
     pub momentum_drift: f64,
@@ -169,8 +160,8 @@ impl Default for Tolerances {
             saturation_time: 0.1,
             clearance: 0.0,
             tracking: None,
-            base_drift: 0.1,
-            base_attitude_drift: 2f64.to_radians(),
+            base_drift: None,
+            base_attitude_drift: None,
             momentum_drift: 0.05,
             apply_safety_factor: false,
         }
@@ -308,10 +299,7 @@ impl VerifySettings {
         pos("control.bandwidth_hz", self.control.bandwidth_hz)?;
         pos("control.damping_ratio", self.control.damping_ratio)?;
         nonneg("control.integral_time", self.control.integral_time)?;
-        pos("base.mass", self.base.mass)?;
-        pos("base.default_size", self.base.default_size)?;
-        pos("base.bandwidth_hz", self.base.bandwidth_hz)?;
-        pos("base.thruster_lag", self.base.thruster_lag)?;
+        crate::base_control::validate_overrides(self)?;
         let t = &self.tolerances;
         if let Some(e) = t.ee_error {
             pos("tolerances.ee_error", e)?;
@@ -327,8 +315,12 @@ impl VerifySettings {
                 "a finite value, m",
             ));
         }
-        pos("tolerances.base_drift", t.base_drift)?;
-        pos("tolerances.base_attitude_drift", t.base_attitude_drift)?;
+        if let Some(x) = t.base_drift {
+            pos("tolerances.base_drift", x)?;
+        }
+        if let Some(x) = t.base_attitude_drift {
+            pos("tolerances.base_attitude_drift", x)?;
+        }
         pos("tolerances.momentum_drift", t.momentum_drift)?;
         let c = &self.capture;
         pos("capture.rate_hz", c.rate_hz)?;

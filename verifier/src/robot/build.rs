@@ -18,7 +18,7 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use popup_model::beam::{self, moduli, Formulation};
 use popup_model::planfile::PlanFile;
 use popup_model::robot::{JointKind, Model};
-use popup_model::scene::{BodyRole, Scene, ShapeSpec};
+use popup_model::scene::{BodyRole, Bus, Scene};
 use popup_model::spatial::SpatialInertia;
 use rapier3d_f64::dynamics::{
     GenericJointBuilder, JointAxesMask, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
@@ -89,6 +89,8 @@ pub struct RobotSim {
     pub base: RigidBodyHandle,
     /// Free-floating base.
     pub free_base: bool,
+    /// The floating bus (mass properties and station keeping), when `free_base`.
+    pub bus: Option<Bus>,
     /// Planned base pose in the world.
     pub base_pose: Isometry3<f64>,
     /// Link model used.
@@ -187,45 +189,17 @@ fn sim_length(model: &Model, defects: &Defects, b: usize, len: f64) -> f64 {
         })
 }
 
-fn shape_box_inertia(mass: f64, s: [f64; 3]) -> Vector {
-    Vector::new(
-        mass * (s[1] * s[1] + s[2] * s[2]) / 12.0,
-        mass * (s[0] * s[0] + s[2] * s[2]) / 12.0,
-        mass * (s[0] * s[0] + s[1] * s[1]) / 12.0,
-    )
-}
-
-/// Spacecraft bus mass properties in the robot base frame.
-fn bus_mass(
-    scene: Option<&Scene>,
-    base_pose: &Isometry3<f64>,
-    s: &VerifySettings,
-) -> MassProperties {
-    let m = s.base.mass;
-    let bus = scene.and_then(|sc| {
-        let name = sc.robot.mounted_on.as_deref()?;
-        sc.bodies.iter().find(|b| b.name == name)
-    });
-    let (pose_w, inertia) = match bus {
-        Some(b) => {
-            let i = match &b.shape {
-                ShapeSpec::Box { size } => shape_box_inertia(m, *size),
-                ShapeSpec::Cylinder { radius, length } => {
-                    let ixx = m * (3.0 * radius * radius + length * length) / 12.0;
-                    Vector::new(ixx, ixx, 0.5 * m * radius * radius)
-                }
-                ShapeSpec::Sphere { radius } => Vector::splat(0.4 * m * radius * radius),
-                _ => shape_box_inertia(m, [s.base.default_size; 3]),
-            };
-            (b.pose.to_isometry(), i)
-        }
-        None => (
-            *base_pose * Isometry3::translation(0.0, 0.0, -0.5 * s.base.default_size),
-            shape_box_inertia(m, [s.base.default_size; 3]),
-        ),
-    };
-    let in_base = base_pose.inverse() * pose_w;
-    MassProperties::new(Vector::ZERO, m, inertia).transform_by(&to_pose(&in_base))
+/// Spacecraft bus mass properties in the robot base frame: the scene's mass, COM and
+/// inertia (with the settings' overrides, [`crate::base_control::resolve_bus`]).
+fn bus_mass(bus: &Bus, base_pose: &Isometry3<f64>) -> MassProperties {
+    let in_base = base_pose.inverse() * bus.pose;
+    let r = in_base.rotation.to_rotation_matrix();
+    let si = SpatialInertia::new(
+        bus.mass,
+        (in_base * nalgebra::Point3::from(bus.com)).coords,
+        r.matrix() * bus.inertia * r.matrix().transpose(),
+    );
+    kin::mass_properties(&si)
 }
 
 /// Whether the base floats: the setting, else a scene bus the robot is mounted on.
@@ -373,7 +347,8 @@ pub fn build_robot(
         ));
     };
     let flex_model = resolve_flex_model(model, s);
-    let free_base = base_is_free(scene, s);
+    let bus = crate::base_control::resolve_bus(scene, s)?;
+    let free_base = bus.is_some();
     let base_pose = Isometry3::from_parts(
         Translation3::new(c.base_xyz[0], c.base_xyz[1], c.base_xyz[2]),
         UnitQuaternion::from_euler_angles(c.base_rpy[0], c.base_rpy[1], c.base_rpy[2]),
@@ -437,7 +412,9 @@ pub fn build_robot(
             .insert(RigidBodyBuilder::fixed().pose(to_pose(&poses[0])))
     };
     if free_base {
-        add_mass(base, bus_mass(scene, &base_pose, s), &mut mass);
+        if let Some(b) = &bus {
+            add_mass(base, bus_mass(b, &base_pose), &mut mass);
+        }
     }
     let mut body_of: Vec<(RigidBodyHandle, Pose)> = Vec::with_capacity(model.nbodies());
     let mut links = Vec::new();
@@ -720,6 +697,7 @@ pub fn build_robot(
         body_of,
         base,
         free_base,
+        bus,
         base_pose,
         flex_model,
         ee_frame: ee_name,
