@@ -1,7 +1,8 @@
 //! End-to-end: `popup plan` on the shipped scenes. Every check is made against the
 //! scene and robot files, not against what plan.json says about itself: the limits on
 //! every sample, a collision re-check of every sample, the input hashes, byte-identical
-//! reruns, and the debris-transport story (wrinkling binds, faster than the thesis law).
+//! reruns, the arm's reaction on a station-kept bus on every sample, and the
+//! debris-transport story (the bus's base_torque binds, faster than the thesis law).
 
 mod common;
 
@@ -189,6 +190,67 @@ fn check_plan(scene_path: &Path, out: &Path, plan: &PlanFile) {
         (reported - min).abs() < 1e-9,
         "min clearance {reported} vs re-check {min}"
     );
+    if let Some(bus) = scene.bus() {
+        check_base_reaction(&scene, &bus, &setup.model, plan);
+    }
+}
+
+/// The arm's reaction on a station-kept bus on every sample, from the RNEA root wrench at
+/// the sample's (q, q̇, q̈) with the torque moved to the bus COM, against the bounds
+/// computed here from the scene's keys: min(thruster authority, 0.5 · m ω² · tol) for the
+/// force, min(authority, 0.5 · I_min ω² · tol) for the torque (scenes/README.md).
+fn check_base_reaction(
+    scene: &Scene,
+    bus: &popup_model::scene::Bus,
+    model: &popup_model::robot::Model,
+    plan: &PlanFile,
+) {
+    use nalgebra::{DVector, Point3, SymmetricEigen, Vector3};
+    let sk = &bus.station_keeping;
+    let w = 2.0 * std::f64::consts::PI * sk.bandwidth;
+    let i_min = SymmetricEigen::new(bus.inertia).eigenvalues.min();
+    let f_max = sk
+        .thruster_force
+        .min(0.5 * bus.mass * w * w * sk.position_tolerance);
+    let t_max = sk
+        .thruster_torque
+        .min(0.5 * i_min * w * w * sk.attitude_tolerance);
+    let base = scene.base_isometry();
+    let com = base.inverse_transform_point(&(bus.pose * Point3::from(bus.com)));
+    let g = Vector3::from(plan.conditions.gravity);
+    let mut data = popup_model::robot::Data::new(model);
+    let (mut f_peak, mut t_peak) = (0.0f64, 0.0f64);
+    for s in &plan.samples {
+        let v = |x: &[f64]| DVector::from_column_slice(x);
+        let root =
+            popup_model::dynamics::rnea(model, &mut data, &v(&s.q), &v(&s.qd), &v(&s.qdd), &g).root;
+        let f = Vector3::new(root[3], root[4], root[5]);
+        let t = Vector3::new(root[0], root[1], root[2]) - com.coords.cross(&f);
+        f_peak = f_peak.max(f.norm() / f_max);
+        t_peak = t_peak.max(t.norm() / t_max);
+        assert!(
+            f.norm() <= f_max * (1.0 + TOL),
+            "t {}: base reaction force {} N > {f_max} N",
+            s.t,
+            f.norm()
+        );
+        assert!(
+            t.norm() <= t_max * (1.0 + TOL),
+            "t {}: base reaction torque {} N*m > {t_max} N*m",
+            s.t,
+            t.norm()
+        );
+    }
+    let reported = plan.margins.max_base_torque_ratio.as_ref().unwrap().value;
+    assert!(
+        (reported - t_peak).abs() < 1e-6,
+        "reported base torque ratio {reported} vs re-check {t_peak}"
+    );
+    let reported = plan.margins.max_base_force_ratio.as_ref().unwrap().value;
+    assert!(
+        (reported - f_peak).abs() < 1e-6,
+        "reported base force ratio {reported} vs re-check {f_peak}"
+    );
 }
 
 fn scene(name: &str) -> PathBuf {
@@ -239,17 +301,17 @@ fn debris_capture_array_goes_round_the_array_with_rrt() {
 }
 
 #[test]
-fn debris_transport_wrinkling_binds_and_beats_the_thesis_law() {
+fn debris_transport_base_torque_binds_and_beats_the_thesis_law() {
+    // The chaser's station keeping (0.5 · I ω² · 2 deg = 6.9 N·m about the bus COM), not
+    // the wrinkling cone, sets the pace of the 1000 kg transport.
     let p = plan_and_check("debris_transport");
     assert!(
-        p.binding
-            .iter()
-            .any(|b| b.constraint.starts_with("wrinkling")),
+        p.binding.iter().any(|b| b.constraint == "base_torque"),
         "binding: {:?}",
         p.binding
     );
-    let ratio = p.margins.max_moment_ratio.as_ref().unwrap().value;
-    assert!(ratio > 0.99, "max ratio {ratio}");
+    let ratio = p.margins.max_base_torque_ratio.as_ref().unwrap().value;
+    assert!(ratio > 0.99, "max base torque ratio {ratio}");
     let thesis = p.thesis_law_duration.unwrap();
     assert!(
         p.duration < thesis,

@@ -100,6 +100,8 @@ fn setup(tag: &str) -> PathBuf {
             max_moment_ratio: None,
             min_clearance: None,
             camera: None,
+            max_base_force_ratio: None,
+            max_base_torque_ratio: None,
         },
         rate: 10.0,
         samples,

@@ -516,3 +516,102 @@ fn rnea_power_equals_kinetic_energy_rate() {
         );
     }
 }
+
+/// Total momentum `[angular about the base origin; linear]` of the robot in base axes,
+/// from the body velocities of `forward_motion` and each body's spatial inertia.
+fn total_momentum(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+) -> Vector6<f64> {
+    let zero = DVector::zeros(model.nq());
+    popup_model::kinematics::forward_motion(model, data, q, qd, &zero);
+    let mut h = Vector6::zeros();
+    for (b, body) in model.bodies().iter().enumerate() {
+        let hb = body.inertia.apply(&data.v[b]);
+        let pose = data.body_pose[b];
+        let l = pose.rotation * Vector3::new(hb[3], hb[4], hb[5]);
+        let n =
+            pose.rotation * Vector3::new(hb[0], hb[1], hb[2]) + pose.translation.vector.cross(&l);
+        h += Vector6::new(n.x, n.y, n.z, l.x, l.y, l.z);
+    }
+    h
+}
+
+/// In zero gravity the root wrench the base applies on the robot is the rate of change of
+/// the robot's total momentum (Newton–Euler on the whole robot); here by central
+/// differences along q(t) = q + q̇ t + q̈ t²/2, independently of the RNEA backward pass.
+#[test]
+fn root_wrench_is_the_rate_of_change_of_total_momentum() {
+    let mut model = arm7();
+    let payload = Payload {
+        mass: 50.0,
+        com: Vector3::new(0.0, 0.1, 0.3),
+        inertia: Matrix3::from_diagonal(&Vector3::new(2.0, 3.0, 4.0)),
+    };
+    let ee = model.bodies().last().unwrap().name.clone();
+    model.attach_payload(&ee, &payload).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut data = Data::new(&model);
+    for _ in 0..5 {
+        let q = random_q(&model, &mut rng);
+        let qd = random_vec(model.nq(), &mut rng, 0.5);
+        let qdd = random_vec(model.nq(), &mut rng, 1.0);
+        let root = rnea(&model, &mut data, &q, &qd, &qdd, &Vector3::zeros()).root;
+        let h = 1e-5;
+        let at = |t: f64, data: &mut Data| {
+            let qt = &q + &qd * t + &qdd * (0.5 * t * t);
+            let vt = &qd + &qdd * t;
+            total_momentum(&model, data, &qt, &vt)
+        };
+        let dh = (at(h, &mut data) - at(-h, &mut data)) / (2.0 * h);
+        let err = (root - dh).norm() / dh.norm().max(1.0);
+        assert!(err < 1e-6, "root {root:?} vs dh/dt {dh:?} (rel {err:e})");
+    }
+}
+
+/// A point payload accelerated from rest at a = J_v q̈ (q̇ = 0): its share of the root
+/// wrench is F = m·a and, about the base origin, T = p × m·a, of norm m·|a|·d with d the
+/// lever of a about the origin (the closed form m·a·d).
+#[test]
+fn root_wrench_of_an_accelerated_point_mass_is_m_a_d() {
+    let arm = arm7();
+    let tip = arm.bodies().last().unwrap().name.clone();
+    let m = 1000.0;
+    let mut model = arm.clone();
+    model
+        .attach_payload(&tip, &Payload::point(m, Vector3::zeros()))
+        .unwrap();
+    let fid = model.require_frame(&tip).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let q = random_q(&model, &mut rng);
+    let zero = DVector::zeros(model.nq());
+    let mut data = Data::new(&model);
+    let mut data_arm = Data::new(&arm);
+    let jac = frame_jacobian(&model, &mut data, &q, fid, ReferenceFrame::Base);
+    let p = frame_pose_by_id(&model, &data, fid).translation.vector;
+    for j in 0..model.nq() {
+        let mut qdd = DVector::zeros(model.nq());
+        qdd[j] = 0.01;
+        // the payload's share: the loaded arm minus the bare arm at the same motion
+        let w = rnea(&model, &mut data, &q, &zero, &qdd, &Vector3::zeros()).root
+            - rnea(&arm, &mut data_arm, &q, &zero, &qdd, &Vector3::zeros()).root;
+        let a = Vector3::new(jac[(3, j)], jac[(4, j)], jac[(5, j)]) * qdd[j];
+        let f = a * m;
+        let t = p.cross(&f);
+        let scale = f.norm().max(1e-6);
+        assert!(
+            (Vector3::new(w[3], w[4], w[5]) - f).norm() <= 1e-9 * scale,
+            "joint {j}: force {w:?} vs m a {f:?}"
+        );
+        assert!(
+            (Vector3::new(w[0], w[1], w[2]) - t).norm() <= 1e-9 * t.norm().max(1e-6),
+            "joint {j}: torque {w:?} vs p x m a {t:?}"
+        );
+        if a.norm() > 1e-12 {
+            let d = p.cross(&a.normalize()).norm();
+            assert!((t.norm() - m * a.norm() * d).abs() <= 1e-9 * t.norm().max(1e-6));
+        }
+    }
+}

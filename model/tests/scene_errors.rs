@@ -436,8 +436,14 @@ fn mounted_bus_requires_mass_inertia_and_station_keeping() {
         "{err}"
     );
     let msg = err.to_string();
-    assert!(msg.contains("test_scene.toml") && msg.contains("missing"), "{msg}");
-    assert!(msg.contains("kg > 0") && msg.contains("thruster_force N"), "{msg}");
+    assert!(
+        msg.contains("test_scene.toml") && msg.contains("missing"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("kg > 0") && msg.contains("thruster_force N"),
+        "{msg}"
+    );
     // an unmounted bus (another spacecraft as an obstacle) needs none of them
     let text = format!(
         "{MINIMAL}[[body]]\nname = \"other\"\nrole = \"spacecraft_bus\"\n\

@@ -106,6 +106,15 @@ fn infeasible(plan: &ScenePlan) -> Option<String> {
                 "constraint `{constraint}` cannot hold at s = {s:.4} (grid stage {stage}, before any \
                  time is assigned: t is undefined): {detail}"
             );
+            if let Some(a) = plan
+                .setup
+                .limits
+                .base
+                .as_ref()
+                .and_then(|b| b.advice(constraint))
+            {
+                let _ = write!(m, "; {a}");
+            }
             if let Some(a) = &r.pressure_advice {
                 let p: Vec<String> = a
                     .pressures
@@ -299,6 +308,16 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
         None => {
             let _ = writeln!(s, "  wrinkling:    no sections");
         }
+    }
+    if let (Some(f), Some(t)) = (
+        &file.margins.max_base_force_ratio,
+        &file.margins.max_base_torque_ratio,
+    ) {
+        let _ = writeln!(
+            s,
+            "  base:         reaction on {}: max |F|/allowed = {:.4} (t = {:.2} s), max |T|/allowed = {:.4} (t = {:.2} s)",
+            f.at, f.value, f.t, t.value, t.t
+        );
     }
     if let Some(c) = &file.margins.min_clearance {
         let _ = writeln!(

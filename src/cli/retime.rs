@@ -502,6 +502,8 @@ fn run_robot(
             max_moment_ratio: r.max_ratio.clone(),
             min_clearance: None,
             camera: None,
+            max_base_force_ratio: None,
+            max_base_torque_ratio: None,
         },
         rate: args.rate,
         samples: r.samples,

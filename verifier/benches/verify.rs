@@ -88,6 +88,8 @@ fn plan(model: &Model) -> PlanFile {
             max_moment_ratio: None,
             min_clearance: None,
             camera: None,
+            max_base_force_ratio: None,
+            max_base_torque_ratio: None,
         },
         rate: 10.0,
         samples,

@@ -50,7 +50,10 @@ pub fn resolve_bus(scene: Option<&Scene>, s: &VerifySettings) -> Result<Option<B
         ))
     };
     let mass = o.mass.or(body.mass).ok_or_else(|| missing("mass"))?;
-    let inertia = o.inertia.or(body.inertia).ok_or_else(|| missing("inertia"))?;
+    let inertia = o
+        .inertia
+        .or(body.inertia)
+        .ok_or_else(|| missing("inertia"))?;
     let station_keeping = o
         .station_keeping
         .or(body.station_keeping)
@@ -160,7 +163,10 @@ impl BaseController {
         let e_rot = (pose.rotation * self.r0.inverse()).scaled_axis();
         let r = pose.rotation.to_rotation_matrix();
         let inertia = r.matrix() * self.inertia_local * r.matrix().transpose();
-        let f_cmd = saturate(-self.mass * (om * om * e_pos + 2.0 * om * v), self.max_force);
+        let f_cmd = saturate(
+            -self.mass * (om * om * e_pos + 2.0 * om * v),
+            self.max_force,
+        );
         let t_cmd = saturate(-inertia * (om * om * e_rot + 2.0 * om * w), self.max_torque);
         let a = if self.lag > 0.0 {
             (dt / self.lag).min(1.0)

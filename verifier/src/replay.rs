@@ -434,20 +434,8 @@ pub fn run(mut job: Job) -> Result<Outcome, VerifyError> {
                 let ang = (base_now.rotation * r0.inverse()).angle();
                 keep_max(&mut margins.max_base_drift, drift, tn, "base");
                 keep_max(&mut margins.max_base_attitude_drift, ang, tn, "base");
-                ep.observe(
-                    ViolationKind::BaseDrift,
-                    "base position",
-                    tn,
-                    drift,
-                    tol_p,
-                );
-                ep.observe(
-                    ViolationKind::BaseDrift,
-                    "base attitude",
-                    tn,
-                    ang,
-                    tol_r,
-                );
+                ep.observe(ViolationKind::BaseDrift, "base position", tn, drift, tol_p);
+                ep.observe(ViolationKind::BaseDrift, "base attitude", tn, ang, tol_r);
             }
             if zero_g && step > 0 {
                 let (p, l, sc) = momentum(&sim);
@@ -783,6 +771,8 @@ mod tests {
                 max_moment_ratio: None,
                 min_clearance: None,
                 camera: None,
+                max_base_force_ratio: None,
+                max_base_torque_ratio: None,
             },
             rate: 1.0,
             samples: vec![sample(0.0, 0.0), sample(1.0, 0.5), sample(2.0, 1.0)],

@@ -20,6 +20,9 @@ pub struct AffineLoads {
     pub tau: [DVector<f64>; 3],
     /// Per section `[W_a, W_b, W_c]`.
     pub sections: Vec<[Vector6<f64>; 3]>,
+    /// Root wrench `[W_a, W_b, W_c]` (see [`Loads::root`](super::section::Loads::root):
+    /// on the robot, base axes, moment about the base origin).
+    pub root: [Vector6<f64>; 3],
 }
 
 impl AffineLoads {
@@ -63,5 +66,6 @@ pub fn affine_loads(
     AffineLoads {
         tau: [&a.tau - &c.tau, &b.tau - &c.tau, c.tau],
         sections,
+        root: [a.root - c.root, b.root - c.root, c.root],
     }
 }

@@ -39,6 +39,10 @@ pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrenc
             data.f[p] += fp;
         }
     }
+    if model.nbodies() > 0 {
+        let to_base = SpatialTransform::from_pose(&data.body_pose[0].inverse());
+        data.loads.root = to_base.apply_force(&data.f[0]);
+    }
     for (k, sec) in model.sections().iter().enumerate() {
         let b = sec.body;
         let mut f = data.f[b];

@@ -63,4 +63,9 @@ pub struct Loads {
     pub tau: DVector<f64>,
     /// Section wrenches, [`Model::sections`](crate::robot::Model::sections) order.
     pub sections: Vec<SectionWrench>,
+    /// Root wrench `[moment; force]` the base applies on the robot (on body 0, the root
+    /// link, and through it on everything), in base-frame axes with the moment about the
+    /// base-frame origin. The robot's reaction on its base (a spacecraft bus) is its
+    /// negative.
+    pub root: Vector6<f64>,
 }

@@ -129,6 +129,13 @@ pub struct PlanMargins {
     /// with `task.goal.camera`); absent in plans without a camera and in older plans.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera: Option<CameraMargin>,
+    /// Largest ‖F‖ / allowed of the arm's reaction on a station-kept spacecraft bus
+    /// (`at` = the bus); absent for a fixed base and in older plans.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_base_force_ratio: Option<Margin>,
+    /// Largest ‖T‖ (about the bus COM) / allowed of that reaction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_base_torque_ratio: Option<Margin>,
 }
 
 /// The end-of-plan camera check (pinhole model, thesis Sec. 4.3.2): the corners of

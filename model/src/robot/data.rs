@@ -46,6 +46,7 @@ impl Data {
             loads: Loads {
                 tau: DVector::zeros(nq),
                 sections: vec![SectionWrench::default(); model.sections().len()],
+                root: Vector6::zeros(),
             },
             mass_matrix: DMatrix::zeros(nq, nq),
             composite: vec![Matrix6::zeros(); nb],

@@ -48,7 +48,11 @@ impl StationKeeping {
     /// Range checks, with `key` the path of the table.
     pub fn validate(&self, key: &str, c: &mut Checker) {
         c.positive(&format!("{key}.thruster_force"), self.thruster_force, "N");
-        c.positive(&format!("{key}.thruster_torque"), self.thruster_torque, "N*m");
+        c.positive(
+            &format!("{key}.thruster_torque"),
+            self.thruster_torque,
+            "N*m",
+        );
         let bw_ok = c.positive(&format!("{key}.bandwidth"), self.bandwidth, "Hz");
         if c.non_negative(&format!("{key}.thruster_lag"), self.thruster_lag, "s") && bw_ok {
             let max = 1.0 / (std::f64::consts::PI * self.bandwidth);
@@ -153,28 +157,27 @@ pub(crate) fn validate_body(k: &str, b: &Body, mounted: bool, c: &mut Checker) {
         c.finite_all(&format!("{k}.com"), com, "m");
     }
     match &b.inertia {
-        Some(i) => {
-            if c.finite_all(&format!("{k}.inertia"), i, "kg*m^2") {
-                if let Err(why) = check_inertia(&inertia_matrix(i)) {
-                    c.fail(
-                        &format!("{k}.inertia"),
-                        format!("{i:?} ({why})"),
-                        "a physical inertia [ixx, iyy, izz, ixy, ixz, iyz] about the COM: \
+        Some(i) if c.finite_all(&format!("{k}.inertia"), i, "kg*m^2") => {
+            if let Err(why) = check_inertia(&inertia_matrix(i)) {
+                c.fail(
+                    &format!("{k}.inertia"),
+                    format!("{i:?} ({why})"),
+                    "a physical inertia [ixx, iyy, izz, ixy, ixz, iyz] about the COM: \
                          principal moments > 0 with each <= the sum of the other two",
-                    );
-                } else if nalgebra::SymmetricEigen::new(inertia_matrix(i))
-                    .eigenvalues
-                    .min()
-                    <= 0.0
-                {
-                    c.fail(
-                        &format!("{k}.inertia"),
-                        format!("{i:?}"),
-                        "principal moments > 0 (a spacecraft is not a rod)",
-                    );
-                }
+                );
+            } else if nalgebra::SymmetricEigen::new(inertia_matrix(i))
+                .eigenvalues
+                .min()
+                <= 0.0
+            {
+                c.fail(
+                    &format!("{k}.inertia"),
+                    format!("{i:?}"),
+                    "principal moments > 0 (a spacecraft is not a rod)",
+                );
             }
         }
+        Some(_) => {}
         None if mounted => c.fail(
             &format!("{k}.inertia"),
             "missing",

@@ -7,9 +7,27 @@ use popup_model::robot::Model;
 use serde::Serialize;
 
 use crate::timescale::{
-    Constraint, EeAcceleration, EeSpeed, JointAcceleration, JointTorque, JointVelocity, PseudoJerk,
-    TorqueRating, Wrinkling,
+    BaseReaction, Constraint, EeAcceleration, EeSpeed, JointAcceleration, JointTorque,
+    JointVelocity, PseudoJerk, TorqueRating, Wrinkling,
 };
+
+/// The arm's reaction on the spacecraft bus that station keeping can hold
+/// ([`crate::timescale::constraints::base_reaction`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaseReactionLimit {
+    /// Name of the bus body.
+    pub bus: String,
+    /// m, the bus COM in the robot base frame; the torque is taken about it.
+    pub com: [f64; 3],
+    /// N, allowed ‖F‖: min(thruster authority, fraction · m ω² · position tolerance).
+    pub max_force: f64,
+    /// N·m, allowed ‖T‖ about the COM: min(thruster authority,
+    /// fraction · I_min ω² · attitude tolerance).
+    pub max_torque: f64,
+    /// Whether the drift tolerance (true) or the thruster authority (false) sets each.
+    pub force_by_drift: bool,
+    pub torque_by_drift: bool,
+}
 
 /// Wrinkling limit of every configured section: M_w(p)/safety_factor.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -19,6 +37,50 @@ pub struct WrinklingLimit {
     pub safety_factor: f64,
     /// Pa, one per inflatable link of the model (order of `Model::inflatables`).
     pub pressures: Vec<f64>,
+}
+
+impl BaseReactionLimit {
+    /// What would make `constraint` (`base_force` or `base_torque`) feasible; None for
+    /// another constraint.
+    pub fn advice(&self, constraint: &str) -> Option<String> {
+        let (what, value, unit, by_drift, drift_keys, authority) = match constraint {
+            "base_force" => (
+                "force",
+                self.max_force,
+                "N",
+                self.force_by_drift,
+                "station_keeping.position_tolerance, station_keeping.bandwidth or the bus mass",
+                "station_keeping.thruster_force",
+            ),
+            "base_torque" => (
+                "torque about its COM",
+                self.max_torque,
+                "N*m",
+                self.torque_by_drift,
+                "station_keeping.attitude_tolerance, station_keeping.bandwidth or the bus \
+                 inertia",
+                "station_keeping.thruster_torque",
+            ),
+            _ => return None,
+        };
+        let (set_by, raise) = if by_drift {
+            (
+                format!(
+                    "the drift tolerance ({} x the PD stiffness x the tolerance)",
+                    crate::timescale::constraints::base_reaction::STATION_KEEPING_FRACTION
+                ),
+                drift_keys,
+            )
+        } else {
+            ("the thruster authority".to_string(), authority)
+        };
+        Some(format!(
+            "the station keeping of bus `{}` cannot hold the arm's reaction {what} even at \
+             rest: it allows {value:.4} {unit}, set by {set_by}; raise {raise} of body `{}`, \
+             or lower the static reaction (gravity, payload)",
+            self.bus, self.bus
+        ))
+    }
 }
 
 /// Limits of a robot trajectory; `None` = not limited.
@@ -39,6 +101,8 @@ pub struct RobotLimits {
     /// Pseudo-jerk |s̈_{k+1} − s̈_k| ≤ j·Δs (convex program only).
     pub pseudo_jerk: Option<f64>,
     pub wrinkling: Option<WrinklingLimit>,
+    /// The reaction on a station-kept spacecraft bus (None: a fixed base).
+    pub base: Option<BaseReactionLimit>,
 }
 
 impl RobotLimits {
@@ -59,6 +123,7 @@ impl RobotLimits {
             ee_alpha0: None,
             pseudo_jerk: None,
             wrinkling: None,
+            base: None,
         }
     }
 
@@ -139,6 +204,13 @@ pub fn constraints(
             linear: limits.ee_a0,
             angular: limits.ee_alpha0,
         }));
+    }
+    if let Some(b) = &limits.base {
+        c.push(Box::new(BaseReaction::force(b.max_force)));
+        c.push(Box::new(BaseReaction::torque(
+            nalgebra::Vector3::from(b.com),
+            b.max_torque,
+        )));
     }
     if let Some(j) = limits.pseudo_jerk {
         c.push(Box::new(PseudoJerk { j }));

@@ -11,5 +11,5 @@ pub mod limits;
 pub mod retime;
 
 pub use error::AssembleError;
-pub use limits::{constraints, section_limits, RobotLimits, WrinklingLimit};
+pub use limits::{constraints, section_limits, BaseReactionLimit, RobotLimits, WrinklingLimit};
 pub use retime::{retime, PressureAdvice, RetimeInput, Retimed, BINDING_TOLERANCE};

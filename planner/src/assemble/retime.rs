@@ -9,14 +9,16 @@ use popup_model::robot::{Data, FrameId, Model};
 use serde::Serialize;
 
 use super::error::AssembleError;
-use super::limits::{constraints, section_limits, RobotLimits};
+use super::limits::{constraints, section_limits, BaseReactionLimit, RobotLimits};
 use crate::robot::RobotDynamics;
 use crate::spline::CubicSpline;
+use crate::timescale::constraints::base_reaction::about_point;
 use crate::timescale::{
     emit_rows, minimum_feasible_parameter, time_scale, time_scale_checked, uniform_grid,
     CheckedScaling, Constraint, PathDynamics, Sample, SamplingSettings, SearchSettings, Solver,
     Status, TimeScalingSettings,
 };
+use popup_model::dynamics::rnea;
 
 /// What to retime, and how.
 pub struct RetimeInput<'a> {
@@ -52,6 +54,10 @@ pub struct Retimed {
     pub binding: Vec<Binding>,
     /// Largest bending/allowed ratio over the samples.
     pub max_ratio: Option<Margin>,
+    /// Largest ‖F‖ / allowed and ‖T‖ / allowed of the reaction on a station-kept bus
+    /// over the samples (None for a fixed base).
+    pub max_base_force_ratio: Option<Margin>,
+    pub max_base_torque_ratio: Option<Margin>,
     pub pressure_advice: Option<PressureAdvice>,
 }
 
@@ -80,6 +86,10 @@ pub fn retime(input: &RetimeInput, path: &CubicSpline) -> Result<Retimed, Assemb
         Vec::new()
     };
     let max_ratio = max_ratio(&samples, &sections);
+    let (max_base_force_ratio, max_base_torque_ratio) = match &input.limits.base {
+        Some(b) => base_reaction_ratios(model, &input.gravity, b, &checked.trajectory.samples),
+        None => (None, None),
+    };
     let pressure_advice = match &checked.outcome.status {
         Status::Infeasible { .. } if input.limits.wrinkling.is_some() => {
             pressure_advice(input, path, &dynamics, &grid)?
@@ -92,6 +102,8 @@ pub fn retime(input: &RetimeInput, path: &CubicSpline) -> Result<Retimed, Assemb
         samples,
         binding,
         max_ratio,
+        max_base_force_ratio,
+        max_base_torque_ratio,
         pressure_advice,
     })
 }
@@ -153,6 +165,36 @@ fn max_ratio(samples: &[PlanSample], sections: &[PlanSection]) -> Option<Margin>
     best
 }
 
+/// Largest ‖F‖ / F_allow and ‖T_c‖ / T_allow of the reaction on the bus over the samples,
+/// from the root wrench of the RNEA at each sample's (q, q̇, q̈).
+fn base_reaction_ratios(
+    model: &Model,
+    gravity: &Vector3<f64>,
+    limit: &BaseReactionLimit,
+    samples: &[Sample],
+) -> (Option<Margin>, Option<Margin>) {
+    let mut data = Data::new(model);
+    let c = Vector3::from(limit.com);
+    let (mut f_max, mut t_max): (Option<Margin>, Option<Margin>) = (None, None);
+    for s in samples {
+        let v = |x: &[f64]| nalgebra::DVector::from_column_slice(x);
+        let w = rnea(model, &mut data, &v(&s.q), &v(&s.qd), &v(&s.qdd), gravity).root;
+        let w = about_point(&w, &c);
+        let f = Vector3::new(w[3], w[4], w[5]).norm() / limit.max_force;
+        let t = Vector3::new(w[0], w[1], w[2]).norm() / limit.max_torque;
+        for (best, r) in [(&mut f_max, f), (&mut t_max, t)] {
+            if best.as_ref().is_none_or(|b| r > b.value) {
+                *best = Some(Margin {
+                    value: r,
+                    t: s.t,
+                    at: limit.bus.clone(),
+                });
+            }
+        }
+    }
+    (f_max, t_max)
+}
+
 /// Name of row `item` of constraint `c`: the joint, section or EE quantity.
 fn item_name(c: &dyn Constraint, item: u32, model: &Model, sections: &[PlanSection]) -> String {
     let i = item as usize;
@@ -164,7 +206,7 @@ fn item_name(c: &dyn Constraint, item: u32, model: &Model, sections: &[PlanSecti
         "ee_speed" | "ee_acceleration" => {
             format!("{} {}", c.name(), if i == 0 { "linear" } else { "angular" })
         }
-        "pseudo_jerk" => c.name().to_string(),
+        "pseudo_jerk" | "base_force" | "base_torque" => c.name().to_string(),
         name => format!(
             "{name} {}",
             model.joints().get(i).map_or("?", |j| j.name.as_str())

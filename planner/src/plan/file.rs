@@ -111,6 +111,8 @@ pub fn plan_file(
             max_moment_ratio: r.max_ratio.clone(),
             min_clearance: plan.min_clearance.clone(),
             camera: plan.camera.clone(),
+            max_base_force_ratio: r.max_base_force_ratio.clone(),
+            max_base_torque_ratio: r.max_base_torque_ratio.clone(),
         },
         rate: plan.settings.sampling.rate_hz,
         samples: r.samples.clone(),

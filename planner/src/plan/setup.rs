@@ -2,13 +2,14 @@
 //! the start attached, gravity in the base frame, the limits (joint, torque, EE,
 //! pseudo-jerk, wrinkling) and the joint position bounds after the scene's overrides.
 
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Isometry3, Point3, Vector3};
 use popup_model::beam::Formulation;
 use popup_model::robot::{load_robot, FrameId, Model, Payload};
-use popup_model::scene::{FormulationName, PayloadPhase, Scene, TorqueRating as SceneRating};
+use popup_model::scene::{Bus, FormulationName, PayloadPhase, Scene, TorqueRating as SceneRating};
 
 use super::error::PlanError;
-use crate::assemble::{RobotLimits, WrinklingLimit};
+use crate::assemble::{BaseReactionLimit, RobotLimits, WrinklingLimit};
+use crate::timescale::constraints::base_reaction::station_keeping_allowance;
 use crate::timescale::TorqueRating;
 
 /// A scene's robot, ready to plan.
@@ -48,6 +49,30 @@ fn scene_err(scene: &Scene, message: String) -> PlanError {
     PlanError::Scene {
         file: scene.source.display().to_string(),
         message,
+    }
+}
+
+/// The reaction the station keeping of `bus` can hold, with the bus COM in the robot
+/// base frame (`base`: the robot base pose in the world).
+pub fn base_reaction_limit(bus: &Bus, base: &Isometry3<f64>) -> BaseReactionLimit {
+    let sk = &bus.station_keeping;
+    let ((max_force, force_by_drift), (max_torque, torque_by_drift)) = station_keeping_allowance(
+        bus.mass,
+        bus.min_principal_inertia(),
+        sk.omega(),
+        sk.thruster_force,
+        sk.thruster_torque,
+        sk.position_tolerance,
+        sk.attitude_tolerance,
+    );
+    let c = base.inverse_transform_point(&Point3::from(bus.com_world()));
+    BaseReactionLimit {
+        bus: bus.name.clone(),
+        com: [c.x, c.y, c.z],
+        max_force,
+        max_torque,
+        force_by_drift,
+        torque_by_drift,
     }
 }
 
@@ -166,6 +191,7 @@ impl RobotSetup {
                 safety_factor: scene.wrinkling.safety_factor,
                 pressures,
             }),
+            base: scene.bus().map(|bus| base_reaction_limit(&bus, &base)),
         };
         Ok(RobotSetup {
             model,

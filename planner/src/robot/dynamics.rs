@@ -46,6 +46,7 @@ impl PathDynamics for RobotDynamics<'_> {
         StageLoads {
             tau: l.tau,
             sections: l.sections,
+            root: l.root,
         }
     }
 

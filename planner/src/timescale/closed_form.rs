@@ -12,6 +12,12 @@ fn cross_z(r: Vector2<f64>, f: Vector2<f64>) -> f64 {
     r.x * f.y - r.y * f.x
 }
 
+/// Root wrench on a planar system with its joint 1 at the base origin: the moment about
+/// z and the in-plane force.
+fn root(moment_z: f64, force: Vector2<f64>) -> Vector6<f64> {
+    Vector6::new(0.0, 0.0, moment_z, force.x, force.y, 0.0)
+}
+
 fn section(theta: f64, moment_z: f64, force: Vector2<f64>) -> Vector6<f64> {
     let ex = Vector2::new(theta.cos(), theta.sin());
     let ey = Vector2::new(-theta.sin(), theta.cos());
@@ -28,14 +34,14 @@ pub struct Pendulum {
 }
 
 impl Pendulum {
-    /// (τ, section wrench) at (q, q̇, q̈): τ = m L² q̈ + m g L cos q.
+    /// (τ, section wrench, root wrench) at (q, q̇, q̈): τ = m L² q̈ + m g L cos q.
     pub fn inverse_dynamics(
         &self,
         q: f64,
         v: f64,
         w: f64,
         with_gravity: bool,
-    ) -> (f64, Vector6<f64>) {
+    ) -> (f64, Vector6<f64>, Vector6<f64>) {
         let (m, l) = (self.mass, self.length);
         let g = if with_gravity { self.gravity } else { 0.0 };
         let er = Vector2::new(q.cos(), q.sin());
@@ -43,7 +49,7 @@ impl Pendulum {
         let acc = et * (l * w) - er * (l * v * v);
         let force = (acc + Vector2::new(0.0, g)) * m;
         let tau = cross_z(er * l, force);
-        (tau, section(q, tau, force))
+        (tau, section(q, tau, force), root(tau, force))
     }
 }
 
@@ -52,9 +58,9 @@ impl PathDynamics for Pendulum {
         1
     }
     fn loads(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> StageLoads {
-        let (tc, wc) = self.inverse_dynamics(q[0], 0.0, 0.0, true);
-        let (ta, wa) = self.inverse_dynamics(q[0], 0.0, dq[0], false);
-        let (tb, wb) = self.inverse_dynamics(q[0], dq[0], ddq[0], false);
+        let (tc, wc, rc) = self.inverse_dynamics(q[0], 0.0, 0.0, true);
+        let (ta, wa, ra) = self.inverse_dynamics(q[0], 0.0, dq[0], false);
+        let (tb, wb, rb) = self.inverse_dynamics(q[0], dq[0], ddq[0], false);
         StageLoads {
             tau: [
                 DVector::from_element(1, ta),
@@ -62,6 +68,7 @@ impl PathDynamics for Pendulum {
                 DVector::from_element(1, tc),
             ],
             sections: vec![[wa, wb, wc]],
+            root: [ra, rb, rc],
         }
     }
     fn ee(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> FrameDerivs {
@@ -180,6 +187,11 @@ impl PathDynamics for TwoLinkArm {
                 DVector::from_row_slice(&c.tau),
             ],
             sections: vec![[sa[0], sb[0], sc[0]], [sa[1], sb[1], sc[1]]],
+            root: [
+                root(a.tau[0], a.root_force[0]),
+                root(b.tau[0], b.root_force[0]),
+                root(c.tau[0], c.root_force[0]),
+            ],
         }
     }
     fn ee(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> FrameDerivs {

@@ -18,6 +18,10 @@ pub struct StageLoads {
     /// frame, as `[moment(3); force(3)]` (N·m, N). Components 1 and 2 are the
     /// two bending moments, component 0 the torsion.
     pub sections: Vec<[Vector6<f64>; 3]>,
+    /// Root wrench the base applies on the robot, `[moment(3); force(3)]` in base axes
+    /// with the moment about the base-frame origin (N·m, N); the arm's reaction on a
+    /// spacecraft bus is its negative.
+    pub root: [Vector6<f64>; 3],
 }
 
 /// End-effector derivatives with respect to the path parameter.

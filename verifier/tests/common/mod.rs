@@ -110,6 +110,8 @@ pub fn hold_plan(
             max_moment_ratio: None,
             min_clearance: None,
             camera: None,
+            max_base_force_ratio: None,
+            max_base_torque_ratio: None,
         },
         rate: 10.0,
         samples,

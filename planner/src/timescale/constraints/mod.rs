@@ -8,7 +8,9 @@
 //! | [`EeSpeed`] | b‖p′‖² ≤ v0², b‖ω′‖² ≤ ω0² |
 //! | [`EeAcceleration`] | ‖p′a + p″b‖ ≤ a0, ‖ω′a + ω″b‖ ≤ α0 (cones) |
 //! | [`Wrinkling`] | ‖P(W_a a + W_b b + W_c)‖ ≤ M_allow per section (cones) |
+//! | [`BaseReaction`] | ‖F‖ ≤ F_allow, ‖T_o − c×F‖ ≤ T_allow of the root wrench (cones) |
 //! | [`PseudoJerk`] | \|a_{k+1} − a_k\| ≤ j·Δs (between stages) |
+pub mod base_reaction;
 pub mod ee_acceleration;
 pub mod ee_speed;
 pub mod joint_acceleration;
@@ -17,6 +19,7 @@ pub mod joint_velocity;
 pub mod pseudo_jerk;
 pub mod wrinkling;
 
+pub use base_reaction::{BaseReaction, BaseReactionPart};
 pub use ee_acceleration::EeAcceleration;
 pub use ee_speed::EeSpeed;
 pub use joint_acceleration::JointAcceleration;
