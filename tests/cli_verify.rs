@@ -101,6 +101,8 @@ fn setup(tag: &str) -> PathBuf {
             min_clearance: None,
             camera: None,
             flexible: None,
+            max_base_force_ratio: None,
+            max_base_torque_ratio: None,
         },
         rate: 10.0,
         samples,

@@ -525,6 +525,8 @@ fn run_robot(
                 min_clearance: None,
                 camera: None,
                 flexible: None,
+                max_base_force_ratio: None,
+                max_base_torque_ratio: None,
             },
             rate: args.rate,
             samples: r.samples.clone(),

@@ -89,6 +89,8 @@ fn plan(model: &Model) -> PlanFile {
             min_clearance: None,
             camera: None,
             flexible: None,
+            max_base_force_ratio: None,
+            max_base_torque_ratio: None,
         },
         rate: 10.0,
         samples,

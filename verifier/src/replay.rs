@@ -11,6 +11,7 @@ use popup_model::robot::Model;
 use popup_model::scene::Scene;
 use rayon::prelude::*;
 
+use crate::base_control::BaseController;
 use crate::collision::CollisionModel;
 use crate::control::{HoldFinal, Reference, Servo, Setpoint, TerminalController, TerminalState};
 use crate::convergence;
@@ -112,18 +113,6 @@ pub fn reach(model: &Model, ee_body: usize, ee_placement: &nalgebra::Isometry3<f
         .collect();
     pts.push((poses[ee_body] * ee_placement).translation.vector);
     pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
-}
-
-struct BaseCtl {
-    kp: f64,
-    kd: f64,
-    kp_rot: f64,
-    kd_rot: f64,
-    lag: f64,
-    force: Vector3<f64>,
-    torque: Vector3<f64>,
-    p0: Vector3<f64>,
-    r0: nalgebra::UnitQuaternion<f64>,
 }
 
 impl Job {
@@ -288,27 +277,10 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         rows: Vec::new(),
     };
 
-    let mut base_ctl = if sim.free_base {
-        let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
-        let b = &sim.world.bodies[sim.base];
-        let m = s.base.mass;
-        let pose = kin::to_iso(b.position());
-        Some(BaseCtl {
-            kp: m * w * w,
-            kd: 2.0 * m * w,
-            // attitude gains from the base inertia, set at the second step
-            // (rapier computes the mass properties during it)
-            kp_rot: 0.0,
-            kd_rot: 0.0,
-            lag: s.base.thruster_lag,
-            force: Vector3::zeros(),
-            torque: Vector3::zeros(),
-            p0: pose.translation.vector,
-            r0: pose.rotation,
-        })
-    } else {
-        None
-    };
+    let mut base_ctl = sim.bus.as_ref().map(|bus| {
+        let pose = kin::to_iso(sim.world.bodies[sim.base].position());
+        BaseController::new(bus, &pose, &s)
+    });
     let mut mom = MomentumMonitor::default();
     let mut ratio_now = vec![0.0; sim.links.len()];
     let mut defl_max = vec![0.0f64; sim.links.len()];
@@ -351,29 +323,13 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
             })
         };
         let base_wrench = base_ctl.as_mut().map(|bc| {
-            if step == 1 {
-                let b = &sim.world.bodies[sim.base];
-                let mp = &b.mass_properties().local_mprops;
-                let i = mp.principal_inertia().max_element().max(1e-6);
-                let w = 2.0 * std::f64::consts::PI * s.base.bandwidth_hz;
-                bc.kp_rot = i * w * w;
-                bc.kd_rot = 2.0 * i * w;
-            }
             let b = &sim.world.bodies[sim.base];
             let pose = kin::to_iso(b.position());
-            let v = to_na(b.linvel());
-            let w = to_na(b.angvel());
-            let e_rot = (pose.rotation * bc.r0.inverse()).scaled_axis();
-            let f_cmd = -bc.kp * (pose.translation.vector - bc.p0) - bc.kd * v;
-            let t_cmd = -bc.kp_rot * e_rot - bc.kd_rot * w;
-            // First-order thruster lag, exact for a command held over the step.
-            let a = 1.0 - (-dt / bc.lag).exp();
-            bc.force += (f_cmd - bc.force) * a;
-            bc.torque += (t_cmd - bc.torque) * a;
+            let (f, tq) = bc.step(&pose, &to_na(b.linvel()), &to_na(b.angvel()), dt);
             // The thrusters' impulse over the step, about the COM at its start
             // (where rapier's J(q)ᵀ applies it).
-            mom.book(bc.force, to_na(b.center_of_mass()), bc.torque, dt);
-            (kin::to_vec(&bc.force), kin::to_vec(&bc.torque))
+            mom.book(f, to_na(b.center_of_mass()), tq, dt);
+            (kin::to_vec(&f), kin::to_vec(&tq))
         });
         // The step, taken again from its snapshot with the joints whose
         // torque would exceed the peak saturated (at most once per joint).
@@ -429,9 +385,7 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
             if sim.free_base {
                 // Momentum bookkeeping and base set point start after the pre-roll.
                 if let Some(bc) = base_ctl.as_mut() {
-                    let pose = kin::to_iso(sim.world.bodies[sim.base].position());
-                    bc.p0 = pose.translation.vector;
-                    bc.r0 = pose.rotation;
+                    bc.set_reference(&kin::to_iso(sim.world.bodies[sim.base].position()));
                 }
                 mom.reset();
             }
@@ -543,26 +497,16 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         }
         let mut drift = 0.0;
         if sim.free_base {
-            let bc = base_ctl.as_ref().map(|b| (b.p0, b.r0));
-            if let Some((p0, r0)) = bc {
+            let bc = base_ctl.as_ref();
+            if let Some((p0, r0, tol_p, tol_r)) =
+                bc.map(|b| (b.p0, b.r0, b.position_tolerance, b.attitude_tolerance))
+            {
                 drift = (base_now.translation.vector - p0).norm();
                 let ang = (base_now.rotation * r0.inverse()).angle();
                 keep_max(&mut margins.max_base_drift, drift, tn, "base");
                 keep_max(&mut margins.max_base_attitude_drift, ang, tn, "base");
-                ep.observe(
-                    ViolationKind::BaseDrift,
-                    "base position",
-                    tn,
-                    drift,
-                    tol.base_drift,
-                );
-                ep.observe(
-                    ViolationKind::BaseDrift,
-                    "base attitude",
-                    tn,
-                    ang,
-                    tol.base_attitude_drift,
-                );
+                ep.observe(ViolationKind::BaseDrift, "base position", tn, drift, tol_p);
+                ep.observe(ViolationKind::BaseDrift, "base attitude", tn, ang, tol_r);
             }
             if zero_g && step > 0 {
                 let d = mom.check(&momentum(&sim, &[]));
@@ -729,11 +673,7 @@ fn choose_step(
             dt = dt.min(h * substeps);
         }
         let w_servo = Servo::pole(&s.control);
-        let w_base = if sim.free_base {
-            2.0 * std::f64::consts::PI * s.base.bandwidth_hz
-        } else {
-            0.0
-        };
+        let w_base = sim.bus.as_ref().map_or(0.0, |b| b.station_keeping.omega());
         let w = w_servo.max(w_base);
         if w > 0.0 {
             dt = dt.min(MAX_POLE_STEP * substeps / w);
@@ -978,6 +918,8 @@ mod tests {
                 min_clearance: None,
                 camera: None,
                 flexible: None,
+                max_base_force_ratio: None,
+                max_base_torque_ratio: None,
             },
             rate: 1.0,
             samples: vec![sample(0.0, 0.0), sample(1.0, 0.5), sample(2.0, 1.0)],

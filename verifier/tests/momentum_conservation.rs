@@ -9,6 +9,7 @@ mod common;
 
 use common::*;
 use nalgebra::Vector3;
+use popup_model::scene::StationKeeping;
 use popup_verifier::control::{Reference, Servo};
 use popup_verifier::defects::Defects;
 use popup_verifier::momentum::{momentum, Drift, MomentumMonitor, DRIFT_PER_STEP};
@@ -26,7 +27,8 @@ fn q0() -> Vec<f64> {
     Q0_DEG.iter().map(|d| d.to_radians()).collect()
 }
 
-/// Free base, thrusters off (a 1e-9 Hz loop has zero gains), step `dt` as given.
+/// Free base on a study bus (500 kg, a 2 m cube's inertia, at the robot base),
+/// thrusters off (a 1e-9 Hz loop has zero gains), step `dt` as given.
 fn settings(dt: f64) -> VerifySettings {
     let mut s = VerifySettings {
         n_segments: 4,
@@ -37,7 +39,17 @@ fn settings(dt: f64) -> VerifySettings {
         ..VerifySettings::default()
     };
     s.base.free = Some(true);
-    s.base.bandwidth_hz = 1e-9;
+    s.base.mass = Some(500.0);
+    let i = 500.0 * 8.0 / 12.0;
+    s.base.inertia = Some([i, i, i, 0.0, 0.0, 0.0]);
+    s.base.station_keeping = Some(StationKeeping {
+        thruster_force: 1.0,
+        thruster_torque: 1.0,
+        bandwidth: 1e-9,
+        thruster_lag: 0.0,
+        position_tolerance: 1e3,
+        attitude_tolerance: 3.0,
+    });
     s
 }
 

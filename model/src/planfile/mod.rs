@@ -134,6 +134,13 @@ pub struct PlanMargins {
     /// until it passes); absent in plans not checked so.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flexible: Option<FlexibleMargin>,
+    /// Largest ‖F‖ / allowed of the arm's reaction on a station-kept spacecraft bus
+    /// (`at` = the bus); absent for a fixed base and in older plans.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_base_force_ratio: Option<Margin>,
+    /// Largest ‖T‖ (about the bus COM) / allowed of that reaction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_base_torque_ratio: Option<Margin>,
 }
 
 /// What the flexible model said of a plan when it was made.

@@ -112,6 +112,8 @@ pub fn plan_file(
             min_clearance: plan.min_clearance.clone(),
             camera: plan.camera.clone(),
             flexible: None,
+            max_base_force_ratio: r.max_base_force_ratio.clone(),
+            max_base_torque_ratio: r.max_base_torque_ratio.clone(),
         },
         rate: plan.settings.sampling.rate_hz,
         samples: r.samples.clone(),

@@ -111,6 +111,8 @@ pub fn hold_plan(
             min_clearance: None,
             camera: None,
             flexible: None,
+            max_base_force_ratio: None,
+            max_base_torque_ratio: None,
         },
         rate: 10.0,
         samples,
