@@ -3,7 +3,8 @@
 
 use nalgebra::{DVector, Isometry3, Matrix3, Matrix6xX, Vector3, Vector6};
 use popup_model::dynamics::{
-    affine_loads, crba, nonlinear_effects, rnea, rnea_with_external, ExternalWrench,
+    affine_loads, composite_inertia, crba, nonlinear_effects, rnea, rnea_with_external,
+    ExternalWrench,
 };
 use popup_model::kinematics::{
     forward_kinematics, frame_jacobian, frame_path_derivatives, frame_pose, frame_pose_by_id,
@@ -613,5 +614,53 @@ fn root_wrench_of_an_accelerated_point_mass_is_m_a_d() {
             let d = p.cross(&a.normalize()).norm();
             assert!((t.norm() - m * a.norm() * d).abs() <= 1e-9 * t.norm().max(1e-6));
         }
+    }
+}
+
+/// The locked composite against CRBA and RNEA: its mass and COM carry the root's
+/// static load (RNEA root force −m_c g, moment c × (−m_c g) about the base origin),
+/// and its inertia without the root body, about the first joint's axis, is the mass
+/// matrix's M₀₀ (CRBA: the composite beyond joint 1 seen by that joint).
+#[test]
+fn composite_inertia_matches_rnea_root_and_crba_first_entry() {
+    let mut model = arm7();
+    model
+        .attach_payload("tool", &Payload::point(4.0, Vector3::new(0.1, 0.0, 0.2)))
+        .expect("payload");
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let mut data = Data::new(&model);
+    for _ in 0..5 {
+        let q = random_q(&model, &mut rng);
+        let c = composite_inertia(&model, &mut data, &q);
+        let total: f64 = model.bodies().iter().map(|b| b.inertia.mass).sum();
+        assert!(close(c.mass, total, 1e-12));
+        // static root load
+        let zero = DVector::zeros(model.nq());
+        rnea(&model, &mut data, &q, &zero, &zero, &gravity());
+        let root = data.loads.root;
+        let f = -c.mass * gravity();
+        let m = c.com.cross(&f);
+        for k in 0..3 {
+            assert!(close(root[3 + k], f[k], 1e-9), "force {root} vs {f}");
+            assert!(close(root[k], m[k], 1e-9), "moment {root} vs {m}");
+        }
+        // M₀₀ from the composite without the root body, about joint 1's axis
+        let crba_00 = crba(&model, &mut data, &q)[(0, 0)];
+        forward_kinematics(&model, &mut data, &q);
+        let j = model.joints()[0].body;
+        let pose = data.body_pose[j];
+        let a = pose.rotation * model.bodies()[j].joint.axis.into_inner();
+        let p = pose.translation.vector;
+        let r = model.bodies()[0].inertia;
+        let m_rest = c.mass - r.mass;
+        let c_rest = (c.mass * c.com - r.mass * r.com) / m_rest;
+        let i_o_rest = c.inertia_origin() - r.inertia_origin();
+        let sq = |v: Vector3<f64>| Matrix3::identity() * v.norm_squared() - v * v.transpose();
+        let i_p = i_o_rest - m_rest * sq(c_rest) + m_rest * sq(c_rest - p);
+        let about_axis = (a.transpose() * i_p * a)[0];
+        assert!(
+            close(about_axis, crba_00, 1e-9),
+            "{about_axis} vs M00 {crba_00}"
+        );
     }
 }

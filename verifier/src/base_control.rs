@@ -2,14 +2,23 @@
 //! scene, optionally overridden by the settings) and its station-keeping controller.
 //!
 //! Controller (thesis Sec. 4.3.2: "a simple PID with pose and velocity loops", thrusters
-//! as a first-order lag τ_s): per axis a PD of bandwidth ω = 2π·bandwidth on the bus
-//! alone, F = −m(ω² e_p + 2ω v), T = −I(ω² e_θ + 2ω w) with the bus inertia tensor I in
-//! world axes (so every attitude axis has the same bandwidth); the command is saturated
-//! at the thruster authority (‖F‖ ≤ F_max, ‖T‖ ≤ T_max, scaled along its direction) and
-//! passes the lag, whose output then stays within the authority too. A quasi-static
-//! reaction force F_r leaves a position error F_r/(m ω²), a torque T_r an attitude error
-//! ≈ I⁻¹T_r/ω²: the planner's `base_force`/`base_torque` constraints keep these within
-//! the scene's tolerances.
+//! as a first-order lag τ_s): per axis a PD of bandwidth ω = 2π·bandwidth on what the
+//! thrusters move, the composite of bus, arm (joints locked) and payload:
+//! F = −m_c(ω² e_p + 2ω v), T = −I_c(ω² e_θ + 2ω w) with I_c the composite inertia
+//! about the system COM in world axes ([`crate::momentum::composite_inertia`], taken
+//! every step as the arm moves: the attitude control knows the arm's configuration from
+//! its encoders), so every axis has the bandwidth the scene names. Gains on the bus
+//! alone would leave a composite 10–40× heavier (the 1000 kg debris at ~6 m) with a
+//! bandwidth of ω/6 and ζ ≈ 0.2. The command is saturated at the thruster authority
+//! (‖F‖ ≤ F_max, ‖T‖ ≤ T_max, scaled along its direction) and passes the lag, whose
+//! output then stays within the authority too. A quasi-static reaction force F_r leaves
+//! a position error F_r/(m_c ω²), a torque T_r an attitude error ≈ I_c⁻¹T_r/ω²: the
+//! planner's `base_force`/`base_torque` constraints keep these within the scene's
+//! tolerances, with the same composite.
+//!
+//! Collocated (the bus's own pose and rate), the PD is passive for any flexible arm;
+//! against the bus alone its rate gain gives a fast real pole 2ω·I_c/I_bus
+//! ([`fastest_pole`]), which the step rule resolves.
 
 use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 use popup_model::scene::payload::check_inertia;
@@ -136,6 +145,14 @@ pub struct BaseController {
     pub attitude_tolerance: f64,
 }
 
+/// The locked composite the thrusters move: total mass, kg, and inertia about the
+/// system COM in world axes, kg·m².
+#[derive(Debug, Clone, Copy)]
+pub struct Composite {
+    pub mass: f64,
+    pub inertia: Matrix3<f64>,
+}
+
 impl BaseController {
     /// A controller for `bus` holding the base at `pose` (world pose of the base body).
     /// The settings' tolerances, if given, override the scene's.
@@ -170,26 +187,32 @@ impl BaseController {
     }
 
     /// Advance the thrusters by `dt` at the measured base pose, linear and angular
-    /// velocity (world); returns the thruster force and torque (world axes, the torque
-    /// about the body's centre of mass) to apply during the step.
+    /// velocity (world), with the gains on the composite `c` (the bus alone while
+    /// rapier has not yet computed the arm's mass properties: c lighter than the
+    /// bus); returns the thruster force and torque (world axes, the torque about the
+    /// body's centre of mass) to apply during the step.
     pub fn step(
         &mut self,
         pose: &Isometry3<f64>,
         v: &Vector3<f64>,
         w: &Vector3<f64>,
+        c: &Composite,
         dt: f64,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let om = self.omega;
         let e_pos = pose.translation.vector - self.p0;
         let e_rot = (pose.rotation * self.r0.inverse()).scaled_axis();
-        let r = pose.rotation.to_rotation_matrix();
-        let inertia = r.matrix() * self.inertia_local * r.matrix().transpose();
-        let f_cmd = saturate(
-            -self.mass * (om * om * e_pos + 2.0 * om * v),
-            self.max_force,
-        );
+        let (mass, inertia) = if c.mass >= self.mass {
+            (c.mass, c.inertia)
+        } else {
+            let r = pose.rotation.to_rotation_matrix();
+            (
+                self.mass,
+                r.matrix() * self.inertia_local * r.matrix().transpose(),
+            )
+        };
+        let f_cmd = saturate(-mass * (om * om * e_pos + 2.0 * om * v), self.max_force);
         let t_cmd = saturate(-inertia * (om * om * e_rot + 2.0 * om * w), self.max_torque);
-        // First-order lag, exact for a command held over the step.
         let a = if self.lag > 0.0 {
             1.0 - (-dt / self.lag).exp()
         } else {
@@ -199,6 +222,17 @@ impl BaseController {
         self.torque += (t_cmd - self.torque) * a;
         (self.force, self.torque)
     }
+}
+
+/// rad/s, the fastest pole of the station-keeping loop of `bus` moving the composite
+/// `c`: ω on the composite, and the real pole 2ω·I_c/I_bus (2ω·m_c/m_bus) of the rate
+/// gain against the bus alone (the arm's compliance lets the bus move by itself).
+pub fn fastest_pole(bus: &Bus, c: &Composite) -> f64 {
+    let omega = bus.station_keeping.omega();
+    let i_bus = bus.min_principal_inertia().max(1e-12);
+    let i_c = c.inertia.symmetric_eigenvalues().max();
+    let ratio = (c.mass / bus.mass).max(i_c / i_bus);
+    2.0 * omega * ratio.max(1.0)
 }
 
 /// `x` scaled down to norm `max` if longer.
@@ -238,19 +272,43 @@ mod tests {
     fn output_is_saturated_at_the_authority_and_gains_follow_mass_and_inertia() {
         let s = VerifySettings::default();
         let mut c = BaseController::new(&bus(), &Isometry3::identity(), &s);
+        // before rapier's mass properties: the bus alone
+        let none = Composite {
+            mass: 0.0,
+            inertia: Matrix3::zeros(),
+        };
         let om = 2.0 * std::f64::consts::PI * 0.1;
         // small error: linear PD, K_p = m ω²
         let pose = Isometry3::translation(1e-3, 0.0, 0.0);
-        let (f, _) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), 0.01);
+        let (f, _) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), &none, 0.01);
         assert!((f.x + 1000.0 * om * om * 1e-3).abs() < 1e-9, "{f}");
         // attitude about y uses I_yy
         let pose = Isometry3::rotation(Vector3::new(0.0, 1e-3, 0.0));
-        let (_, t) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), 0.01);
+        let (_, t) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), &none, 0.01);
         assert!((t.y + 200.0 * om * om * 1e-3).abs() < 1e-9, "{t}");
         // large error: saturated
         let pose = Isometry3::new(Vector3::new(5.0, 5.0, 0.0), Vector3::new(0.3, 0.0, 0.0));
-        let (f, t) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), 0.01);
+        let (f, t) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), &none, 0.01);
         assert!((f.norm() - 10.0).abs() < 1e-9 && (t.norm() - 5.0).abs() < 1e-9);
         assert_eq!(c.position_tolerance, 0.1);
+    }
+
+    #[test]
+    fn gains_follow_the_composite_once_it_is_known() {
+        let s = VerifySettings::default();
+        let mut c = BaseController::new(&bus(), &Isometry3::identity(), &s);
+        let om = 2.0 * std::f64::consts::PI * 0.1;
+        let comp = Composite {
+            mass: 2500.0,
+            inertia: Matrix3::from_diagonal(&Vector3::new(30e3, 20e3, 10e3)),
+        };
+        let pose = Isometry3::translation(1e-4, 0.0, 0.0);
+        let (f, _) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), &comp, 0.01);
+        assert!((f.x + 2500.0 * om * om * 1e-4).abs() < 1e-9, "{f}");
+        let pose = Isometry3::rotation(Vector3::new(1e-5, 0.0, 0.0));
+        let (_, t) = c.step(&pose, &Vector3::zeros(), &Vector3::zeros(), &comp, 0.01);
+        assert!((t.x + 30e3 * om * om * 1e-5).abs() < 1e-9, "{t}");
+        // the rate gain against the bus alone: 2ω·(30e3 / 100)
+        assert!((fastest_pole(&bus(), &comp) - 2.0 * om * 300.0).abs() < 1e-9);
     }
 }

@@ -116,6 +116,29 @@ fn world_inertia(b: &RigidBody) -> Matrix3<f64> {
     r * Matrix3::from_diagonal(&to_na(mp.principal_inertia())) * r.transpose()
 }
 
+/// Locked-joint mass properties of everything that floats (bus, arm, payload):
+/// total mass, kg, and inertia about the system COM in world axes, kg·m²
+/// (Huygens–Steiner over the dynamic bodies: Σ Rᵢ Iᵢ Rᵢᵀ + mᵢ[rᵢ]ₓᵀ[rᵢ]ₓ, rᵢ = cᵢ − c).
+pub fn composite_inertia(sim: &RobotSim) -> (f64, Matrix3<f64>) {
+    let mut parts = Vec::new();
+    for (_, b) in sim.world.bodies.iter() {
+        if b.is_dynamic() {
+            parts.push((b.mass(), to_na(b.center_of_mass()), world_inertia(b)));
+        }
+    }
+    let mass: f64 = parts.iter().map(|p| p.0).sum();
+    if mass <= 0.0 {
+        return (0.0, Matrix3::zeros());
+    }
+    let com = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
+    let mut i = Matrix3::zeros();
+    for (m, c, ic) in parts {
+        let r = c - com;
+        i += ic + m * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
+    }
+    (mass, i)
+}
+
 /// P, L_O (module doc) of every dynamic body, plus the rotors' h·q̇·a.
 pub fn momentum(sim: &RobotSim, rotors: &[RotorMomentum]) -> Momentum {
     let mut parts = Vec::new();

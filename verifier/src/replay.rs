@@ -325,7 +325,9 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         let base_wrench = base_ctl.as_mut().map(|bc| {
             let b = &sim.world.bodies[sim.base];
             let pose = kin::to_iso(b.position());
-            let (f, tq) = bc.step(&pose, &to_na(b.linvel()), &to_na(b.angvel()), dt);
+            let (mass, inertia) = crate::momentum::composite_inertia(&sim);
+            let comp = crate::base_control::Composite { mass, inertia };
+            let (f, tq) = bc.step(&pose, &to_na(b.linvel()), &to_na(b.angvel()), &comp, dt);
             // The thrusters' impulse over the step, about the COM at its start
             // (where rapier's J(q)ᵀ applies it).
             mom.book(f, to_na(b.center_of_mass()), tq, dt);
@@ -673,7 +675,10 @@ fn choose_step(
             dt = dt.min(h * substeps);
         }
         let w_servo = Servo::pole(&s.control);
-        let w_base = sim.bus.as_ref().map_or(0.0, |b| b.station_keeping.omega());
+        let w_base = sim.bus.as_ref().map_or(0.0, |b| {
+            let (mass, inertia) = crate::momentum::composite_inertia(sim);
+            crate::base_control::fastest_pole(b, &crate::base_control::Composite { mass, inertia })
+        });
         let w = w_servo.max(w_base);
         if w > 0.0 {
             dt = dt.min(MAX_POLE_STEP * substeps / w);

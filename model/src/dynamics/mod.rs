@@ -5,14 +5,17 @@
 //! - [`mod@crba`] — joint-space mass matrix.
 //! - [`nonlinear`] — `h(q, q̇)`.
 //! - [`affine`] — loads along a path, affine in `(s̈, ṡ²)`.
+//! - [`composite`] — the locked arm as one rigid body.
 
 pub mod affine;
+pub mod composite;
 pub mod crba;
 pub mod nonlinear;
 pub mod rnea;
 pub mod section;
 
 pub use affine::{affine_loads, AffineLoads};
+pub use composite::composite_inertia;
 pub use crba::crba;
 pub use nonlinear::nonlinear_effects;
 pub use rnea::{rnea, rnea_with_external, ExternalWrench};

@@ -4,8 +4,10 @@
 
 use nalgebra::{DVector, Isometry3, Point3, Vector3};
 use popup_model::beam::Formulation;
-use popup_model::robot::{load_robot, FrameId, Model, Payload};
+use popup_model::dynamics::composite_inertia;
+use popup_model::robot::{load_robot, Data, FrameId, Model, Payload};
 use popup_model::scene::{Bus, FormulationName, PayloadPhase, Scene, TorqueRating as SceneRating};
+use popup_model::spatial::SpatialInertia;
 
 use super::error::PlanError;
 use crate::assemble::{BaseReactionLimit, RobotLimits, WrinklingLimit};
@@ -53,12 +55,24 @@ fn scene_err(scene: &Scene, message: String) -> PlanError {
 }
 
 /// The reaction the station keeping of `bus` can hold, with the bus COM in the robot
-/// base frame (`base`: the robot base pose in the world).
-pub fn base_reaction_limit(bus: &Bus, base: &Isometry3<f64>) -> BaseReactionLimit {
+/// base frame (`base`: the robot base pose in the world). The drift allowance uses
+/// what the verifier's controller moves (`popup_verifier::base_control`): the composite
+/// of the bus and the locked arm `arm` (its spatial inertia in the robot base frame,
+/// payload included; [`popup_model::dynamics::composite_inertia`] at the start
+/// configuration).
+pub fn base_reaction_limit(
+    bus: &Bus,
+    base: &Isometry3<f64>,
+    arm: &SpatialInertia,
+) -> BaseReactionLimit {
     let sk = &bus.station_keeping;
+    let bus_in_base = SpatialInertia::new(bus.mass, bus.com, bus.inertia)
+        .transformed(&(base.inverse() * bus.pose));
+    let composite = bus_in_base.combined(arm);
+    let min_inertia = composite.inertia_com.symmetric_eigenvalues().min().max(0.0);
     let ((max_force, force_by_drift), (max_torque, torque_by_drift)) = station_keeping_allowance(
-        bus.mass,
-        bus.min_principal_inertia(),
+        composite.mass,
+        min_inertia,
         sk.omega(),
         sk.thruster_force,
         sk.thruster_torque,
@@ -191,7 +205,10 @@ impl RobotSetup {
                 safety_factor: scene.wrinkling.safety_factor,
                 pressures,
             }),
-            base: scene.bus().map(|bus| base_reaction_limit(&bus, &base)),
+            base: scene.bus().map(|bus| {
+                let arm = composite_inertia(&model, &mut Data::new(&model), &q0);
+                base_reaction_limit(&bus, &base, &arm)
+            }),
         };
         Ok(RobotSetup {
             model,

@@ -11,12 +11,13 @@
 //! - `base_torque`: ‖T_c‖ ≤ T_allow,
 //!
 //! with the allowances from [`station_keeping_allowance`]: the thruster authority, and
-//! what keeps a PD of bandwidth ω on the bus (mass m, inertia I) within the scene's
-//! drift tolerances. A quasi-static reaction leaves a position error F/(m ω²) and an
-//! attitude error ≈ I⁻¹T/ω², at most ‖T‖/(I_min ω²); the allowance keeps the fraction
-//! [`STATION_KEEPING_FRACTION`] of the tolerance for them, the rest for the dynamic
-//! response (the thruster lag, a reaction that changes, the arm's inertia that the
-//! bus-sized gains do not see).
+//! what keeps a PD of bandwidth ω on the composite it moves (bus and locked arm, mass m,
+//! inertia I about the system COM; the verifier's station keeping is sized so) within
+//! the scene's drift tolerances. A quasi-static reaction leaves a position error
+//! F/(m ω²) and an attitude error ≈ I⁻¹T/ω², at most ‖T‖/(I_min ω²); the allowance
+//! keeps the fraction [`STATION_KEEPING_FRACTION`] of the tolerance for them, the rest
+//! for the dynamic response (the thruster lag, a reaction that changes, the arm's
+//! compliance, the composite moving away from the start configuration it is taken at).
 use nalgebra::{Vector3, Vector6};
 
 use crate::timescale::constraint::Constraint;
