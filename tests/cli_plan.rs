@@ -198,24 +198,45 @@ fn check_plan(scene_path: &Path, out: &Path, plan: &PlanFile) {
 /// The arm's reaction on a station-kept bus on every sample, from the RNEA root wrench at
 /// the sample's (q, q̇, q̈) with the torque moved to the bus COM, against the bounds
 /// computed here from the scene's keys: min(thruster authority, 0.5 · m ω² · tol) for the
-/// force, min(authority, 0.5 · I_min ω² · tol) for the torque (scenes/README.md).
+/// force, min(authority, 0.5 · I_min ω² · tol) for the torque, m and I of the composite
+/// bus + arm at q0 (scenes/README.md).
 fn check_base_reaction(
     scene: &Scene,
     bus: &popup_model::scene::Bus,
     model: &popup_model::robot::Model,
     plan: &PlanFile,
 ) {
-    use nalgebra::{DVector, Point3, SymmetricEigen, Vector3};
+    use nalgebra::{DVector, Matrix3, Point3, SymmetricEigen, Vector3};
     let sk = &bus.station_keeping;
     let w = 2.0 * std::f64::consts::PI * sk.bandwidth;
-    let i_min = SymmetricEigen::new(bus.inertia).eigenvalues.min();
+    // The composite the station keeping moves: bus + locked arm (payload included) at
+    // q0, all in world axes, about the composite COM (parallel axis by hand).
+    let base = scene.base_isometry();
+    let arm = popup_model::dynamics::composite_inertia(
+        model,
+        &mut popup_model::robot::Data::new(model),
+        &DVector::from_column_slice(&scene.task.q0),
+    );
+    let (c_bus, c_arm) = (
+        bus.pose * Point3::from(bus.com),
+        base * Point3::from(arm.com),
+    );
+    let r_arm = base.rotation.to_rotation_matrix();
+    let mass = bus.mass + arm.mass;
+    let c = (c_bus.coords * bus.mass + c_arm.coords * arm.mass) / mass;
+    let shift =
+        |m: f64, d: Vector3<f64>| m * (Matrix3::identity() * d.norm_squared() - d * d.transpose());
+    let i_c = bus.inertia_world()
+        + shift(bus.mass, c_bus.coords - c)
+        + r_arm.matrix() * arm.inertia_com * r_arm.matrix().transpose()
+        + shift(arm.mass, c_arm.coords - c);
+    let i_min = SymmetricEigen::new(i_c).eigenvalues.min();
     let f_max = sk
         .thruster_force
-        .min(0.5 * bus.mass * w * w * sk.position_tolerance);
+        .min(0.5 * mass * w * w * sk.position_tolerance);
     let t_max = sk
         .thruster_torque
         .min(0.5 * i_min * w * w * sk.attitude_tolerance);
-    let base = scene.base_isometry();
     let com = base.inverse_transform_point(&(bus.pose * Point3::from(bus.com)));
     let g = Vector3::from(plan.conditions.gravity);
     let mut data = popup_model::robot::Data::new(model);
@@ -298,12 +319,71 @@ fn debris_capture_array_goes_round_the_array_with_rrt() {
         .as_str()
         .unwrap()
         .contains("debris_array"));
+    // Regression: the straight line's end configuration was collision-free, but from
+    // it the visual servo's last metre to the handle drove link2 0.14 m into the
+    // array (the verifier read the overlap as distance 0 and passed it). The goal
+    // configuration is now one whose capture leg is free.
+    let free = capture_leg_clearance(&scene("debris_capture_array"), &p.samples.last().unwrap().q);
+    assert!(free >= 0.05 - 1e-3, "capture leg clearance {free} m");
+    let straight_end = straight_line_end(&scene("debris_capture_array"));
+    let blocked = capture_leg_clearance(&scene("debris_capture_array"), &straight_end);
+    assert!(
+        blocked < 0.05,
+        "the straight end's leg was free ({blocked} m): test is moot"
+    );
+}
+
+/// The straight Cartesian request's end configuration (DLS IK from q0).
+fn straight_line_end(path: &Path) -> Vec<f64> {
+    use popup_planner::path::{plan_cartesian, Kinematics};
+    use popup_planner::plan::{request, Request, RobotSetup};
+    use popup_planner::robot::RobotKinematics;
+    let sc = popup_model::scene::Scene::load(path).unwrap();
+    let setup = RobotSetup::new(&sc).unwrap();
+    let kin = RobotKinematics::new(&setup.model, setup.ee);
+    let start = kin.ee_pose(&setup.q0);
+    let Request::Cartesian { path, task } = request(&sc, &start, &setup.q0).unwrap() else {
+        panic!("grasp goal is Cartesian")
+    };
+    let mut ps = popup_planner::plan::PlanSettings::of_scene(&sc).route.path;
+    ps.ik.task = task;
+    let plan = plan_cartesian(&kin, &path, &setup.q0, &ps, None).unwrap();
+    plan.dense.q.last().unwrap().as_slice().to_vec()
+}
+
+/// m, the smallest clearance of the arm (gripper on the handle allowed) along the
+/// capture leg resolved by DLS IK from `q_end`, or -1 when it cannot be tracked.
+fn capture_leg_clearance(path: &Path, q_end: &[f64]) -> f64 {
+    use popup_planner::path::{plan_cartesian, TaskSpace};
+    use popup_planner::plan::goal::capture_leg;
+    use popup_planner::plan::{RobotSetup, SceneWorld};
+    use popup_planner::robot::RobotKinematics;
+    let sc = popup_model::scene::Scene::load(path).unwrap();
+    let setup = RobotSetup::new(&sc).unwrap();
+    let kin = RobotKinematics::new(&setup.model, setup.ee);
+    let leg = capture_leg(&sc).unwrap().unwrap();
+    let mut world = SceneWorld::new(&sc, &setup.model, &setup.q0).unwrap();
+    world
+        .allow_gripper_on(setup.model.frame(setup.ee).body, "handle")
+        .unwrap();
+    let mut ps = popup_planner::plan::PlanSettings::of_scene(&sc).route.path;
+    ps.ik.task = TaskSpace::Pose;
+    let q = nalgebra::DVector::from_column_slice(q_end);
+    let Ok(plan) = plan_cartesian(&kin, &leg, &q, &ps, None) else {
+        return -1.0;
+    };
+    plan.dense
+        .q
+        .iter()
+        .map(|q| world.check(q.as_slice()).unwrap().min_distance)
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[test]
 fn debris_transport_base_torque_binds_and_beats_the_thesis_law() {
-    // The chaser's station keeping (0.5 · I ω² · 2 deg = 6.9 N·m about the bus COM), not
-    // the wrinkling cone, sets the pace of the 1000 kg transport.
+    // The chaser's thruster authority (44 N·m about the bus COM), not the wrinkling
+    // cone, sets the pace of the 1000 kg transport: with the station keeping sized on
+    // the composite (bus + arm + debris) the drift allowance is far above it.
     let p = plan_and_check("debris_transport");
     assert!(
         p.binding.iter().any(|b| b.constraint == "base_torque"),

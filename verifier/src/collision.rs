@@ -175,9 +175,10 @@ impl CollisionModel {
                 if (s.mounted && on_base) || skip == Some(s.name.as_str()) {
                     continue;
                 }
-                if let Ok(d) = query::distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref())
+                if let Some(d) =
+                    signed_distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref())
                 {
-                    consider(d.distance, &model.bodies()[rs.body].name, &s.name);
+                    consider(d, &model.bodies()[rs.body].name, &s.name);
                 }
             }
         }
@@ -198,14 +199,35 @@ impl CollisionModel {
             for w in pts.windows(2) {
                 let cap = Capsule::new(w[0], w[1], r);
                 for s in self.scene.iter().filter(|s| skip != Some(s.name.as_str())) {
-                    if let Ok(d) = query::distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref())
+                    if let Some(d) =
+                        signed_distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref())
                     {
-                        consider(d.distance, &l.name, &s.name);
+                        consider(d, &l.name, &s.name);
                     }
                 }
             }
         }
         best
+    }
+}
+
+/// m, the separation of two shapes, negative by the penetration depth when they
+/// overlap (parry's `distance` is 0 for every overlap, so an arm driven into a body
+/// would read as touching, within a zero clearance tolerance); `None` for a pair parry
+/// cannot query.
+pub fn signed_distance(
+    pos1: &Pose,
+    g1: &dyn rapier3d_f64::parry::shape::Shape,
+    pos2: &Pose,
+    g2: &dyn rapier3d_f64::parry::shape::Shape,
+) -> Option<f64> {
+    let d = query::distance(pos1, g1, pos2, g2).ok()?.distance;
+    if d > 0.0 {
+        return Some(d);
+    }
+    match query::contact(pos1, g1, pos2, g2, 0.0) {
+        Ok(Some(c)) => Some(c.dist.min(0.0)),
+        _ => Some(0.0),
     }
 }
 
@@ -215,4 +237,23 @@ fn sim_radius(model: &Model, body: usize) -> f64 {
         .iter()
         .find(|f| f.body == body)
         .map_or(0.05, |f| f.params.radius)
+}
+
+#[cfg(test)]
+mod signed_distance_tests {
+    use super::*;
+
+    /// Regression (capture_array PASS with link2 inside the array wing): an overlap
+    /// reads as minus its depth, not as 0.
+    #[test]
+    fn overlap_is_negative_by_its_depth() {
+        let a = Cuboid::new(Vector::new(1.0, 1.0, 1.0));
+        let b = Ball::new(0.5);
+        let apart = Pose::from_translation(Vector::new(2.0, 0.0, 0.0));
+        let inside = Pose::from_translation(Vector::new(1.3, 0.0, 0.0));
+        let d = signed_distance(&Pose::IDENTITY, &a, &apart, &b).expect("supported");
+        assert!((d - 0.5).abs() < 1e-9, "{d}");
+        let d = signed_distance(&Pose::IDENTITY, &a, &inside, &b).expect("supported");
+        assert!((d + 0.2).abs() < 1e-6, "{d}");
+    }
 }

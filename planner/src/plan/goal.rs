@@ -112,3 +112,19 @@ pub fn request(
         }
     }
 }
+
+/// The capture leg of a grasp goal, in the robot base frame: the straight EE path from
+/// the pre-grasp pose (where the plan ends) to the grasp pose, which the terminal
+/// visual servo drives after the plan (`popup verify`). `None` for other goals.
+pub fn capture_leg(scene: &Scene) -> Result<Option<CartesianPath>, PlanError> {
+    let Some((grasp, pre)) = scene.task.goal.grasp_poses(&scene.bodies) else {
+        return Ok(None);
+    };
+    let base_inv = scene.base_isometry().inverse();
+    CartesianPath::through(
+        &[base_inv * pre, base_inv * grasp],
+        CartesianPath::DEFAULT_ROTATION_LENGTH,
+    )
+    .map(Some)
+    .map_err(PlanError::path("task.goal: the capture leg"))
+}

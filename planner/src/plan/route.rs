@@ -238,13 +238,111 @@ where
     Ok(())
 }
 
-/// Find the route of `request` from `q0`.
+/// The capture leg of a grasp goal ([`super::goal::capture_leg`]) and the world it is
+/// checked in (the gripper may touch the handle).
+pub struct CaptureLeg<'w, 'm> {
+    pub path: CartesianPath,
+    pub world: &'w SceneWorld<'m>,
+}
+
+/// Why the capture leg from the goal configuration `q` is blocked (None: it is free):
+/// the leg resolved by the same DLS IK from `q`, checked like a route.
+fn leg_blocked<K: Kinematics>(
+    kin: &BoundedKinematics<K>,
+    leg: &CaptureLeg,
+    q: &DVector<f64>,
+    ps: &PathSettings,
+) -> Result<Option<String>, PlanError> {
+    let mut ps = ps.clone();
+    ps.ik.task = crate::path::TaskSpace::Pose;
+    let plan = match plan_cartesian(kin, &leg.path, q, &ps, None) {
+        Ok(p) => p,
+        Err(e) => return Ok(Some(format!("not trackable from there ({e})"))),
+    };
+    Ok(match check_chain(leg.world, &plan.dense.q)? {
+        Ok(_) => None,
+        Err((i, d, who)) => Some(format!(
+            "{who} at {d:.3} m at {:.0} % of the leg",
+            100.0 * plan.dense.s[i]
+        )),
+    })
+}
+
+/// Number of IK seeds tried for a goal configuration whose capture leg is free.
+const CAPTURE_GOAL_SEEDS: usize = 400;
+/// Free candidates collected before the one nearest q0 is taken.
+const CAPTURE_GOAL_CANDIDATES: usize = 8;
+
+/// A goal configuration for `goal_pose` that is collision-free and from which the
+/// capture leg is free: IK from seeds drawn uniformly within the joint bounds
+/// (deterministic, `seed`), the free candidate nearest `q0` in joint space.
+fn capture_goal<K: Kinematics>(
+    kin: &BoundedKinematics<K>,
+    world: &SceneWorld,
+    leg: &CaptureLeg,
+    goal_pose: &Isometry3<f64>,
+    q0: &DVector<f64>,
+    ps: &PathSettings,
+    seed: u64,
+    first_block: &str,
+) -> Result<DVector<f64>, PlanError> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0xCA97_u64);
+    let mut best: Option<(f64, DVector<f64>)> = None;
+    let mut found = 0;
+    let mut last = first_block.to_string();
+    for _ in 0..CAPTURE_GOAL_SEEDS {
+        let start = DVector::from_iterator(
+            q0.len(),
+            (0..q0.len()).map(|j| {
+                let lo = kin.lower[j].max(-std::f64::consts::PI);
+                let hi = kin.upper[j].min(std::f64::consts::PI);
+                if hi > lo {
+                    rng.gen_range(lo..hi)
+                } else {
+                    lo
+                }
+            }),
+        );
+        let Ok(sol) = solve_pose(kin, goal_pose, &start, &ps.ik, None) else {
+            continue;
+        };
+        if world.check(sol.q.as_slice())?.in_collision {
+            continue;
+        }
+        if let Some(why) = leg_blocked(kin, leg, &sol.q, ps)? {
+            last = why;
+            continue;
+        }
+        let d = (&sol.q - q0).norm();
+        if best.as_ref().is_none_or(|(b, _)| d < *b) {
+            best = Some((d, sol.q));
+        }
+        found += 1;
+        if found >= CAPTURE_GOAL_CANDIDATES {
+            break;
+        }
+    }
+    best.map(|(_, q)| q).ok_or_else(|| PlanError::Unsupported {
+        what: "task.goal (grasp)".into(),
+        message: format!(
+            "the capture leg (the straight EE approach from the standoff pose to the handle, \
+             driven by the visual servo after the plan) collides from every goal configuration \
+             tried ({CAPTURE_GOAL_SEEDS} IK seeds; last: {last}); move the obstacle, change \
+             task.goal.standoff or the handle's approach direction"
+        ),
+    })
+}
+
+/// Find the route of `request` from `q0`; with a capture leg, the goal configuration
+/// is one from which the leg is free too.
 pub fn route<K: Kinematics>(
     kin: &BoundedKinematics<K>,
     world: &SceneWorld,
     request: &Request,
     q0: &DVector<f64>,
     settings: &RouteSettings,
+    capture: Option<&CaptureLeg>,
 ) -> Result<Route, PlanError> {
     let clearance = world.world.clearance();
     free_or(world, q0, |a, b, distance| PlanError::StartInCollision {
@@ -284,10 +382,40 @@ pub fn route<K: Kinematics>(
     ps.ik.task = task;
     let goal_pose = path.pose(1.0);
     let straight = plan_cartesian(kin, path, q0, &ps, None);
+    let end_blocked = |q: &DVector<f64>| -> Result<Option<String>, PlanError> {
+        match capture {
+            Some(leg) => leg_blocked(kin, leg, q, &ps),
+            None => Ok(None),
+        }
+    };
     let goal_q = match &straight {
         Ok(plan) => {
-            match check_chain(world, &plan.dense.q)? {
-                Ok(_) => {
+            let end = plan.dense.q.last().cloned().unwrap_or_else(|| q0.clone());
+            let leg_block = end_blocked(&end)?;
+            match (check_chain(world, &plan.dense.q)?, leg_block) {
+                (Err((i, _, who)), None) => (end, Some((who, plan.dense.s[i]))),
+                (chain, Some(why)) => {
+                    let leg = capture.expect("blocked only with a leg");
+                    let q = capture_goal(
+                        kin,
+                        world,
+                        leg,
+                        &goal_pose,
+                        q0,
+                        &ps,
+                        settings.rrt.seed,
+                        &why,
+                    )?;
+                    let s = chain.err().map_or(1.0, |(i, _, _)| plan.dense.s[i]);
+                    (
+                        q,
+                        Some((
+                            format!("the capture leg from the straight path's end ({why})"),
+                            s,
+                        )),
+                    )
+                }
+                (Ok(_), None) => {
                     let dense = plan.dense.clone();
                     return finish(
                         world,
@@ -299,10 +427,6 @@ pub fn route<K: Kinematics>(
                         move |round| (round == 1).then(|| dense.clone()),
                     );
                 }
-                Err((i, _, who)) => {
-                    let q = plan.dense.q.last().cloned().unwrap_or_else(|| q0.clone());
-                    (q, Some((who, plan.dense.s[i])))
-                }
             }
         }
         Err(_) => {
@@ -313,7 +437,22 @@ pub fn route<K: Kinematics>(
                     what: "goal unreachable".into(),
                     source: e,
                 })?;
-            (sol.q, None)
+            match (capture, end_blocked(&sol.q)?) {
+                (Some(leg), Some(why)) => {
+                    let q = capture_goal(
+                        kin,
+                        world,
+                        leg,
+                        &goal_pose,
+                        q0,
+                        &ps,
+                        settings.rrt.seed,
+                        &why,
+                    )?;
+                    (q, Some((format!("the capture leg ({why})"), 1.0)))
+                }
+                _ => (sol.q, None),
+            }
         }
     };
     let (blocked_by, blocked_at_s) = goal_q

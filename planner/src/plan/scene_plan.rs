@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use super::camera_check::check_camera;
 use super::error::PlanError;
-use super::goal::{request, Request};
-use super::route::{route, BoundedKinematics, Route, RouteSettings};
+use super::goal::{capture_leg, request, Request};
+use super::route::{route, BoundedKinematics, CaptureLeg, Route, RouteSettings};
 use super::setup::RobotSetup;
 use super::world::SceneWorld;
 use crate::assemble::{retime, RetimeInput, Retimed};
@@ -126,7 +126,19 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
     let world = SceneWorld::new(scene, model, &setup.q0)?;
     let start = kin.ee_pose(&setup.q0);
     let req = request(scene, &start, &setup.q0)?;
-    let route = route(&kin, &world, &req, &setup.q0, &settings.route)?;
+    let leg_world = match (&scene.task.goal, capture_leg(scene)?) {
+        (popup_model::scene::Goal::Grasp { handle, .. }, Some(path)) => {
+            let mut w = SceneWorld::new(scene, model, &setup.q0)?;
+            w.allow_gripper_on(model.frame(setup.ee).body, handle)?;
+            Some((path, w))
+        }
+        _ => None,
+    };
+    let leg = leg_world.as_ref().map(|(path, world)| CaptureLeg {
+        path: path.clone(),
+        world,
+    });
+    let route = route(&kin, &world, &req, &setup.q0, &settings.route, leg.as_ref())?;
     // The path ends where the plan ends: check the camera before the retiming.
     let camera = check_camera(scene, model, &route.spline.eval(1.0))?;
 

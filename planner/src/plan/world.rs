@@ -90,6 +90,15 @@ impl<'m> SceneWorld<'m> {
         })
     }
 
+    /// Let the links rigidly joined to `body` (the gripper) touch the static body
+    /// `handle`: the world of the capture leg, which ends on the handle.
+    pub fn allow_gripper_on(&mut self, body: usize, handle: &str) -> Result<(), PlanError> {
+        for link in rigid_group(self.model, body) {
+            self.world.allow_link_body(link, handle)?;
+        }
+        Ok(())
+    }
+
     /// World pose of every body at `q`.
     pub fn poses(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
         let q = DVector::from_column_slice(q);
