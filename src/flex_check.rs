@@ -12,6 +12,7 @@
 
 use anyhow::Result;
 use popup_model::planfile::{FlexibleMargin, PlanFile};
+use popup_planner::assemble::{Shaper, ShaperKind};
 use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
 use popup_verifier::replay::{load_inputs, run, Job};
@@ -58,6 +59,8 @@ pub fn margin(report: &Report, dynamic_scale: f64, rounds: usize) -> FlexibleMar
         numerical_error: report.numerical.as_ref().map(|n| n.max_moment_ratio_error),
         dynamic_scale,
         rounds,
+        residual: report.residual.as_ref().map(|r| [r.amplitude, r.tolerance]),
+        shaper: None,
     }
 }
 
@@ -101,4 +104,47 @@ pub fn failures(report: &Report) -> String {
         seen.push(format!("{} more", n - 4));
     }
     seen.join(", ")
+}
+
+/// The next input shaper for a plan that passed but still rings after its end
+/// (residual EE oscillation above its tolerance): ZV first, then ZVD on the same design
+/// mode (the more robust shaper for the same ringing); `None` when within the
+/// tolerance or already ZVD-shaped. The design mode is the ringing the verifier saw in
+/// the hold (damped frequency and damping from its extrema), else the end pose's
+/// lowest undamped mode; impulse times on the plan's sample grid (`rate_hz`).
+pub fn next_shaper(report: &Report, current: Option<&Shaper>, rate_hz: f64) -> Option<Shaper> {
+    let r = report
+        .residual
+        .as_ref()
+        .filter(|r| r.amplitude > r.tolerance)?;
+    let (f, z) = match (current, r.observed) {
+        (Some(s), _) => (s.frequency, s.damping),
+        (None, Some((fd, z))) => (fd / (1.0 - z * z).max(1e-6).sqrt(), z),
+        (None, None) => (r.mode_hz?, 0.0),
+    };
+    let kind = match current.map(|s| s.kind) {
+        None => ShaperKind::Zv,
+        Some(ShaperKind::Zv) => ShaperKind::Zvd,
+        Some(ShaperKind::Zvd) => return None,
+    };
+    eprintln!(
+        "  residual EE oscillation {:.1} mm > {:.1} mm at {f:.3} Hz, damping {z:.2}: shaping the motion ({kind:?})",
+        r.amplitude * 1e3,
+        r.tolerance * 1e3
+    );
+    Some(Shaper::new(kind, f, z, 1.0 / rate_hz))
+}
+
+/// The plan file's record of a shaper: (`zv` | `zvd`, design frequency Hz).
+pub fn shaper_record(s: Option<&Shaper>) -> Option<(String, f64)> {
+    s.map(|s| {
+        (
+            match s.kind {
+                ShaperKind::Zv => "zv",
+                ShaperKind::Zvd => "zvd",
+            }
+            .to_string(),
+            s.frequency,
+        )
+    })
 }

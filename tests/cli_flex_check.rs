@@ -1,7 +1,8 @@
 //! Plans that hold on the flexible arm (issue 11): the README's retime sweep
-//! with 1000 kg passes `popup verify` at its defaults, and the verifier's
-//! default figures are converged — within 2 % of a fixed 0.5 ms-step
-//! reference on every link's largest moment ratio.
+//! with 1000 kg passes `popup verify` at its defaults with a quiet end (residual
+//! EE oscillation within 5 mm), and the verifier's default figures are converged
+//! — within 2 % of a fixed 0.5 ms-step reference on every link's largest moment
+//! ratio.
 
 mod common;
 
@@ -32,6 +33,20 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
     let r = json(&out.join("report.json"));
     let est = r["numerical"]["max_moment_ratio_error"].as_f64().unwrap();
     assert!(est < 0.01, "step-doubling estimate {est}");
+    // A quiet end: the time-optimal motion leaves the EE ringing ~18 mm after it;
+    // the retime shapes it (ZV at the ringing the verifier saw) until the residual is
+    // within the 5 mm tolerance, and says so.
+    let res = &r["residual"];
+    let (amp, tol) = (
+        res["amplitude"].as_f64().unwrap(),
+        res["tolerance"].as_f64().unwrap(),
+    );
+    assert!(amp <= tol, "residual {amp} m above {tol} m");
+    assert!(flex["shaper"].is_array(), "{flex}");
+    assert!(
+        (flex["residual"][0].as_f64().unwrap() - amp).abs() < 1e-12,
+        "{flex} vs {res}"
+    );
     // The reference: a fixed 0.5 ms step, no self-check.
     let settings = dir.join("ref.toml");
     std::fs::write(

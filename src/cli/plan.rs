@@ -148,9 +148,24 @@ pub fn plan_into_with(
             rounds[rounds.len() - 1],
             report.wall_time
         );
+        let mut m = m;
+        m.shaper = flex_check::shaper_record(settings.shaper.as_ref());
         file.margins.flexible = Some(m);
         if pass {
-            break (plan, file);
+            // A quiet end: shape the motion while the EE still rings beyond the
+            // residual tolerance after the plan (ZV, then ZVD).
+            let next = flex_check::next_shaper(
+                &report,
+                settings.shaper.as_ref(),
+                settings.sampling.rate_hz,
+            );
+            match next {
+                Some(shaper) if verifies < flex_check::MAX_ROUNDS => {
+                    settings.shaper = Some(shaper);
+                    continue;
+                }
+                _ => break (plan, file),
+            }
         }
         if verifies >= flex_check::MAX_ROUNDS {
             bail!(
@@ -439,6 +454,27 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
                 ""
             }
         );
+        if let Some([a, tol]) = f.residual {
+            let shaped = match &f.shaper {
+                Some((kind, hz)) => format!(
+                    "; motion shaped ({} at {hz:.3} Hz, +{:.2} s)",
+                    kind.to_uppercase(),
+                    plan.settings.shaper.as_ref().map_or(0.0, |s| s.length())
+                ),
+                None => String::new(),
+            };
+            let verdict = if a <= tol {
+                "within"
+            } else {
+                "ABOVE (the end still rings; see README)"
+            };
+            let _ = writeln!(
+                s,
+                "  residual:     EE oscillation after the end {:.1} mm, {verdict} the {:.1} mm tolerance{shaped}",
+                a * 1e3,
+                tol * 1e3
+            );
+        }
     }
     if let Some(c) = &file.margins.min_clearance {
         let _ = writeln!(

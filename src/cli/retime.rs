@@ -396,6 +396,7 @@ fn run_robot(
         .filter(|o| o.extension().and_then(|e| e.to_str()) != Some("csv"));
     let check = plan_out.is_some() && !args.no_flex_check;
     let mut sigma = 1.0;
+    let mut shaper: Option<popup_planner::assemble::Shaper> = None;
     let mut rounds: Vec<String> = Vec::new();
     let mut verifies = 0usize;
     let (r, solve_time, plan) = loop {
@@ -410,6 +411,9 @@ fn run_robot(
         };
         let t0 = Instant::now();
         let mut r = retime(&input, &path)?;
+        if let (Some(sh), true) = (&shaper, r.checked.outcome.is_optimal()) {
+            r.shaped(&input, sh, sampling.rate_hz);
+        }
         if check
             && matches!(r.checked.outcome.status, Status::SolverFailure { .. })
             && input.settings.solver == Solver::Socp
@@ -429,6 +433,9 @@ fn run_robot(
                 sampling: input.sampling.clone(),
             };
             r = retime(&ra, &path)?;
+            if let (Some(sh), true) = (&shaper, r.checked.outcome.is_optimal()) {
+                r.shaped(&ra, sh, sampling.rate_hz);
+            }
             rounds.push(format!(
                 "scale {sigma:.3}: the convex solver failed, reachability (ra) used"
             ));
@@ -515,7 +522,7 @@ fn run_robot(
             },
             sections: r.sections.clone(),
             limits: serde_json::to_value(&limits)?,
-            settings: json!({ "grid": args.grid, "time_scaling": ts, "sampling": sampling }),
+            settings: json!({ "grid": args.grid, "time_scaling": ts, "sampling": sampling, "shaper": shaper }),
             status: "optimal".into(),
             duration: r.checked.outcome.duration,
             thesis_law_duration: None,
@@ -537,7 +544,8 @@ fn run_robot(
         let report = crate::flex_check::verify_default(o, &plan)
             .with_context(|| format!("{}: verifying the plan", args.path.display()))?;
         verifies += 1;
-        let m = crate::flex_check::margin(&report, sigma, verifies);
+        let mut m = crate::flex_check::margin(&report, sigma, verifies);
+        m.shaper = crate::flex_check::shaper_record(shaper.as_ref());
         let pass = report.verdict == "pass";
         rounds.push(crate::flex_check::round_line(
             sigma,
@@ -552,7 +560,13 @@ fn run_robot(
         );
         plan.margins.flexible = Some(m);
         if pass {
-            break (r, solve_time, Some(plan));
+            match crate::flex_check::next_shaper(&report, shaper.as_ref(), sampling.rate_hz) {
+                Some(next) if verifies < crate::flex_check::MAX_ROUNDS => {
+                    shaper = Some(next);
+                    continue;
+                }
+                _ => break (r, solve_time, Some(plan)),
+            }
         }
         if verifies >= crate::flex_check::MAX_ROUNDS {
             bail!(
@@ -594,6 +608,18 @@ fn run_robot(
                 f.rounds,
                 f.dynamic_scale
             );
+            if let Some([a, tol]) = f.residual {
+                println!(
+                    "residual  EE oscillation after the end {:.1} mm ({} the {:.1} mm tolerance){}",
+                    a * 1e3,
+                    if a <= tol { "within" } else { "ABOVE" },
+                    tol * 1e3,
+                    f.shaper.as_ref().map_or(String::new(), |(k, hz)| format!(
+                        "; motion shaped ({} at {hz:.3} Hz)",
+                        k.to_uppercase()
+                    ))
+                );
+            }
         }
     }
     let Some(o) = &args.output else {

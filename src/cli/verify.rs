@@ -353,6 +353,21 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
     if let Some(d) = &m.max_base_drift {
         s += &format!("  base drift max {:.4} m at t {:.3} s\n", d.value, d.t);
     }
+    if let Some(res) = &r.residual {
+        let settle = match res.settle_time {
+            Some(t) if t <= 0.0 => "never outside it".to_string(),
+            Some(t) => format!("within it from {t:.1} s after the end"),
+            None => "still outside it at the end of the hold".to_string(),
+        };
+        s += &format!(
+            "  residual EE oscillation {:.1} mm (tolerance {:.1} mm: {settle}; {:.1} s hold{})\n",
+            res.amplitude * 1e3,
+            res.tolerance * 1e3,
+            res.hold,
+            res.mode_hz
+                .map_or(String::new(), |f| format!(", lowest mode {f:.3} Hz"))
+        );
+    }
     if let Some(c) = &r.capture {
         let when = match c.t_grasp {
             Some(t) => format!("GRASPED at t {t:.2} s"),

@@ -22,7 +22,7 @@ use crate::flex::modal::{first_bending, implicit_frequency_error, step_for, Mode
 use crate::flex::StationLoad;
 use crate::momentum::{momentum, MomentumMonitor};
 use crate::report::{
-    LinkReport, Margin, Margins, ModalCheck, Report, TimeSeries, ViolationKind,
+    LinkReport, Margin, Margins, ModalCheck, Report, Residual, TimeSeries, ViolationKind,
     REPORT_SCHEMA_VERSION,
 };
 use crate::robot::kin::{self, to_na};
@@ -196,6 +196,7 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     let mut sim = build_robot(model, plan, job.scene.as_ref(), &job.defects, &s)?;
     let reference = Reference::from_plan(plan);
     let last = plan.samples.last().map(|x| x.q.clone()).unwrap_or_default();
+    let holds = job.terminal.is_none();
     let mut terminal = job.terminal.take().unwrap_or_else(|| {
         Box::new(HoldFinal {
             q: last,
@@ -209,7 +210,6 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     let is_capture = terminal.report().is_some();
     let t0 = reference.start();
     let t_plan_end = reference.end();
-    let t_total = t_plan_end + terminal.duration();
     let mut servo = Servo::new(&sim, &s.control);
     // A one-sample plan (a handover start) ends where it starts: its start
     // modes are the end modes, so the second model is not built.
@@ -231,6 +231,22 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     } else {
         end_modes
     };
+    // A plan without a capture holds its end long enough to see the residual
+    // oscillation of the end pose's lowest mode.
+    let residual_mode = end_modes.as_deref().and_then(lowest_mode);
+    if holds {
+        if let Some(f) = residual_mode {
+            let hold = (s.residual_periods / f).min(crate::settings::MAX_RESIDUAL_HOLD);
+            if hold > s.settle_time {
+                terminal = Box::new(HoldFinal {
+                    q: plan.samples.last().map(|x| x.q.clone()).unwrap_or_default(),
+                    duration: hold,
+                });
+            }
+        }
+    }
+    let t_total = t_plan_end + terminal.duration();
+    let mut hold_ee: Vec<(f64, [f64; 3])> = Vec::new();
     let dt = (dt * step_scale).max(1e-5);
     sim.world.integration_parameters.dt = dt;
     let pre_steps = (s.preroll_time / dt).round() as usize;
@@ -449,6 +465,9 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         let ee = sim.ee_pose();
         let ee_w = to_na(ee.translation);
         final_ee = [ee_w.x, ee_w.y, ee_w.z];
+        if holds && tn >= t_plan_end - 1e-9 {
+            hold_ee.push((tn - t_plan_end, final_ee));
+        }
         let plan_ee = plan_ee_at(plan, tn);
         let ee_err = (ee_w - (sim.base_pose * Point3::from(plan_ee)).coords).norm();
         let ee_err = if ee_err.is_finite() {
@@ -631,6 +650,16 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         capture,
         modal,
         numerical: None,
+        residual: if holds {
+            Residual::from_hold(
+                &hold_ee,
+                residual_mode.map(|f| 1.0 / f),
+                tol.residual,
+                residual_mode,
+            )
+        } else {
+            None
+        },
     };
     Ok(Outcome {
         report,
@@ -708,6 +737,15 @@ fn highest_ringing(start: Option<&[Mode]>, end: Option<&[Mode]>, cutoff: f64) ->
         .map(|m| m.frequency)
         .filter(|f| *f > 1e-3 && *f <= cutoff)
         .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))))
+}
+
+/// The lowest non-rigid mode, Hz.
+fn lowest_mode(modes: &[Mode]) -> Option<f64> {
+    modes
+        .iter()
+        .map(|m| m.frequency)
+        .filter(|f| *f > 1e-3)
+        .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.min(f))))
 }
 
 /// The frequency above which no mode of the model rings, Hz:

@@ -148,6 +148,162 @@ pub struct Report {
     /// ([`crate::convergence`]; `None` when the check is off).
     #[serde(default)]
     pub numerical: Option<crate::convergence::NumericalCheck>,
+    /// The EE's oscillation after a plan without a capture (`None` with a capture).
+    #[serde(default)]
+    pub residual: Option<Residual>,
+}
+
+/// The EE's residual oscillation while the final set point is held after the plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Residual {
+    /// m, the largest distance of the EE from its rest position after the plan's end.
+    pub amplitude: f64,
+    /// m, the tolerance it is compared with (`tolerances.residual`).
+    pub tolerance: f64,
+    /// s after the plan's end from which the EE stays within the tolerance of its
+    /// rest position (0: always; `None`: not by the end of the hold).
+    pub settle_time: Option<f64>,
+    /// Hz, the end pose's lowest mode (the hold lasts `residual_periods` of its
+    /// periods, the rest position is the EE's mean over the last one).
+    pub mode_hz: Option<f64>,
+    /// s, how long the final set point was held.
+    pub hold: f64,
+    /// The ringing seen in the hold: damped frequency, Hz, and damping ratio, from
+    /// the spacing and decay of the extrema of the EE's deviation along its largest
+    /// direction (log decrement over half periods); `None` with fewer than two
+    /// extrema.
+    #[serde(default)]
+    pub observed: Option<(f64, f64)>,
+}
+
+impl Residual {
+    /// From the EE positions `(t − t_end, p)` of the hold: rest position = their mean
+    /// over the last `period` s (the whole hold if shorter or unknown).
+    pub fn from_hold(
+        samples: &[(f64, [f64; 3])],
+        period: Option<f64>,
+        tolerance: f64,
+        mode_hz: Option<f64>,
+    ) -> Option<Self> {
+        let (t_last, _) = *samples.last()?;
+        let from = period.map_or(0.0, |p| (t_last - p).max(0.0));
+        let tail: Vec<&[f64; 3]> = samples
+            .iter()
+            .filter(|(t, _)| *t >= from)
+            .map(|(_, p)| p)
+            .collect();
+        let n = tail.len() as f64;
+        let mut rest = [0.0; 3];
+        for p in &tail {
+            for k in 0..3 {
+                rest[k] += p[k] / n;
+            }
+        }
+        let dist = |p: &[f64; 3]| {
+            ((p[0] - rest[0]).powi(2) + (p[1] - rest[1]).powi(2) + (p[2] - rest[2]).powi(2)).sqrt()
+        };
+        let amplitude = samples.iter().map(|(_, p)| dist(p)).fold(0.0, f64::max);
+        let last_out = samples
+            .iter()
+            .filter(|(_, p)| dist(p) > tolerance)
+            .map(|(t, _)| *t)
+            .fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.max(t))));
+        let settle_time = match last_out {
+            None => Some(0.0),
+            Some(t) if t < t_last => Some(t),
+            Some(_) => None,
+        };
+        let dev: Vec<(f64, [f64; 3])> = samples
+            .iter()
+            .map(|(t, p)| (*t, [p[0] - rest[0], p[1] - rest[1], p[2] - rest[2]]))
+            .collect();
+        Some(Self {
+            amplitude,
+            tolerance,
+            settle_time,
+            mode_hz,
+            hold: t_last,
+            observed: ringing(&dev),
+        })
+    }
+}
+
+/// (damped frequency Hz, damping ratio) of the oscillation `dev(t)` (module doc of
+/// [`Residual::observed`]): the extrema of its projection on its largest deviation,
+/// those above a tenth of the largest; half period = their mean spacing, log
+/// decrement δ = mean ln(|y_k|/|y_k+1|) per half period, ζ = δ/√(π² + δ²).
+fn ringing(dev: &[(f64, [f64; 3])]) -> Option<(f64, f64)> {
+    let norm = |d: &[f64; 3]| (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let big = dev
+        .iter()
+        .max_by(|a, b| norm(&a.1).total_cmp(&norm(&b.1)))?;
+    let n = norm(&big.1);
+    if n <= 0.0 {
+        return None;
+    }
+    let u = [big.1[0] / n, big.1[1] / n, big.1[2] / n];
+    let y: Vec<(f64, f64)> = dev
+        .iter()
+        .map(|(t, d)| (*t, d[0] * u[0] + d[1] * u[1] + d[2] * u[2]))
+        .collect();
+    let floor = 0.1 * n;
+    let mut ext: Vec<(f64, f64)> = Vec::new();
+    for w in y.windows(3) {
+        let (a, b, c) = (w[0].1, w[1].1, w[2].1);
+        if b.abs() > floor && ((b > a && b >= c) || (b < a && b <= c)) {
+            // one extremum per half wave: a new one only after a sign change
+            match ext.last_mut() {
+                Some(last) if last.1.signum() == b.signum() => {
+                    if b.abs() > last.1.abs() {
+                        *last = w[1];
+                    }
+                }
+                _ => ext.push(w[1]),
+            }
+        }
+    }
+    if ext.len() < 2 {
+        return None;
+    }
+    let k = (ext.len() - 1) as f64;
+    let half = ext.windows(2).map(|w| w[1].0 - w[0].0).sum::<f64>() / k;
+    let delta = ext
+        .windows(2)
+        .map(|w| (w[0].1.abs() / w[1].1.abs()).ln())
+        .sum::<f64>()
+        / k;
+    let delta = delta.max(0.0);
+    let zeta = delta / (std::f64::consts::PI.powi(2) + delta * delta).sqrt();
+    Some((0.5 / half, zeta))
+}
+
+#[cfg(test)]
+mod residual_tests {
+    use super::*;
+
+    /// A damped ringing of known frequency and damping is read back from its samples.
+    #[test]
+    fn ringing_reads_back_frequency_and_damping() {
+        let (fd, zeta) = (0.08, 0.15);
+        let wd = 2.0 * std::f64::consts::PI * fd;
+        let w = wd / (1.0f64 - zeta * zeta).sqrt();
+        let samples: Vec<(f64, [f64; 3])> = (0..4000)
+            .map(|i| {
+                let t = i as f64 * 0.01;
+                let y = 0.02 * (-zeta * w * t).exp() * (wd * t).cos();
+                (t, [0.6 * y, 0.0, 0.8 * y])
+            })
+            .collect();
+        let r = Residual::from_hold(&samples, Some(12.5), 0.005, None).unwrap();
+        let (f, z) = r.observed.unwrap();
+        assert!((f - fd).abs() < 0.002 * fd, "{f}");
+        assert!((z - zeta).abs() < 0.01, "{z}");
+        assert!((r.amplitude - 0.02).abs() < 1e-3, "{}", r.amplitude);
+        let settle = r.settle_time.unwrap();
+        // 0.02 e^{-ζωt} = 0.005 at t = ln 4 / (ζω), within a half period
+        let closed = 4f64.ln() / (zeta * w);
+        assert!((settle - closed).abs() < 0.5 / fd, "{settle} vs {closed}");
+    }
 }
 
 /// Modal check of the replay model (`flex::modal`).

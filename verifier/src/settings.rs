@@ -53,6 +53,9 @@ impl Default for ControlSettings {
     }
 }
 
+/// s, the longest hold after the plan for the residual oscillation.
+pub const MAX_RESIDUAL_HOLD: f64 = 120.0;
+
 /// Free-floating spacecraft base. The bus, its mass properties and its station keeping
 /// come from the scene (`[[body]]` with `role = "spacecraft_bus"` named by
 /// `robot.mounted_on`, scenes/README.md); these settings only override them (a study
@@ -141,6 +144,11 @@ pub struct Tolerances {
     /// [`DEFAULT_EE_TOLERANCE_FRACTION`] of the robot's stretched length (sum of
     /// the distances joint → joint → EE at q = 0).
     pub ee_error: Option<f64>,
+    /// Residual EE oscillation after a plan without a capture, m: the EE should stay
+    /// within it of its rest position after the plan's end (default 5 mm, the
+    /// capture tolerance of thesis Sec. 4.3.2). `popup plan`'s flexible check
+    /// shapes the plan's end until it does; `popup verify` reports it.
+    pub residual: f64,
     /// Longest admissible continuous torque saturation of a joint, s.
     pub saturation_time: f64,
     /// Smallest admissible clearance robot ↔ scene body, m.
@@ -182,6 +190,7 @@ impl Default for Tolerances {
     fn default() -> Self {
         Self {
             ee_error: None,
+            residual: 0.005,
             saturation_time: 0.1,
             clearance: 0.0,
             tracking: None,
@@ -238,8 +247,14 @@ pub struct VerifySettings {
     pub max_bending_frequency_error: f64,
     /// Solver substeps per step (rapier `num_solver_iterations`).
     pub substeps: usize,
-    /// Time the final setpoint is held after the plan ends, s.
+    /// Time the final setpoint is held after the plan ends, s (at least
+    /// `residual_periods` periods of the end pose's lowest mode when no capture
+    /// follows, so that the residual oscillation is seen).
     pub settle_time: f64,
+    /// Periods of the end pose's lowest mode held after a plan without a capture,
+    /// for the residual EE oscillation (`report.residual`); 0 = only `settle_time`.
+    /// The hold is capped at [`MAX_RESIDUAL_HOLD`].
+    pub residual_periods: f64,
     /// Unmonitored pre-roll before the plan's first sample, holding it, s:
     /// the robot starts undeformed and settles into its static deflection
     /// (the plan assumes it starts at rest in equilibrium).
@@ -274,6 +289,7 @@ impl Default for VerifySettings {
             max_bending_frequency_error: 0.01,
             substeps: 1,
             settle_time: 2.0,
+            residual_periods: 2.0,
             preroll_time: 1.0,
             preroll_beta: 0.05,
             record_rate: 50.0,
@@ -344,6 +360,7 @@ impl VerifySettings {
             pos("prbm_hinge", h)?;
         }
         nonneg("settle_time", self.settle_time)?;
+        nonneg("residual_periods", self.residual_periods)?;
         nonneg("preroll_time", self.preroll_time)?;
         nonneg("preroll_beta", self.preroll_beta)?;
         pos("record_rate", self.record_rate)?;
@@ -373,6 +390,7 @@ impl VerifySettings {
             pos("tolerances.base_attitude_drift", x)?;
         }
         pos("tolerances.momentum_drift", t.momentum_drift)?;
+        pos("tolerances.residual", t.residual)?;
         pos("convergence.tolerance", self.convergence.tolerance)?;
         if self.convergence.max_refinements > 6 {
             return Err(bad(

@@ -158,6 +158,14 @@ pub struct FlexibleMargin {
     pub dynamic_scale: f64,
     /// Plan-and-verify rounds it took.
     pub rounds: usize,
+    /// m, the EE's residual oscillation after the plan (plans without a capture),
+    /// and the tolerance it was held to.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual: Option<[f64; 2]>,
+    /// The input shaper the motion went through for a quiet end (`zv`, `zvd`) and its
+    /// design frequency, Hz; absent when not shaped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shaper: Option<(String, f64)>,
 }
 
 /// The end-of-plan camera check (pinhole model, thesis Sec. 4.3.2): the corners of

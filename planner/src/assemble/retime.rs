@@ -108,6 +108,69 @@ pub fn retime(input: &RetimeInput, path: &CubicSpline) -> Result<Retimed, Assemb
     })
 }
 
+impl Retimed {
+    /// The same motion through `shaper` ([`super::shape`]): the samples convolved at
+    /// `rate_hz`, their torques, section moments, EE figures and base reaction
+    /// recomputed by RNEA and forward motion on the shaped state, the duration longer
+    /// by the shaper's length. Bindings stay those of the time-optimal profile.
+    pub fn shaped(&mut self, input: &RetimeInput, shaper: &super::shape::Shaper, rate_hz: f64) {
+        let model = input.model;
+        let shaped = shaper.shape(&self.checked.trajectory.samples, rate_hz);
+        let shaped = with_loads(model, input.ee, &input.gravity, &self.sections, shaped);
+        self.samples = plan_samples(model, input.ee, &shaped, &self.sections);
+        self.max_ratio = max_ratio(&self.samples, &self.sections);
+        if let Some(b) = &input.limits.base {
+            (self.max_base_force_ratio, self.max_base_torque_ratio) =
+                base_reaction_ratios(model, &input.gravity, b, &shaped);
+        }
+        let extra = shaper.length();
+        self.checked.outcome.duration += extra;
+        self.checked.trajectory.duration += extra;
+        self.checked.trajectory.samples = shaped;
+    }
+}
+
+/// Torques, section bending moments and ratios, EE speeds and accelerations of samples
+/// whose (q, q̇, q̈) are given: RNEA under `gravity` and forward motion.
+fn with_loads(
+    model: &Model,
+    ee: FrameId,
+    gravity: &Vector3<f64>,
+    sections: &[PlanSection],
+    samples: Vec<Sample>,
+) -> Vec<Sample> {
+    use popup_model::kinematics::{forward_motion, frame_classical_acceleration, frame_velocity};
+    let mut data = Data::new(model);
+    samples
+        .into_iter()
+        .map(|mut s| {
+            let v = |x: &[f64]| nalgebra::DVector::from_column_slice(x);
+            let (q, qd, qdd) = (v(&s.q), v(&s.qd), v(&s.qdd));
+            let loads = rnea(model, &mut data, &q, &qd, &qdd, gravity);
+            s.tau = Some(loads.tau.as_slice().to_vec());
+            s.bending = loads
+                .sections
+                .iter()
+                .map(|w| w.bending_magnitude())
+                .collect();
+            s.ratio = s
+                .bending
+                .iter()
+                .zip(sections)
+                .map(|(b, sec)| b / sec.allowed_moment)
+                .collect();
+            forward_motion(model, &mut data, &q, &qd, &qdd);
+            let vel = frame_velocity(model, &data, ee);
+            let (alpha, acc) = frame_classical_acceleration(model, &data, ee);
+            s.ee_angular_speed = Some(Vector3::new(vel[0], vel[1], vel[2]).norm());
+            s.ee_speed = Some(Vector3::new(vel[3], vel[4], vel[5]).norm());
+            s.ee_angular_accel = Some(alpha.norm());
+            s.ee_accel = Some(acc.norm());
+            s
+        })
+        .collect()
+}
+
 /// The trajectory samples as plan samples: EE pose by forward kinematics.
 fn plan_samples(
     model: &Model,

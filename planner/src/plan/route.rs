@@ -284,13 +284,12 @@ fn capture_goal<K: Kinematics>(
     q0: &DVector<f64>,
     ps: &PathSettings,
     seed: u64,
-    first_block: &str,
 ) -> Result<DVector<f64>, PlanError> {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0xCA97_u64);
     let mut best: Option<(f64, DVector<f64>)> = None;
     let mut found = 0;
-    let mut last = first_block.to_string();
+    let mut last = "no IK solution free of collisions".to_string();
     for _ in 0..CAPTURE_GOAL_SEEDS {
         let start = DVector::from_iterator(
             q0.len(),
@@ -404,7 +403,6 @@ pub fn route<K: Kinematics>(
                         q0,
                         &ps,
                         settings.rrt.seed,
-                        &why,
                     )?;
                     let s = chain.err().map_or(1.0, |(i, _, _)| plan.dense.s[i]);
                     (
@@ -447,7 +445,6 @@ pub fn route<K: Kinematics>(
                         q0,
                         &ps,
                         settings.rrt.seed,
-                        &why,
                     )?;
                     (q, Some((format!("the capture leg ({why})"), 1.0)))
                 }

@@ -34,6 +34,10 @@ pub struct PlanSettings {
     /// how the flexible check of `popup plan` tightens a plan the flexible
     /// model rejects. 1 = the scene's limits.
     pub dynamic_scale: f64,
+    /// Input shaper applied to the time-optimal motion (None: none), for a quiet end
+    /// ([`crate::assemble::shape`]; `popup plan`'s flexible check sets it from the
+    /// verifier's residual oscillation).
+    pub shaper: Option<crate::assemble::Shaper>,
 }
 
 impl PlanSettings {
@@ -74,6 +78,7 @@ impl PlanSettings {
                 angular_measure: d.angular_measure,
             },
             dynamic_scale: 1.0,
+            shaper: None,
         }
     }
 }
@@ -179,7 +184,10 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
         settings: settings.time_scaling.clone(),
         sampling: settings.sampling.clone(),
     };
-    let retimed = retime(&input, &route.spline)?;
+    let mut retimed = retime(&input, &route.spline)?;
+    if let (Some(shaper), true) = (&settings.shaper, retimed.checked.outcome.is_optimal()) {
+        retimed.shaped(&input, shaper, settings.sampling.rate_hz);
+    }
 
     let mut min_clearance: Option<Margin> = None;
     for s in &retimed.samples {
