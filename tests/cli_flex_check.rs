@@ -51,7 +51,8 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
     let settings = dir.join("ref.toml");
     std::fs::write(
         &settings,
-        "dt = 0.0005\nmax_bending_frequency_error = 0.0\n[convergence]\ncheck = false\n",
+        // (no long hold: the figures compared are the motion's)
+        "dt = 0.0005\nmax_bending_frequency_error = 0.0\nresidual_periods = 0.0\n[convergence]\ncheck = false\n",
     )
     .unwrap();
     let ref_out = dir.join("ref");
