@@ -387,6 +387,8 @@ pub fn route<K: Kinematics>(
             None => Ok(None),
         }
     };
+    let other_goal =
+        |leg: &CaptureLeg| capture_goal(kin, world, leg, &goal_pose, q0, &ps, settings.rrt.seed);
     let goal_q = match &straight {
         Ok(plan) => {
             let end = plan.dense.q.last().cloned().unwrap_or_else(|| q0.clone());
@@ -394,16 +396,7 @@ pub fn route<K: Kinematics>(
             match (check_chain(world, &plan.dense.q)?, leg_block) {
                 (Err((i, _, who)), None) => (end, Some((who, plan.dense.s[i]))),
                 (chain, Some(why)) => {
-                    let leg = capture.expect("blocked only with a leg");
-                    let q = capture_goal(
-                        kin,
-                        world,
-                        leg,
-                        &goal_pose,
-                        q0,
-                        &ps,
-                        settings.rrt.seed,
-                    )?;
+                    let q = other_goal(capture.expect("blocked only with a leg"))?;
                     let s = chain.err().map_or(1.0, |(i, _, _)| plan.dense.s[i]);
                     (
                         q,
@@ -437,15 +430,7 @@ pub fn route<K: Kinematics>(
                 })?;
             match (capture, end_blocked(&sol.q)?) {
                 (Some(leg), Some(why)) => {
-                    let q = capture_goal(
-                        kin,
-                        world,
-                        leg,
-                        &goal_pose,
-                        q0,
-                        &ps,
-                        settings.rrt.seed,
-                    )?;
+                    let q = other_goal(leg)?;
                     (q, Some((format!("the capture leg ({why})"), 1.0)))
                 }
                 _ => (sol.q, None),
