@@ -24,7 +24,7 @@ fn trapezoid_samples_follow_the_closed_form_motion() {
         &TimeScalingSettings::default(),
     )
     .unwrap();
-    let traj = sample_trajectory(&path, None, &cons, &out, 1000.0);
+    let traj = sample_trajectory(&path, None, &cons, &out, 1000.0).unwrap();
     assert_eq!(traj.samples.len(), 1401);
     let q_exact = |t: f64| {
         if t < 0.4 {
@@ -51,7 +51,7 @@ fn trapezoid_samples_follow_the_closed_form_motion() {
     assert!(
         (last.t - 1.4).abs() < 1e-9 && (last.q[0] - 1.0).abs() < 1e-9 && last.qd[0].abs() < 1e-6
     );
-    let rep = check_trajectory(&path, None, &cons, &out, &SamplingSettings::default());
+    let rep = check_trajectory(&path, None, &cons, &out, &SamplingSettings::default()).unwrap();
     assert!(rep.max_violation < 1e-9, "{rep:?}");
     assert!(rep.violating_intervals.is_empty());
 }
@@ -90,7 +90,7 @@ fn coarse_grid_violation_between_points_is_found_and_refined_away() {
         &TimeScalingSettings::default(),
     )
     .unwrap();
-    let rep0 = check_trajectory(&path, Some(&arm), &cons, &coarse, &sampling);
+    let rep0 = check_trajectory(&path, Some(&arm), &cons, &coarse, &sampling).unwrap();
     assert!(
         rep0.max_violation > 1e-3,
         "coarse grid should violate between points: {rep0:?}"
@@ -142,7 +142,7 @@ fn samples_report_bending_ratio_to_the_allowed_moment() {
     )
     .unwrap();
     assert!(out.is_optimal());
-    let traj = sample_trajectory(&path, Some(&pend), &cons, &out, 1000.0);
+    let traj = sample_trajectory(&path, Some(&pend), &cons, &out, 1000.0).unwrap();
     let mut peak: f64 = 0.0;
     for smp in &traj.samples {
         let tau = smp.tau.as_ref().unwrap()[0];

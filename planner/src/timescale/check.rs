@@ -9,11 +9,11 @@ use super::constraint::Constraint;
 use super::dynamics::PathDynamics;
 use super::error::TimeScalingError;
 use super::form::PointRows;
-use super::outcome::TimeScalingOutcome;
+use super::outcome::{Status, TimeScalingOutcome};
 use super::path::{JointPath, Needs, PathPoint};
-use super::prepared::time_scale;
+use super::prepared::{time_scale, validate_constraints};
 use super::sample::{locate_samples, sample_trajectory, Trajectory};
-use super::settings::{SamplingSettings, TimeScalingSettings};
+use super::settings::{SamplingSettings, TimeScalingSettings, MAX_GRID_POINTS};
 
 /// Result of [`check_trajectory`].
 #[derive(Debug, Clone, PartialEq)]
@@ -27,17 +27,25 @@ pub struct CheckReport {
     pub samples_checked: usize,
 }
 
-/// Check every constraint on the samples of `outcome` at `rate_hz`.
+/// Check every constraint on the samples of `outcome` at `sampling.rate_hz`.
+///
+/// Errors (no panic) for invalid sampling settings, constraints that do not
+/// fit the path (e.g. a limit vector longer than the joint count), an outcome
+/// whose ṡ/s̈ do not match its grid, or too many samples.
 pub fn check_trajectory(
     path: &dyn JointPath,
     dynamics: Option<&dyn PathDynamics>,
     constraints: &[Box<dyn Constraint>],
     outcome: &TimeScalingOutcome,
     sampling: &SamplingSettings,
-) -> CheckReport {
-    let needs = constraints
-        .iter()
-        .fold(Needs::default(), |n, c| n.or(c.needs()));
+) -> Result<CheckReport, TimeScalingError> {
+    sampling.validate()?;
+    let needs: Needs = validate_constraints(
+        path,
+        dynamics,
+        constraints,
+        outcome.grid.first().copied().unwrap_or(0.0),
+    )?;
     let mut rows = PointRows::default();
     let mut report = CheckReport {
         max_violation: f64::NEG_INFINITY,
@@ -45,7 +53,7 @@ pub fn check_trajectory(
         violating_intervals: Vec::new(),
         samples_checked: 0,
     };
-    for l in locate_samples(outcome, sampling.rate_hz) {
+    for l in locate_samples(outcome, sampling.rate_hz)? {
         let pt = PathPoint::evaluate(path, dynamics, needs, l.s);
         rows.clear();
         for (ci, c) in constraints.iter().enumerate() {
@@ -65,7 +73,7 @@ pub fn check_trajectory(
         }
     }
     report.violating_intervals.dedup();
-    report
+    Ok(report)
 }
 
 /// Result of [`time_scale_checked`].
@@ -78,6 +86,30 @@ pub struct CheckedScaling {
     pub trajectory: Trajectory,
     /// Number of grid refinements done.
     pub refinements: usize,
+}
+
+impl CheckedScaling {
+    /// Whether the final outcome is optimal but its post-check still fails
+    /// (a sample violates a constraint by more than the tolerance after the
+    /// last refinement).
+    pub fn post_check_failed(&self) -> bool {
+        self.report
+            .as_ref()
+            .is_some_and(|r| !r.violating_intervals.is_empty())
+    }
+
+    /// The status of the result in one word, as plan files record it:
+    /// `optimal`, `almost_solved` (the convex solver stopped at reduced
+    /// accuracy), `post_check_failed`, `infeasible` or `solver_failure`.
+    pub fn status_name(&self) -> &'static str {
+        match self.outcome.status {
+            Status::Infeasible { .. } => "infeasible",
+            Status::SolverFailure { .. } => "solver_failure",
+            Status::Optimal if self.post_check_failed() => "post_check_failed",
+            Status::Optimal if self.outcome.reduced_accuracy => "almost_solved",
+            Status::Optimal => "optimal",
+        }
+    }
 }
 
 /// Solve, sample, post-check, and refine the grid where the check fails
@@ -94,10 +126,10 @@ pub fn time_scale_checked(
     let mut grid = grid.to_vec();
     let mut refinements = 0;
     loop {
-        let outcome = time_scale(path, dynamics, constraints, &grid, settings)?;
+        let mut outcome = time_scale(path, dynamics, constraints, &grid, settings)?;
         if !outcome.is_optimal() {
             let trajectory =
-                sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz);
+                sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz)?;
             return Ok(CheckedScaling {
                 outcome,
                 report: None,
@@ -105,18 +137,34 @@ pub fn time_scale_checked(
                 refinements,
             });
         }
-        let report = check_trajectory(path, dynamics, constraints, &outcome, sampling);
-        if report.violating_intervals.is_empty() || refinements >= sampling.max_refinements {
+        let report = check_trajectory(path, dynamics, constraints, &outcome, sampling)?;
+        let refined = (!report.violating_intervals.is_empty()
+            && refinements < sampling.max_refinements)
+            .then(|| refine(&grid, &report.violating_intervals))
+            .filter(|g| g.len() <= MAX_GRID_POINTS);
+        let Some(refined) = refined else {
+            if !report.violating_intervals.is_empty() {
+                let (t, s, what) = report
+                    .worst
+                    .clone()
+                    .unwrap_or((f64::NAN, f64::NAN, "?".into()));
+                outcome.warnings.push(format!(
+                    "post-check failed: the sampled trajectory violates `{what}` by {:.3e} (relative, tolerance {}) at t = {t:.3} s, s = {s:.4} in {} grid interval(s), after {refinements} grid refinement(s)",
+                    report.max_violation,
+                    sampling.tolerance,
+                    report.violating_intervals.len()
+                ));
+            }
             let trajectory =
-                sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz);
+                sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz)?;
             return Ok(CheckedScaling {
                 outcome,
                 report: Some(report),
                 trajectory,
                 refinements,
             });
-        }
-        grid = refine(&grid, &report.violating_intervals);
+        };
+        grid = refined;
         refinements += 1;
     }
 }

@@ -12,6 +12,23 @@ pub enum TimeScalingError {
     },
     #[error("grid has {points} points, expected at least 3")]
     GridTooShort { points: usize },
+    #[error("grid has {points} points, at most {max} are allowed")]
+    GridTooLong { points: usize, max: usize },
+    #[error("{rows} row sets for a grid of {points} points, expected one per grid point")]
+    RowCountMismatch { points: usize, rows: usize },
+    #[error(
+        "time scaling has {grid} grid points but {sd} values of ṡ and {sdd} of s̈, expected {grid} and {grid} − 1"
+    )]
+    OutcomeShape { grid: usize, sd: usize, sdd: usize },
+    #[error(
+        "a trajectory of {duration:.6e} s sampled at {rate_hz} Hz has {samples:.3e} samples, at most {max} are allowed (lower the rate, raise the limits or shorten the path)"
+    )]
+    TooManySamples {
+        duration: f64,
+        rate_hz: f64,
+        samples: f64,
+        max: usize,
+    },
     #[error("grid point {index} = {value} does not strictly increase from {previous}")]
     GridNotIncreasing {
         index: usize,

@@ -47,5 +47,6 @@ pub use sample::{sample_trajectory, Sample, Trajectory};
 pub use search::{minimum_feasible_parameter, ParameterSearch, SearchError};
 pub use settings::{
     ConeHandling, Discretisation, SamplingSettings, SearchSettings, SocpObjective, Solver,
-    TimeScalingSettings,
+    TimeScalingSettings, MAX_END_SPEED, MAX_GRID_INTERVALS, MAX_GRID_POINTS, MAX_RATE_HZ,
+    MAX_REFINEMENTS, MAX_SAMPLES,
 };

@@ -30,8 +30,13 @@ pub struct TimeScalingOutcome {
     pub sd: Vec<f64>,
     pub sdd: Vec<f64>,
     pub duration: f64,
-    /// Things the caller should know (e.g. a constraint the solver ignores).
+    /// Things the caller should know (e.g. a constraint the solver ignores,
+    /// reduced solver accuracy, a post-check that failed).
     pub warnings: Vec<String>,
+    /// The convex solver stopped at reduced accuracy (Clarabel
+    /// `AlmostSolved`): the scaling is usable but not certified optimal.
+    #[serde(default)]
+    pub reduced_accuracy: bool,
 }
 
 impl TimeScalingOutcome {
@@ -48,6 +53,7 @@ impl TimeScalingOutcome {
             sdd: Vec::new(),
             duration: f64::NAN,
             warnings,
+            reduced_accuracy: false,
         }
     }
 }

@@ -7,7 +7,7 @@ use super::form::PointRows;
 use super::outcome::{Status, TimeScalingOutcome};
 use super::path::{JointPath, Needs, PathPoint};
 use super::ra::solve_ra;
-use super::settings::{Discretisation, Solver, TimeScalingSettings};
+use super::settings::{Discretisation, Solver, TimeScalingSettings, MAX_GRID_POINTS};
 use super::socp::{solve_socp, solve_socp_stats, SocpStats};
 use super::stage::{build_stage, nonredundant, Stage, SRC_NEXT};
 
@@ -32,30 +32,14 @@ pub struct PreparedProblem {
     pub(crate) infeasible: Option<Status>,
 }
 
-/// Validate the inputs, evaluate the path (and dynamics) at the grid points
-/// and emit each constraint's rows there.
-pub fn emit_rows(
+/// The needs of `constraints` after checking them against the path and the
+/// dynamics (joint counts, missing dynamics); the constraints' own checks
+/// need the section count and run in [`check_constraints`].
+fn needs_of(
     path: &dyn JointPath,
     dynamics: Option<&dyn PathDynamics>,
     constraints: &[Box<dyn Constraint>],
-    grid: &[f64],
-) -> Result<Vec<PointRows>, TimeScalingError> {
-    if grid.len() < 3 {
-        return Err(TimeScalingError::GridTooShort { points: grid.len() });
-    }
-    for i in 1..grid.len() {
-        if grid[i].is_nan()
-            || grid[i] <= grid[i - 1]
-            || !grid[i].is_finite()
-            || !grid[0].is_finite()
-        {
-            return Err(TimeScalingError::GridNotIncreasing {
-                index: i,
-                value: grid[i],
-                previous: grid[i - 1],
-            });
-        }
-    }
+) -> Result<Needs, TimeScalingError> {
     let ndof = path.ndof();
     if let Some(d) = dynamics {
         if d.ndof() != ndof {
@@ -75,19 +59,57 @@ pub fn emit_rows(
         }
         needs = needs.or(nd);
     }
+    Ok(needs)
+}
+
+fn check_constraints(
+    constraints: &[Box<dyn Constraint>],
+    ndof: usize,
+    pt: &PathPoint,
+) -> Result<(), TimeScalingError> {
+    let nsec = pt.loads.as_ref().map(|l| l.sections.len());
+    for (ci, c) in constraints.iter().enumerate() {
+        c.check(ndof, nsec)
+            .map_err(|reason| TimeScalingError::InvalidConstraint {
+                constraint: c.name().to_string(),
+                index: ci,
+                reason,
+            })?;
+    }
+    Ok(())
+}
+
+/// Check `constraints` against `path` and `dynamics` (as [`emit_rows`] does,
+/// at path parameter `s`): limit vectors of the wrong length, missing
+/// dynamics, section counts. The needs of the constraints.
+pub(crate) fn validate_constraints(
+    path: &dyn JointPath,
+    dynamics: Option<&dyn PathDynamics>,
+    constraints: &[Box<dyn Constraint>],
+    s: f64,
+) -> Result<Needs, TimeScalingError> {
+    let needs = needs_of(path, dynamics, constraints)?;
+    let pt = PathPoint::evaluate(path, dynamics, needs, s);
+    check_constraints(constraints, path.ndof(), &pt)?;
+    Ok(needs)
+}
+
+/// Validate the inputs, evaluate the path (and dynamics) at the grid points
+/// and emit each constraint's rows there.
+pub fn emit_rows(
+    path: &dyn JointPath,
+    dynamics: Option<&dyn PathDynamics>,
+    constraints: &[Box<dyn Constraint>],
+    grid: &[f64],
+) -> Result<Vec<PointRows>, TimeScalingError> {
+    check_grid(grid)?;
+    let ndof = path.ndof();
+    let needs = needs_of(path, dynamics, constraints)?;
     let mut out = Vec::with_capacity(grid.len());
     for (i, &s) in grid.iter().enumerate() {
         let pt = PathPoint::evaluate(path, dynamics, needs, s);
         if i == 0 {
-            let nsec = pt.loads.as_ref().map(|l| l.sections.len());
-            for (ci, c) in constraints.iter().enumerate() {
-                c.check(ndof, nsec)
-                    .map_err(|reason| TimeScalingError::InvalidConstraint {
-                        constraint: c.name().to_string(),
-                        index: ci,
-                        reason,
-                    })?;
-            }
+            check_constraints(constraints, ndof, &pt)?;
         }
         let mut rows = PointRows::default();
         for (ci, c) in constraints.iter().enumerate() {
@@ -96,6 +118,33 @@ pub fn emit_rows(
         out.push(rows);
     }
     Ok(out)
+}
+
+/// At least 3 and at most [`MAX_GRID_POINTS`] points, finite, strictly increasing.
+fn check_grid(grid: &[f64]) -> Result<(), TimeScalingError> {
+    if grid.len() < 3 {
+        return Err(TimeScalingError::GridTooShort { points: grid.len() });
+    }
+    if grid.len() > MAX_GRID_POINTS {
+        return Err(TimeScalingError::GridTooLong {
+            points: grid.len(),
+            max: MAX_GRID_POINTS,
+        });
+    }
+    for i in 1..grid.len() {
+        if grid[i].is_nan()
+            || grid[i] <= grid[i - 1]
+            || !grid[i].is_finite()
+            || !grid[0].is_finite()
+        {
+            return Err(TimeScalingError::GridNotIncreasing {
+                index: i,
+                value: grid[i],
+                previous: grid[i - 1],
+            });
+        }
+    }
+    Ok(())
 }
 
 impl PreparedProblem {
@@ -114,17 +163,27 @@ impl PreparedProblem {
             .iter()
             .filter_map(|c| c.pseudo_jerk())
             .reduce(f64::min);
-        Ok(Self::from_rows(grid, &rows, names, pseudo_jerk, settings))
+        Self::from_rows(grid, &rows, names, pseudo_jerk, settings)
     }
 
-    /// Prepare from rows already emitted at the grid points.
+    /// Prepare from rows already emitted at the grid points: one
+    /// [`PointRows`] per point of `grid` (at least 3 points, strictly
+    /// increasing, as for [`emit_rows`]). Bad input is an error, not a panic.
     pub fn from_rows(
         grid: &[f64],
         rows: &[PointRows],
         names: Vec<String>,
         pseudo_jerk: Option<f64>,
         settings: &TimeScalingSettings,
-    ) -> Self {
+    ) -> Result<Self, TimeScalingError> {
+        settings.validate()?;
+        check_grid(grid)?;
+        if rows.len() != grid.len() {
+            return Err(TimeScalingError::RowCountMismatch {
+                points: grid.len(),
+                rows: rows.len(),
+            });
+        }
         let n = grid.len() - 1;
         let mut stages = Vec::with_capacity(n + 1);
         let mut infeasible = None;
@@ -178,7 +237,7 @@ impl PreparedProblem {
             }
             stages.push(st);
         }
-        Self {
+        Ok(Self {
             grid: grid.to_vec(),
             stages,
             names,
@@ -186,7 +245,7 @@ impl PreparedProblem {
             settings: settings.clone(),
             warnings: Vec::new(),
             infeasible,
-        }
+        })
     }
 
     /// The grid.

@@ -318,5 +318,6 @@ pub(crate) fn finish(
         sdd: a,
         duration,
         warnings,
+        reduced_accuracy: false,
     }
 }

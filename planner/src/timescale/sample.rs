@@ -8,8 +8,11 @@ use serde::{Deserialize, Serialize};
 use super::constraint::Constraint;
 use super::constraints::BENDING_COMPONENTS;
 use super::dynamics::PathDynamics;
+use super::error::TimeScalingError;
 use super::outcome::TimeScalingOutcome;
 use super::path::{JointPath, Needs, PathPoint};
+use super::prepared::validate_constraints;
+use super::settings::{SamplingSettings, MAX_SAMPLES};
 
 /// One sample of a trajectory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -53,19 +56,46 @@ pub(crate) struct Located {
 }
 
 /// Times i/rate (and the final time) located on the grid. Empty unless the
-/// outcome is optimal.
-pub(crate) fn locate_samples(out: &TimeScalingOutcome, rate_hz: f64) -> Vec<Located> {
+/// outcome is optimal. An error for a rate outside (0, 1e6] Hz, an outcome
+/// whose ṡ/s̈ do not match its grid, or more than [`MAX_SAMPLES`] samples
+/// (checked before allocating).
+pub(crate) fn locate_samples(
+    out: &TimeScalingOutcome,
+    rate_hz: f64,
+) -> Result<Vec<Located>, TimeScalingError> {
+    SamplingSettings {
+        rate_hz,
+        ..Default::default()
+    }
+    .validate()?;
     if !out.is_optimal() || out.grid.len() < 2 {
-        return Vec::new();
+        return Ok(Vec::new());
     }
     let g = &out.grid;
     let n = g.len() - 1;
+    if out.sd.len() != n + 1 || out.sdd.len() != n {
+        return Err(TimeScalingError::OutcomeShape {
+            grid: g.len(),
+            sd: out.sd.len(),
+            sdd: out.sdd.len(),
+        });
+    }
     let mut t0 = vec![0.0; n + 1];
     for k in 0..n {
         t0[k + 1] = t0[k] + 2.0 * (g[k + 1] - g[k]) / (out.sd[k] + out.sd[k + 1]);
     }
     let total = t0[n];
-    let count = (total * rate_hz).floor() as usize;
+    let samples = total * rate_hz;
+    // `!(x <= max)` also rejects NaN.
+    if !(samples <= MAX_SAMPLES as f64) {
+        return Err(TimeScalingError::TooManySamples {
+            duration: total,
+            rate_hz,
+            samples,
+            max: MAX_SAMPLES,
+        });
+    }
+    let count = samples.floor() as usize;
     let mut res = Vec::with_capacity(count + 2);
     let mut k = 0;
     let mut push = |t: f64, k: &mut usize| {
@@ -90,25 +120,37 @@ pub(crate) fn locate_samples(out: &TimeScalingOutcome, rate_hz: f64) -> Vec<Loca
     if total - count as f64 / rate_hz > 1e-12 {
         push(total, &mut k);
     }
-    res
+    Ok(res)
 }
 
 /// Sample a time scaling at `rate_hz` (torques, section moments and their
 /// ratio to the allowed moment, end-effector speed and acceleration when
 /// `dynamics` is given).
+///
+/// Errors (no panic) for constraints that do not fit the path (e.g. a limit
+/// vector longer than the joint count), a rate outside (0, 1e6] Hz, an
+/// outcome whose ṡ/s̈ do not match its grid, or more than
+/// [`MAX_SAMPLES`] samples.
 pub fn sample_trajectory(
     path: &dyn JointPath,
     dynamics: Option<&dyn PathDynamics>,
     constraints: &[Box<dyn Constraint>],
     outcome: &TimeScalingOutcome,
     rate_hz: f64,
-) -> Trajectory {
+) -> Result<Trajectory, TimeScalingError> {
+    validate_constraints(
+        path,
+        dynamics,
+        constraints,
+        outcome.grid.first().copied().unwrap_or(0.0),
+    )?;
+    let located = locate_samples(outcome, rate_hz)?;
     let limits = constraints.iter().find_map(|c| c.section_limits());
     let needs = Needs {
         loads: dynamics.is_some(),
         ee: dynamics.is_some(),
     };
-    let samples = locate_samples(outcome, rate_hz)
+    let samples = located
         .into_iter()
         .map(|l| {
             let pt = PathPoint::evaluate(path, dynamics, needs, l.s);
@@ -155,9 +197,9 @@ pub fn sample_trajectory(
             }
         })
         .collect();
-    Trajectory {
+    Ok(Trajectory {
         rate_hz,
         duration: outcome.duration,
         samples,
-    }
+    })
 }

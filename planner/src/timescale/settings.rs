@@ -3,6 +3,24 @@ use serde::{Deserialize, Serialize};
 
 use super::error::TimeScalingError;
 
+/// Largest sample rate (Hz) of a trajectory: 1 MHz, a thousand times the
+/// default and beyond any drive's control rate.
+pub const MAX_RATE_HZ: f64 = 1e6;
+/// Largest number of samples (duration × rate) of a trajectory; beyond it
+/// sampling fails with [`TimeScalingError::TooManySamples`] before allocating.
+pub const MAX_SAMPLES: usize = 10_000_000;
+/// Largest number of grid points of a time-scaling problem (a user grid of
+/// [`MAX_GRID_INTERVALS`] plus refinements); beyond it
+/// [`TimeScalingError::GridTooLong`], and refinement stops short of it.
+pub const MAX_GRID_POINTS: usize = 4_000_001;
+/// Largest number of uniform grid intervals a caller should ask for.
+pub const MAX_GRID_INTERVALS: usize = 1_000_000;
+/// Largest ṡ at either end (1/s): the whole path in 10⁻⁴ s; ṡ² stays well
+/// inside the solvers' working range.
+pub const MAX_END_SPEED: f64 = 1e4;
+/// Largest number of grid refinements of the post-check.
+pub const MAX_REFINEMENTS: usize = 20;
+
 /// Which solver computes the time scaling.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -105,8 +123,8 @@ impl TimeScalingSettings {
             return Err(bad("polygon_sides", self.polygon_sides.to_string(), ">= 3"));
         }
         for (f, v) in [("sd_start", self.sd_start), ("sd_end", self.sd_end)] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(bad(f, v.to_string(), "finite and >= 0"));
+            if !(v >= 0.0 && v <= MAX_END_SPEED) {
+                return Err(bad(f, v.to_string(), "in [0, 1e4] (1/s)"));
             }
         }
         if self.max_iter == 0 {
@@ -142,14 +160,21 @@ impl Default for SamplingSettings {
 impl SamplingSettings {
     /// Check every field.
     pub fn validate(&self) -> Result<(), TimeScalingError> {
-        if !(self.rate_hz > 0.0 && self.rate_hz.is_finite()) {
-            return Err(bad("rate_hz", self.rate_hz.to_string(), "finite and > 0"));
+        if !(self.rate_hz > 0.0 && self.rate_hz <= MAX_RATE_HZ) {
+            return Err(bad("rate_hz", self.rate_hz.to_string(), "> 0 and <= 1e6 (Hz)"));
         }
         if !(self.tolerance >= 0.0 && self.tolerance.is_finite()) {
             return Err(bad(
                 "tolerance",
                 self.tolerance.to_string(),
                 "finite and >= 0",
+            ));
+        }
+        if self.max_refinements > MAX_REFINEMENTS {
+            return Err(bad(
+                "max_refinements",
+                self.max_refinements.to_string(),
+                "<= 20",
             ));
         }
         Ok(())

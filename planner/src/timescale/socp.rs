@@ -244,9 +244,9 @@ fn solve_inner(
     let mut warnings = p.warnings.clone();
     match status {
         SolverStatus::Solved => {}
-        SolverStatus::AlmostSolved => {
-            warnings.push("clarabel: AlmostSolved (reduced accuracy)".into())
-        }
+        SolverStatus::AlmostSolved => warnings.push(
+            "the convex solver (clarabel) stopped at reduced accuracy (AlmostSolved): the time scaling is not certified optimal".into(),
+        ),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             // Locate the infeasibility with reachability analysis.
             let ra = solve_ra(p);
@@ -291,5 +291,7 @@ fn solve_inner(
     let a: Vec<f64> = (0..n)
         .map(|k| (b[k + 1] - b[k]) / (2.0 * p.stages[k].delta))
         .collect();
-    finish(p, b, a, warnings)
+    let mut out = finish(p, b, a, warnings);
+    out.reduced_accuracy = status == SolverStatus::AlmostSolved;
+    out
 }
