@@ -17,9 +17,10 @@
 //!
 //! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
 //! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
-//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law).
+//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law), [`bounds`] (the ranges of user-given quantities).
 
 pub mod beam;
+pub mod bounds;
 pub mod camera;
 pub mod dynamics;
 pub mod kinematics;

@@ -62,6 +62,12 @@ impl Checker {
         }
     }
 
+    /// `v > 0`, finite and within `[lo, hi]` (a physically meaningful range):
+    /// a non-positive value is reported as by [`Self::positive`].
+    pub fn positive_within(&mut self, key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> bool {
+        self.positive(key, v, unit) && self.within(key, v, lo, hi, unit)
+    }
+
     /// `v >= 0` and finite.
     pub fn non_negative(&mut self, key: &str, v: f64, unit: &str) -> bool {
         if v.is_finite() && v >= 0.0 {
@@ -80,7 +86,12 @@ impl Checker {
             self.fail(
                 key,
                 v,
-                format!("a finite number in [{lo}, {hi}]{}", unit_suffix(unit)),
+                format!(
+                    "a finite number in [{}, {}]{}",
+                    bound(lo),
+                    bound(hi),
+                    unit_suffix(unit)
+                ),
             );
             false
         }
@@ -94,7 +105,12 @@ impl Checker {
             self.fail(
                 key,
                 v,
-                format!("a finite number in ({lo}, {hi}]{}", unit_suffix(unit)),
+                format!(
+                    "a finite number in ({}, {}]{}",
+                    bound(lo),
+                    bound(hi),
+                    unit_suffix(unit)
+                ),
             );
             false
         }
@@ -122,6 +138,15 @@ impl Checker {
             self.fail(key, format!("{v:?}"), "a non-empty name");
             false
         }
+    }
+}
+
+/// A range bound as written: `1e-9` and `1e6` rather than their decimals.
+fn bound(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
     }
 }
 

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::check::Checker;
+use crate::bounds::{MAX_RATE_LIMIT, MIN_RATE_LIMIT};
 use super::robot::one;
 
 /// `[limits]`.
@@ -155,10 +156,16 @@ impl Limits {
                 }
             }
             if let Some(v) = o.velocity {
-                c.positive(&format!("{k}.velocity"), v, "rad/s");
+                c.positive_within(&format!("{k}.velocity"), v, MIN_RATE_LIMIT, MAX_RATE_LIMIT, "rad/s");
             }
             if let Some(v) = o.acceleration {
-                c.positive(&format!("{k}.acceleration"), v, "rad/s^2");
+                c.positive_within(
+                    &format!("{k}.acceleration"),
+                    v,
+                    MIN_RATE_LIMIT,
+                    MAX_RATE_LIMIT,
+                    "rad/s^2",
+                );
             }
             if j.overrides[..i].iter().any(|p| p.name == o.name) {
                 c.fail(
@@ -177,11 +184,17 @@ impl Limits {
             ("limits.ee.alpha0", e.alpha0, "rad/s^2"),
         ] {
             if let Some(v) = v {
-                c.positive(key, v, unit);
+                c.positive_within(key, v, MIN_RATE_LIMIT, MAX_RATE_LIMIT, unit);
             }
         }
         if let Some(v) = self.pseudo_jerk {
-            c.positive("limits.pseudo_jerk", v, "1/s^2 per unit s");
+            c.positive_within(
+                "limits.pseudo_jerk",
+                v,
+                MIN_RATE_LIMIT,
+                MAX_RATE_LIMIT,
+                "1/s^2 per unit s",
+            );
         }
     }
 }

@@ -56,7 +56,13 @@ impl Payload {
     }
 
     pub(crate) fn validate(&self, c: &mut Checker) {
-        c.positive("payload.mass", self.mass, "kg");
+        c.positive_within(
+            "payload.mass",
+            self.mass,
+            0.0,
+            crate::bounds::MAX_PAYLOAD_KG,
+            "kg",
+        );
         c.finite_all("payload.com", &self.com, "m");
         c.name("payload.frame", &self.frame);
         if c.finite_all("payload.inertia", &self.inertia, "kg*m^2") {

@@ -77,8 +77,10 @@ impl PlannerSettings {
     pub fn validate(&self, c: &mut Checker) {
         if self.grid < 2 {
             c.fail("planner.grid", self.grid, "an integer >= 2");
+        } else if self.grid > 1_000_000 {
+            c.fail("planner.grid", self.grid, "an integer <= 1000000");
         }
-        c.positive("planner.rate", self.rate, "Hz");
+        c.positive_within("planner.rate", self.rate, 0.0, 1e6, "Hz");
         c.non_negative("planner.clearance", self.clearance, "m");
         if self.max_iterations < 1 {
             c.fail(

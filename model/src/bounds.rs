@@ -1,0 +1,24 @@
+//! Physically meaningful ranges of user-given quantities, checked where they
+//! enter (scene files, command-line flags) so that nothing downstream meets a
+//! value that only makes the solvers loop, overflow or allocate without bound.
+//!
+//! The bounds are generous: each lies orders of magnitude beyond anything the
+//! shipped robots and scenes use, and well inside the range where ṡ², torques
+//! and allowed moments stay representable for the convex solver.
+
+/// Smallest speed or acceleration limit (m/s, rad/s, m/s², rad/s²): 1e-9.
+/// A slower limit only produces plans of ~10⁹ s (32 years) and more.
+pub const MIN_RATE_LIMIT: f64 = 1e-9;
+/// Largest speed or acceleration limit (m/s, rad/s, m/s², rad/s²): 1e6.
+pub const MAX_RATE_LIMIT: f64 = 1e6;
+/// Largest payload mass (kg): 1e6, a thousand times the heaviest shipped
+/// scene (the 1000 kg space7 transport). Beyond it the payload's torques
+/// dwarf every link's by ~10⁸ and the convex solver loses its accuracy.
+pub const MAX_PAYLOAD_KG: f64 = 1e6;
+/// Largest inflation (gauge) pressure (Pa): 1e7 (100 bar), ~100× the shipped
+/// links' nominal pressures and far beyond any fabric tube's burst pressure.
+pub const MAX_PRESSURE_PA: f64 = 1e7;
+/// Largest gravity magnitude per component (m/s²): 1e3 (~100 g).
+pub const MAX_GRAVITY: f64 = 1e3;
+/// Largest safety factor on the wrinkling moment: 1e3.
+pub const MAX_SAFETY_FACTOR: f64 = 1e3;
