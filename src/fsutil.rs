@@ -36,6 +36,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     result
 }
 
+/// `text` with its control characters escaped (`\u{1b}`, `\r`, `\t`, …;
+/// newlines too), so that a message echoing a file name, a key or a joint
+/// name from the input cannot move the cursor or recolour the terminal.
+pub fn escaped(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -54,5 +69,11 @@ mod tests {
             .collect();
         assert_eq!(names.len(), 1, "temporary files left behind: {names:?}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn escaped_turns_control_characters_into_escapes() {
+        assert_eq!(super::escaped("a\u{1b}[31mb\r\tc"), "a\\u{1b}[31mb\\r\\tc");
+        assert_eq!(super::escaped("joint1 ✓"), "joint1 ✓");
     }
 }

@@ -22,7 +22,9 @@ fn main() -> ExitCode {
 }
 
 /// The chain of causes on one line, outermost first; a cause whose text the
-/// message before it already contains (errors that print their source) is skipped.
+/// message before it already contains (errors that print their source) is
+/// skipped. Line breaks become spaces, other control characters (echoed from
+/// file names, keys or joint names of the input) are escaped.
 fn one_line(err: &anyhow::Error) -> String {
     let mut line = String::new();
     for cause in err.chain() {
@@ -35,5 +37,5 @@ fn one_line(err: &anyhow::Error) -> String {
         }
         line.push_str(&text);
     }
-    line.replace('\n', " ")
+    fsutil::escaped(&line.replace('\n', " "))
 }

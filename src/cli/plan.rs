@@ -102,14 +102,25 @@ pub fn plan_into_with(
         {
             // The convex program can fail numerically where reachability
             // answers (the same constraints, exact): use it, and say so.
+            let failed = plan.retimed.checked.outcome.status.clone();
             let mut ra = settings.clone();
             ra.time_scaling.solver = Solver::Ra;
             plan = plan_scene_with(scene, ra)
                 .with_context(|| format!("{}: planning failed", scene_path.display()))?;
+            eprintln!(
+                "warning: the convex solver (socp) failed ({}); reachability (ra, the same constraints) was used",
+                match &failed {
+                    Status::SolverFailure { clarabel_status } => clarabel_status.as_str(),
+                    _ => "?",
+                }
+            );
             rounds.push(format!(
                 "scale {:.3}: the convex solver failed, reachability (ra) used",
                 settings.dynamic_scale
             ));
+        }
+        for w in &plan.retimed.checked.outcome.warnings {
+            eprintln!("warning: {}", crate::fsutil::escaped(w));
         }
         if let Some(message) = infeasible(&plan) {
             let tightened = if settings.dynamic_scale < 1.0 {

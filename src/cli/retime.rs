@@ -5,6 +5,9 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use nalgebra::{DVector, Vector3};
 use popup_model::beam::Formulation;
+use popup_model::bounds::{
+    MAX_GRAVITY, MAX_PAYLOAD_KG, MAX_PRESSURE_PA, MAX_RATE_LIMIT, MAX_SAFETY_FACTOR, MIN_RATE_LIMIT,
+};
 use popup_model::planfile::{
     hash, LinkPressure, PlanConditions, PlanFile, PlanInputs, PlanMargins, PlanPayload,
     PLAN_SCHEMA_VERSION,
@@ -13,8 +16,8 @@ use popup_model::robot::{load_robot, Payload};
 use popup_planner::assemble::{retime, RetimeInput, RobotLimits};
 use popup_planner::spline::CubicSpline;
 use popup_planner::timescale::{
-    time_scale_checked, uniform_grid, Constraint, JointAcceleration, JointVelocity,
-    SamplingSettings, Solver, Status, TimeScalingOutcome, TimeScalingSettings, Trajectory,
+    time_scale_checked, uniform_grid, CheckedScaling, Constraint, JointAcceleration, JointVelocity,
+    SamplingSettings, Solver, Status, TimeScalingSettings, Trajectory, MAX_GRID_INTERVALS,
 };
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -22,7 +25,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use super::size::FormulationArg;
-use crate::fsutil::write_atomic;
+use crate::fsutil::{escaped, write_atomic};
 
 /// Retime a joint path (CSV waypoints) time-optimally.
 #[derive(Debug, Args)]
@@ -61,9 +64,11 @@ pub struct RetimeArgs {
     /// Number of uniform grid intervals on s ∈ [0, 1].
     #[arg(long, default_value_t = 1000)]
     pub grid: usize,
-    /// Time-scaling solver: the convex program or reachability analysis.
-    #[arg(long, value_enum, default_value_t = SolverArg::Socp)]
-    pub solver: SolverArg,
+    /// Time-scaling solver: the convex program or reachability analysis
+    /// [default: socp, falling back to ra (with a warning) where the convex
+    /// program fails, stops at reduced accuracy or fails the post-check].
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
     /// Sample rate of the output trajectory, Hz.
     #[arg(long, default_value_t = 1000.0)]
     pub rate: f64,
@@ -222,28 +227,50 @@ fn per_joint(flag: &str, values: &[f64], n: usize, default: Option<Vec<f64>>) ->
         k if k == n => values.to_vec(),
         k => bail!("--{flag} has {k} values, expected 1 or {n} (one per joint)"),
     };
-    if let Some(bad) = v.iter().find(|x| !x.is_finite() || **x <= 0.0) {
-        bail!("--{flag} values must be finite and > 0, got {bad}");
+    if let Some(bad) = v
+        .iter()
+        .find(|x| !(MIN_RATE_LIMIT..=MAX_RATE_LIMIT).contains(*x))
+    {
+        bail!(
+            "--{flag} {bad}: expected values in [{MIN_RATE_LIMIT:e}, {MAX_RATE_LIMIT:e}] (a slower limit only makes plans of 1e9 s and more)"
+        );
     }
     Ok(v)
 }
 
 fn settings(args: &RetimeArgs) -> Result<(TimeScalingSettings, SamplingSettings)> {
     let ts = TimeScalingSettings {
-        solver: args.solver.into(),
+        solver: args.solver.unwrap_or(SolverArg::Socp).into(),
         sd_start: args.start_speed,
         sd_end: args.end_speed,
         ..Default::default()
     };
+    for (flag, v) in [
+        ("--start-speed", args.start_speed),
+        ("--end-speed", args.end_speed),
+    ] {
+        if !(0.0..=popup_planner::timescale::MAX_END_SPEED).contains(&v) {
+            bail!("{flag} {v}: expected a path speed in [0, 1e4] 1/s");
+        }
+    }
     ts.validate()
         .map_err(|e| anyhow!("--start-speed/--end-speed: {e}"))?;
     let sampling = SamplingSettings {
         rate_hz: args.rate,
         ..Default::default()
     };
+    if !(args.rate > 0.0 && args.rate <= popup_planner::timescale::MAX_RATE_HZ) {
+        bail!(
+            "--rate {}: expected a sample rate in (0, 1e6] Hz",
+            args.rate
+        );
+    }
     sampling.validate().map_err(|e| anyhow!("--rate: {e}"))?;
-    if args.grid < 2 {
-        bail!("--grid {} must be at least 2 intervals", args.grid);
+    if !(2..=MAX_GRID_INTERVALS).contains(&args.grid) {
+        bail!(
+            "--grid {}: expected a number of intervals in [2, {MAX_GRID_INTERVALS}]",
+            args.grid
+        );
     }
     Ok((ts, sampling))
 }
@@ -271,20 +298,35 @@ pub fn run(args: &RetimeArgs) -> Result<ExitCode> {
     }
 }
 
-fn report(args: &RetimeArgs, out: &TimeScalingOutcome, solve_time: f64, grid: usize) -> Result<()> {
+fn report(
+    args: &RetimeArgs,
+    checked: &CheckedScaling,
+    warnings: &[String],
+    solve_time: f64,
+    grid: usize,
+) -> Result<()> {
+    let out = &checked.outcome;
+    for w in warnings {
+        eprintln!("warning: {}", escaped(w));
+    }
     if args.json {
         println!(
             "{}",
             serde_json::to_string_pretty(&json!({
-                "status": match &out.status { Status::Optimal => "optimal".to_string(), Status::Infeasible{..} => "infeasible".into(), Status::SolverFailure{..} => "solver_failure".into() },
+                "status": checked.status_name(),
                 "detail": status_text(&out.status),
                 "duration": out.duration,
                 "solve_time": solve_time,
                 "grid": grid,
+                "warnings": warnings,
             }))?
         );
     } else {
-        println!("status    {}", status_text(&out.status));
+        let status = match checked.status_name() {
+            "optimal" | "infeasible" | "solver_failure" => status_text(&out.status),
+            other => other.replace('_', " "),
+        };
+        println!("status    {status}");
         if out.is_optimal() {
             println!("duration  {:.6} s", out.duration);
         }
@@ -294,6 +336,41 @@ fn report(args: &RetimeArgs, out: &TimeScalingOutcome, solve_time: f64, grid: us
         );
     }
     Ok(())
+}
+
+/// The warnings of a time scaling, and a solver fallback's, for the user.
+fn warnings_of(checked: &CheckedScaling, fallback: Option<&str>) -> Vec<String> {
+    fallback
+        .map(str::to_string)
+        .into_iter()
+        .chain(checked.outcome.warnings.iter().cloned())
+        .collect()
+}
+
+/// Whether a convex-program result calls for reachability instead: the
+/// solver failed (InsufficientProgress, NumericalError, …), stopped at
+/// reduced accuracy, or its trajectory fails the post-check.
+fn needs_fallback(c: &CheckedScaling) -> bool {
+    matches!(
+        c.status_name(),
+        "solver_failure" | "almost_solved" | "post_check_failed"
+    )
+}
+
+/// Whether the reachability result `ra` replaces the convex one `socp`.
+fn take_fallback(socp: &CheckedScaling, ra: &CheckedScaling) -> bool {
+    ra.status_name() == "optimal" || socp.status_name() == "solver_failure"
+}
+
+/// The warning of a fallback from the convex program to reachability.
+fn fallback_warning(socp: &CheckedScaling) -> String {
+    let why = match &socp.outcome.status {
+        Status::SolverFailure { clarabel_status } => format!("failed ({clarabel_status})"),
+        _ => format!("ended {}", socp.status_name()),
+    };
+    format!(
+        "the convex solver (socp) {why}; reachability (--solver ra, the same constraints) was used"
+    )
 }
 
 fn run_joint_limits(
@@ -312,11 +389,32 @@ fn run_joint_limits(
     ];
     let grid = uniform_grid(0.0, 1.0, args.grid);
     let t0 = Instant::now();
-    let checked = time_scale_checked(&path, None, &cons, &grid, &ts, &sampling)?;
+    let solve = |ts: &TimeScalingSettings| {
+        time_scale_checked(&path, None, &cons, &grid, ts, &sampling).with_context(|| {
+            format!(
+                "{}: time scaling",
+                escaped(&args.path.display().to_string())
+            )
+        })
+    };
+    let mut checked = solve(&ts)?;
+    let mut fallback = None;
+    if args.solver.is_none() && needs_fallback(&checked) {
+        let ra = solve(&TimeScalingSettings {
+            solver: Solver::Ra,
+            ..ts.clone()
+        })?;
+        if take_fallback(&checked, &ra) {
+            fallback = Some(fallback_warning(&checked));
+            checked = ra;
+        }
+    }
     let solve_time = t0.elapsed().as_secs_f64();
+    let warnings = warnings_of(&checked, fallback.as_deref());
     report(
         args,
-        &checked.outcome,
+        &checked,
+        &warnings,
         solve_time,
         checked.outcome.grid.len() - 1,
     )?;
@@ -331,7 +429,7 @@ fn run_joint_limits(
         let names = w
             .names
             .unwrap_or_else(|| (1..=n).map(|i| format!("joint{i}")).collect());
-        write_trajectory(o, &names, &checked.trajectory, None)?;
+        write_trajectory(o, &names, &checked, &warnings, None)?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -347,11 +445,22 @@ fn run_robot(
     let n = model.nq();
     let w = read_waypoints(&args.path, Some(n))?;
     let path = spline(&w)?;
-    if !args.safety_factor.is_finite() || args.safety_factor < 1.0 {
-        bail!("--safety-factor must be ≥ 1, got {}", args.safety_factor);
+    if !(1.0..=MAX_SAFETY_FACTOR).contains(&args.safety_factor) {
+        bail!(
+            "--safety-factor {}: expected a factor in [1, {MAX_SAFETY_FACTOR:e}]",
+            args.safety_factor
+        );
     }
-    if args.gravity.len() != 3 || args.gravity.iter().any(|g| !g.is_finite()) {
-        bail!("--gravity must be three finite numbers x,y,z in m/s²");
+    if args.gravity.len() != 3
+        || args
+            .gravity
+            .iter()
+            .any(|g| g.is_nan() || g.abs() > MAX_GRAVITY)
+    {
+        bail!(
+            "--gravity {:?}: expected three numbers x,y,z in m/s², each within ±{MAX_GRAVITY:e}",
+            args.gravity
+        );
     }
     let ee = model
         .require_frame("ee")
@@ -359,8 +468,10 @@ fn run_robot(
     let ee_link = model.bodies()[model.frame(ee).body].name.clone();
     let payload = match args.payload {
         Some(m) => {
-            if !m.is_finite() || m <= 0.0 {
-                bail!("--payload must be a mass > 0 kg, got {m}");
+            if !(m > 0.0 && m <= MAX_PAYLOAD_KG) {
+                bail!(
+                    "--payload {m}: expected a mass in (0, {MAX_PAYLOAD_KG:e}] kg (see popup_model::bounds)"
+                );
             }
             let p = Payload::point(m, model.frame(ee).placement.translation.vector);
             model.attach_payload(&ee_link, &p)?;
@@ -380,11 +491,16 @@ fn run_robot(
     );
     limits.joint_velocity = per_joint("vmax", &args.vmax, n, Some(limits.joint_velocity))?;
     limits.joint_acceleration = per_joint("amax", &args.amax, n, Some(limits.joint_acceleration))?;
-    if let (Some(p), Some(w)) = (args.pressure, limits.wrinkling.as_mut()) {
-        if !p.is_finite() || p < 0.0 {
-            bail!("--pressure must be a gauge pressure ≥ 0 Pa, got {p}");
+    if let Some(p) = args.pressure {
+        // At 0 Pa a tube has no wrinkling moment: no load is allowed at all.
+        if !(p > 0.0 && p <= MAX_PRESSURE_PA) {
+            bail!(
+                "--pressure {p}: expected a gauge pressure in (0, {MAX_PRESSURE_PA:e}] Pa (at 0 Pa the links carry no bending moment)"
+            );
         }
-        w.pressures.iter_mut().for_each(|x| *x = p);
+        if let Some(w) = limits.wrinkling.as_mut() {
+            w.pressures.iter_mut().for_each(|x| *x = p);
+        }
     }
     let gravity = Vector3::new(args.gravity[0], args.gravity[1], args.gravity[2]);
     // With `-o FILE.json` the plan is verified in the flexible model at
@@ -398,6 +514,7 @@ fn run_robot(
     let mut sigma = 1.0;
     let mut rounds: Vec<String> = Vec::new();
     let mut verifies = 0usize;
+    let mut fallback: Option<String>;
     let (r, solve_time, plan) = loop {
         let input = RetimeInput {
             model: &model,
@@ -409,11 +526,16 @@ fn run_robot(
             sampling: sampling.clone(),
         };
         let t0 = Instant::now();
-        let mut r = retime(&input, &path)?;
-        if check
-            && matches!(r.checked.outcome.status, Status::SolverFailure { .. })
-            && input.settings.solver == Solver::Socp
-        {
+        let in_path = || {
+            format!(
+                "{}: time scaling",
+                escaped(&args.path.display().to_string())
+            )
+        };
+        let mut r = retime(&input, &path).with_context(in_path)?;
+        let mut used = ts.clone();
+        fallback = None;
+        if args.solver.is_none() && needs_fallback(&r.checked) {
             // As `popup plan`: where the convex program fails numerically,
             // reachability (the same constraints, exact) answers; say so.
             let ra = RetimeInput {
@@ -428,10 +550,17 @@ fn run_robot(
                 },
                 sampling: input.sampling.clone(),
             };
-            r = retime(&ra, &path)?;
-            rounds.push(format!(
-                "scale {sigma:.3}: the convex solver failed, reachability (ra) used"
-            ));
+            let alt = retime(&ra, &path).with_context(in_path)?;
+            if take_fallback(&r.checked, &alt.checked) {
+                fallback = Some(fallback_warning(&r.checked));
+                r = alt;
+                used.solver = Solver::Ra;
+                if check {
+                    rounds.push(format!(
+                        "scale {sigma:.3}: the convex solver did not solve cleanly, reachability (ra) used"
+                    ));
+                }
+            }
         }
         let solve_time = t0.elapsed().as_secs_f64();
         if !r.checked.outcome.is_optimal() {
@@ -515,8 +644,16 @@ fn run_robot(
             },
             sections: r.sections.clone(),
             limits: serde_json::to_value(&limits)?,
-            settings: json!({ "grid": args.grid, "time_scaling": ts, "sampling": sampling }),
-            status: "optimal".into(),
+            settings: match &fallback {
+                Some(why) => json!({
+                    "grid": args.grid,
+                    "time_scaling": used,
+                    "sampling": sampling,
+                    "solver_fallback": { "requested": ts.solver, "used": used.solver, "reason": why },
+                }),
+                None => json!({ "grid": args.grid, "time_scaling": used, "sampling": sampling }),
+            },
+            status: r.checked.status_name().into(),
             duration: r.checked.outcome.duration,
             thesis_law_duration: None,
             binding: r.binding.clone(),
@@ -564,9 +701,11 @@ fn run_robot(
         }
         sigma = crate::flex_check::next_scale(sigma, &report);
     };
+    let warnings = warnings_of(&r.checked, fallback.as_deref());
     report(
         args,
-        &r.checked.outcome,
+        &r.checked,
+        &warnings,
         solve_time,
         r.checked.outcome.grid.len() - 1,
     )?;
@@ -601,27 +740,30 @@ fn run_robot(
     };
     if o.extension().and_then(|e| e.to_str()) == Some("csv") {
         let names: Vec<String> = model.joint_names().iter().map(|s| s.to_string()).collect();
-        return write_trajectory(o, &names, &r.checked.trajectory, Some(&r.sections))
+        return write_trajectory(o, &names, &r.checked, &warnings, Some(&r.sections))
             .map(|_| ExitCode::SUCCESS);
     }
     let Some(plan) = plan else {
         let names: Vec<String> = model.joint_names().iter().map(|s| s.to_string()).collect();
-        return write_trajectory(o, &names, &r.checked.trajectory, Some(&r.sections))
+        return write_trajectory(o, &names, &r.checked, &warnings, Some(&r.sections))
             .map(|_| ExitCode::SUCCESS);
     };
     write_atomic(o, serde_json::to_string_pretty(&plan)?.as_bytes())?;
-    println!("wrote     {}", o.display());
+    println!("wrote     {}", escaped(&o.display().to_string()));
     Ok(ExitCode::SUCCESS)
 }
 
-/// A sampled trajectory as `.json` ({status, duration, rate, joint_names,
-/// samples}) or `.csv` (t, q, qd, qdd, tau per joint, moment and ratio per section).
+/// A sampled trajectory as `.json` ({status, warnings, duration, rate,
+/// joint_names, samples}) or `.csv` (t, q, qd, qdd, tau per joint, moment and
+/// ratio per section).
 fn write_trajectory(
     file: &Path,
     names: &[String],
-    traj: &Trajectory,
+    checked: &CheckedScaling,
+    warnings: &[String],
     sections: Option<&[popup_model::planfile::PlanSection]>,
 ) -> Result<()> {
+    let traj: &Trajectory = &checked.trajectory;
     let bytes = if file.extension().and_then(|e| e.to_str()) == Some("csv") {
         let mut out = String::from("t [s]");
         for (suffix, unit) in [("", "rad"), ("_vel", "rad/s"), ("_acc", "rad/s²")] {
@@ -657,7 +799,8 @@ fn write_trajectory(
         out.into_bytes()
     } else {
         serde_json::to_vec_pretty(&json!({
-            "status": "optimal",
+            "status": checked.status_name(),
+            "warnings": warnings,
             "duration": traj.duration,
             "rate": traj.rate_hz,
             "joint_names": names,
@@ -665,6 +808,6 @@ fn write_trajectory(
         }))?
     };
     write_atomic(file, &bytes)?;
-    println!("wrote     {}", file.display());
+    println!("wrote     {}", escaped(&file.display().to_string()));
     Ok(())
 }

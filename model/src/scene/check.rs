@@ -85,7 +85,7 @@ impl Checker {
         } else {
             self.fail(
                 key,
-                v,
+                bound(v),
                 format!(
                     "a finite number in [{}, {}]{}",
                     bound(lo),
@@ -104,7 +104,7 @@ impl Checker {
         } else {
             self.fail(
                 key,
-                v,
+                bound(v),
                 format!(
                     "a finite number in ({}, {}]{}",
                     bound(lo),
@@ -141,7 +141,8 @@ impl Checker {
     }
 }
 
-/// A range bound as written: `1e-9` and `1e6` rather than their decimals.
+/// A range bound or value as written: `1e-9` and `1e6` rather than their
+/// decimals.
 fn bound(x: f64) -> String {
     if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
         format!("{x:e}")

@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::check::Checker;
-use crate::bounds::{MAX_RATE_LIMIT, MIN_RATE_LIMIT};
 use super::robot::one;
+use crate::bounds::{MAX_RATE_LIMIT, MIN_RATE_LIMIT};
 
 /// `[limits]`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -156,7 +156,13 @@ impl Limits {
                 }
             }
             if let Some(v) = o.velocity {
-                c.positive_within(&format!("{k}.velocity"), v, MIN_RATE_LIMIT, MAX_RATE_LIMIT, "rad/s");
+                c.positive_within(
+                    &format!("{k}.velocity"),
+                    v,
+                    MIN_RATE_LIMIT,
+                    MAX_RATE_LIMIT,
+                    "rad/s",
+                );
             }
             if let Some(v) = o.acceleration {
                 c.positive_within(

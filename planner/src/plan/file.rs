@@ -13,10 +13,12 @@ use serde_json::json;
 use super::scene_plan::ScenePlan;
 use crate::timescale::Status;
 
-/// The status text of a plan file: `optimal`, or the outcome's status.
-fn status_text(status: &Status) -> String {
-    match status {
-        Status::Optimal => "optimal".into(),
+/// The status text of a plan file: `optimal` (or `almost_solved`,
+/// `post_check_failed`: [`crate::timescale::CheckedScaling::status_name`]),
+/// or the outcome's status.
+fn status_text(checked: &crate::timescale::CheckedScaling) -> String {
+    match &checked.outcome.status {
+        Status::Optimal => checked.status_name().into(),
         Status::Infeasible {
             stage,
             s,
@@ -102,8 +104,9 @@ pub fn plan_file(
             "densified": plan.route.densified,
             "grid_points": r.checked.outcome.grid.len(),
             "grid_refinements": r.checked.refinements,
+            "warnings": r.checked.outcome.warnings,
         }),
-        status: status_text(&r.checked.outcome.status),
+        status: status_text(&r.checked),
         duration: r.checked.outcome.duration,
         thesis_law_duration: plan.thesis_law_duration,
         binding: r.binding.clone(),

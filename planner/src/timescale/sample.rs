@@ -86,8 +86,8 @@ pub(crate) fn locate_samples(
     }
     let total = t0[n];
     let samples = total * rate_hz;
-    // `!(x <= max)` also rejects NaN.
-    if !(samples <= MAX_SAMPLES as f64) {
+    // Also rejects NaN.
+    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
         return Err(TimeScalingError::TooManySamples {
             duration: total,
             rate_hz,

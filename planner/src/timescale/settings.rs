@@ -123,7 +123,7 @@ impl TimeScalingSettings {
             return Err(bad("polygon_sides", self.polygon_sides.to_string(), ">= 3"));
         }
         for (f, v) in [("sd_start", self.sd_start), ("sd_end", self.sd_end)] {
-            if !(v >= 0.0 && v <= MAX_END_SPEED) {
+            if !(0.0..=MAX_END_SPEED).contains(&v) {
                 return Err(bad(f, v.to_string(), "in [0, 1e4] (1/s)"));
             }
         }
@@ -161,7 +161,11 @@ impl SamplingSettings {
     /// Check every field.
     pub fn validate(&self) -> Result<(), TimeScalingError> {
         if !(self.rate_hz > 0.0 && self.rate_hz <= MAX_RATE_HZ) {
-            return Err(bad("rate_hz", self.rate_hz.to_string(), "> 0 and <= 1e6 (Hz)"));
+            return Err(bad(
+                "rate_hz",
+                self.rate_hz.to_string(),
+                "> 0 and <= 1e6 (Hz)",
+            ));
         }
         if !(self.tolerance >= 0.0 && self.tolerance.is_finite()) {
             return Err(bad(

@@ -1,0 +1,280 @@
+//! End-to-end regression tests of issue 13 ("Hardening"): sizes and values a
+//! user controls are bounded at the boundary (exit 2 naming the flag or key,
+//! never an abort, a panic or an unbounded run), solver trouble reaches the
+//! user, and messages escape control characters from the input.
+
+mod common;
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use common::{edited_scene, json, run};
+
+fn tmp(name: &str) -> PathBuf {
+    common::tmp("cli-hardening", name)
+}
+
+/// `popup retime` with `args`; exit code, stderr; asserts it took < 10 s.
+fn retime(args: &[&str]) -> (i32, String, String) {
+    let mut all = vec!["retime"];
+    all.extend_from_slice(args);
+    let t0 = Instant::now();
+    let r = run(&all);
+    assert!(
+        t0.elapsed() < Duration::from_secs(10),
+        "popup {all:?} took {:?}",
+        t0.elapsed()
+    );
+    r
+}
+
+fn prototype(extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
+        "scenes/paths/prototype_q0_to_a.csv",
+        "--robot",
+        "urdf/popup_prototype.urdf",
+        "--grid",
+        "100",
+    ];
+    args.extend_from_slice(extra);
+    retime(&args)
+}
+
+#[test]
+fn path_values_of_1e9_and_1e20_exit_2_at_the_sample_bound_instead_of_aborting() {
+    let d = tmp("huge-path");
+    for v in ["1e9", "1e20"] {
+        let csv = d.join(format!("path_{v}.csv"));
+        std::fs::write(&csv, format!("q\n0\n{v}\n")).unwrap();
+        let (code, _, err) = retime(&[csv.to_str().unwrap(), "--vmax", "1", "--amax", "1"]);
+        assert_eq!(code, 2, "{v}: {err}");
+        assert!(
+            err.contains("samples, at most 10000000") && err.contains("1000 Hz"),
+            "{v}: {err}"
+        );
+    }
+}
+
+#[test]
+fn retime_rate_1e300_is_rejected_naming_the_flag_and_the_bound() {
+    let (code, _, err) = retime(&[
+        "scenes/paths/space7_sweep.csv",
+        "--vmax",
+        "0.05",
+        "--amax",
+        "0.02",
+        "--rate",
+        "1e300",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--rate") && err.contains("(0, 1e6] Hz"),
+        "{err}"
+    );
+}
+
+#[test]
+fn grid_beyond_the_bound_is_rejected_naming_the_flag() {
+    let (code, _, err) = retime(&[
+        "scenes/paths/space7_sweep.csv",
+        "--vmax",
+        "0.05",
+        "--amax",
+        "0.02",
+        "--grid",
+        "100000000",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--grid 100000000") && err.contains("1000000"),
+        "{err}"
+    );
+}
+
+#[test]
+fn vmax_1e_300_is_rejected_at_the_boundary_instead_of_an_18748_s_plan() {
+    let (code, _, err) = retime(&[
+        "scenes/paths/space7_sweep.csv",
+        "--vmax",
+        "1e-300",
+        "--amax",
+        "0.02",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--vmax") && err.contains("[1e-9, 1e6]"),
+        "{err}"
+    );
+}
+
+#[test]
+fn payload_1e12_and_1e300_are_rejected_naming_the_flag_instead_of_hanging() {
+    for m in ["1e12", "1e300"] {
+        let (code, _, err) = prototype(&["--payload", m]);
+        assert_eq!(code, 2, "{m}: {err}");
+        assert!(
+            err.contains("--payload") && err.contains("(0, 1e6] kg"),
+            "{m}: {err}"
+        );
+        assert!(!err.contains("NumericalError"), "{m}: {err}");
+    }
+}
+
+#[test]
+fn pressure_0_names_the_flag_not_the_wrinkling_constraint() {
+    let (code, _, err) = prototype(&["--pressure", "0"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--pressure 0"), "{err}");
+    assert!(!err.contains("constraint `wrinkling`"), "{err}");
+}
+
+#[test]
+fn pressure_1e308_is_rejected_at_the_boundary_not_a_numerical_error() {
+    let (code, _, err) = prototype(&["--pressure", "1e308"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--pressure") && err.contains("(0, 1e7] Pa"),
+        "{err}"
+    );
+    assert!(!err.contains("convex solver failed"), "{err}");
+}
+
+#[test]
+fn scene_ee_v0_1e_300_is_rejected_naming_the_key_instead_of_hanging() {
+    let d = tmp("v0");
+    let scene = edited_scene(&d, "debris_capture", "popup_space7", |t| {
+        t.replace("v0 = 0.01 ", "v0 = 1e-300 ")
+    });
+    let t0 = Instant::now();
+    let (code, _, err) = run(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "-o",
+        d.join("out").to_str().unwrap(),
+        "--no-flex-check",
+    ]);
+    assert!(t0.elapsed() < Duration::from_secs(10));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("key `limits.ee.v0` = 1e-300: expected a finite number in [1e-9, 1e6] (m/s)"),
+        "{err}"
+    );
+}
+
+/// The README's sweep on a 2000-interval grid: the convex solver stops with
+/// InsufficientProgress; retime falls back to reachability, says so on
+/// stderr and in the plan's settings, and exits 0.
+fn sweep_falls_back(extra: &[&str], name: &str) {
+    let d = tmp(name);
+    let plan = d.join("plan.json");
+    let mut args = vec![
+        "scenes/paths/space7_sweep.csv",
+        "--robot",
+        "urdf/popup_space7.urdf",
+        "--grid",
+        "2000",
+        "--no-flex-check",
+        "-o",
+        plan.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let mut all = vec!["retime"];
+    all.extend_from_slice(&args);
+    let (code, _, err) = run(&all);
+    assert_eq!(code, 0, "{extra:?}: {err}");
+    let p = json(&plan);
+    assert_eq!(p["status"], "optimal", "{extra:?}");
+    let fb = &p["settings"]["solver_fallback"];
+    if fb.is_null() {
+        // The convex program solved it: no fallback, no warning about one.
+        assert_eq!(p["settings"]["time_scaling"]["solver"], "socp");
+        assert!(!err.contains("reachability"), "{err}");
+    } else {
+        assert_eq!(fb["used"], "ra", "{fb}");
+        assert_eq!(p["settings"]["time_scaling"]["solver"], "ra");
+        assert!(
+            err.contains("warning: the convex solver (socp)") && err.contains("reachability"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn sweep_payload_1000_grid_2000_exits_0_with_a_stated_ra_fallback() {
+    sweep_falls_back(&["--payload", "1000"], "sweep-1000");
+}
+
+#[test]
+fn sweep_payload_1000_pressure_30000_grid_2000_exits_0() {
+    sweep_falls_back(&["--payload", "1000", "--pressure", "30000"], "sweep-p30k");
+}
+
+#[test]
+fn sweep_payload_500_grid_2000_exits_0() {
+    sweep_falls_back(&["--payload", "500"], "sweep-500");
+}
+
+/// At |q̇| ≤ 1e-5 rad/s the convex program ends AlmostSolved with a trajectory
+/// that violates the velocity limit 14-fold between grid points; that used to
+/// be written as `optimal`. Now it is a warning, reachability answers, and the
+/// output file's status and warnings say what happened.
+#[test]
+fn almost_solved_and_post_check_failure_reach_the_user_and_the_file() {
+    let d = tmp("almost");
+    let out = d.join("traj.json");
+    let (code, stdout, err) = retime(&[
+        "scenes/paths/space7_sweep.csv",
+        "--vmax",
+        "1e-5",
+        "--amax",
+        "0.02",
+        "--rate",
+        "0.001",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: the convex solver (socp) ended"),
+        "{err}"
+    );
+    let t = json(&out);
+    assert_eq!(t["status"], "optimal", "{t}");
+    let w = t["warnings"].as_array().unwrap();
+    assert!(
+        w.iter()
+            .any(|w| w.as_str().unwrap().contains("reachability")),
+        "{w:?}"
+    );
+    // 0.5236 rad of joint 1 at 1e-5 rad/s: ~52 500 s, not the ~19 000 s
+    // the convex program's inaccurate answer gave.
+    let dur = t["duration"].as_f64().unwrap();
+    assert!(dur > 52_000.0 && dur < 53_000.0, "{dur}: {stdout}");
+    // With --solver socp forced there is no fallback: the status says what
+    // the convex program's result is.
+    let (code, stdout, err) = retime(&[
+        "scenes/paths/space7_sweep.csv",
+        "--vmax",
+        "1e-5",
+        "--amax",
+        "0.02",
+        "--rate",
+        "0.001",
+        "--solver",
+        "socp",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_ne!(v["status"], "optimal", "{v}");
+    assert!(err.contains("warning: post-check failed"), "{err}");
+}
+
+#[test]
+fn control_characters_in_a_file_name_are_escaped_in_the_message() {
+    let name = "missing\u{1b}[31mred\r.csv";
+    let (code, _, err) = retime(&[name, "--vmax", "1", "--amax", "1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!err.contains('\u{1b}') && !err.contains('\r'), "{err:?}");
+    assert!(err.contains("missing\\u{1b}[31mred\\r.csv"), "{err:?}");
+}
