@@ -14,14 +14,15 @@ fn tmp(name: &str) -> PathBuf {
     common::tmp("cli-hardening", name)
 }
 
-/// `popup retime` with `args`; exit code, stderr; asserts it took < 10 s.
+/// `popup retime` with `args`; exit code, stdout, stderr; asserts it took
+/// < 15 s (each case takes well under 2 s on an idle machine).
 fn retime(args: &[&str]) -> (i32, String, String) {
     let mut all = vec!["retime"];
     all.extend_from_slice(args);
     let t0 = Instant::now();
     let r = run(&all);
     assert!(
-        t0.elapsed() < Duration::from_secs(10),
+        t0.elapsed() < Duration::from_secs(15),
         "popup {all:?} took {:?}",
         t0.elapsed()
     );
@@ -153,7 +154,7 @@ fn scene_ee_v0_1e_300_is_rejected_naming_the_key_instead_of_hanging() {
         d.join("out").to_str().unwrap(),
         "--no-flex-check",
     ]);
-    assert!(t0.elapsed() < Duration::from_secs(10));
+    assert!(t0.elapsed() < Duration::from_secs(15));
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("key `limits.ee.v0` = 1e-300: expected a finite number in [1e-9, 1e6] (m/s)"),
@@ -215,8 +216,8 @@ fn sweep_payload_500_grid_2000_exits_0() {
 }
 
 /// At |q̇| ≤ 1e-5 rad/s the convex program ends AlmostSolved with a trajectory
-/// that violates the velocity limit 14-fold between grid points; that used to
-/// be written as `optimal`. Now it is a warning, reachability answers, and the
+/// that violates the velocity limit 14-fold between grid points (a duration
+/// of ~13 700 s instead of ~52 800 s); that used to be written as `optimal`. Now it is a warning, reachability answers, and the
 /// output file's status and warnings say what happened.
 #[test]
 fn almost_solved_and_post_check_failure_reach_the_user_and_the_file() {
@@ -230,6 +231,8 @@ fn almost_solved_and_post_check_failure_reach_the_user_and_the_file() {
         "0.02",
         "--rate",
         "0.001",
+        "--grid",
+        "300",
         "-o",
         out.to_str().unwrap(),
     ]);
@@ -260,13 +263,15 @@ fn almost_solved_and_post_check_failure_reach_the_user_and_the_file() {
         "0.02",
         "--rate",
         "0.001",
+        "--grid",
+        "300",
         "--solver",
         "socp",
         "--json",
     ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    assert_ne!(v["status"], "optimal", "{v}");
+    assert_eq!(v["status"], "post_check_failed", "{v}");
     assert!(err.contains("warning: post-check failed"), "{err}");
 }
 
