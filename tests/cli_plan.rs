@@ -61,7 +61,21 @@ fn plan_ok(scene: &Path, out: &Path) -> PlanFile {
 /// The checks every plan must pass, against the scene and the robot files.
 fn check_plan(scene_path: &Path, out: &Path, plan: &PlanFile) {
     let scene = Scene::load(scene_path).unwrap();
-    assert_eq!(plan.status, "optimal");
+    // The convex solver may stop at reduced accuracy (Clarabel AlmostSolved)
+    // with a trajectory that passes the post-check; the plan then says so.
+    let warnings = plan.settings["warnings"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        plan.status == "optimal"
+            || (plan.status == "almost_solved"
+                && warnings
+                    .iter()
+                    .any(|w| w.as_str().unwrap_or("").contains("AlmostSolved"))),
+        "status {} with warnings {warnings:?}",
+        plan.status
+    );
     assert!(plan.duration.is_finite() && plan.duration > 0.0);
     assert!(
         check_inputs(&out.join("plan.json"), plan).is_empty(),
