@@ -114,7 +114,7 @@ fn payload_1e12_and_1e300_are_rejected_naming_the_flag_instead_of_hanging() {
         let (code, _, err) = prototype(&["--payload", m]);
         assert_eq!(code, 2, "{m}: {err}");
         assert!(
-            err.contains("--payload") && err.contains("(0, 1e6] kg"),
+            err.contains("--payload") && err.contains("(0, 1e5] kg"),
             "{m}: {err}"
         );
         assert!(!err.contains("NumericalError"), "{m}: {err}");

@@ -11,10 +11,13 @@
 pub const MIN_RATE_LIMIT: f64 = 1e-9;
 /// Largest speed or acceleration limit (m/s, rad/s, m/s², rad/s²): 1e6.
 pub const MAX_RATE_LIMIT: f64 = 1e6;
-/// Largest payload mass (kg): 1e6, a thousand times the heaviest shipped
-/// scene (the 1000 kg space7 transport). Beyond it the payload's torques
-/// dwarf every link's by ~10⁸ and the convex solver loses its accuracy.
-pub const MAX_PAYLOAD_KG: f64 = 1e6;
+/// Largest payload mass (kg): 1e5, a hundred times the heaviest shipped
+/// scene (the 1000 kg space7 transport). The run time grows with the plan's
+/// duration (samples × dynamics at every post-check): the space7 sweep with
+/// 1e5 kg is a 615 s plan that takes ~19 s in a debug build, with 1e6 kg it
+/// ran for minutes; and beyond ~1e4 kg the convex solver fails numerically
+/// (reachability takes over).
+pub const MAX_PAYLOAD_KG: f64 = 1e5;
 /// Largest inflation (gauge) pressure (Pa): 1e7 (100 bar), ~100× the shipped
 /// links' nominal pressures and far beyond any fabric tube's burst pressure.
 pub const MAX_PRESSURE_PA: f64 = 1e7;
