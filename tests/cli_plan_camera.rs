@@ -104,8 +104,13 @@ fn debris_capture_ends_with_the_handle_in_the_camera_view_with_the_margin() {
         "{centre}"
     );
 
-    // Plans without the field (older plans) still load.
+    // Plans without the field (older plans, which had no content hash either) still load.
     let mut v = json(&dir.join("plan.json"));
+    assert!(v
+        .as_object_mut()
+        .unwrap()
+        .remove("content_sha256")
+        .is_some());
     assert!(v["margins"]
         .as_object_mut()
         .unwrap()

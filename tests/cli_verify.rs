@@ -9,8 +9,8 @@ use common::{json, root, run_in};
 use nalgebra::Isometry3;
 use popup_model::planfile::hash::hashed_file;
 use popup_model::planfile::{
-    EeSample, LinkPressure, PlanConditions, PlanFile, PlanInputs, PlanMargins, PlanPayload,
-    PlanSample, PLAN_SCHEMA_VERSION,
+    EeSample, Integrity, LinkPressure, PlanConditions, PlanFile, PlanInputs, PlanMargins,
+    PlanPayload, PlanSample, PLAN_SCHEMA_VERSION,
 };
 use popup_model::robot::load_robot;
 use popup_verifier::robot::kin;
@@ -130,6 +130,11 @@ fn verify_passes_writes_outputs_and_is_deterministic() {
     println!("{out}{err}");
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("verdict: PASS"), "{out}");
+    // A plan without a content hash (built by hand, or older) is accepted with a warning.
+    assert!(
+        err.contains("warning") && err.contains("no `content_sha256`"),
+        "{err}"
+    );
     let v = dir.join("verify");
     for f in [
         "report.json",
@@ -228,5 +233,218 @@ fn edited_input_is_refused_with_exit_2_unless_forced() {
         err.contains("bad.toml") && err.contains("pressure_scal"),
         "{err}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The plan `setup` wrote (without a content hash).
+fn plan_of(dir: &std::path::Path) -> PlanFile {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap()
+}
+
+/// Issue 13, "safety first": a plan.json whose `conditions.pressures[0].pressure`
+/// was edited to -1 Pa verified PASS (the wrinkling check was off). Now the plan
+/// is validated on load: exit 2 naming the file and the key, nothing written;
+/// with the content hash `popup plan` writes, any edit is refused.
+#[test]
+fn plan_edited_to_negative_pressure_is_refused_with_exit_2() {
+    let dir = setup("negative-pressure");
+    let plan = plan_of(&dir);
+    // Unstamped (as setup wrote it), pressure -1 Pa.
+    let text = std::fs::read_to_string(dir.join("plan.json")).unwrap();
+    let edited = text.replacen("\"pressure\": 60000.0", "\"pressure\": -1.0", 1);
+    assert_ne!(edited, text);
+    std::fs::write(dir.join("plan.json"), &edited).unwrap();
+    let (code, out, err) = run_in(
+        &dir,
+        &["verify", "plan.json", "--settings", "settings.toml"],
+    );
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("plan.json")
+            && err.contains("`conditions.pressures[0].pressure` = -1.0")
+            && err.contains("expected a finite number > 0 (Pa)"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!dir.join("verify").exists(), "a refused plan wrote outputs");
+
+    // Stamped (as popup plan writes it): the same edit is refused too ...
+    let stamped = plan.to_json();
+    assert!(stamped.contains("\"content_sha256\": \""), "{stamped}");
+    let edited = stamped.replacen("\"pressure\": 60000.0", "\"pressure\": -1.0", 1);
+    std::fs::write(dir.join("plan.json"), &edited).unwrap();
+    let (code, _, err) = run_in(&dir, &["verify", "plan.json"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("conditions.pressures[0].pressure"), "{err}");
+    // ... and so is an edit to a value still in range (60 -> 90 kPa).
+    let edited = stamped.replacen("\"pressure\": 60000.0", "\"pressure\": 90000.0", 1);
+    std::fs::write(dir.join("plan.json"), &edited).unwrap();
+    let (code, _, err) = run_in(&dir, &["verify", "plan.json"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("plan.json was edited after it was written"),
+        "{err}"
+    );
+    assert!(!dir.join("verify").exists());
+    // The stamped plan as written loads, and is known to be unedited.
+    std::fs::write(dir.join("plan.json"), &stamped).unwrap();
+    let (back, integrity) = PlanFile::load_checked(&dir.join("plan.json")).unwrap();
+    assert_eq!(integrity, Integrity::Verified);
+    assert_eq!(back, plan);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every physical value of a plan is checked on load: each bad value named by
+/// its key and what was expected (library level: `PlanFile::from_json` of the
+/// edited JSON, `PlanFile::validate` for values JSON cannot hold).
+#[test]
+fn plan_validation_names_the_key_of_each_bad_value() {
+    let dir = setup("validation");
+    let plan = plan_of(&dir);
+    let file = dir.join("plan.json");
+    let cases: Vec<(&str, Box<dyn Fn(&mut PlanFile)>, &str)> = vec![
+        (
+            "conditions.payload.mass",
+            Box::new(|p| p.conditions.payload.as_mut().unwrap().mass = -2.0),
+            "a finite number >= 0 (kg)",
+        ),
+        (
+            "conditions.safety_factor",
+            Box::new(|p| p.conditions.safety_factor = 0.5),
+            "a finite number >= 1",
+        ),
+        (
+            "conditions.gravity[2]",
+            Box::new(|p| p.conditions.gravity[2] = f64::NAN),
+            "a finite number (m/s²)",
+        ),
+        (
+            "conditions.base_rpy[0]",
+            Box::new(|p| p.conditions.base_rpy[0] = f64::INFINITY),
+            "a finite number",
+        ),
+        (
+            "conditions.formulation",
+            Box::new(|p| p.conditions.formulation = "none".into()),
+            "one of stein, wielgosz",
+        ),
+        (
+            "rate",
+            Box::new(|p| p.rate = 0.0),
+            "a finite number > 0 (Hz)",
+        ),
+        (
+            "duration",
+            Box::new(|p| p.duration = -1.0),
+            "a finite number >= 0 (s)",
+        ),
+        (
+            "samples[2].t",
+            Box::new(|p| p.samples[2].t = 0.1),
+            "strictly increasing",
+        ),
+        (
+            "samples[1].q[0]",
+            Box::new(|p| p.samples[1].q[0] = 1e308),
+            "magnitude <= 1e3",
+        ),
+        (
+            "samples[0].qd",
+            Box::new(|p| p.samples[0].qd.pop().map(|_| ()).unwrap()),
+            "one value per joint of `joint_names` (3)",
+        ),
+        (
+            "samples",
+            Box::new(|p| p.samples.clear()),
+            "at least one sample",
+        ),
+        (
+            "name",
+            Box::new(|p| p.name = "../elsewhere".into()),
+            "without path separators",
+        ),
+    ];
+    for (key, edit, expected) in cases {
+        let mut p = plan.clone();
+        edit(&mut p);
+        // (JSON has no non-finite numbers: serde_json refuses `1e999`, and
+        // writes NaN as `null`, which an f64 key refuses; check the struct.)
+        let e = match serde_json::to_string_pretty(&p) {
+            Ok(text)
+                if p.conditions.gravity[2].is_finite() && p.conditions.base_rpy[0].is_finite() =>
+            {
+                PlanFile::from_json(&file, &text)
+            }
+            _ => p.validate(&file).map(|_| (p.clone(), Integrity::Unstamped)),
+        }
+        .map(|_| ())
+        .expect_err(key)
+        .to_string();
+        assert!(
+            e.starts_with(&file.display().to_string())
+                && e.contains(&format!("`{key}`"))
+                && e.contains(expected),
+            "{key}: {e}"
+        );
+    }
+    // The plan as setup wrote it is valid (and has no hash).
+    let (_, integrity) = PlanFile::load_checked(&file).unwrap();
+    assert_eq!(integrity, Integrity::Unstamped);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 13, "a FAIL that disappears": two defect files of the same file name
+/// in one `popup verify` wrote to the same folder, the second report over the
+/// first. Now the second set's folder gets `-2`.
+#[test]
+fn defect_files_of_the_same_name_get_distinct_folders() {
+    let dir = setup("same-name");
+    for (sub, scale) in [("a", "0.333"), ("b", "1.0")] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        std::fs::write(
+            dir.join(sub).join("underpressure_third.toml"),
+            format!("pressure_scale = {scale}\n"),
+        )
+        .unwrap();
+    }
+    let (code, out, err) = run_in(
+        &dir,
+        &[
+            "verify",
+            "plan.json",
+            "--settings",
+            "settings.toml",
+            "--defects",
+            "a/underpressure_third.toml",
+            "--defects",
+            "b/underpressure_third.toml",
+        ],
+    );
+    assert_eq!(code, 1, "{out}{err}");
+    let first = json(&dir.join("verify/underpressure_third/report.json"));
+    let second = json(&dir.join("verify/underpressure_third-2/report.json"));
+    assert_eq!(
+        first["verdict"], "fail",
+        "the failing set's report was lost"
+    );
+    assert_eq!(second["verdict"], "pass");
+    assert!(err.contains("underpressure_third-2"), "{err}");
+    assert!(out.contains("[underpressure_third-2]"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Two plans of the same name verified into one `-o` folder would share it:
+/// refused, naming both.
+#[test]
+fn plans_sharing_an_output_folder_are_refused() {
+    let dir = setup("same-plan-name");
+    std::fs::copy(dir.join("plan.json"), dir.join("copy.json")).unwrap();
+    let (code, _, err) = run_in(&dir, &["verify", "plan.json", "copy.json", "-o", "out"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("plan.json") && err.contains("copy.json") && err.contains("same folder"),
+        "{err}"
+    );
+    assert!(!dir.join("out").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -23,7 +23,7 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
     let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
     let file = plan_file(&plan, &scene, &dir, &generator)?;
     let plan_path = dir.join("plan.json");
-    crate::fsutil::write_atomic(&plan_path, serde_json::to_string(&file)?.as_bytes())?;
+    crate::fsutil::write_atomic(&plan_path, file.to_json().as_bytes())?;
     let (model, urdf, scene) = load_inputs(&plan_path, &file)?;
     let settings = VerifySettings::default();
     let terminal = terminal_for(

@@ -162,8 +162,10 @@ pub fn plan_into_with(
         }
         settings.dynamic_scale = flex_check::next_scale(settings.dynamic_scale, &report);
     };
-    let mut json = serde_json::to_string_pretty(&file)?;
-    json.push('\n');
+    // Never write a plan that `popup verify` would refuse.
+    file.validate(&dir.join("plan.json"))
+        .context("refusing to write an invalid plan")?;
+    let json = file.to_json();
     let prismatic: Vec<bool> = plan
         .setup
         .model

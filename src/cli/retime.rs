@@ -609,7 +609,9 @@ fn run_robot(
         return write_trajectory(o, &names, &r.checked.trajectory, Some(&r.sections))
             .map(|_| ExitCode::SUCCESS);
     };
-    write_atomic(o, serde_json::to_string_pretty(&plan)?.as_bytes())?;
+    plan.validate(o)
+        .context("refusing to write an invalid plan")?;
+    write_atomic(o, plan.to_json().as_bytes())?;
     println!("wrote     {}", o.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -4,7 +4,9 @@
 //!
 //! Output per run, into DIR (default `<plan dir>/verify/`; with several plans
 //! and `-o`, `DIR/<plan name>/`; with `--defects`, one subfolder per defect
-//! set named after its files): `report.json`, `timeseries.csv`,
+//! set named after its files' stems, `-2`, `-3`, ... appended when two sets
+//! have the same name; two runs that would still share a folder, e.g. two
+//! plans of the same name with `-o`, are refused): `report.json`, `timeseries.csv`,
 //! `moment_ratio.svg`, `ee_error.svg`, `deflection.svg`, and `capture.svg` after a
 //! capture (EE distance to the target). All written atomically.
 //!
@@ -20,7 +22,7 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use popup_model::planfile::{hash::check_inputs, PlanFile};
+use popup_model::planfile::{hash::check_inputs, Integrity, PlanFile, CONTENT_HASH_KEY};
 use popup_verifier::campaign::junit::{self, CaseOutcome, TestCase, TestSuite};
 use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
@@ -103,11 +105,27 @@ pub(crate) fn load_settings(
     Ok(s)
 }
 
+/// `name`, or `name-2`, `name-3`, ... : the first not in `taken`.
+fn distinct_name(name: &str, taken: &[String]) -> String {
+    let mut candidate = name.to_string();
+    let mut k = 1;
+    while taken.contains(&candidate) {
+        k += 1;
+        candidate = format!("{name}-{k}");
+    }
+    candidate
+}
+
+/// The defect sets of `--defects`, each named after its files' stems; sets
+/// whose names coincide (`a/x.toml` and `b/x.toml`) get `-2`, `-3`, ... so
+/// that every set has its own output folder (and JUnit case).
 fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
     if args.defects.is_empty() {
         return Ok(vec![None]);
     }
-    args.defects
+    let mut names: Vec<String> = Vec::new();
+    let sets = args
+        .defects
         .iter()
         .map(|spec| {
             let files: Vec<PathBuf> = spec.split('+').map(PathBuf::from).collect();
@@ -120,9 +138,20 @@ fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
                 })
                 .collect::<Vec<_>>()
                 .join("+");
-            Ok(Some(DefectSet { name, defects }))
+            let unique = distinct_name(&name, &names);
+            if unique != name {
+                eprintln!(
+                    "popup verify: note: defect set `{spec}` has the name `{name}` of an earlier set; its outputs go to `{unique}`"
+                );
+            }
+            names.push(unique.clone());
+            Ok(Some(DefectSet {
+                name: unique,
+                defects,
+            }))
         })
-        .collect()
+        .collect::<Result<Vec<_>>>()?;
+    Ok(sets)
 }
 
 fn out_dir(
@@ -402,9 +431,12 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
         CaptureMode::VisualServo
     };
     let mut jobs = Vec::new();
-    let mut meta = Vec::new();
+    let mut meta: Vec<(PathBuf, String, String, PathBuf)> = Vec::new();
     for plan_path in &args.plans {
-        let plan = PlanFile::load(plan_path)?;
+        let (plan, integrity) = PlanFile::load_checked(plan_path)?;
+        if integrity == Integrity::Unstamped {
+            eprintln!("{}", unstamped_warning("verify", plan_path));
+        }
         let changed = check_inputs(plan_path, &plan);
         if !changed.is_empty() && !args.force {
             let list: Vec<String> = changed
@@ -435,11 +467,20 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
         };
         for set in &sets {
             let dir = out_dir(args, plan_path, &plan, set);
+            if let Some((_, _, _, other)) = meta.iter().find(|m| m.0 == dir) {
+                bail!(
+                    "{} and {} would write their reports to the same folder {} (one would overwrite the other); verify them in separate runs with -o",
+                    other.display(),
+                    plan_path.display(),
+                    dir.display()
+                );
+            }
             meta.push((
                 dir,
                 set.as_ref()
                     .map_or("nominal".to_string(), |s| s.name.clone()),
                 plan.name.clone(),
+                plan_path.clone(),
             ));
             jobs.push(Job {
                 plan_path: plan_path.clone(),
@@ -460,7 +501,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     let mut code = 0u8;
     let mut reports = Vec::new();
     let mut cases = Vec::new();
-    for (res, (dir, set, plan_name)) in results.into_iter().zip(meta) {
+    for (res, (dir, set, plan_name, _)) in results.into_iter().zip(meta) {
         match res {
             Ok(out) => {
                 cases.push(junit::case_from_report(&plan_name, &set, &out.report));
@@ -504,6 +545,14 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
         println!("{text}");
     }
     Ok(ExitCode::from(code))
+}
+
+/// The warning for a plan without `content_sha256` (`command`: the subcommand).
+pub(crate) fn unstamped_warning(command: &str, plan: &Path) -> String {
+    format!(
+        "popup {command}: warning: {}: no `{CONTENT_HASH_KEY}` (a plan from an older popup, or built by hand): an edit of it cannot be detected; re-plan to stamp it",
+        plan.display()
+    )
 }
 
 fn short(h: &str) -> String {

@@ -5,18 +5,44 @@
 //! - [`PlanFile`] — inputs (with their SHA-256), robot conditions, limits,
 //!   status, duration, binding constraints, margins and the samples.
 //! - [`hash`] — SHA-256 of input files, and the check `verify` runs.
+//! - [`check`] — the range checks [`PlanFile::load`] runs (every physical
+//!   value finite and in range, the samples consistent), by key path.
+//!
+//! **Integrity.** [`PlanFile::to_json`] (what `popup plan`, `popup retime -o`
+//! and `popup campaign` write) stamps the file with `content_sha256`: the
+//! SHA-256 of the plan's canonical JSON (compact, in field order) without that
+//! key. [`PlanFile::load`] recomputes it and refuses a plan edited after it was
+//! written ([`PlanFileError::Edited`]); it covers every key of the file. A plan
+//! without the key (older plans, plans built by hand) loads as
+//! [`Integrity::Unstamped`] (the CLI warns). The stamp detects edits, it does
+//! not authenticate: whoever edits the file can recompute it. The input files
+//! are covered by their own SHA-256 in `inputs` ([`hash::check_inputs`]).
 //!
 //! Paths inside a plan are relative to the directory of the plan file (so a
 //! plan and its inputs can move together); [`PlanFile::resolve`] makes them
 //! usable.
 
+pub mod check;
 pub mod hash;
 
+use crate::scene::Issues;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Schema version of [`PlanFile`]; bumped on any incompatible change.
 pub const PLAN_SCHEMA_VERSION: u32 = 1;
+
+/// The top-level key of the content hash ([`PlanFile::to_json`]).
+pub const CONTENT_HASH_KEY: &str = "content_sha256";
+
+/// Whether a loaded plan carried a content hash (it matched: a mismatch is an error).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrity {
+    /// `content_sha256` present and equal to the content's hash.
+    Verified,
+    /// No `content_sha256` (an older plan, or one built by hand): edits cannot be detected.
+    Unstamped,
+}
 
 /// An input file and its SHA-256 (lower-case hex) when the plan was made.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -264,19 +290,89 @@ pub enum PlanFileError {
         found: u32,
         expected: u32,
     },
+    /// Values out of range (the first ones; `more` not listed).
+    #[error(
+        "{}: {count} invalid value(s) in the plan{tail}:\n{issues}",
+        file.display(),
+        count = issues.0.len() + more,
+        tail = if *more > 0 { format!(" ({more} not listed)") } else { String::new() }
+    )]
+    Invalid {
+        file: PathBuf,
+        issues: Issues,
+        more: usize,
+    },
+    /// The content does not hash to the recorded `content_sha256`.
+    #[error(
+        "{}: plan.json was edited after it was written: `content_sha256` records {recorded}, the content hashes to {found}; re-plan (popup plan / popup retime -o) instead of editing the plan",
+        file.display()
+    )]
+    Edited {
+        file: PathBuf,
+        recorded: String,
+        found: String,
+    },
+}
+
+/// Issues listed in a [`PlanFileError::Invalid`] message.
+const LISTED_ISSUES: usize = 12;
+
+/// The plan and its content hash, as written: the plan's keys then `content_sha256`.
+#[derive(Serialize)]
+struct Stamped<'a> {
+    #[serde(flatten)]
+    plan: &'a PlanFile,
+    content_sha256: String,
 }
 
 impl PlanFile {
-    /// Read and check the schema version.
+    /// Read, check the schema version, the values ([`check::validate`]) and
+    /// the content hash if the file has one ([`PlanFile::load_checked`]).
     pub fn load(file: &Path) -> Result<Self, PlanFileError> {
+        Self::load_checked(file).map(|(plan, _)| plan)
+    }
+
+    /// [`PlanFile::load`], and whether the file carried a content hash.
+    pub fn load_checked(file: &Path) -> Result<(Self, Integrity), PlanFileError> {
         let text = std::fs::read_to_string(file).map_err(|source| PlanFileError::Io {
             file: file.to_path_buf(),
             source,
         })?;
-        let plan: PlanFile = serde_json::from_str(&text).map_err(|e| PlanFileError::Parse {
+        Self::from_json(file, &text)
+    }
+
+    /// [`PlanFile::load_checked`] of the text of `file`.
+    pub fn from_json(file: &Path, text: &str) -> Result<(Self, Integrity), PlanFileError> {
+        let parse = |e: serde_json::Error| PlanFileError::Parse {
             file: file.to_path_buf(),
             message: e.to_string(),
-        })?;
+        };
+        let mut value: serde_json::Value = serde_json::from_str(text).map_err(parse)?;
+        let recorded = match value
+            .as_object_mut()
+            .and_then(|m| m.remove(CONTENT_HASH_KEY))
+        {
+            None => None,
+            Some(serde_json::Value::String(h)) => Some(h),
+            Some(other) => {
+                return Err(PlanFileError::Parse {
+                    file: file.to_path_buf(),
+                    message: format!(
+                        "key `{CONTENT_HASH_KEY}` = {other}: expected a SHA-256 string"
+                    ),
+                })
+            }
+        };
+        let plan: PlanFile = match serde_json::from_value(value) {
+            Ok(p) => p,
+            // The text's error has the line and column (unless it is about the hash key).
+            Err(e) => {
+                return Err(parse(match serde_json::from_str::<PlanFile>(text) {
+                    Err(t) if !t.to_string().contains(CONTENT_HASH_KEY) => t,
+                    _ => e,
+                }))
+            }
+        };
         if plan.schema_version != PLAN_SCHEMA_VERSION {
             return Err(PlanFileError::Version {
                 file: file.to_path_buf(),
@@ -284,7 +380,55 @@ impl PlanFile {
                 expected: PLAN_SCHEMA_VERSION,
             });
         }
-        Ok(plan)
+        plan.validate(file)?;
+        let integrity = match recorded {
+            None => Integrity::Unstamped,
+            Some(recorded) => {
+                let found = plan.content_sha256();
+                if recorded != found {
+                    return Err(PlanFileError::Edited {
+                        file: file.to_path_buf(),
+                        recorded,
+                        found,
+                    });
+                }
+                Integrity::Verified
+            }
+        };
+        Ok((plan, integrity))
+    }
+
+    /// The range checks of [`check::validate`] as an error naming `file`.
+    pub fn validate(&self, file: &Path) -> Result<(), PlanFileError> {
+        let mut issues = check::validate(self);
+        if issues.is_empty() {
+            return Ok(());
+        }
+        let more = issues.len().saturating_sub(LISTED_ISSUES);
+        issues.truncate(LISTED_ISSUES);
+        Err(PlanFileError::Invalid {
+            file: file.to_path_buf(),
+            issues: Issues(issues),
+            more,
+        })
+    }
+
+    /// SHA-256 of the plan's canonical JSON (compact, in field order), the
+    /// `content_sha256` of [`PlanFile::to_json`].
+    pub fn content_sha256(&self) -> String {
+        hash::sha256_hex(serde_json::to_string(self).unwrap_or_default().as_bytes())
+    }
+
+    /// The file's text: pretty JSON of the plan with `content_sha256` as the
+    /// last key, and a final newline.
+    pub fn to_json(&self) -> String {
+        let stamped = Stamped {
+            plan: self,
+            content_sha256: self.content_sha256(),
+        };
+        let mut s = serde_json::to_string_pretty(&stamped).unwrap_or_default();
+        s.push('\n');
+        s
     }
 
     /// An input path of this plan, resolved against the plan file's directory.
