@@ -422,3 +422,134 @@ fn from_start_replays_the_whole_plan() {
     assert!(out.contains("plan/plan.json --defects"), "{out}");
     let _ = std::fs::remove_dir_all(&w);
 }
+
+/// Shard files of a 6-sample campaign in 3 shards, built without running it
+/// (odd samples fail with a wrinkling episode); their directories.
+fn hand_built_shards(w: &Path) -> Vec<PathBuf> {
+    use popup_verifier::campaign::summary::ViolationBrief;
+    use popup_verifier::campaign::{
+        CampaignHeader, CampaignStart, CampaignSummary, SampleRecord, SampleVerdict, Shard,
+    };
+    let header = CampaignHeader {
+        scene: "s".into(),
+        scene_sha256: None,
+        plan_name: "p".into(),
+        plan_sha256: "00".into(),
+        from: CampaignStart::Handover,
+        capture_mode: popup_verifier::capture::CaptureMode::VisualServo,
+        seed: 7,
+        n_samples: 6,
+        spec: Default::default(),
+        settings: Default::default(),
+    };
+    (1..=3)
+        .map(|i| {
+            let sh = Shard { index: i, count: 3 };
+            let records = sh
+                .indices(6)
+                .into_iter()
+                .map(|k| {
+                    let mut r = SampleRecord::error(k, 7, String::new());
+                    r.error = None;
+                    r.margins.max_moment_ratio = Some(0.1 + k as f64 / 3.0);
+                    r.verdict = if k % 2 == 0 {
+                        SampleVerdict::Pass
+                    } else {
+                        r.violations.push(ViolationBrief {
+                            kind: popup_verifier::report::ViolationKind::Wrinkling,
+                            at: "link1".into(),
+                            t_worst: Some(1.0),
+                            value: Some(1.0 + k as f64 / 7.0),
+                            limit: Some(1.0),
+                        });
+                        SampleVerdict::Fail
+                    };
+                    r
+                })
+                .collect();
+            let s = CampaignSummary::build(header.clone(), Some(sh), records);
+            let d = w.join(format!("shard{i}"));
+            std::fs::create_dir_all(&d).unwrap();
+            std::fs::write(d.join("campaign.json"), s.to_json()).unwrap();
+            d
+        })
+        .collect()
+}
+
+/// Issue 13: `popup campaign merge` accepted a shard whose `shard.index` was
+/// edited, and a sample verdict edited from pass to fail. Each shard now
+/// carries `content_sha256` (written by the shard run); merge recomputes it
+/// and refuses a mismatch naming the shard file, and checks every record's
+/// verdict against its violations.
+#[test]
+fn merge_refuses_an_edited_shard_index_or_verdict() {
+    let w = tmp("edited-shards");
+    let dirs = hand_built_shards(&w);
+    let merge = |out: &str| {
+        run(&[
+            "campaign",
+            "merge",
+            s(&dirs[0]),
+            s(&dirs[1]),
+            s(&dirs[2]),
+            "-o",
+            s(&w.join(out)),
+        ])
+    };
+    // As written: they merge (3 of 6 fail: exit 1), no warning.
+    let (code, out, err) = merge("ok");
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(!err.contains("warning"), "{err}");
+    let file = dirs[1].join("campaign.json");
+    let original = std::fs::read_to_string(&file).unwrap();
+    assert!(original.contains("\"content_sha256\""));
+
+    // shard.index edited (2 -> 1 of 3).
+    let edited = original.replacen(
+        "\"index\": 2,\n    \"count\": 3",
+        "\"index\": 1,\n    \"count\": 3",
+        1,
+    );
+    assert_ne!(edited, original);
+    std::fs::write(&file, &edited).unwrap();
+    let (code, out, err) = merge("index");
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains(&file.display().to_string())
+            && err.contains("was edited after it was written"),
+        "{err}"
+    );
+    assert!(!w.join("index").exists(), "a refused merge wrote outputs");
+
+    // Sample 1 (shard 2's first) edited from fail to pass, hash removed:
+    // its verdict disagrees with its violations.
+    let mut v: serde_json::Value = serde_json::from_str(&original).unwrap();
+    assert_eq!(v["samples"][0]["verdict"], "fail");
+    v["samples"][0]["verdict"] = "pass".into();
+    v.as_object_mut().unwrap().remove("content_sha256");
+    std::fs::write(&file, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let (code, out, err) = merge("verdict");
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains(&file.display().to_string())
+            && err.contains("sample 1: verdict `pass` with 1 violation(s)")
+            && err.contains("warning"),
+        "{err}"
+    );
+    // Sample 0 edited from pass to fail, hash kept: refused by the hash.
+    let file0 = dirs[0].join("campaign.json");
+    let text0 = std::fs::read_to_string(&file0).unwrap();
+    std::fs::write(&file, &original).unwrap();
+    std::fs::write(
+        &file0,
+        text0.replacen("\"verdict\": \"pass\"", "\"verdict\": \"fail\"", 1),
+    )
+    .unwrap();
+    let (code, _, err) = merge("verdict0");
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(&file0.display().to_string()) && err.contains("edited"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&w);
+}

@@ -198,9 +198,7 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         CampaignStart::Handover => {
             let p = handover_plan(&full);
             let path = plan_dir.join("handover_plan.json");
-            let mut json = serde_json::to_string_pretty(&p)?;
-            json.push('\n');
-            write_atomic(&path, json.as_bytes())?;
+            write_atomic(&path, p.to_json().as_bytes())?;
             (path, p)
         }
     };
@@ -313,6 +311,12 @@ fn run_merge(args: &MergeArgs) -> Result<ExitCode> {
             .with_context(|| format!("cannot read {}", file.display()))?;
         let s: CampaignSummary = serde_json::from_str(&text)
             .with_context(|| format!("{}: not a popup campaign.json", file.display()))?;
+        if s.content_sha256.is_none() {
+            eprintln!(
+                "popup campaign merge: warning: {}: no `content_sha256` (written by an older popup): an edit of it cannot be detected",
+                file.display()
+            );
+        }
         shards.push((file, s));
     }
     // The verified plan of the first shard, for the reproduce hint.

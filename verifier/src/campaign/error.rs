@@ -58,6 +58,23 @@ pub enum CampaignError {
         index: usize,
         message: String,
     },
+    /// A shard's content does not hash to its `content_sha256` (edited file).
+    #[error(
+        "{}: the shard was edited after it was written: `content_sha256` records {recorded}, the content hashes to {found}; re-run the shard",
+        file.display()
+    )]
+    MergeEdited {
+        file: PathBuf,
+        recorded: String,
+        found: String,
+    },
+    /// A shard's `shard` does not describe its records.
+    #[error("{}: `shard` = {shard}: {message}", file.display())]
+    MergeShard {
+        file: PathBuf,
+        shard: String,
+        message: String,
+    },
     /// Nothing to merge.
     #[error("nothing to merge: give at least one shard directory")]
     MergeEmpty,

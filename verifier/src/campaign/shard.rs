@@ -8,13 +8,13 @@
 
 use std::collections::BTreeMap;
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::error::CampaignError;
 use super::sample::sample_seed;
-use super::summary::{CampaignSummary, SampleRecord};
+use super::summary::{CampaignSummary, SampleRecord, SampleVerdict};
 
 /// Shard `index` of `count` (1-based).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -87,13 +87,89 @@ pub fn index_list(ix: &[usize]) -> String {
     parts.join(", ")
 }
 
-/// Merges shard summaries (each with the file it came from): they must be
-/// of the same campaign ([`super::summary::CampaignHeader`], schema and
-/// generator) and together cover every index 0..N exactly once.
+/// Whether a record's verdict agrees with the rest of it: `pass` without
+/// violations, `fail` with some, `error` with the verifier's message and none.
+pub fn record_consistency(r: &SampleRecord) -> Result<(), String> {
+    let n = r.violations.len();
+    match r.verdict {
+        SampleVerdict::Pass if n > 0 => Err(format!(
+            "verdict `pass` with {n} violation(s): a sample passes exactly when it has none"
+        )),
+        SampleVerdict::Fail if n == 0 => {
+            Err("verdict `fail` without violations: a sample fails exactly when it has some".into())
+        }
+        SampleVerdict::Error if r.error.is_none() => {
+            Err("verdict `error` without the verifier's error message".into())
+        }
+        SampleVerdict::Pass | SampleVerdict::Fail if r.error.is_some() => Err(format!(
+            "verdict `{}` with a verifier error (expected `error`)",
+            if r.verdict == SampleVerdict::Pass {
+                "pass"
+            } else {
+                "fail"
+            }
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The integrity of one shard file: its content hash (if it has one: older
+/// files do not), its `shard` against its records' indices, and every
+/// record's verdict against its violations.
+pub fn check_shard(file: &Path, s: &CampaignSummary) -> Result<(), CampaignError> {
+    if let Some(recorded) = &s.content_sha256 {
+        let found = s.content_hash();
+        if &found != recorded {
+            return Err(CampaignError::MergeEdited {
+                file: file.to_path_buf(),
+                recorded: recorded.clone(),
+                found,
+            });
+        }
+    }
+    if let Some(sh) = s.shard {
+        let bad = |message: String| CampaignError::MergeShard {
+            file: file.to_path_buf(),
+            shard: format!("{{ index = {}, count = {} }}", sh.index, sh.count),
+            message,
+        };
+        if sh.count == 0 || sh.index == 0 || sh.index > sh.count {
+            return Err(bad("expected 1 <= index <= count".into()));
+        }
+        if let Some(r) = s
+            .samples
+            .iter()
+            .find(|r| r.index % sh.count != sh.index - 1)
+        {
+            return Err(bad(format!(
+                "sample {} is not of this shard (shard {sh} holds the indices i with i mod {} = {})",
+                r.index,
+                sh.count,
+                sh.index - 1
+            )));
+        }
+    }
+    for r in &s.samples {
+        record_consistency(r).map_err(|message| CampaignError::MergeRecord {
+            file: file.to_path_buf(),
+            index: r.index,
+            message,
+        })?;
+    }
+    Ok(())
+}
+
+/// Merges shard summaries (each with the file it came from): each must pass
+/// [`check_shard`], they must be of the same campaign
+/// ([`super::summary::CampaignHeader`], schema and generator) and together
+/// cover every index 0..N exactly once.
 pub fn merge(shards: Vec<(PathBuf, CampaignSummary)>) -> Result<CampaignSummary, CampaignError> {
     let Some((first_file, first)) = shards.first() else {
         return Err(CampaignError::MergeEmpty);
     };
+    for (file, s) in &shards {
+        check_shard(file, s)?;
+    }
     let (first_file, header) = (first_file.clone(), first.campaign.clone());
     let header_json = serde_json::to_value(&header).unwrap_or_default();
     for (file, s) in &shards {
@@ -208,7 +284,7 @@ mod tests {
     }
 
     fn summary(seed: u64, shard: Option<Shard>, indices: &[usize]) -> CampaignSummary {
-        use crate::campaign::summary::{CampaignHeader, SampleVerdict};
+        use crate::campaign::summary::CampaignHeader;
         let header = CampaignHeader {
             scene: "s".into(),
             scene_sha256: None,
@@ -229,6 +305,13 @@ mod tests {
                 r.verdict = if i % 2 == 0 {
                     SampleVerdict::Pass
                 } else {
+                    r.violations.push(crate::campaign::summary::ViolationBrief {
+                        kind: crate::report::ViolationKind::Wrinkling,
+                        at: "link1".into(),
+                        t_worst: Some(1.0),
+                        value: Some(1.2),
+                        limit: Some(1.0),
+                    });
                     SampleVerdict::Fail
                 };
                 // A value that needs all 17 digits to round-trip.
@@ -272,11 +355,76 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.starts_with("o: `campaign.seed` differs from s1's"), "{e}");
-        // An edited record (seed not of its index) is refused.
+        // An edited record (seed not of its index) is refused: by the
+        // content hash, and with the hash recomputed, by the seed check.
         let mut bad = parts.clone();
         bad[1].1.samples[0].seed ^= 1;
+        let e = merge(bad.clone()).unwrap_err().to_string();
+        assert!(e.starts_with("s2: the shard was edited"), "{e}");
+        bad[1].1.content_sha256 = Some(bad[1].1.content_hash());
         let e = merge(bad).unwrap_err().to_string();
         assert!(e.contains("sample 1") && e.contains("seed"), "{e}");
+    }
+
+    /// Issue 13: a shard whose `shard.index` was edited, or a sample verdict
+    /// edited from pass to fail, merged without complaint.
+    #[test]
+    fn merge_refuses_an_edited_shard_index_or_verdict() {
+        let parts: Vec<(PathBuf, CampaignSummary)> = (1..=3)
+            .map(|i| {
+                let sh = Shard { index: i, count: 3 };
+                (
+                    PathBuf::from(format!("s{i}")),
+                    reparse(&summary(3, Some(sh), &sh.indices(6))),
+                )
+            })
+            .collect();
+        assert!(parts.iter().all(|(_, s)| s.content_sha256.is_some()));
+        merge(parts.clone()).unwrap();
+
+        // shard.index 2 -> 1: the hash no longer matches, naming the file.
+        let mut bad = parts.clone();
+        bad[1].1.shard = Some(Shard { index: 1, count: 3 });
+        let e = merge(bad.clone()).unwrap_err().to_string();
+        assert!(
+            e.starts_with("s2: the shard was edited after it was written"),
+            "{e}"
+        );
+        // ... and with the hash recomputed, its records are not of shard 1/3.
+        bad[1].1.content_sha256 = Some(bad[1].1.content_hash());
+        let e = merge(bad).unwrap_err().to_string();
+        assert!(
+            e.starts_with("s2: `shard`") && e.contains("sample 1 is not of this shard"),
+            "{e}"
+        );
+
+        // Sample 0 (a pass) edited to fail.
+        let mut bad = parts.clone();
+        assert_eq!(bad[0].1.samples[0].verdict, SampleVerdict::Pass);
+        bad[0].1.samples[0].verdict = SampleVerdict::Fail;
+        let e = merge(bad.clone()).unwrap_err().to_string();
+        assert!(e.starts_with("s1: the shard was edited"), "{e}");
+        // ... with the hash recomputed: the verdict disagrees with its violations.
+        bad[0].1.content_sha256 = Some(bad[0].1.content_hash());
+        let e = merge(bad.clone()).unwrap_err().to_string();
+        assert!(
+            e.starts_with("s1: sample 0: verdict `fail` without violations"),
+            "{e}"
+        );
+        // ... and without a hash at all (an older file): the same.
+        bad[0].1.content_sha256 = None;
+        let e = merge(bad).unwrap_err().to_string();
+        assert!(e.starts_with("s1: sample 0: verdict `fail`"), "{e}");
+
+        // A fail edited to pass (its violations kept).
+        let mut bad = parts;
+        bad[1].1.samples[0].verdict = SampleVerdict::Pass;
+        bad[1].1.content_sha256 = None;
+        let e = merge(bad).unwrap_err().to_string();
+        assert!(
+            e.starts_with("s2: sample 1: verdict `pass` with 1 violation(s)"),
+            "{e}"
+        );
     }
 
     #[test]

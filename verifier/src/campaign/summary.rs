@@ -289,6 +289,11 @@ pub struct CampaignSummary {
     pub worst: BTreeMap<String, WorstSample>,
     /// Every sample, by index.
     pub samples: Vec<SampleRecord>,
+    /// SHA-256 of this file's JSON without this key ([`CampaignSummary::content_hash`]):
+    /// `popup campaign merge` refuses a shard whose content does not hash to it
+    /// (an edited shard index or verdict). Absent in older files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub content_sha256: Option<String>,
 }
 
 impl CampaignSummary {
@@ -342,7 +347,7 @@ impl CampaignSummary {
                 );
             }
         }
-        Self {
+        let mut summary = Self {
             schema_version: CAMPAIGN_SCHEMA_VERSION,
             generator: format!("popup-verifier {}", env!("CARGO_PKG_VERSION")),
             campaign,
@@ -357,7 +362,19 @@ impl CampaignSummary {
             grasped,
             worst,
             samples,
-        }
+            content_sha256: None,
+        };
+        summary.content_sha256 = Some(summary.content_hash());
+        summary
+    }
+
+    /// SHA-256 (lower-case hex) of [`CampaignSummary::to_json`] with
+    /// `content_sha256` left out: covers the header, the shard, the counts
+    /// and every record.
+    pub fn content_hash(&self) -> String {
+        let mut unstamped = self.clone();
+        unstamped.content_sha256 = None;
+        popup_model::planfile::hash::sha256_hex(unstamped.to_json().as_bytes())
     }
 
     /// The file's bytes (pretty JSON and a final newline).
