@@ -3,10 +3,11 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use popup_model::planfile::{PlanFile, PlanSample};
+use popup_model::planfile::hash::sha256_hex;
+use popup_model::planfile::{HashedFile, Integrity, PlanFile, PlanSample};
 use popup_model::robot::load_robot;
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::fsutil::write_atomic;
@@ -19,16 +20,17 @@ pub struct ExportArgs {
     /// Output rate, Hz (cubic Hermite interpolation of the plan's q and q̇).
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
-    /// File format.
-    #[arg(long, value_enum, default_value_t = ExportFormat::Csv)]
-    pub format: ExportFormat,
+    /// File format [default: from the extension of -o (`.csv`, `.json`), else csv].
+    #[arg(long, value_enum)]
+    pub format: Option<ExportFormat>,
     /// Angle unit of positions and velocities.
     #[arg(long, value_enum, default_value_t = AngleUnit::Rad)]
     pub units: AngleUnit,
     /// Motor-side values: joint values times each joint's gear ratio (sidecar).
     #[arg(long)]
     pub motor: bool,
-    /// Output file [default: `trajectory_<rate>hz.<csv|json>` beside the plan].
+    /// Output file [default: `trajectory_<rate>hz.<csv|json>` beside the plan];
+    /// its extension must be the format's (`.csv` or `.json`).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
 }
@@ -98,18 +100,119 @@ pub fn resample(samples: &[PlanSample], rate: f64) -> Vec<(f64, Vec<f64>, Vec<f6
     out.into_iter().map(|(t, (q, qd))| (t, q, qd)).collect()
 }
 
-pub fn run(args: &ExportArgs) -> Result<ExitCode> {
-    if !args.rate.is_finite() || args.rate <= 0.0 {
-        bail!("--rate must be a frequency > 0 Hz, got {}", args.rate);
+impl ExportFormat {
+    fn extension(self) -> &'static str {
+        match self {
+            ExportFormat::Csv => "csv",
+            ExportFormat::Json => "json",
+        }
     }
-    let plan = PlanFile::load(&args.plan)?;
+
+    fn of_extension(ext: &str) -> Option<Self> {
+        [ExportFormat::Csv, ExportFormat::Json]
+            .into_iter()
+            .find(|f| f.extension().eq_ignore_ascii_case(ext))
+    }
+}
+
+/// The format and the output file: `--format`, else the extension of `-o`,
+/// else CSV; an `-o` whose extension is not the format's is an error.
+fn format_and_output(args: &ExportArgs) -> Result<(ExportFormat, PathBuf)> {
+    let Some(out) = &args.output else {
+        let format = args.format.unwrap_or(ExportFormat::Csv);
+        let name = format!("trajectory_{}hz.{}", args.rate, format.extension());
+        return Ok((format, args.plan.with_file_name(name)));
+    };
+    let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let from_ext = ExportFormat::of_extension(ext);
+    let format = match (args.format, from_ext) {
+        (Some(f), Some(e)) if f == e => f,
+        (None, Some(e)) => e,
+        (f, _) => {
+            let found = if ext.is_empty() {
+                "no extension".to_string()
+            } else {
+                format!("the extension `.{ext}`")
+            };
+            match f {
+                Some(f) => bail!(
+                    "-o {}: {found}, expected `.{}` for --format {} (the formats' extensions: `.csv`, `.json`)",
+                    out.display(),
+                    f.extension(),
+                    f.extension()
+                ),
+                None => bail!(
+                    "-o {}: {found}, expected `.csv` or `.json` (the export formats)",
+                    out.display()
+                ),
+            }
+        }
+    };
+    if same_file(out, &args.plan) {
+        bail!(
+            "-o {}: that is the plan being exported; choose another output file",
+            out.display()
+        );
+    }
+    Ok((format, out.clone()))
+}
+
+/// Whether `a` and `b` name the same existing file.
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// An input file of `plan` read for the export: refused if it is not the
+/// file the plan was made from (`key`: the plan's key, e.g. `inputs.sidecar`).
+fn check_input(plan_file: &Path, key: &str, input: &HashedFile) -> Result<PathBuf> {
+    let path = PlanFile::resolve(plan_file, input);
+    let bytes = std::fs::read(&path).with_context(|| {
+        format!(
+            "{}: cannot read `{key}` of {}",
+            path.display(),
+            plan_file.display()
+        )
+    })?;
+    let found = sha256_hex(&bytes);
+    if found != input.sha256 {
+        bail!(
+            "{}: changed since the plan was made: {} records `{key}.sha256` = {}, the file now hashes to {}; re-plan, or restore the file",
+            path.display(),
+            plan_file.display(),
+            input.sha256,
+            found
+        );
+    }
+    Ok(path)
+}
+
+/// The most rows an export writes.
+const MAX_ROWS: f64 = 1e7;
+
+pub fn run(args: &ExportArgs) -> Result<ExitCode> {
+    if !args.rate.is_finite() || args.rate <= 0.0 || args.rate > 1e6 {
+        bail!(
+            "--rate must be a frequency > 0 and <= 1e6 Hz, got {}",
+            args.rate
+        );
+    }
+    let (format, out) = format_and_output(args)?;
+    let (plan, integrity) = PlanFile::load_checked(&args.plan)?;
+    if integrity == Integrity::Unstamped {
+        eprintln!("{}", super::verify::unstamped_warning("export", &args.plan));
+    }
     if plan.samples.is_empty() {
         bail!("{}: the plan has no samples", args.plan.display());
     }
     let n = plan.joint_names.len();
     let mut scale = vec![1.0; n];
     if args.motor {
-        let urdf = PlanFile::resolve(&args.plan, &plan.inputs.urdf);
+        // The gear ratios come from the sidecar: it must be the plan's.
+        let urdf = check_input(&args.plan, "inputs.urdf", &plan.inputs.urdf)?;
+        check_input(&args.plan, "inputs.sidecar", &plan.inputs.sidecar)?;
         let model = load_robot(&urdf)
             .with_context(|| format!("{}: robot of the plan", args.plan.display()))?;
         for (j, name) in plan.joint_names.iter().enumerate() {
@@ -128,13 +231,33 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
             .iter_mut()
             .for_each(|s| *s *= 180.0 / std::f64::consts::PI);
     }
+    let last_t = plan.samples[plan.samples.len() - 1].t;
+    if last_t * args.rate > MAX_ROWS {
+        bail!(
+            "--rate {} Hz: {:.3e} rows for the plan's {last_t} s, expected at most {MAX_ROWS:e}; choose a lower rate",
+            args.rate,
+            last_t * args.rate
+        );
+    }
     let rows = resample(&plan.samples, args.rate);
+    if let Some((t, _, _)) = rows.iter().find(|(t, q, qd)| {
+        !t.is_finite()
+            || q.iter()
+                .chain(qd)
+                .zip(scale.iter().chain(&scale))
+                .any(|(v, s)| !(v * s).is_finite())
+    }) {
+        bail!(
+            "{}: the exported trajectory is not finite at t = {t} s",
+            args.plan.display()
+        );
+    }
     let unit = match args.units {
         AngleUnit::Rad => "rad",
         AngleUnit::Deg => "deg",
     };
     let side = if args.motor { "motor" } else { "joint" };
-    let bytes = match args.format {
+    let bytes = match format {
         ExportFormat::Csv => {
             let mut s = format!(
                 "# popup export of {} ({side} side), {} Hz\nt [s]",
@@ -170,14 +293,6 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
             "velocities": rows.iter().map(|r| r.2.iter().zip(&scale).map(|(v, s)| v * s).collect::<Vec<_>>()).collect::<Vec<_>>(),
         }))?,
     };
-    let ext = match args.format {
-        ExportFormat::Csv => "csv",
-        ExportFormat::Json => "json",
-    };
-    let out = args.output.clone().unwrap_or_else(|| {
-        args.plan
-            .with_file_name(format!("trajectory_{}hz.{ext}", args.rate))
-    });
     write_atomic(&out, &bytes)?;
     println!(
         "wrote {} ({} rows at {} Hz, {side} side, {unit})",
