@@ -146,3 +146,72 @@ fn bad_input_is_one_line_and_exit_2() {
     let out = popup(&["size", "--no-such-flag"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// Issue 13: `size --pressure 1e308` printed NaN with exit 0. Every floating
+/// input is checked finite and in range at the boundary, and a result that
+/// overflows anyway is an error naming it, never a NaN on stdout.
+#[test]
+fn size_pressure_1e308_is_refused_not_nan() {
+    let tube = [
+        "size",
+        "--radius",
+        "0.055",
+        "--thickness",
+        "0.0005",
+        "--length",
+        "0.6",
+    ];
+    for (extra, named) in [
+        (vec!["--pressure", "1e308"], "--pressure"),
+        (vec!["--pressure", "inf"], "--pressure"),
+        (
+            vec!["--pressure", "60000", "--safety-factor", "1e400"],
+            "--safety-factor",
+        ),
+        (
+            vec!["--pressure", "60000", "--tip-load", "nan"],
+            "--tip-load",
+        ),
+        (vec!["--pressure", "60000", "--accel", "-1"], "--accel"),
+        (
+            vec![
+                "--pressure",
+                "60000",
+                "--tank-pressure",
+                "2e7",
+                "--tank-volume",
+                "0",
+            ],
+            "--tank-volume",
+        ),
+        // Finite inputs whose results overflow: the result is named.
+        (
+            vec!["--pressure", "60000", "--e-x", "1e308"],
+            "not a finite number",
+        ),
+    ] {
+        let mut args = tube.to_vec();
+        args.extend(extra.iter().copied());
+        for json in [false, true] {
+            let mut args = args.clone();
+            if json {
+                args.push("--json");
+            }
+            let out = popup(&args);
+            let err = String::from_utf8_lossy(&out.stderr);
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            assert_eq!(out.status.code(), Some(2), "{args:?}: {stdout}{err}");
+            assert!(err.contains(named), "{args:?}: {err}");
+            assert!(
+                !stdout.contains("NaN") && !stdout.contains("null"),
+                "{stdout}"
+            );
+            assert!(out.stdout.is_empty(), "{args:?}: {stdout}");
+        }
+    }
+    // The largest pressure taken still gives finite numbers.
+    let mut args = tube.to_vec();
+    args.extend(["--pressure", "1e8", "--json"]);
+    let v = popup_json(&args);
+    assert!(v["allowed_moment"].as_f64().unwrap().is_finite());
+}

@@ -381,8 +381,9 @@ fn run_robot(
     limits.joint_velocity = per_joint("vmax", &args.vmax, n, Some(limits.joint_velocity))?;
     limits.joint_acceleration = per_joint("amax", &args.amax, n, Some(limits.joint_acceleration))?;
     if let (Some(p), Some(w)) = (args.pressure, limits.wrinkling.as_mut()) {
-        if !p.is_finite() || p < 0.0 {
-            bail!("--pressure must be a gauge pressure ≥ 0 Pa, got {p}");
+        // > 0: a plan records it, and `popup verify` refuses a pressure <= 0.
+        if !p.is_finite() || p <= 0.0 || p > 1e8 {
+            bail!("--pressure must be a gauge pressure in (0, 1e8] Pa, got {p:?}");
         }
         w.pressures.iter_mut().for_each(|x| *x = p);
     }

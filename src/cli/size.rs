@@ -111,11 +111,33 @@ struct Subject {
     all_tubes: Vec<Tube>,
 }
 
+/// The highest pressure `popup size` takes, Pa (100 MPa: far beyond any
+/// inflatable wall, and the top of [`pressure_for_moment`]'s search).
+const MAX_PRESSURE: f64 = 1e8;
+
 fn finite_positive(name: &str, v: f64) -> Result<f64> {
     if !v.is_finite() || v <= 0.0 {
-        bail!("--{name} must be a finite number > 0, got {v}");
+        bail!("--{name} must be a finite number > 0, got {v:?}");
     }
     Ok(v)
+}
+
+/// Every number of the results finite (`json!` writes a non-finite number
+/// as `null`): inputs far out of the models' range overflow. The only `null`
+/// allowed is `tip_load.pressure_needed` (no pressure up to 100 MPa).
+fn check_finite(key: &str, v: &Value) -> Result<()> {
+    match v {
+        Value::Null if key != "tip_load.pressure_needed" => bail!(
+            "`{key}` is not a finite number: the inputs are out of the range the models cover (check the magnitudes of the flags)"
+        ),
+        Value::Number(n) if !n.as_f64().is_some_and(f64::is_finite) => {
+            bail!("`{key}` = {n} is not finite")
+        }
+        Value::Object(m) => m
+            .iter()
+            .try_for_each(|(k, v)| check_finite(&format!("{key}.{k}"), v)),
+        _ => Ok(()),
+    }
 }
 
 fn subject(args: &SizeArgs) -> Result<Subject> {
@@ -196,9 +218,9 @@ pub fn run(args: &SizeArgs) -> Result<ExitCode> {
         bail!("--safety-factor must be ≥ 1, got {}", args.safety_factor);
     }
     let s = subject(args)?;
-    if !s.pressure.is_finite() || s.pressure < 0.0 {
+    if !s.pressure.is_finite() || s.pressure < 0.0 || s.pressure > MAX_PRESSURE {
         bail!(
-            "--pressure must be a finite gauge pressure ≥ 0 Pa, got {}",
+            "--pressure must be a finite gauge pressure in [0, {MAX_PRESSURE:e}] Pa, got {:?}",
             s.pressure
         );
     }
@@ -278,6 +300,7 @@ pub fn run(args: &SizeArgs) -> Result<ExitCode> {
         );
     }
 
+    out.iter().try_for_each(|(k, v)| check_finite(k, v))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&Value::Object(out))?);
     } else {
