@@ -99,7 +99,8 @@ fn retimed_plan(name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
 fn export_refuses_non_increasing_t_negative_duration_and_huge_q() {
     let (d, plan) = retimed_plan("bad-values");
     let original: serde_json::Value = common::json(&plan);
-    let edits: [(&str, fn(&mut serde_json::Value)); 3] = [
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit); 3] = [
         ("samples[2].t", |v| {
             v["samples"][2]["t"] = v["samples"][1]["t"].clone()
         }),

@@ -302,7 +302,8 @@ fn plan_validation_names_the_key_of_each_bad_value() {
     let dir = setup("validation");
     let plan = plan_of(&dir);
     let file = dir.join("plan.json");
-    let cases: Vec<(&str, Box<dyn Fn(&mut PlanFile)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut PlanFile)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "conditions.payload.mass",
             Box::new(|p| p.conditions.payload.as_mut().unwrap().mass = -2.0),
