@@ -656,7 +656,9 @@ fn run_robot(
                     "solver_fallback": { "requested": ts.solver, "used": used.solver, "reason": why },
                     "shaper": shaper,
                 }),
-                None => json!({ "grid": args.grid, "time_scaling": used, "sampling": sampling, "shaper": shaper }),
+                None => {
+                    json!({ "grid": args.grid, "time_scaling": used, "sampling": sampling, "shaper": shaper })
+                }
             },
             status: r.checked.status_name().into(),
             duration: r.checked.outcome.duration,
