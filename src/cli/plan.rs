@@ -95,29 +95,27 @@ pub fn plan_into_with(
     let (plan, file) = loop {
         let mut plan = plan_scene_with(scene, settings.clone())
             .with_context(|| format!("{}: planning failed", scene_path.display()))?;
-        if matches!(
-            plan.retimed.checked.outcome.status,
-            Status::SolverFailure { .. }
-        ) && settings.time_scaling.solver == Solver::Socp
+        if settings.time_scaling.solver == Solver::Socp
+            && super::retime::needs_fallback(&plan.retimed.checked)
         {
-            // The convex program can fail numerically where reachability
-            // answers (the same constraints, exact): use it, and say so.
-            let failed = plan.retimed.checked.outcome.status.clone();
+            // The convex program can fail numerically, or stop short of its
+            // accuracy, where reachability answers (the same constraints,
+            // exact): use it, and say so.
             let mut ra = settings.clone();
             ra.time_scaling.solver = Solver::Ra;
-            plan = plan_scene_with(scene, ra)
+            let alt = plan_scene_with(scene, ra)
                 .with_context(|| format!("{}: planning failed", scene_path.display()))?;
-            eprintln!(
-                "warning: the convex solver (socp) failed ({}); reachability (ra, the same constraints) was used",
-                match &failed {
-                    Status::SolverFailure { clarabel_status } => clarabel_status.as_str(),
-                    _ => "?",
-                }
-            );
-            rounds.push(format!(
-                "scale {:.3}: the convex solver failed, reachability (ra) used",
-                settings.dynamic_scale
-            ));
+            if super::retime::take_fallback(&plan.retimed.checked, &alt.retimed.checked) {
+                eprintln!(
+                    "warning: {}",
+                    super::retime::fallback_warning(&plan.retimed.checked)
+                );
+                rounds.push(format!(
+                    "scale {:.3}: the convex solver did not solve cleanly, reachability (ra) used",
+                    settings.dynamic_scale
+                ));
+                plan = alt;
+            }
         }
         for w in &plan.retimed.checked.outcome.warnings {
             eprintln!("warning: {}", crate::fsutil::escaped(w));

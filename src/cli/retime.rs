@@ -350,7 +350,7 @@ fn warnings_of(checked: &CheckedScaling, fallback: Option<&str>) -> Vec<String> 
 /// Whether a convex-program result calls for reachability instead: the
 /// solver failed (InsufficientProgress, NumericalError, …), stopped at
 /// reduced accuracy, or its trajectory fails the post-check.
-fn needs_fallback(c: &CheckedScaling) -> bool {
+pub(crate) fn needs_fallback(c: &CheckedScaling) -> bool {
     matches!(
         c.status_name(),
         "solver_failure" | "almost_solved" | "post_check_failed"
@@ -358,12 +358,12 @@ fn needs_fallback(c: &CheckedScaling) -> bool {
 }
 
 /// Whether the reachability result `ra` replaces the convex one `socp`.
-fn take_fallback(socp: &CheckedScaling, ra: &CheckedScaling) -> bool {
+pub(crate) fn take_fallback(socp: &CheckedScaling, ra: &CheckedScaling) -> bool {
     ra.status_name() == "optimal" || socp.status_name() == "solver_failure"
 }
 
 /// The warning of a fallback from the convex program to reachability.
-fn fallback_warning(socp: &CheckedScaling) -> String {
+pub(crate) fn fallback_warning(socp: &CheckedScaling) -> String {
     let why = match &socp.outcome.status {
         Status::SolverFailure { clarabel_status } => format!("failed ({clarabel_status})"),
         _ => format!("ended {}", socp.status_name()),
