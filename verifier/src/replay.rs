@@ -196,18 +196,13 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     let mut sim = build_robot(model, plan, job.scene.as_ref(), &job.defects, &s)?;
     let reference = Reference::from_plan(plan);
     let last = plan.samples.last().map(|x| x.q.clone()).unwrap_or_default();
-    let holds = job.terminal.is_none();
-    let mut terminal = job.terminal.take().unwrap_or_else(|| {
-        Box::new(HoldFinal {
-            q: last,
-            duration: s.settle_time,
-        })
-    });
+    let given = job.terminal.take();
+    let holds = given.is_none();
     let collisions = CollisionModel::new(model, job.urdf.as_ref(), job.scene.as_ref());
     let ee_tol = s.tolerances.ee_error.unwrap_or_else(|| {
         DEFAULT_EE_TOLERANCE_FRACTION * reach(model, sim.ee_body, &sim.ee_placement)
     });
-    let is_capture = terminal.report().is_some();
+    let is_capture = given.as_ref().is_some_and(|t| t.report().is_some());
     let t0 = reference.start();
     let t_plan_end = reference.end();
     let mut servo = Servo::new(&sim, &s.control);
@@ -234,17 +229,15 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     // A plan without a capture holds its end long enough to see the residual
     // oscillation of the end pose's lowest mode.
     let residual_mode = end_modes.as_deref().and_then(lowest_mode);
-    if holds {
-        if let Some(f) = residual_mode {
-            let hold = (s.residual_periods / f).min(crate::settings::MAX_RESIDUAL_HOLD);
-            if hold > s.settle_time {
-                terminal = Box::new(HoldFinal {
-                    q: plan.samples.last().map(|x| x.q.clone()).unwrap_or_default(),
-                    duration: hold,
-                });
-            }
-        }
-    }
+    let mut terminal = given.unwrap_or_else(|| {
+        let hold = residual_mode.map_or(0.0, |f| {
+            (s.residual_periods / f).min(crate::settings::MAX_RESIDUAL_HOLD)
+        });
+        Box::new(HoldFinal {
+            q: last,
+            duration: s.settle_time.max(hold),
+        })
+    });
     let t_total = t_plan_end + terminal.duration();
     let mut hold_ee: Vec<(f64, [f64; 3])> = Vec::new();
     let dt = (dt * step_scale).max(1e-5);
@@ -735,17 +728,19 @@ fn highest_ringing(start: Option<&[Mode]>, end: Option<&[Mode]>, cutoff: f64) ->
         .flatten()
         .flat_map(|m| m.iter())
         .map(|m| m.frequency)
-        .filter(|f| *f > 1e-3 && *f <= cutoff)
+        .filter(|f| *f > RIGID_MODE_HZ && *f <= cutoff)
         .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.max(f))))
 }
 
-/// The lowest non-rigid mode, Hz.
+/// Hz, below which a mode counts as a rigid-body mode (the free base's).
+const RIGID_MODE_HZ: f64 = 1e-3;
+
+/// The lowest non-rigid mode, Hz (modes are sorted by frequency).
 fn lowest_mode(modes: &[Mode]) -> Option<f64> {
     modes
         .iter()
         .map(|m| m.frequency)
-        .filter(|f| *f > 1e-3)
-        .fold(None, |a: Option<f64>, f| Some(a.map_or(f, |a| a.min(f))))
+        .find(|f| *f > RIGID_MODE_HZ)
 }
 
 /// The frequency above which no mode of the model rings, Hz:
@@ -808,10 +803,11 @@ fn modal_check(
     cutoff: f64,
 ) -> Option<ModalCheck> {
     let resolved = highest_ringing(start, end, cutoff);
-    let first = |m: Option<&[Mode]>| {
-        m.and_then(|m| m.iter().find(|x| x.frequency > 1e-3).map(|x| x.frequency))
+    let first = |m: Option<&[Mode]>| m.and_then(lowest_mode);
+    let bend = |m: Option<&[Mode]>| {
+        m.and_then(|m| first_bending(m, RIGID_MODE_HZ))
+            .map(|x| x.frequency)
     };
-    let bend = |m: Option<&[Mode]>| m.and_then(|m| first_bending(m, 1e-3)).map(|x| x.frequency);
     let (b0, b1) = (bend(start), bend(end));
     let worst = match (b0, b1) {
         (Some(a), Some(b)) => Some(a.max(b)),

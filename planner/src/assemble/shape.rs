@@ -116,22 +116,9 @@ impl Shaper {
         times
             .into_iter()
             .map(|t| {
-                let mut out = Sample {
-                    t,
-                    s: 0.0,
-                    sd: 0.0,
-                    sdd: 0.0,
-                    q: vec![0.0; last.q.len()],
-                    qd: vec![0.0; last.q.len()],
-                    qdd: vec![0.0; last.q.len()],
-                    tau: None,
-                    bending: Vec::new(),
-                    ratio: Vec::new(),
-                    ee_speed: None,
-                    ee_angular_speed: None,
-                    ee_accel: None,
-                    ee_angular_accel: None,
-                };
+                let n = last.q.len();
+                let mut out =
+                    Sample::state(t, 0.0, 0.0, 0.0, vec![0.0; n], vec![0.0; n], vec![0.0; n]);
                 for &(ti, a) in &self.impulses {
                     let x = at(t - ti);
                     out.s += a * x.s;
@@ -155,12 +142,9 @@ impl Shaper {
 fn interpolate(samples: &[Sample], rate_hz: f64, t: f64) -> Sample {
     let first = &samples[0];
     let last = &samples[samples.len() - 1];
-    let rest = |x: &Sample| Sample {
-        qd: vec![0.0; x.q.len()],
-        qdd: vec![0.0; x.q.len()],
-        sd: 0.0,
-        sdd: 0.0,
-        ..x.clone()
+    let rest = |x: &Sample| {
+        let n = x.q.len();
+        Sample::state(t, x.s, 0.0, 0.0, x.q.clone(), vec![0.0; n], vec![0.0; n])
     };
     if t <= first.t {
         return rest(first);
@@ -174,16 +158,15 @@ fn interpolate(samples: &[Sample], rate_hz: f64, t: f64) -> Sample {
     let mix = |x: &[f64], y: &[f64]| -> Vec<f64> {
         x.iter().zip(y).map(|(p, q)| p + u * (q - p)).collect()
     };
-    Sample {
+    Sample::state(
         t,
-        s: a.s + u * (b.s - a.s),
-        sd: a.sd + u * (b.sd - a.sd),
-        sdd: a.sdd + u * (b.sdd - a.sdd),
-        q: mix(&a.q, &b.q),
-        qd: mix(&a.qd, &b.qd),
-        qdd: mix(&a.qdd, &b.qdd),
-        ..a.clone()
-    }
+        a.s + u * (b.s - a.s),
+        a.sd + u * (b.sd - a.sd),
+        a.sdd + u * (b.sdd - a.sdd),
+        mix(&a.q, &b.q),
+        mix(&a.qd, &b.qd),
+        mix(&a.qdd, &b.qdd),
+    )
 }
 
 #[cfg(test)]
@@ -227,22 +210,15 @@ mod tests {
         let samples: Vec<Sample> = (0..=n)
             .map(|i| {
                 let t = i as f64 / rate;
-                Sample {
+                Sample::state(
                     t,
-                    s: t / 3.0,
-                    sd: 1.0 / 3.0,
-                    sdd: 0.0,
-                    q: vec![t / 3.0],
-                    qd: vec![1.0 / 3.0],
-                    qdd: vec![0.0],
-                    tau: None,
-                    bending: Vec::new(),
-                    ratio: Vec::new(),
-                    ee_speed: None,
-                    ee_angular_speed: None,
-                    ee_accel: None,
-                    ee_angular_accel: None,
-                }
+                    t / 3.0,
+                    1.0 / 3.0,
+                    0.0,
+                    vec![t / 3.0],
+                    vec![1.0 / 3.0],
+                    vec![0.0],
+                )
             })
             .collect();
         let residual = |cmd: &[Sample]| {

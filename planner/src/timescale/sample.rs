@@ -37,6 +37,37 @@ pub struct Sample {
     pub ee_angular_accel: Option<f64>,
 }
 
+impl Sample {
+    /// A sample of the state only (path parameter and joints); torques, moments and
+    /// EE figures left empty.
+    pub fn state(
+        t: f64,
+        s: f64,
+        sd: f64,
+        sdd: f64,
+        q: Vec<f64>,
+        qd: Vec<f64>,
+        qdd: Vec<f64>,
+    ) -> Self {
+        Self {
+            t,
+            s,
+            sd,
+            sdd,
+            q,
+            qd,
+            qdd,
+            tau: None,
+            bending: Vec::new(),
+            ratio: Vec::new(),
+            ee_speed: None,
+            ee_angular_speed: None,
+            ee_accel: None,
+            ee_angular_accel: None,
+        }
+    }
+}
+
 /// Samples at `rate_hz` from t = 0, plus one at the final time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Trajectory {
