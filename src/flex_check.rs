@@ -127,7 +127,7 @@ pub fn next_shaper(report: &Report, current: Option<&Shaper>, rate_hz: f64) -> O
         Some(ShaperKind::Zv) => ShaperKind::Zvd,
         Some(ShaperKind::Zvd) => return None,
     };
-    eprintln!(
+    errln!(
         "  residual EE oscillation {:.1} mm > {:.1} mm at {f:.3} Hz, damping {z:.2}: shaping the motion ({kind:?})",
         r.amplitude * 1e3,
         r.tolerance * 1e3

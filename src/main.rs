@@ -2,23 +2,67 @@
 //!
 //! Exit codes: 0 success (or PASS), 1 a verification FAIL, 2 bad input or an error.
 
+#[macro_use]
+mod fsutil;
 mod cli;
 mod flex_check;
-mod fsutil;
 mod plot;
 
 use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
+    let args = match cli::Cli::try_parse() {
+        Ok(a) => a,
+        Err(e) if !e.use_stderr() => {
+            // --help, --version: the text as clap writes it, exit 0.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // `popup` alone: the help, as a start; exit 2 (nothing was run).
+            let _ = e.print();
+            return ExitCode::from(2);
+        }
+        Err(e) => {
+            errln!("popup: {}", usage_line(&e.render().to_string()));
+            return ExitCode::from(2);
+        }
+    };
     match cli::run(args) {
         Ok(code) => code,
         Err(err) => {
-            eprintln!("popup: error: {}", one_line(&err));
+            errln!("popup: error: {}", one_line(&err));
             ExitCode::from(2)
         }
     }
+}
+
+/// clap's multi-line usage error on one line: the error, its tip and the
+/// usage, e.g. `error: unexpected argument '--x' found (tip: ...; usage: popup
+/// plan [OPTIONS] <SCENE>; more with --help)`.
+fn usage_line(text: &str) -> String {
+    let mut error = Vec::new();
+    let mut rest = Vec::new();
+    let mut in_error = true;
+    for line in text.lines().map(str::trim) {
+        if line.is_empty() {
+            in_error = false;
+            continue;
+        }
+        if line.starts_with("For more information") {
+            continue;
+        }
+        if in_error {
+            error.push(line.to_string());
+        } else if let Some(u) = line.strip_prefix("Usage:") {
+            rest.push(format!("usage:{u}"));
+        } else {
+            rest.push(line.to_string());
+        }
+    }
+    rest.push("more with --help".into());
+    fsutil::escaped(&format!("{} ({})", error.join(" "), rest.join("; ")))
 }
 
 /// The chain of causes on one line, outermost first; a cause whose text the

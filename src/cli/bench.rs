@@ -63,7 +63,7 @@ pub fn bench_path() -> Result<CubicSpline> {
 
 pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     let path = bench_path()?;
-    println!(
+    outln!(
         "popup bench: median of {} runs (build: {})",
         args.repeat,
         if cfg!(debug_assertions) {
@@ -72,11 +72,14 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
             "release"
         }
     );
-    println!();
-    println!("time scaling, 7-DOF path, joint velocity + acceleration limits");
-    println!(
+    outln!();
+    outln!("time scaling, 7-DOF path, joint velocity + acceleration limits");
+    outln!(
         "  {:>6}  {:>10}  {:>10}  {:>12}",
-        "N", "ra [ms]", "socp [ms]", "duration [s]"
+        "N",
+        "ra [ms]",
+        "socp [ms]",
+        "duration [s]"
     );
     let kin: Vec<Box<dyn Constraint>> = vec![
         Box::new(JointVelocity::new(vec![0.5; 7])),
@@ -95,7 +98,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
         };
         let (ra, d) = median_ms(args.repeat, || solve(Solver::Ra));
         let (socp, _) = median_ms(args.repeat, || solve(Solver::Socp));
-        println!("  {n:>6}  {ra:>10.3}  {socp:>10.2}  {d:>12.4}");
+        outln!("  {n:>6}  {ra:>10.3}  {socp:>10.2}  {d:>12.4}");
     }
 
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/popup_space7.urdf");
@@ -113,11 +116,14 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     let mut no_cones = limits.clone();
     no_cones.wrinkling = None;
     let plain = constraints(&model, &no_cones, &[]);
-    println!();
-    println!("time scaling, space arm with 1000 kg, N = 1000: cost of the wrinkling cones");
-    println!(
+    outln!();
+    outln!("time scaling, space arm with 1000 kg, N = 1000: cost of the wrinkling cones");
+    outln!(
         "  {:<34}  {:>10}  {:>10}  {:>12}",
-        "constraints", "ra [ms]", "socp [ms]", "duration [s]"
+        "constraints",
+        "ra [ms]",
+        "socp [ms]",
+        "duration [s]"
     );
     let grid = uniform_grid(0.0, 1.0, 1000);
     let dyn_ref: &dyn PathDynamics = &dynamics;
@@ -136,7 +142,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
         };
         let (ra, d) = median_ms(args.repeat, || solve(Solver::Ra));
         let (socp, _) = median_ms(args.repeat, || solve(Solver::Socp));
-        println!("  {label:<34}  {ra:>10.2}  {socp:>10.2}  {d:>12.3}");
+        outln!("  {label:<34}  {ra:>10.2}  {socp:>10.2}  {d:>12.3}");
     }
     if args.verify {
         super::bench_verify::verify_figures(&args.scene)?;

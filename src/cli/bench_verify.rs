@@ -54,15 +54,15 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
         bail!("no wall time measured");
     }
     let m = r.modal.as_ref();
-    println!();
-    println!(
+    outln!();
+    outln!(
         "popup verify, {} ({} cells per link, {:?} virtual joints, {} substep(s)):",
         scene_path.display(),
         settings.n_segments,
         settings.virtual_joint,
         settings.substeps
     );
-    println!(
+    outln!(
         "  simulated {:.1} s (plan + capture) in {:.2} s wall: {:.1}x real time, verdict {}",
         r.simulated_time,
         r.wall_time,
@@ -70,13 +70,13 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
         r.verdict
     );
     if let Some(st) = steal {
-        println!(
+        outln!(
             "  CPU time stolen by the host during the replay: {:.0} % (/proc/stat; the figure scales with it)",
             100.0 * st
         );
     }
     if let Some(m) = m {
-        println!(
+        outln!(
             "  step {:.2} ms; modes resolved up to {:.3} Hz (none rings above {:.2} Hz); frequency error {:+.2} %",
             m.step * 1e3,
             m.resolved_hz.unwrap_or(f64::NAN),

@@ -21,6 +21,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use popup_model::robot::load_robot;
 use popup_model::scene::Scene;
 use popup_verifier::campaign::junit::campaign_xml;
 use popup_verifier::campaign::sample::draw;
@@ -31,6 +32,7 @@ use popup_verifier::campaign::{
 };
 use popup_verifier::capture::CaptureMode;
 use popup_verifier::replay::{handover_plan, load_inputs};
+use popup_verifier::robot::check_defect_names;
 use popup_verifier::settings::VerifySettings;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -39,7 +41,8 @@ use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use crate::fsutil::write_atomic;
+use crate::fsutil::atomic::check_writable;
+use crate::fsutil::{write_atomic, OutputSet};
 use crate::plot::{render_histogram_svg, Histogram, Limit};
 
 /// Monte-Carlo campaign of a scene (or `merge` of shards).
@@ -190,8 +193,23 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         }
     });
 
+    // The spec's names against the scene's robot, and the JUnit target,
+    // before minutes of planning.
+    let robot = load_robot(&scene.robot.urdf)
+        .with_context(|| format!("cannot load robot {}", scene.robot.urdf.display()))?;
+    let first = draw(&spec, seed, 0, &spec_path)?;
+    check_defect_names(&robot, &first.defects(&spec_path))
+        .with_context(|| format!("{}: does not fit the scene's robot", spec_path.display()))?;
+    if let Some(j) = &args.junit {
+        check_writable(j)?;
+    }
+    // The campaign folder is one output set: staged beside `dir`, renamed
+    // when complete (the plan, the records, the plots, the JUnit file).
+    let set = OutputSet::begin(&dir)?;
+    let staged = set.path().to_path_buf();
+
     // Plan once.
-    let plan_dir = dir.join("plan");
+    let plan_dir = staged.join("plan");
     let (full, _) = super::plan::plan_into(scene_path, &scene, &plan_dir)?;
     let (plan_path, plan) = match from {
         CampaignStart::Start => (plan_dir.join("plan.json"), full.clone()),
@@ -207,7 +225,7 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         scene: scene.name.clone(),
         scene_sha256: full.inputs.scene.as_ref().map(|h| h.sha256.clone()),
         plan_name: full.name.clone(),
-        plan_sha256: plan_sha256(&full),
+        plan_sha256: plan_sha256(&full)?,
         from,
         capture_mode: mode,
         seed,
@@ -275,16 +293,20 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         "threads": threads,
     });
     write_atomic(
-        &dir.join("timing.json"),
+        &staged.join("timing.json"),
         format!("{}\n", serde_json::to_string_pretty(&timing)?).as_bytes(),
     )?;
     write_atomic(
-        &dir.join("defects_spec.toml"),
+        &staged.join("defects_spec.toml"),
         ctx.spec.to_toml()?.as_bytes(),
     )?;
-    let written = write_outputs(&dir, &summary, args.junit.as_deref(), &spec_path)?;
+    let written = write_outputs(&staged, &summary, args.junit.as_deref(), &spec_path)?;
+    set.commit()?;
+    let plan_path = dir
+        .join("plan")
+        .join(plan_path.file_name().unwrap_or_default());
     if args.json {
-        print!("{}", summary.to_json());
+        out!("{}", summary.to_json());
     } else {
         let mut text = summary_text(&summary, &dir, Some(&plan_path), &written);
         let _ = writeln!(
@@ -294,9 +316,42 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
             wall / k,
             sim / k
         );
-        print!("{text}");
+        out!("{text}");
     }
     Ok(exit_code(&summary))
+}
+
+/// The largest campaign.json a merge reads (~1 kB per sample: 2·10⁵ samples).
+const MAX_SHARD_BYTES: u64 = 256 << 20;
+
+/// A text file of at most `max` bytes, read without allocating more (a
+/// device such as /dev/zero would otherwise fill memory before the error).
+fn read_bounded(file: &Path, max: u64) -> Result<String> {
+    use std::io::Read;
+    if std::fs::metadata(file).is_ok_and(|m| !m.is_file()) {
+        bail!(
+            "{}: not a regular file: not a popup campaign.json",
+            file.display()
+        );
+    }
+    let f = std::fs::File::open(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let mut bytes = Vec::new();
+    f.take(max + 1)
+        .read_to_end(&mut bytes)
+        .with_context(|| format!("cannot read {}", file.display()))?;
+    if bytes.len() as u64 > max {
+        bail!(
+            "{}: larger than {} MiB: not a popup campaign.json",
+            file.display(),
+            max >> 20
+        );
+    }
+    String::from_utf8(bytes).map_err(|_| {
+        anyhow::anyhow!(
+            "{}: not UTF-8 text: not a popup campaign.json",
+            file.display()
+        )
+    })
 }
 
 fn run_merge(args: &MergeArgs) -> Result<ExitCode> {
@@ -307,12 +362,11 @@ fn run_merge(args: &MergeArgs) -> Result<ExitCode> {
         } else {
             d.clone()
         };
-        let text = std::fs::read_to_string(&file)
-            .with_context(|| format!("cannot read {}", file.display()))?;
+        let text = read_bounded(&file, MAX_SHARD_BYTES)?;
         let s: CampaignSummary = serde_json::from_str(&text)
             .with_context(|| format!("{}: not a popup campaign.json", file.display()))?;
         if s.content_sha256.is_none() {
-            eprintln!(
+            errln!(
                 "popup campaign merge: warning: {}: no `content_sha256` (written by an older popup): an edit of it cannot be detected",
                 file.display()
             );
@@ -331,20 +385,25 @@ fn run_merge(args: &MergeArgs) -> Result<ExitCode> {
         .is_some_and(|(_, s)| s.campaign.from == CampaignStart::Handover);
     let plan = plan.filter(|p| from_handover == p.ends_with("handover_plan.json"));
     let summary = merge(shards)?;
+    if let Some(j) = &args.junit {
+        check_writable(j)?;
+    }
+    let set = OutputSet::begin(&args.out)?;
     let written = write_outputs(
-        &args.out,
+        set.path(),
         &summary,
         args.junit.as_deref(),
         Path::new("campaign.json"),
     )?;
     write_atomic(
-        &args.out.join("defects_spec.toml"),
+        &set.path().join("defects_spec.toml"),
         summary.campaign.spec.to_toml()?.as_bytes(),
     )?;
+    set.commit()?;
     if args.json {
-        print!("{}", summary.to_json());
+        out!("{}", summary.to_json());
     } else {
-        print!(
+        out!(
             "{}",
             summary_text(&summary, &args.out, plan.as_deref(), &written)
         );

@@ -10,7 +10,7 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::fsutil::write_atomic;
+use crate::fsutil::write_output;
 
 /// Export a plan's joint trajectory for upload.
 #[derive(Debug, Args)]
@@ -30,7 +30,8 @@ pub struct ExportArgs {
     #[arg(long)]
     pub motor: bool,
     /// Output file [default: `trajectory_<rate>hz.<csv|json>` beside the plan];
-    /// its extension must be the format's (`.csv` or `.json`).
+    /// its extension must be the format's (`.csv` or `.json`); `-` writes to
+    /// standard output (the format from --format, else CSV).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
 }
@@ -123,6 +124,14 @@ fn format_and_output(args: &ExportArgs) -> Result<(ExportFormat, PathBuf)> {
         let name = format!("trajectory_{}hz.{}", args.rate, format.extension());
         return Ok((format, args.plan.with_file_name(name)));
     };
+    if out == Path::new("-") {
+        crate::fsutil::stdio::reserve();
+    }
+    crate::fsutil::atomic::check_writable(out)?;
+    if crate::fsutil::atomic::is_stream(out) {
+        // `-`, /dev/stdout, a FIFO: no extension to go by.
+        return Ok((args.format.unwrap_or(ExportFormat::Csv), out.clone()));
+    }
     let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("");
     let from_ext = ExportFormat::of_extension(ext);
     let format = match (args.format, from_ext) {
@@ -202,7 +211,7 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
     let (format, out) = format_and_output(args)?;
     let (plan, integrity) = PlanFile::load_checked(&args.plan)?;
     if integrity == Integrity::Unstamped {
-        eprintln!("{}", super::verify::unstamped_warning("export", &args.plan));
+        errln!("{}", super::verify::unstamped_warning("export", &args.plan));
     }
     if plan.samples.is_empty() {
         bail!("{}: the plan has no samples", args.plan.display());
@@ -293,13 +302,19 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
             "velocities": rows.iter().map(|r| r.2.iter().zip(&scale).map(|(v, s)| v * s).collect::<Vec<_>>()).collect::<Vec<_>>(),
         }))?,
     };
-    write_atomic(&out, &bytes)?;
-    println!(
+    write_output(&out, &bytes)?;
+    let line = format!(
         "wrote {} ({} rows at {} Hz, {side} side, {unit})",
         out.display(),
         rows.len(),
         args.rate
     );
+    // The data on standard output (`-o -`, `-o /dev/stdout`) stays clean.
+    if crate::fsutil::atomic::is_stream(&out) {
+        errln!("{line}");
+    } else {
+        outln!("{line}");
+    }
     Ok(ExitCode::SUCCESS)
 }
 

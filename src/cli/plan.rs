@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::flex_check;
-use crate::fsutil::write_atomic;
+use crate::fsutil::{write_atomic, OutputSet};
 use crate::plot::{render_svg, Chart, Limit, Series};
 
 /// The scene to plan and where to write the plan.
@@ -62,7 +62,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         !args.no_flex_check,
         args.dynamic_scale,
     )?;
-    print!("{summary}");
+    out!("{summary}");
     Ok(ExitCode::SUCCESS)
 }
 
@@ -85,8 +85,9 @@ pub fn plan_into_with(
     dynamic_scale: f64,
 ) -> Result<(PlanFile, String)> {
     let dir = dir.to_path_buf();
-    std::fs::create_dir_all(&dir)
-        .with_context(|| format!("cannot create directory {}", dir.display()))?;
+    // Everything goes into a staging folder beside `dir`, renamed to `dir`
+    // once complete: a failed or killed run leaves no partial set.
+    let set = OutputSet::begin(&dir)?;
     let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
     let mut settings = PlanSettings::of_scene(scene);
     settings.dynamic_scale = dynamic_scale;
@@ -106,7 +107,7 @@ pub fn plan_into_with(
             let alt = plan_scene_with(scene, ra)
                 .with_context(|| format!("{}: planning failed", scene_path.display()))?;
             if super::retime::take_fallback(&plan.retimed.checked, &alt.retimed.checked) {
-                eprintln!(
+                errln!(
                     "warning: {}",
                     super::retime::fallback_warning(&plan.retimed.checked)
                 );
@@ -118,7 +119,7 @@ pub fn plan_into_with(
             }
         }
         for w in &plan.retimed.checked.outcome.warnings {
-            eprintln!("warning: {}", crate::fsutil::escaped(w));
+            errln!("warning: {}", crate::fsutil::escaped(w));
         }
         if let Some(message) = infeasible(&plan) {
             let tightened = if settings.dynamic_scale < 1.0 {
@@ -141,7 +142,9 @@ pub fn plan_into_with(
         if !flex_check {
             break (plan, file);
         }
-        let report = flex_check::verify_default(&dir.join("plan.json"), &file)
+        // The staging folder sits beside `dir`: the plan's relative input
+        // paths resolve from it as from `dir`.
+        let report = flex_check::verify_default(&set.path().join("plan.json"), &file)
             .with_context(|| format!("{}: verifying the plan", scene_path.display()))?;
         verifies += 1;
         let m = flex_check::margin(&report, settings.dynamic_scale, verifies);
@@ -152,7 +155,7 @@ pub fn plan_into_with(
             &m,
             &report,
         ));
-        eprintln!(
+        errln!(
             "  flexible check round {verifies}: {} ({:.1} s wall)",
             rounds[rounds.len() - 1],
             report.wall_time
@@ -197,14 +200,16 @@ pub fn plan_into_with(
         .iter()
         .map(|j| j.kind == JointKind::Prismatic)
         .collect();
-    write_atomic(&dir.join("plan.json"), json.as_bytes())?;
+    let staged = set.path();
+    write_atomic(&staged.join("plan.json"), json.as_bytes())?;
     write_atomic(
-        &dir.join("trajectory.csv"),
+        &staged.join("trajectory.csv"),
         trajectory_csv(&file, &prismatic).as_bytes(),
     )?;
     for (name, svg) in plots(&file)? {
-        write_atomic(&dir.join(name), svg.as_bytes())?;
+        write_atomic(&staged.join(name), svg.as_bytes())?;
     }
+    set.commit()?;
     let text = summary(&plan, &file, &dir);
     Ok((file, text))
 }
@@ -257,6 +262,8 @@ fn infeasible(plan: &ScenePlan) -> Option<String> {
                     p.join(", "),
                     a.duration
                 );
+            } else if let Some(n) = &r.pressure_note {
+                let _ = write!(m, "; {n}");
             }
             Some(m)
         }
@@ -423,7 +430,8 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
             );
         }
         None => {
-            let _ = writeln!(s, "  thesis law:   n/a");
+            let why = plan.thesis_law_note.as_deref().unwrap_or("no EE travel");
+            let _ = writeln!(s, "  thesis law:   n/a ({})", crate::fsutil::escaped(why));
         }
     }
     match &file.margins.max_moment_ratio {

@@ -25,7 +25,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use super::size::FormulationArg;
-use crate::fsutil::{escaped, write_atomic};
+use crate::fsutil::{escaped, write_output};
 
 /// Retime a joint path (CSV waypoints) time-optimally.
 #[derive(Debug, Args)]
@@ -79,7 +79,8 @@ pub struct RetimeArgs {
     #[arg(long, default_value_t = 0.0)]
     pub end_speed: f64,
     /// Write the sampled trajectory: `.json` (with --robot a plan file that
-    /// `popup verify` reads) or `.csv` (one row per sample).
+    /// `popup verify` reads) or `.csv` (one row per sample); `-` writes the
+    /// JSON to standard output (the messages then go to standard error).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Print status, duration, solve_time and grid as JSON.
@@ -205,6 +206,64 @@ pub fn read_waypoints(file: &Path, joints: Option<usize>) -> Result<Waypoints> {
     Ok(Waypoints { s, q, names })
 }
 
+/// The waypoints with their columns in the robot's joint order. A header
+/// that names the robot's joints maps the columns by name (in any order); a
+/// header naming only some of them, or one twice, is an error; a header that
+/// names none of them is taken as labels, the columns in the robot's order
+/// (said on stderr).
+pub fn in_joint_order(w: Waypoints, joints: &[&str], file: &Path) -> Result<Waypoints> {
+    let Some(names) = &w.names else {
+        return Ok(w);
+    };
+    let known = names
+        .iter()
+        .filter(|c| joints.contains(&c.as_str()))
+        .count();
+    if known == 0 {
+        errln!(
+            "popup retime: note: {}: the header names none of the robot's joints ({}): columns taken in that order",
+            file.display(),
+            joints.join(", ")
+        );
+        return Ok(w);
+    }
+    let mut order = Vec::with_capacity(joints.len());
+    for j in joints {
+        let cols: Vec<usize> = (0..names.len()).filter(|&c| names[c] == *j).collect();
+        match cols.as_slice() {
+            [c] => order.push(*c),
+            [] => bail!(
+                "{}: the header names joints of the robot but not `{}`: expected a column for each of {}",
+                file.display(),
+                escaped(j),
+                joints.join(", ")
+            ),
+            _ => bail!(
+                "{}: the header names joint `{}` twice",
+                file.display(),
+                escaped(j)
+            ),
+        }
+    }
+    if let Some(c) = names.iter().find(|c| !joints.contains(&c.as_str())) {
+        bail!(
+            "{}: header column `{}` is not a joint of the robot ({})",
+            file.display(),
+            escaped(c),
+            joints.join(", ")
+        );
+    }
+    let q =
+        w.q.iter()
+            .map(|r| DVector::from_iterator(order.len(), order.iter().map(|&c| r[c])))
+            .collect();
+    Ok(Waypoints {
+        s: w.s,
+        q,
+        names: Some(joints.iter().map(|j| j.to_string()).collect()),
+    })
+}
+
 /// The spline through waypoints, with s mapped onto [0, 1].
 pub fn spline(w: &Waypoints) -> Result<CubicSpline> {
     let sp = match &w.s {
@@ -292,6 +351,15 @@ fn status_text(status: &Status) -> String {
 
 pub fn run(args: &RetimeArgs) -> Result<ExitCode> {
     let (ts, sampling) = settings(args)?;
+    if let Some(o) = &args.output {
+        if o == Path::new("-") {
+            if args.json {
+                bail!("-o - and --json both write to standard output: choose one");
+            }
+            crate::fsutil::stdio::reserve();
+        }
+        crate::fsutil::atomic::check_writable(o)?;
+    }
     match &args.robot {
         Some(robot) => run_robot(args, robot, ts, sampling),
         None => run_joint_limits(args, ts, sampling),
@@ -307,10 +375,10 @@ fn report(
 ) -> Result<()> {
     let out = &checked.outcome;
     for w in warnings {
-        eprintln!("warning: {}", escaped(w));
+        errln!("warning: {}", escaped(w));
     }
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&json!({
                 "status": checked.status_name(),
@@ -326,11 +394,11 @@ fn report(
             "optimal" | "infeasible" | "solver_failure" => status_text(&out.status),
             other => other.replace('_', " "),
         };
-        println!("status    {status}");
+        outln!("status    {status}");
         if out.is_optimal() {
-            println!("duration  {:.6} s", out.duration);
+            outln!("duration  {:.6} s", out.duration);
         }
-        println!(
+        outln!(
             "grid      {grid} intervals; time scaling {:.2} ms",
             solve_time * 1e3
         );
@@ -444,6 +512,7 @@ fn run_robot(
         load_robot(robot).with_context(|| format!("cannot load robot {}", robot.display()))?;
     let n = model.nq();
     let w = read_waypoints(&args.path, Some(n))?;
+    let w = in_joint_order(w, &model.joint_names(), &args.path)?;
     let path = spline(&w)?;
     if !(1.0..=MAX_SAFETY_FACTOR).contains(&args.safety_factor) {
         bail!(
@@ -579,7 +648,10 @@ fn run_robot(
                     a.scale,
                     a.duration
                 ),
-                None => String::new(),
+                None => r
+                    .pressure_note
+                    .as_ref()
+                    .map_or(String::new(), |n| format!("; {n}")),
             };
             bail!(
                 "{}: {}{advice}{}",
@@ -690,7 +762,7 @@ fn run_robot(
             &m,
             &report,
         ));
-        eprintln!(
+        errln!(
             "flexible check round {verifies}: {} ({:.1} s wall)",
             rounds[rounds.len() - 1],
             report.wall_time
@@ -725,21 +797,26 @@ fn run_robot(
     )?;
     if !args.json {
         for b in &r.binding {
-            println!(
+            outln!(
                 "binds     {} at {} grid points, t = {:.3}…{:.3} s",
-                b.constraint, b.points, b.t_first, b.t_last
+                b.constraint,
+                b.points,
+                b.t_first,
+                b.t_last
             );
         }
         if let Some(m) = &r.max_ratio {
-            println!(
+            outln!(
                 "moment    max ratio to M_w/SF {:.4} at {} (t = {:.3} s)",
-                m.value, m.at, m.t
+                m.value,
+                m.at,
+                m.t
             );
         }
     }
     if !args.json {
         if let Some(f) = plan.as_ref().and_then(|p| p.margins.flexible.as_ref()) {
-            println!(
+            outln!(
                 "flexible  popup verify (defaults) {}: max M/M_w {:.4} at {}; {} round(s), dynamic limits x{:.3}",
                 f.verdict.to_uppercase(),
                 f.max_moment_ratio,
@@ -748,7 +825,7 @@ fn run_robot(
                 f.dynamic_scale
             );
             if let Some([a, tol]) = f.residual {
-                println!(
+                outln!(
                     "residual  EE oscillation after the end {:.1} mm ({} the {:.1} mm tolerance){}",
                     a * 1e3,
                     if a <= tol { "within" } else { "ABOVE" },
@@ -776,8 +853,8 @@ fn run_robot(
     };
     plan.validate(o)
         .context("refusing to write an invalid plan")?;
-    write_atomic(o, plan.to_json().as_bytes())?;
-    println!("wrote     {}", escaped(&o.display().to_string()));
+    write_output(o, plan.to_json().as_bytes())?;
+    outln!("wrote     {}", escaped(&o.display().to_string()));
     Ok(ExitCode::SUCCESS)
 }
 
@@ -835,7 +912,7 @@ fn write_trajectory(
             "samples": traj.samples,
         }))?
     };
-    write_atomic(file, &bytes)?;
-    println!("wrote     {}", escaped(&file.display().to_string()));
+    write_output(file, &bytes)?;
+    outln!("wrote     {}", escaped(&file.display().to_string()));
     Ok(())
 }

@@ -302,9 +302,9 @@ pub fn run(args: &SizeArgs) -> Result<ExitCode> {
 
     out.iter().try_for_each(|(k, v)| check_finite(k, v))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&Value::Object(out))?);
+        outln!("{}", serde_json::to_string_pretty(&Value::Object(out))?);
     } else {
-        print!("{}", table(&out, design));
+        out!("{}", table(&out, design));
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::campaign::FromArg;
-use crate::fsutil::write_atomic;
+use crate::fsutil::{write_atomic, OutputSet};
 use crate::plot::{render_svg, Chart, Limit, Series};
 
 /// Replay plans in the flexible verification model.
@@ -129,6 +129,13 @@ fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
         .iter()
         .map(|spec| {
             let files: Vec<PathBuf> = spec.split('+').map(PathBuf::from).collect();
+            if let Some(i) = files.iter().position(|f| f.as_os_str().is_empty()) {
+                bail!(
+                    "--defects `{}`: file {} of the set is empty: expected FILE or FILE+FILE+... (a defect file between every `+`)",
+                    crate::fsutil::escaped(spec),
+                    i + 1
+                );
+            }
             let defects = Defects::load(&files)?;
             let name = files
                 .iter()
@@ -140,7 +147,7 @@ fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
                 .join("+");
             let unique = distinct_name(&name, &names);
             if unique != name {
-                eprintln!(
+                errln!(
                     "popup verify: note: defect set `{spec}` has the name `{name}` of an earlier set; its outputs go to `{unique}`"
                 );
             }
@@ -194,7 +201,15 @@ fn chart_svg(
     render_svg(&chart, 900, 500)
 }
 
+/// Writes the report, the time series and the plots as one set into `dir`.
 fn write_outputs(dir: &Path, out: &Outcome) -> Result<()> {
+    let set = OutputSet::begin(dir)?;
+    write_files(set.path(), out)?;
+    set.commit()?;
+    Ok(())
+}
+
+fn write_files(dir: &Path, out: &Outcome) -> Result<()> {
     let r = &out.report;
     let json = serde_json::to_string_pretty(r)?;
     write_atomic(&dir.join("report.json"), json.as_bytes())?;
@@ -450,7 +465,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     for plan_path in &args.plans {
         let (plan, integrity) = PlanFile::load_checked(plan_path)?;
         if integrity == Integrity::Unstamped {
-            eprintln!("{}", unstamped_warning("verify", plan_path));
+            errln!("{}", unstamped_warning("verify", plan_path));
         }
         let changed = check_inputs(plan_path, &plan);
         if !changed.is_empty() && !args.force {
@@ -525,12 +540,12 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
                     code = code.max(1);
                 }
                 if !args.json {
-                    print!("{}", summary(&out.report, &set, &dir));
+                    out!("{}", summary(&out.report, &set, &dir));
                 }
                 reports.push(out.report);
             }
             Err(e) => {
-                eprintln!("popup verify: error: {e}");
+                errln!("popup verify: error: {e}");
                 cases.push(TestCase {
                     classname: plan_name,
                     name: set,
@@ -557,7 +572,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
         } else {
             serde_json::to_string_pretty(&reports)?
         };
-        println!("{text}");
+        outln!("{text}");
     }
     Ok(ExitCode::from(code))
 }
