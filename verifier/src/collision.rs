@@ -15,6 +15,7 @@ use rapier3d_f64::math::{Pose, Vector};
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
 
+use crate::error::VerifyError;
 use crate::robot::kin::to_pose;
 use crate::robot::RobotSim;
 
@@ -79,7 +80,13 @@ fn scene_shape(s: &ShapeSpec) -> Option<(SharedShape, Pose)> {
 
 impl CollisionModel {
     /// From the URDF collision elements and the scene's static bodies.
-    pub fn new(model: &Model, urdf: Option<&urdf_rs::Robot>, scene: Option<&Scene>) -> Self {
+    /// A shape with a size that is not finite and positive is an error naming
+    /// its part (parry's EPA panics on degenerate geometry).
+    pub fn new(
+        model: &Model,
+        urdf: Option<&urdf_rs::Robot>,
+        scene: Option<&Scene>,
+    ) -> Result<Self, VerifyError> {
         let mut robot = Vec::new();
         if let Some(u) = urdf {
             for link in &u.links {
@@ -89,7 +96,11 @@ impl CollisionModel {
                 if model.inflatables().iter().any(|f| f.body == b) {
                     continue;
                 }
-                for c in &link.collision {
+                for (i, c) in link.collision.iter().enumerate() {
+                    check_sizes(
+                        &format!("link `{}` <collision> {i}", link.name),
+                        &urdf_sizes(&c.geometry),
+                    )?;
                     let o = to_pose(&pose_from_urdf(&c.origin));
                     let (shape, local) = match &c.geometry {
                         urdf_rs::Geometry::Box { size } => (
@@ -123,6 +134,7 @@ impl CollisionModel {
         let mut skipped = Vec::new();
         if let Some(sc) = scene {
             for b in sc.static_bodies() {
+                check_sizes(&format!("scene body `{}`", b.name), &scene_sizes(&b.shape))?;
                 match scene_shape(&b.shape) {
                     Some((shape, local)) => scene_shapes.push(SceneShape {
                         name: b.name.clone(),
@@ -134,11 +146,11 @@ impl CollisionModel {
                 }
             }
         }
-        Self {
+        Ok(Self {
             robot,
             scene: scene_shapes,
             skipped,
-        }
+        })
     }
 
     /// Whether anything is checked.
@@ -155,9 +167,9 @@ impl CollisionModel {
         sim: &RobotSim,
         model: &Model,
         skip: Option<&str>,
-    ) -> Option<Clearance> {
+    ) -> Result<Option<Clearance>, VerifyError> {
         if self.scene.is_empty() {
-            return None;
+            return Ok(None);
         }
         let mut best: Option<Clearance> = None;
         let mut consider = |d: f64, a: &str, b: &str| {
@@ -175,11 +187,10 @@ impl CollisionModel {
                 if (s.mounted && on_base) || skip == Some(s.name.as_str()) {
                     continue;
                 }
-                if let Some(d) =
-                    signed_distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref())
-                {
-                    consider(d, &model.bodies()[rs.body].name, &s.name);
-                }
+                let a = &model.bodies()[rs.body].name;
+                let d = signed_distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref())
+                    .ok_or_else(|| unmeasurable(a, &s.name))?;
+                consider(d, a, &s.name);
             }
         }
         for l in &sim.links {
@@ -199,16 +210,80 @@ impl CollisionModel {
             for w in pts.windows(2) {
                 let cap = Capsule::new(w[0], w[1], r);
                 for s in self.scene.iter().filter(|s| skip != Some(s.name.as_str())) {
-                    if let Some(d) =
-                        signed_distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref())
-                    {
-                        consider(d, &l.name, &s.name);
-                    }
+                    let d = signed_distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref())
+                        .ok_or_else(|| unmeasurable(&l.name, &s.name))?;
+                    consider(d, &l.name, &s.name);
                 }
             }
         }
-        best
+        Ok(best)
     }
+}
+
+/// The error for a pair parry cannot measure (never skipped: a skipped pair
+/// is a clearance nobody checked).
+fn unmeasurable(a: &str, b: &str) -> VerifyError {
+    VerifyError::Geometry {
+        part: format!("{a} <-> {b}"),
+        message: "parry cannot measure the distance of this pair of shapes".into(),
+    }
+}
+
+/// The sizes (m) of a URDF geometry; none for a mesh (not checked).
+fn urdf_sizes(g: &urdf_rs::Geometry) -> Vec<(&'static str, f64)> {
+    match g {
+        urdf_rs::Geometry::Box { size } => {
+            vec![
+                ("size[0]", size[0]),
+                ("size[1]", size[1]),
+                ("size[2]", size[2]),
+            ]
+        }
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            vec![("radius", *radius), ("length", *length)]
+        }
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            vec![("radius", *radius), (CAPSULE_LENGTH, *length)]
+        }
+        urdf_rs::Geometry::Sphere { radius } => vec![("radius", *radius)],
+        urdf_rs::Geometry::Mesh { .. } => Vec::new(),
+    }
+}
+
+/// The sizes (m) of a scene shape; none for a mesh (not checked).
+fn scene_sizes(s: &ShapeSpec) -> Vec<(&'static str, f64)> {
+    match s {
+        ShapeSpec::Box { size } => {
+            vec![
+                ("size[0]", size[0]),
+                ("size[1]", size[1]),
+                ("size[2]", size[2]),
+            ]
+        }
+        ShapeSpec::Cylinder { radius, length } => vec![("radius", *radius), ("length", *length)],
+        ShapeSpec::Capsule { radius, length } => {
+            vec![("radius", *radius), (CAPSULE_LENGTH, *length)]
+        }
+        ShapeSpec::Sphere { radius } => vec![("radius", *radius)],
+        ShapeSpec::Mesh { .. } => Vec::new(),
+    }
+}
+
+/// A capsule's length, which may be 0 (a ball).
+const CAPSULE_LENGTH: &str = "length (capsule)";
+
+/// Every size finite and positive (a capsule's length may be 0: a ball).
+fn check_sizes(part: &str, sizes: &[(&str, f64)]) -> Result<(), VerifyError> {
+    for (key, v) in sizes {
+        let ok = v.is_finite() && (*v > 0.0 || (*key == CAPSULE_LENGTH && *v == 0.0));
+        if !ok || *v > 1e6 {
+            return Err(VerifyError::Geometry {
+                part: part.to_string(),
+                message: format!("`{key}` = {v}: expected a finite size in (0, 1e6] m"),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// m, the separation of two shapes, negative by the penetration depth when they

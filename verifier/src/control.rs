@@ -29,6 +29,8 @@
 
 use popup_model::planfile::PlanFile;
 
+use crate::error::VerifyError;
+use crate::robot::build::dof_of;
 use crate::robot::RobotSim;
 use crate::settings::ControlSettings;
 
@@ -291,7 +293,7 @@ impl Servo {
         qd: &[f64],
         dt: f64,
         force: &[Option<f64>],
-    ) {
+    ) -> Result<(), VerifyError> {
         for j in &sim.joints {
             let i = j.q_index;
             let g = self.gains[i];
@@ -320,18 +322,20 @@ impl Servo {
             };
             self.explicit[i] = explicit;
             self.rest[i] = rest;
-            if let Some((mb, id)) = sim.world.multibody_joints.get_mut(j.handle) {
-                if let Some(a) = mb.link(id).map(|l| l.assembly_id()) {
-                    mb.damping_mut()[a] = c;
-                }
-                if let Some(l) = mb.link_mut(id) {
-                    l.joint.set_spring(3, k, rest);
-                }
+            // A joint whose handle does not resolve is an error, never a
+            // joint left unservoed.
+            let (mb, id, a) = dof_of(&mut sim.world.multibody_joints, j.handle, || {
+                format!("joint `{}`", j.name)
+            })?;
+            mb.damping_mut()[a] = c;
+            if let Some(l) = mb.link_mut(id) {
+                l.joint.set_spring(3, k, rest);
             }
             let axis_w = sim.world.bodies[j.child].position().rotation * j.axis_in_child;
             sim.world.bodies[j.child].add_torque(axis_w * explicit, true);
             sim.world.bodies[j.parent].add_torque(-axis_w * explicit, true);
         }
+        Ok(())
     }
 
     /// The joints whose loop torque after the step (implicit part at the new

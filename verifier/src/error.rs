@@ -36,6 +36,13 @@ pub enum VerifyError {
     /// The free-floating base cannot be set up (no bus, a missing or bad bus value).
     #[error("free base: {0}")]
     Base(String),
+    /// A collision shape is degenerate, or a pair of shapes cannot be measured.
+    #[error("collision geometry of {part}: {message}")]
+    Geometry { part: String, message: String },
+    /// A handle of the built multibody does not resolve: a bug of popup's
+    /// model building, not of the input (named, never skipped).
+    #[error("internal: the multibody has no DoF for {what}")]
+    Multibody { what: String },
     /// Building a flexible link failed.
     #[error(transparent)]
     Flex(#[from] FlexError),

@@ -198,7 +198,7 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     let last = plan.samples.last().map(|x| x.q.clone()).unwrap_or_default();
     let given = job.terminal.take();
     let holds = given.is_none();
-    let collisions = CollisionModel::new(model, job.urdf.as_ref(), job.scene.as_ref());
+    let collisions = CollisionModel::new(model, job.urdf.as_ref(), job.scene.as_ref())?;
     let ee_tol = s.tolerances.ee_error.unwrap_or_else(|| {
         DEFAULT_EE_TOLERANCE_FRACTION * reach(model, sim.ee_body, &sim.ee_placement)
     });
@@ -355,7 +355,7 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
                 b.reset_forces(false);
                 b.reset_torques(false);
             }
-            servo.apply(&mut sim, &sp, &q, &qd, dt, &force);
+            servo.apply(&mut sim, &sp, &q, &qd, dt, &force)?;
             if let Some((f, tq)) = base_wrench {
                 let b = &mut sim.world.bodies[sim.base];
                 b.add_force(f, true);
@@ -498,7 +498,7 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         } else {
             None
         };
-        let clearance = collisions.clearance(&sim, model, skip);
+        let clearance = collisions.clearance(&sim, model, skip)?;
         if let Some(c) = &clearance {
             keep_min(&mut margins.min_clearance, c.distance, tn, &c.pair);
             ep.observe(
@@ -771,7 +771,7 @@ fn probe_modes(
     sp: &Setpoint,
 ) -> Result<Option<Vec<Mode>>, VerifyError> {
     let (q, qd) = sim.joint_state();
-    servo.apply(sim, sp, &q, &qd, 0.0, &[]);
+    servo.apply(sim, sp, &q, &qd, 0.0, &[])?;
     sim.world.integration_parameters.dt = 1e-6;
     sim.world.step();
     sim.reset_dof_parameters()?;

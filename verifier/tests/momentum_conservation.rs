@@ -128,7 +128,9 @@ fn run_with_base_torque(leak: Vector3<f64>, booked: bool) -> Drift {
             b.reset_forces(false);
             b.reset_torques(false);
         }
-        servo.apply(&mut sim, &reference.at(t), &q, &qd, dt, &[]);
+        servo
+            .apply(&mut sim, &reference.at(t), &q, &qd, dt, &[])
+            .unwrap();
         let b = &mut sim.world.bodies[sim.base];
         let c = to_na(b.center_of_mass());
         b.add_torque(to_vec(&leak), true);

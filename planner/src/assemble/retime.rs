@@ -15,8 +15,8 @@ use crate::spline::CubicSpline;
 use crate::timescale::constraints::base_reaction::about_point;
 use crate::timescale::{
     emit_rows, minimum_feasible_parameter, time_scale, time_scale_checked, uniform_grid,
-    CheckedScaling, Constraint, PathDynamics, Sample, SamplingSettings, SearchSettings, Solver,
-    Status, TimeScalingSettings,
+    CheckedScaling, Constraint, PathDynamics, Sample, SamplingSettings, SearchError,
+    SearchSettings, Solver, Status, TimeScalingSettings,
 };
 use popup_model::dynamics::rnea;
 
@@ -59,6 +59,9 @@ pub struct Retimed {
     pub max_base_force_ratio: Option<Margin>,
     pub max_base_torque_ratio: Option<Margin>,
     pub pressure_advice: Option<PressureAdvice>,
+    /// Why an infeasible wrinkling problem has no pressure advice (not
+    /// feasible even at the search's highest pressure, or the search failed).
+    pub pressure_note: Option<String>,
 }
 
 /// Relative slack under which a constraint row counts as binding.
@@ -90,11 +93,14 @@ pub fn retime(input: &RetimeInput, path: &CubicSpline) -> Result<Retimed, Assemb
         Some(b) => base_reaction_ratios(model, &input.gravity, b, &checked.trajectory.samples),
         None => (None, None),
     };
-    let pressure_advice = match &checked.outcome.status {
+    let (pressure_advice, pressure_note) = match &checked.outcome.status {
         Status::Infeasible { .. } if input.limits.wrinkling.is_some() => {
-            pressure_advice(input, path, &dynamics, &grid)?
+            match pressure_advice(input, path, &dynamics, &grid)? {
+                Ok(a) => (a, None),
+                Err(note) => (None, Some(note)),
+            }
         }
-        _ => None,
+        _ => (None, None),
     };
     Ok(Retimed {
         checked,
@@ -105,6 +111,7 @@ pub fn retime(input: &RetimeInput, path: &CubicSpline) -> Result<Retimed, Assemb
         max_base_force_ratio,
         max_base_torque_ratio,
         pressure_advice,
+        pressure_note,
     })
 }
 
@@ -355,7 +362,11 @@ fn binding(
     Ok(found)
 }
 
-/// Bisection on a common factor of every link's pressure (1 to 100). Feasibility
+/// The highest factor on the pressures the advice searches.
+pub const MAX_PRESSURE_FACTOR: f64 = 100.0;
+
+/// Bisection on a common factor of every link's pressure (1 to
+/// [`MAX_PRESSURE_FACTOR`]); `Err` says why there is no advice. Feasibility
 /// does not depend on the solver, so the search runs the robust and fast
 /// reachability solver; the duration reported is the convex optimum's when the
 /// caller asked for it.
@@ -364,9 +375,9 @@ fn pressure_advice(
     path: &CubicSpline,
     dynamics: &dyn PathDynamics,
     grid: &[f64],
-) -> Result<Option<PressureAdvice>, AssembleError> {
+) -> Result<Result<Option<PressureAdvice>, String>, AssembleError> {
     let Some(w) = input.limits.wrinkling.as_ref() else {
-        return Ok(None);
+        return Ok(Ok(None));
     };
     let scaled = |f: f64| {
         let mut limits = input.limits.clone();
@@ -379,7 +390,8 @@ fn pressure_advice(
         solver: Solver::Ra,
         ..input.settings.clone()
     };
-    let search = minimum_feasible_parameter(1.0, 100.0, &SearchSettings::default(), |f| {
+    let upper = MAX_PRESSURE_FACTOR;
+    let search = minimum_feasible_parameter(1.0, upper, &SearchSettings::default(), |f| {
         let limits = scaled(f);
         let sections = section_limits(input.model, limits.wrinkling.as_ref()).map_err(|e| {
             crate::timescale::TimeScalingError::InvalidConstraint {
@@ -391,7 +403,15 @@ fn pressure_advice(
         let cons = constraints(input.model, &limits, &sections);
         time_scale(path, Some(dynamics), &cons, grid, &ra)
     });
-    let Ok(found) = search else { return Ok(None) };
+    let found = match search {
+        Ok(found) => found,
+        Err(SearchError::InfeasibleAtUpper { .. }) => {
+            return Ok(Err(format!(
+                "raising the pressure does not make it feasible (not even at {upper}× the pressure: another constraint binds)"
+            )))
+        }
+        Err(e) => return Ok(Err(format!("the search for a feasible pressure failed: {e}"))),
+    };
     let pressures = input
         .model
         .inflatables()
@@ -399,9 +419,9 @@ fn pressure_advice(
         .zip(&w.pressures)
         .map(|(i, p)| (input.model.bodies()[i.body].name.clone(), p * found.minimum))
         .collect();
-    Ok(Some(PressureAdvice {
+    Ok(Ok(Some(PressureAdvice {
         scale: found.minimum,
         pressures,
         duration: found.outcome.duration,
-    }))
+    })))
 }

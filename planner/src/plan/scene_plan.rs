@@ -92,6 +92,8 @@ pub struct ScenePlan {
     pub retimed: Retimed,
     /// Duration of the thesis' trapezoid law (Eq. 4.11) on the same path, s.
     pub thesis_law_duration: Option<f64>,
+    /// Why the thesis' law has no duration on this path (its error), if so.
+    pub thesis_law_note: Option<String>,
     /// Smallest clearance over the samples, and where.
     pub min_clearance: Option<Margin>,
     /// m, the clearance margin the route keeps.
@@ -149,8 +151,8 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
 
     let law = settings.thesis_law;
     let rotation_limited = setup.limits.ee_omega0.is_some() || setup.limits.ee_alpha0.is_some();
-    let thesis_law_duration = match (&route.cartesian, &req) {
-        (Some(path), _) => path_thesis_duration(path, &law).ok(),
+    let thesis_law = match (&route.cartesian, &req) {
+        (Some(path), _) => path_thesis_duration(path, &law).map_err(|e| e.to_string()),
         (None, req) => {
             let (len, ang) = ee_travel(&kin, &route, 1000);
             let position_only = matches!(
@@ -165,8 +167,14 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
             } else {
                 ang
             };
-            thesis_law_duration(len, ang, &law).ok().map(|d| d.duration)
+            thesis_law_duration(len, ang, &law)
+                .map(|d| d.duration)
+                .map_err(|e| e.to_string())
         }
+    };
+    let (thesis_law_duration, thesis_law_note) = match thesis_law {
+        Ok(d) => (Some(d), None),
+        Err(e) => (None, Some(e)),
     };
 
     // At least `min_intervals_per_knot` grid intervals per spline piece, so that the
@@ -212,6 +220,7 @@ pub fn plan_scene_with(scene: &Scene, settings: PlanSettings) -> Result<ScenePla
         route,
         retimed,
         thesis_law_duration,
+        thesis_law_note,
         min_clearance,
         clearance: scene.planner.clearance,
         camera,

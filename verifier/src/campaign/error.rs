@@ -28,6 +28,9 @@ pub enum CampaignError {
         seed: u64,
         source: VerifyError,
     },
+    /// Something to hash or write cannot be serialised.
+    #[error("cannot serialise {what}: {message}")]
+    Serialize { what: String, message: String },
     /// `--shard` is malformed.
     #[error("--shard `{value}`: expected {expected}")]
     Shard {

@@ -29,8 +29,9 @@ use popup_model::planfile::hash::sha256_hex;
 use popup_model::planfile::PlanFile;
 
 /// SHA-256 of a plan's content, independent of where the plan was written:
-/// the plan's JSON with the input paths blanked (their SHA-256 kept).
-pub fn plan_sha256(plan: &PlanFile) -> String {
+/// the plan's JSON with the input paths blanked (their SHA-256 kept). An
+/// error if the plan cannot be serialised (never the hash of nothing).
+pub fn plan_sha256(plan: &PlanFile) -> Result<String, CampaignError> {
     let mut p = plan.clone();
     for h in [
         p.inputs.scene.as_mut(),
@@ -43,5 +44,9 @@ pub fn plan_sha256(plan: &PlanFile) -> String {
     {
         h.path.clear();
     }
-    sha256_hex(serde_json::to_string(&p).unwrap_or_default().as_bytes())
+    let json = serde_json::to_string(&p).map_err(|e| CampaignError::Serialize {
+        what: format!("plan `{}`", plan.name),
+        message: e.to_string(),
+    })?;
+    Ok(sha256_hex(json.as_bytes()))
 }

@@ -378,8 +378,14 @@ impl CampaignSummary {
     }
 
     /// The file's bytes (pretty JSON and a final newline).
+    ///
+    /// Infallible: every map of a summary is keyed by strings and serde_json
+    /// writes non-finite numbers as `null`, so serialisation has no error
+    /// case (tested with non-finite values below); the `expect` names the
+    /// invariant should a field ever break it.
     pub fn to_json(&self) -> String {
-        let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
+        let mut s = serde_json::to_string_pretty(self)
+            .expect("a CampaignSummary serialises: string-keyed maps, numbers only");
         s.push('\n');
         s
     }
@@ -451,6 +457,17 @@ mod tests {
         r.margins.max_moment_ratio = Some(ratio);
         r.margins.min_clearance = Some(clearance);
         r
+    }
+
+    /// The invariant `to_json` relies on: non-finite numbers anywhere in a
+    /// summary serialise (as null), nothing makes serde_json fail.
+    #[test]
+    fn to_json_has_no_error_case_even_with_non_finite_values() {
+        let mut r = record(0, f64::NAN, f64::INFINITY, true);
+        r.margins.max_moment_ratio = Some(f64::NEG_INFINITY);
+        let s = CampaignSummary::build(header(), None, vec![r]);
+        assert!(serde_json::to_string_pretty(&s).is_ok());
+        assert!(s.to_json().ends_with("}\n"));
     }
 
     #[test]

@@ -21,7 +21,8 @@ use popup_model::robot::{JointKind, Model};
 use popup_model::scene::{BodyRole, Bus, Scene};
 use popup_model::spatial::SpatialInertia;
 use rapier3d_f64::dynamics::{
-    GenericJointBuilder, JointAxesMask, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
+    GenericJointBuilder, JointAxesMask, Multibody, MultibodyJointHandle, MultibodyJointSet,
+    RigidBodyBuilder, RigidBodyHandle,
 };
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::parry::mass_properties::MassProperties;
@@ -131,12 +132,72 @@ fn robot_err(model: &Model, message: String) -> VerifyError {
     }
 }
 
+/// The multibody of joint `handle`, its link id there and the index of its
+/// first DoF in the multibody's DoF vectors; an error naming `what` if the
+/// handle does not resolve (never DoF 0 of some other joint).
+pub(crate) fn dof_of(
+    mbj: &mut MultibodyJointSet,
+    handle: MultibodyJointHandle,
+    what: impl Fn() -> String,
+) -> Result<(&mut Multibody, usize, usize), VerifyError> {
+    let Some((mb, id)) = mbj.get_mut(handle) else {
+        return Err(VerifyError::Multibody { what: what() });
+    };
+    match mb.link(id).map(|l| l.assembly_id()) {
+        Some(a) => Ok((mb, id, a)),
+        None => Err(VerifyError::Multibody { what: what() }),
+    }
+}
+
 /// Rotation taking x onto `axis` (shortest arc; half-turn about z for −x),
 /// the section-frame convention of the model.
 pub fn section_rotation(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
         UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
     })
+}
+
+/// Every joint and link a defect names is the robot's: misalignments name a
+/// joint with a parent, length errors a link, friction and encoder offsets an
+/// actuated joint. Needs only the model, so a campaign checks its spec before
+/// it plans.
+pub fn check_defect_names(model: &Model, defects: &Defects) -> Result<(), VerifyError> {
+    for (i, m) in defects.misalignment.iter().enumerate() {
+        if !model
+            .bodies()
+            .iter()
+            .any(|b| b.joint.name == m.joint && b.parent.is_some())
+        {
+            return Err(defects.unknown(&format!("misalignment[{i}].joint"), &m.joint, "joint"));
+        }
+    }
+    for (i, l) in defects.length_error.iter().enumerate() {
+        if model.body_index(&l.link).is_none() {
+            return Err(defects.unknown(&format!("length_error[{i}].link"), &l.link, "link"));
+        }
+    }
+    let actuated = [
+        (
+            "friction",
+            defects
+                .friction
+                .iter()
+                .map(|f| &f.joint)
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "encoder_offset",
+            defects.encoder_offset.iter().map(|e| &e.joint).collect(),
+        ),
+    ];
+    for (key, joints) in actuated {
+        for (i, j) in joints.iter().enumerate() {
+            if model.joint_index(j).is_none() {
+                return Err(defects.unknown(&format!("{key}[{i}].joint"), j, "actuated joint"));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Joint origins with misalignment and length defects applied.
@@ -670,24 +731,7 @@ pub fn build_robot(
             }
         }
     }
-    for (i, f) in defects.friction.iter().enumerate() {
-        if model.joint_index(&f.joint).is_none() {
-            return Err(defects.unknown(
-                &format!("friction[{i}].joint"),
-                &f.joint,
-                "actuated joint",
-            ));
-        }
-    }
-    for (i, e) in defects.encoder_offset.iter().enumerate() {
-        if model.joint_index(&e.joint).is_none() {
-            return Err(defects.unknown(
-                &format!("encoder_offset[{i}].joint"),
-                &e.joint,
-                "actuated joint",
-            ));
-        }
-    }
+    check_defect_names(model, defects)?;
     for (h, mp) in mass {
         let mp = if mp.mass() > 0.0 {
             mp
@@ -769,11 +813,9 @@ impl RobotSim {
             }
         }
         for j in &self.joints {
-            if let Some((mb, id)) = mbj.get_mut(j.handle) {
-                let a = mb.link(id).map(|l| l.assembly_id()).unwrap_or(0);
-                mb.damping_mut()[a] = 0.0;
-                mb.armature_mut()[a] = j.armature;
-            }
+            let (mb, _, a) = dof_of(mbj, j.handle, || format!("joint `{}`", j.name))?;
+            mb.damping_mut()[a] = 0.0;
+            mb.armature_mut()[a] = j.armature;
         }
         for l in &self.links {
             l.flex.apply_parameters(mbj)?;
@@ -790,12 +832,12 @@ impl RobotSim {
             let Some(beta) = beta else { continue };
             for st in &l.flex.stations {
                 for el in &st.elements {
-                    if let Some((mb, id)) = mbj.get_mut(el.handle) {
-                        let a = mb.link(id).map(|x| x.assembly_id()).unwrap_or(0);
-                        for d in &el.dofs {
-                            let c = &mut mb.damping_mut()[a + d.local_dof];
-                            *c = c.max(beta * d.law.stiffness);
-                        }
+                    let (mb, _, a) = dof_of(mbj, el.handle, || {
+                        format!("a spring element of link `{}`", l.name)
+                    })?;
+                    for d in &el.dofs {
+                        let c = &mut mb.damping_mut()[a + d.local_dof];
+                        *c = c.max(beta * d.law.stiffness);
                     }
                 }
             }
