@@ -30,15 +30,19 @@ use super::prepared::PreparedProblem;
 use super::ra::{check_last, finish, solve_ra};
 use super::settings::SocpObjective;
 
-/// Clarabel form `A z + s = rhs`, s in the cones, assembled row by row.
+/// Clarabel form `A z + s = rhs`, s in the cones, assembled row by row in
+/// the scaled variables z (see [`Scales`]).
 struct Form {
     ii: Vec<usize>,
     jj: Vec<usize>,
     vv: Vec<f64>,
     rhs: Vec<f64>,
+    /// Column scales: the unscaled variable of column j is `col[j]·z_j`.
+    col: Vec<f64>,
 }
 
-/// A b variable: column index or fixed value.
+/// A variable: column index (of the unscaled variable, the column's scale is
+/// applied when the row is written) or fixed value.
 #[derive(Clone, Copy)]
 enum Var {
     Col(usize),
@@ -46,10 +50,22 @@ enum Var {
 }
 
 impl Form {
-    /// Row of s = rhs − A z where the row must satisfy Σ coef·var + constant:
-    /// `sign = 1` writes s = Σ coef·var + constant (cone component),
-    /// `sign = −1` writes s = constant − Σ coef·var (a "≤ constant" row).
-    fn row(&mut self, terms: &[(Var, f64)], constant: f64, sign: f64) {
+    /// Euclidean norm of the scaled column coefficients of `terms`.
+    fn norm2(&self, terms: &[(Var, f64)]) -> f64 {
+        terms
+            .iter()
+            .map(|&(v, c)| match v {
+                Var::Col(j) => (c * self.col[j]).powi(2),
+                Var::Fixed(_) => 0.0,
+            })
+            .sum()
+    }
+
+    /// Row of s = rhs − A z where the row must satisfy Σ coef·var + constant,
+    /// everything multiplied by `w` > 0:
+    /// `sign = 1` writes s = w(Σ coef·var + constant) (cone component),
+    /// `sign = −1` writes s = w(constant − Σ coef·var) (a "≤ constant" row).
+    fn row_w(&mut self, terms: &[(Var, f64)], constant: f64, sign: f64, w: f64) {
         let r = self.rhs.len();
         let mut rhs = constant;
         for &(v, c) in terms {
@@ -58,13 +74,65 @@ impl Form {
                     if c != 0.0 {
                         self.ii.push(r);
                         self.jj.push(j);
-                        self.vv.push(-sign * c);
+                        self.vv.push(-sign * c * self.col[j] * w);
                     }
                 }
                 Var::Fixed(val) => rhs += sign * c * val,
             }
         }
-        self.rhs.push(rhs);
+        self.rhs.push(rhs * w);
+    }
+
+    /// A "≤ constant" row normalised to unit coefficient norm in z.
+    fn le(&mut self, terms: &[(Var, f64)], constant: f64) {
+        let n = self.norm2(terms).sqrt();
+        let w = if n > 1e-300 { 1.0 / n } else { 1.0 };
+        self.row_w(terms, constant, -1.0, w);
+    }
+
+    /// A cone component row (unweighted).
+    fn row(&mut self, terms: &[(Var, f64)], constant: f64, sign: f64) {
+        self.row_w(terms, constant, sign, 1.0);
+    }
+}
+
+/// Scales of the variables: b_k = β_k·z, c_k = √β_k·z, and the objective
+/// variable of interval k, d_k = z/(√β_k + √β_{k+1}), so that every
+/// variable is of order one at the optimum and the objective cones hold
+/// numbers of order one. β is reachability's profile (the pointwise largest
+/// feasible ṡ², which bounds the convex optimum from above), floored at
+/// 1e-9 of its largest value; where reachability finds no profile, the
+/// largest finite velocity bound (or 1).
+struct Scales {
+    beta: Vec<f64>,
+}
+
+impl Scales {
+    fn of(p: &PreparedProblem, n: usize) -> Self {
+        let ra = solve_ra(p);
+        let from_ra: Option<Vec<f64>> = ra
+            .is_optimal()
+            .then(|| ra.sd.iter().map(|v| v * v).collect());
+        let beta = match from_ra {
+            Some(b) if b.iter().cloned().fold(0.0, f64::max) > 0.0 => {
+                let top = b.iter().cloned().fold(0.0, f64::max);
+                b.iter().map(|&v| v.max(1e-9 * top)).collect()
+            }
+            _ => {
+                let top = p
+                    .stages
+                    .iter()
+                    .map(|s| s.x_hi)
+                    .filter(|x| x.is_finite() && *x > 0.0)
+                    .fold(0.0, f64::max);
+                vec![if top > 0.0 { top } else { 1.0 }; n + 1]
+            }
+        };
+        Self { beta }
+    }
+
+    fn gamma(&self, k: usize) -> f64 {
+        self.beta[k].sqrt()
     }
 }
 
@@ -131,30 +199,40 @@ fn solve_inner(
     let exact = p.settings.socp_objective == SocpObjective::Duration;
     let dcol = |k: usize| 2 * nb + k;
     let nvar = if exact { 2 * nb + n } else { nb };
+    let sc = Scales::of(p, n);
+    // S_k = √β_k + √β_{k+1}: the scale of c_k + c_{k+1}.
+    let ssum = |k: usize| sc.gamma(k) + sc.gamma(k + 1);
+    let mut col = vec![1.0; nvar];
+    for k in 1..n {
+        col[k - 1] = sc.beta[k];
+        if exact {
+            col[nb + k - 1] = sc.gamma(k);
+        }
+    }
+    for k in (0..n).filter(|_| exact) {
+        col[dcol(k)] = 1.0 / ssum(k);
+    }
     let est = p.stages.iter().map(|s| s.half.len() + 2).sum::<usize>() + 6 * n;
     let mut f = Form {
         ii: Vec::with_capacity(3 * est),
         jj: Vec::with_capacity(3 * est),
         vv: Vec::with_capacity(3 * est),
         rhs: Vec::with_capacity(est),
+        col,
     };
-    // Linear rows (one nonnegative cone).
+    // Linear rows (one nonnegative cone), each of unit norm in z.
     for (k, st) in p.stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
         for h in &st.half {
             // au·(b_{k+1} − b_k)/(2Δ) + ax·b_k ≤ r
-            f.row(
-                &[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)],
-                h.r,
-                -1.0,
-            );
+            f.le(&[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)], h.r);
         }
         if k > 0 {
             if st.x_hi.is_finite() && st.x_hi_binds {
-                f.row(&[(bvar(k), 1.0)], st.x_hi, -1.0);
+                f.le(&[(bvar(k), 1.0)], st.x_hi);
             }
             if st.x_lo > 0.0 {
-                f.row(&[(bvar(k), -1.0)], -st.x_lo, -1.0);
+                f.le(&[(bvar(k), -1.0)], -st.x_lo);
             }
         }
     }
@@ -165,9 +243,9 @@ fn solve_inner(
             let (t0, t1) = (1.0 / (2.0 * d0), 1.0 / (2.0 * d1));
             // a_{k+1} − a_k = t1 (b_{k+2} − b_{k+1}) − t0 (b_{k+1} − b_k)
             let terms = [(bvar(k), t0), (bvar(k + 1), -t0 - t1), (bvar(k + 2), t1)];
-            f.row(&terms, lim, -1.0);
+            f.le(&terms, lim);
             let neg = [(bvar(k), -t0), (bvar(k + 1), t0 + t1), (bvar(k + 2), -t1)];
-            f.row(&neg, lim, -1.0);
+            f.le(&neg, lim);
         }
     }
     let nlin = f.rhs.len();
@@ -175,39 +253,53 @@ fn solve_inner(
     if nlin > 0 {
         cones.push(SupportedConeT::NonnegativeConeT(nlin));
     }
-    // Stage cones.
+    // Stage cones, each scaled as a whole (a cone is invariant under a
+    // positive factor) to unit Frobenius norm of its rows in z.
     for (k, st) in p.stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
         for c in st.cones.iter().filter(|c| c.dim > 0) {
-            f.row(&[], c.bound, 1.0);
+            let terms = |i: usize| [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
+            let n2: f64 = (0..c.dim).map(|i| f.norm2(&terms(i))).sum();
+            let w = if n2 > 1e-300 { 1.0 / n2.sqrt() } else { 1.0 };
+            f.row_w(&[], c.bound, 1.0, w);
             for i in 0..c.dim {
-                let terms = [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
-                f.row(&terms, c.gc[i], 1.0);
+                f.row_w(&terms(i), c.gc[i], 1.0, w);
             }
             cones.push(SupportedConeT::SecondOrderConeT(1 + c.dim));
         }
     }
     let mut q = vec![0.0; nvar];
     if !exact {
+        // Maximise Σ w_k b_k, normalised to Σ |q| = 1 in z.
         for k in 1..n {
-            q[k - 1] = -0.5 * (p.stages[k - 1].delta + p.stages[k].delta);
+            q[k - 1] = -0.5 * (p.stages[k - 1].delta + p.stages[k].delta) * sc.beta[k];
+        }
+        let tot: f64 = q.iter().map(|v| v.abs()).sum();
+        if tot > 0.0 {
+            q.iter_mut().for_each(|v| *v /= tot);
         }
     }
-    // c_k² ≤ b_k.
+    // c_k² ≤ b_k as c̃_k² ≤ b̃_k: ‖(2c̃_k, b̃_k − 1)‖ ≤ b̃_k + 1 (the
+    // coefficients are written for the unscaled variables, hence 1/β).
     for k in (1..n).filter(|_| exact) {
-        f.row(&[(bvar(k), 1.0)], 1.0, 1.0);
-        f.row(&[(cvar(k), 2.0)], 0.0, 1.0);
-        f.row(&[(bvar(k), 1.0)], -1.0, 1.0);
+        let (ib, ic) = (1.0 / sc.beta[k], 1.0 / sc.gamma(k));
+        f.row(&[(bvar(k), ib)], 1.0, 1.0);
+        f.row(&[(cvar(k), 2.0 * ic)], 0.0, 1.0);
+        f.row(&[(bvar(k), ib)], -1.0, 1.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
     }
-    // d_k (c_k + c_{k+1}) ≥ 1.
+    // d_k (c_k + c_{k+1}) ≥ 1 as d̃_k X_k ≥ 1 with d̃_k = S_k d_k and
+    // X_k = (c_k + c_{k+1})/S_k: ‖(2, X_k − d̃_k)‖ ≤ X_k + d̃_k.
+    // The duration Σ 2Δ_k d_k is divided by its value at the scale profile.
+    let t_est: f64 = (0..n).map(|k| 2.0 * p.stages[k].delta / ssum(k)).sum();
     for k in (0..n).filter(|_| exact) {
         let d = Var::Col(dcol(k));
-        f.row(&[(cvar(k), 1.0), (cvar(k + 1), 1.0), (d, 1.0)], 0.0, 1.0);
+        let (is, s) = (1.0 / ssum(k), ssum(k));
+        f.row(&[(cvar(k), is), (cvar(k + 1), is), (d, s)], 0.0, 1.0);
         f.row(&[], 2.0, 1.0);
-        f.row(&[(cvar(k), 1.0), (cvar(k + 1), 1.0), (d, -1.0)], 0.0, 1.0);
+        f.row(&[(cvar(k), is), (cvar(k + 1), is), (d, -s)], 0.0, 1.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
-        q[dcol(k)] = 2.0 * p.stages[k].delta;
+        q[dcol(k)] = 2.0 * p.stages[k].delta / s / t_est;
     }
     let m = f.rhs.len();
     let a = CscMatrix::new_from_triplets(m, nvar, f.ii, f.jj, f.vv);
@@ -286,7 +378,7 @@ fn solve_inner(
     b[0] = b0;
     b[n] = bn;
     for k in 1..n {
-        b[k] = z[k - 1].max(0.0);
+        b[k] = (sc.beta[k] * z[k - 1]).max(0.0);
     }
     let a: Vec<f64> = (0..n)
         .map(|k| (b[k + 1] - b[k]) / (2.0 * p.stages[k].delta))
