@@ -11,17 +11,34 @@
 //! when the problem was prepared. Iterative refinement is off (halves the
 //! solve time, same result on this lean form) and so is verbose output.
 //!
+//! Scaling (issue 13). Unscaled, b = ṡ² is ~1e-4 on the space-arm sweep
+//! (~1e-6 at vmax 5e-4) against the 1's of the objective cones, d_k is
+//! ~1e2, and a substituted row has coefficients ~N against ~1: Clarabel
+//! stopped at InsufficientProgress or NumericalError from N = 2000 on, at
+//! most pressures and payloads, and at vmax 5e-4 its feasibility tolerance
+//! was ~1 % of b (a profile 0.3 % too fast that failed the post-check).
+//! So the program is solved in z with b_k = β_k z, c_k = √β_k z,
+//! d_k = z/(√β_k + √β_{k+1}), β reachability's profile (see [`Scales`]);
+//! the objective cones are written in z (c̃² ≤ b̃ and
+//! d̃(c̃_k√β_k + c̃_{k+1}√β_{k+1})/(√β_k + √β_{k+1}) ≥ 1, all of order one),
+//! each linear row is divided by its coefficient norm, each stage cone by
+//! its Frobenius norm, and the objective by its value at β. The problem is
+//! the same; only its numbers change. If Clarabel still does not solve, it
+//! runs once more with iterative refinement; if that fails too,
+//! reachability's profile is the answer, with a warning (not with
+//! pseudo-jerk, which reachability ignores: then the failure stands).
+//!
 //! The velocity bound b_k ≤ x_hi is left out where the stage's own rows
 //! imply it (−5 % rows, −2 iterations).
 //!
-//! Measured at N = 1000 (7-DOF velocity + acceleration bench, 2-core machine
-//! shared with other builds, best of 5): 11.7k rows, 2k cones, 27 iterations,
-//! 65–100 ms; the KKT factor has only 32k nonzeros, so Clarabel's per-row and
-//! per-cone work dominates, not the factorisation. No gain from equilibration
-//! off, presolve off, looser gap or feasibility tolerances, or a larger step
-//! fraction. The linear objective [`SocpObjective::MaxSpeed`] (no objective
-//! cones, 5.7k rows, 22 iterations) takes 20–27 ms for the same duration
-//! (1.8e-8 relative).
+//! Measured before scaling at N = 1000 (7-DOF velocity + acceleration
+//! bench, 2-core machine shared with other builds, best of 5): 11.7k rows,
+//! 2k cones, 27 iterations, 65–100 ms; the KKT factor has only 32k
+//! nonzeros, so Clarabel's per-row and per-cone work dominates, not the
+//! factorisation. No gain from equilibration off, presolve off, looser gap
+//! or feasibility tolerances, or a larger step fraction. The linear
+//! objective [`SocpObjective::MaxSpeed`] (no objective cones, 5.7k rows,
+//! 22 iterations) takes 20–27 ms for the same duration (1.8e-8 relative).
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
@@ -108,8 +125,7 @@ struct Scales {
 }
 
 impl Scales {
-    fn of(p: &PreparedProblem, n: usize) -> Self {
-        let ra = solve_ra(p);
+    fn of(p: &PreparedProblem, ra: &TimeScalingOutcome, n: usize) -> Self {
         let from_ra: Option<Vec<f64>> = ra
             .is_optimal()
             .then(|| ra.sd.iter().map(|v| v * v).collect());
@@ -199,7 +215,10 @@ fn solve_inner(
     let exact = p.settings.socp_objective == SocpObjective::Duration;
     let dcol = |k: usize| 2 * nb + k;
     let nvar = if exact { 2 * nb + n } else { nb };
-    let sc = Scales::of(p, n);
+    // Reachability's profile (≈1 ms at N = 1000) scales the variables, and
+    // answers if the convex solver cannot.
+    let ra = solve_ra(p);
+    let sc = Scales::of(p, &ra, n);
     // S_k = √β_k + √β_{k+1}: the scale of c_k + c_{k+1}.
     let ssum = |k: usize| sc.gamma(k) + sc.gamma(k + 1);
     let mut col = vec![1.0; nvar];
@@ -313,7 +332,7 @@ fn solve_inner(
     settings.verbose = false;
     settings.iterative_refinement_enable = false;
     settings.max_iter = p.settings.max_iter;
-    let mut solver = match DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings) {
+    let mut solver = match DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings.clone()) {
         Ok(s) => s,
         Err(e) => {
             return TimeScalingOutcome::failed(
@@ -328,11 +347,32 @@ fn solve_inner(
     stats.setup = t1.elapsed().as_secs_f64();
     let t2 = std::time::Instant::now();
     solver.solve();
-    stats.solve = t2.elapsed().as_secs_f64();
     stats.iterations = solver.solution.iterations;
+    let mut status = solver.solution.status;
+    if !matches!(
+        status,
+        SolverStatus::Solved | SolverStatus::PrimalInfeasible | SolverStatus::DualInfeasible
+    ) {
+        // Once more with iterative refinement of the KKT solves (off by
+        // default: it doubles the time per iteration).
+        settings.iterative_refinement_enable = true;
+        if let Ok(mut s2) = DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings) {
+            s2.solve();
+            stats.iterations += s2.solution.iterations;
+            let better = match s2.solution.status {
+                SolverStatus::Solved => true,
+                SolverStatus::AlmostSolved => status != SolverStatus::AlmostSolved,
+                _ => false,
+            };
+            if better {
+                status = s2.solution.status;
+                solver = s2;
+            }
+        }
+    }
+    stats.solve = t2.elapsed().as_secs_f64();
     stats.kkt_nnz = solver.info.linsolver.nnzA;
     stats.factor_nnz = solver.info.linsolver.nnzL;
-    let status = solver.solution.status;
     let mut warnings = p.warnings.clone();
     match status {
         SolverStatus::Solved => {}
@@ -341,7 +381,6 @@ fn solve_inner(
         ),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             // Locate the infeasibility with reachability analysis.
-            let ra = solve_ra(p);
             if let Status::Infeasible { .. } = ra.status {
                 return TimeScalingOutcome { warnings, ..ra };
             }
@@ -364,13 +403,21 @@ fn solve_inner(
             );
         }
         other => {
+            // Reachability solves the same stage constraints exactly; it
+            // ignores only pseudo-jerk, so it cannot stand in for it.
+            if ra.is_optimal() && p.pseudo_jerk.is_none() {
+                warnings.push(format!(
+                    "the convex solver (clarabel) failed ({other:?}) even with iterative refinement; reachability (ra, the same constraints) answered"
+                ));
+                return TimeScalingOutcome { warnings, ..ra };
+            }
             return TimeScalingOutcome::failed(
                 Status::SolverFailure {
                     clarabel_status: format!("{other:?}"),
                 },
                 p.grid.clone(),
                 warnings,
-            )
+            );
         }
     }
     let z = &solver.solution.x;
