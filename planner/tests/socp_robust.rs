@@ -178,3 +178,39 @@ fn socp_that_cannot_finish_with_pseudo_jerk_stays_a_solver_failure() {
         socp.status
     );
 }
+
+#[test]
+fn socp_insufficient_progress_with_a_cone_bound_far_above_its_load() {
+    // One link's allowed bending moment 1e9 N·m against moments ~1e-3 N·m
+    // (in orbit, slow): the cone's bound dwarfs its coefficients. Scaled by
+    // the coefficients alone that row read ~1e12 and Clarabel stopped at
+    // InsufficientProgress (as on the debris scenes' base-torque cones);
+    // each row and cone is now divided by its largest entry, bound included.
+    let arm = popup_planner::timescale::closed_form::TwoLinkArm {
+        m1: 1.0,
+        m2: 0.5,
+        l1: 0.6,
+        l2: 0.5,
+        gravity: 0.0,
+    };
+    let pts: Vec<DVector<f64>> = [[0.0, 0.0], [0.4, -0.3], [0.9, 0.2], [1.2, 0.8]]
+        .iter()
+        .map(|p| DVector::from_row_slice(p))
+        .collect();
+    let path = CubicSpline::not_a_knot_uniform(&pts).unwrap();
+    let cons: Vec<Box<dyn Constraint>> = vec![
+        Box::new(JointVelocity::new(vec![0.01, 0.01])),
+        Box::new(JointAcceleration::new(vec![0.001, 0.001])),
+        Box::new(Wrinkling::new(vec![1e9, 2e-4])),
+    ];
+    let p = PreparedProblem::new(
+        &path,
+        Some(&arm),
+        &cons,
+        &uniform_grid(0.0, 1.0, 300),
+        &TimeScalingSettings::default(),
+    )
+    .unwrap();
+    let (ra, socp) = (p.solve_with(Solver::Ra), p.solve_with(Solver::Socp));
+    assert_socp_answers(&ra, &socp, 1e-5);
+}

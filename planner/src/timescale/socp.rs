@@ -21,8 +21,11 @@
 //! d_k = z/(√β_k + √β_{k+1}), β reachability's profile (see [`Scales`]);
 //! the objective cones are written in z (c̃² ≤ b̃ and
 //! d̃(c̃_k√β_k + c̃_{k+1}√β_{k+1})/(√β_k + √β_{k+1}) ≥ 1, all of order one),
-//! each linear row is divided by its coefficient norm, each stage cone by
-//! its Frobenius norm, and the objective by its value at β. The problem is
+//! each linear row is divided by the larger of its coefficient norm and its
+//! right-hand side, each stage cone by the largest of its Frobenius norm,
+//! its constant's norm and its bound (a base-torque cone's bound far above
+//! its load otherwise read ~1e12 and stopped the debris scenes at
+//! InsufficientProgress), and the objective by its value at β. The problem is
 //! the same; only its numbers change. If Clarabel still does not solve, it
 //! runs once more with iterative refinement; if that fails too,
 //! reachability's profile is the answer, with a warning (not with
@@ -100,9 +103,13 @@ impl Form {
         self.rhs.push(rhs * w);
     }
 
-    /// A "≤ constant" row normalised to unit coefficient norm in z.
+    /// A "≤ constant" row divided by the larger of its coefficient norm in z
+    /// and its right-hand side.
     fn le(&mut self, terms: &[(Var, f64)], constant: f64) {
-        let n = self.norm2(terms).sqrt();
+        let n = self
+            .norm2(terms)
+            .sqrt()
+            .max(fixed_part(terms, constant, -1.0).abs());
         let w = if n > 1e-300 { 1.0 / n } else { 1.0 };
         self.row_w(terms, constant, -1.0, w);
     }
@@ -111,6 +118,14 @@ impl Form {
     fn row(&mut self, terms: &[(Var, f64)], constant: f64, sign: f64) {
         self.row_w(terms, constant, sign, 1.0);
     }
+}
+
+/// The constant of a row after the fixed variables are moved into it.
+fn fixed_part(terms: &[(Var, f64)], constant: f64, sign: f64) -> f64 {
+    terms.iter().fold(constant, |acc, &(v, c)| match v {
+        Var::Fixed(val) => acc + sign * c * val,
+        Var::Col(_) => acc,
+    })
 }
 
 /// Scales of the variables: b_k = β_k·z, c_k = √β_k·z, and the objective
@@ -273,13 +288,18 @@ fn solve_inner(
         cones.push(SupportedConeT::NonnegativeConeT(nlin));
     }
     // Stage cones, each scaled as a whole (a cone is invariant under a
-    // positive factor) to unit Frobenius norm of its rows in z.
+    // positive factor) by the largest of the Frobenius norm of its rows in
+    // z, the norm of its constant and its bound.
     for (k, st) in p.stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
         for c in st.cones.iter().filter(|c| c.dim > 0) {
             let terms = |i: usize| [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
             let n2: f64 = (0..c.dim).map(|i| f.norm2(&terms(i))).sum();
-            let w = if n2 > 1e-300 { 1.0 / n2.sqrt() } else { 1.0 };
+            let g2: f64 = (0..c.dim)
+                .map(|i| fixed_part(&terms(i), c.gc[i], 1.0).powi(2))
+                .sum();
+            let n = n2.sqrt().max(g2.sqrt()).max(c.bound.abs());
+            let w = if n > 1e-300 { 1.0 / n } else { 1.0 };
             f.row_w(&[], c.bound, 1.0, w);
             for i in 0..c.dim {
                 f.row_w(&terms(i), c.gc[i], 1.0, w);
