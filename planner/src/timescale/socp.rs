@@ -179,7 +179,9 @@ pub struct SocpStats {
     /// Nonzeros of the KKT matrix and of its LDLᵀ factor.
     pub kkt_nnz: usize,
     pub factor_nnz: usize,
-    /// Wall times (s): assembly of A, b, cones; `DefaultSolver::new`; `solve`.
+    /// Wall times (s): assembly of A, b, cones (with the reachability solve
+    /// whose profile scales the variables); `DefaultSolver::new`; `solve`
+    /// (both Clarabel runs when the first one is repeated with refinement).
     pub assembly: f64,
     pub setup: f64,
     pub solve: f64,
