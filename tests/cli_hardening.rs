@@ -162,10 +162,11 @@ fn scene_ee_v0_1e_300_is_rejected_naming_the_key_instead_of_hanging() {
     );
 }
 
-/// The README's sweep on a 2000-interval grid: the convex solver stops with
-/// InsufficientProgress; retime falls back to reachability, says so on
-/// stderr and in the plan's settings, and exits 0.
-fn sweep_falls_back(extra: &[&str], name: &str) {
+/// The README's sweep on a 2000-interval grid. Regression: the convex solver
+/// stopped with InsufficientProgress (then retime fell back to reachability);
+/// with its variables and rows scaled it answers by itself: optimal, no
+/// fallback, no warning.
+fn sweep_solves_with_socp(extra: &[&str], name: &str) {
     let d = tmp(name);
     let plan = d.join("plan.json");
     let mut args = vec![
@@ -185,45 +186,36 @@ fn sweep_falls_back(extra: &[&str], name: &str) {
     assert_eq!(code, 0, "{extra:?}: {err}");
     let p = json(&plan);
     assert_eq!(p["status"], "optimal", "{extra:?}");
-    let fb = &p["settings"]["solver_fallback"];
-    if fb.is_null() {
-        // The convex program solved it: no fallback, no warning about one.
-        assert_eq!(p["settings"]["time_scaling"]["solver"], "socp");
-        assert!(!err.contains("reachability"), "{err}");
-    } else {
-        assert_eq!(fb["used"], "ra", "{fb}");
-        assert_eq!(p["settings"]["time_scaling"]["solver"], "ra");
-        assert!(
-            err.contains("warning: the convex solver (socp)") && err.contains("reachability"),
-            "{err}"
-        );
-    }
+    assert!(p["settings"]["solver_fallback"].is_null(), "{extra:?}: {err}");
+    assert_eq!(p["settings"]["time_scaling"]["solver"], "socp");
+    assert!(!err.contains("warning"), "{extra:?}: {err}");
 }
 
 #[test]
-fn sweep_payload_1000_grid_2000_exits_0_with_a_stated_ra_fallback() {
-    sweep_falls_back(&["--payload", "1000"], "sweep-1000");
+fn sweep_payload_1000_grid_2000_is_solved_by_socp() {
+    sweep_solves_with_socp(&["--payload", "1000"], "sweep-1000");
 }
 
 #[test]
-fn sweep_payload_1000_pressure_30000_grid_2000_exits_0() {
-    sweep_falls_back(&["--payload", "1000", "--pressure", "30000"], "sweep-p30k");
+fn sweep_payload_1000_pressure_30000_grid_2000_is_solved_by_socp() {
+    sweep_solves_with_socp(&["--payload", "1000", "--pressure", "30000"], "sweep-p30k");
 }
 
 #[test]
-fn sweep_payload_500_grid_2000_exits_0() {
-    sweep_falls_back(&["--payload", "500"], "sweep-500");
+fn sweep_payload_500_grid_2000_is_solved_by_socp() {
+    sweep_solves_with_socp(&["--payload", "500"], "sweep-500");
 }
 
-/// At |q̇| ≤ 1e-5 rad/s the convex program ends AlmostSolved with a trajectory
-/// that violates the velocity limit 14-fold between grid points (a duration
-/// of ~13 700 s instead of ~52 800 s); that used to be written as `optimal`. Now it is a warning, reachability answers, and the
-/// output file's status and warnings say what happened.
+/// Regression: at |q̇| ≤ 1e-5 rad/s the convex program ended AlmostSolved
+/// with a trajectory that violated the velocity limit 14-fold between grid
+/// points (~13 700 s instead of ~52 800 s), first written as `optimal`, later
+/// as `post_check_failed` or replaced by reachability. Scaled, it solves: the
+/// default solver and `--solver socp` give reachability's duration to 1e-6.
 #[test]
-fn almost_solved_and_post_check_failure_reach_the_user_and_the_file() {
+fn vmax_1e_5_is_solved_by_socp_to_the_reachability_duration() {
     let d = tmp("almost");
     let out = d.join("traj.json");
-    let (code, stdout, err) = retime(&[
+    let base = [
         "scenes/paths/space7_sweep.csv",
         "--vmax",
         "1e-5",
@@ -233,46 +225,29 @@ fn almost_solved_and_post_check_failure_reach_the_user_and_the_file() {
         "0.001",
         "--grid",
         "300",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    ];
+    let mut args = base.to_vec();
+    args.extend(["-o", out.to_str().unwrap()]);
+    let (code, _, err) = retime(&args);
     assert_eq!(code, 0, "{err}");
-    assert!(
-        err.contains("warning: the convex solver (socp) ended"),
-        "{err}"
-    );
+    assert!(!err.contains("warning"), "{err}");
     let t = json(&out);
     assert_eq!(t["status"], "optimal", "{t}");
-    let w = t["warnings"].as_array().unwrap();
-    assert!(
-        w.iter()
-            .any(|w| w.as_str().unwrap().contains("reachability")),
-        "{w:?}"
-    );
-    // 0.5236 rad of joint 1 at 1e-5 rad/s: ~52 500 s, not the ~19 000 s
-    // the convex program's inaccurate answer gave.
-    let dur = t["duration"].as_f64().unwrap();
-    assert!(dur > 52_000.0 && dur < 53_000.0, "{dur}: {stdout}");
-    // With --solver socp forced there is no fallback: the status says what
-    // the convex program's result is.
-    let (code, stdout, err) = retime(&[
-        "scenes/paths/space7_sweep.csv",
-        "--vmax",
-        "1e-5",
-        "--amax",
-        "0.02",
-        "--rate",
-        "0.001",
-        "--grid",
-        "300",
-        "--solver",
-        "socp",
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    assert_eq!(v["status"], "post_check_failed", "{v}");
-    assert!(err.contains("warning: post-check failed"), "{err}");
+    assert!(t["warnings"].as_array().unwrap().is_empty(), "{t}");
+    let duration = |solver: &str| {
+        let mut args = base.to_vec();
+        args.extend(["--solver", solver, "--json"]);
+        let (code, stdout, err) = retime(&args);
+        assert_eq!(code, 0, "{solver}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        assert_eq!(v["status"], "optimal", "{solver}: {v}");
+        v["duration"].as_f64().unwrap()
+    };
+    let (socp, ra) = (duration("socp"), duration("ra"));
+    // 0.5236 rad of joint 1 at 1e-5 rad/s: ~52 500 s, plus the ramps.
+    assert!(socp > 52_000.0 && socp < 53_000.0, "{socp}");
+    assert!(((socp - ra) / ra).abs() < 1e-6, "socp {socp} vs ra {ra}");
+    assert_eq!(t["duration"].as_f64().unwrap(), socp);
 }
 
 #[test]
