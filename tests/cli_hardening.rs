@@ -186,7 +186,10 @@ fn sweep_solves_with_socp(extra: &[&str], name: &str) {
     assert_eq!(code, 0, "{extra:?}: {err}");
     let p = json(&plan);
     assert_eq!(p["status"], "optimal", "{extra:?}");
-    assert!(p["settings"]["solver_fallback"].is_null(), "{extra:?}: {err}");
+    assert!(
+        p["settings"]["solver_fallback"].is_null(),
+        "{extra:?}: {err}"
+    );
     assert_eq!(p["settings"]["time_scaling"]["solver"], "socp");
     assert!(!err.contains("warning"), "{extra:?}: {err}");
 }

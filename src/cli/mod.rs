@@ -9,6 +9,7 @@
 //! | `popup bench` | [`bench`] — timing figures on this machine |
 //! | `popup verify` | [`verify`] — replay plans in the flexible model with defects |
 //! | `popup campaign` | [`campaign`] — Monte-Carlo defect campaigns, shards, merge, JUnit |
+//! | `popup tradeoff` | [`tradeoff`] — pressure against duration, moment ratios and gas |
 //!
 //! Beside them: [`bench_verify`] (`popup bench --verify`), [`robot_tube`] (a
 //! robot's link for `popup size`),
@@ -27,6 +28,7 @@ pub mod plan;
 pub mod retime;
 pub mod robot_tube;
 pub mod size;
+pub mod tradeoff;
 pub mod verify;
 
 /// Plan and verify motions of robot arms with inflatable links.
@@ -55,6 +57,8 @@ pub enum Command {
     Verify(verify::VerifyArgs),
     /// Monte-Carlo campaign: plan once, verify N defect samples in parallel (or `merge` shards).
     Campaign(campaign::CampaignArgs),
+    /// Trade study: for each pressure the plan's duration, moment ratios and gas; the lowest feasible pressure.
+    Tradeoff(tradeoff::TradeoffArgs),
 }
 
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
@@ -67,5 +71,6 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Bench(args) => bench::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Campaign(args) => campaign::run(&args),
+        Command::Tradeoff(args) => tradeoff::run(&args),
     }
 }

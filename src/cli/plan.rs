@@ -215,7 +215,7 @@ pub fn plan_into_with(
 }
 
 /// The reason a plan is infeasible (None if optimal).
-fn infeasible(plan: &ScenePlan) -> Option<String> {
+pub(crate) fn infeasible(plan: &ScenePlan) -> Option<String> {
     let r = &plan.retimed;
     match &r.checked.outcome.status {
         Status::Optimal => {
