@@ -25,3 +25,12 @@ pub const MAX_PRESSURE_PA: f64 = 1e7;
 pub const MAX_GRAVITY: f64 = 1e3;
 /// Largest safety factor on the wrinkling moment: 1e3.
 pub const MAX_SAFETY_FACTOR: f64 = 1e3;
+/// Largest magnitude of a position coordinate in a scene (m): 1e3 (1 km).
+/// The shipped scenes stay within 30 m; Cartesian paths are cut into steps
+/// whose number grows with the distance (a goal at 8e7 m asked for 4 GiB).
+pub const MAX_POSITION_M: f64 = 1e3;
+/// Smallest edge, radius or length of a scene body's shape (m): 1e-4 (0.1 mm).
+/// Thinner shapes are degenerate for the collision queries (parry's EPA).
+pub const MIN_SHAPE_EXTENT_M: f64 = 1e-4;
+/// Largest edge, radius or length of a scene body's shape (m): 1e3 (1 km).
+pub const MAX_SHAPE_EXTENT_M: f64 = 1e3;

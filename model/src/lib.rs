@@ -29,3 +29,4 @@ pub mod robot;
 pub mod scene;
 pub mod spatial;
 pub mod trapezoid;
+pub mod waypoints;

@@ -327,6 +327,34 @@ fn nonneg(key: &str, v: f64) -> Result<(), VerifyError> {
     }
 }
 
+/// `0 < v <= max`, finite.
+fn pos_max(key: &str, v: f64, max: f64, expected: &'static str) -> Result<(), VerifyError> {
+    if v.is_finite() && v > 0.0 && v <= max {
+        Ok(())
+    } else {
+        Err(bad(key, v, expected))
+    }
+}
+
+/// `0 <= v <= max`, finite.
+fn nonneg_max(key: &str, v: f64, max: f64, expected: &'static str) -> Result<(), VerifyError> {
+    if v.is_finite() && (0.0..=max).contains(&v) {
+        Ok(())
+    } else {
+        Err(bad(key, v, expected))
+    }
+}
+
+/// Longest simulated phase (settle, preroll, capture timeout, blend), s: 1e3.
+/// The replay steps through it at `dt`; beyond this a run only takes hours.
+pub const MAX_PHASE_TIME: f64 = 1e3;
+/// Highest rate of recording, capture control or control bandwidth, Hz: 1e4
+/// (the recorded samples and control updates scale with it).
+pub const MAX_SETTING_RATE: f64 = 1e4;
+/// Smallest verifier step, s: 1e-4 (the replay's step count is the plan's
+/// duration over it).
+pub const MIN_DT: f64 = 1e-4;
+
 impl VerifySettings {
     /// Checks every value.
     pub fn validate(&self) -> Result<(), VerifyError> {
@@ -344,8 +372,8 @@ impl VerifySettings {
                 "an integer in 1..=64",
             ));
         }
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.02) {
-            return Err(bad("dt", self.dt, "0 < dt <= 0.02 s"));
+        if !(self.dt.is_finite() && self.dt >= MIN_DT && self.dt <= 0.02) {
+            return Err(bad("dt", self.dt, "1e-4 s <= dt <= 0.02 s"));
         }
         if !(self.max_bending_frequency_error.is_finite()
             && (0.0..0.5).contains(&self.max_bending_frequency_error))
@@ -359,14 +387,31 @@ impl VerifySettings {
         if let Some(h) = self.prbm_hinge {
             pos("prbm_hinge", h)?;
         }
-        nonneg("settle_time", self.settle_time)?;
-        nonneg("residual_periods", self.residual_periods)?;
-        nonneg("preroll_time", self.preroll_time)?;
+        let phase = "a finite value in [0, 1e3] s";
+        nonneg_max("settle_time", self.settle_time, MAX_PHASE_TIME, phase)?;
+        nonneg_max(
+            "residual_periods",
+            self.residual_periods,
+            1e3,
+            "a finite value in [0, 1e3] periods",
+        )?;
+        nonneg_max("preroll_time", self.preroll_time, MAX_PHASE_TIME, phase)?;
         nonneg("preroll_beta", self.preroll_beta)?;
-        pos("record_rate", self.record_rate)?;
-        pos("control.bandwidth_hz", self.control.bandwidth_hz)?;
+        let rate = "a finite value in (0, 1e4] Hz";
+        pos_max("record_rate", self.record_rate, MAX_SETTING_RATE, rate)?;
+        pos_max(
+            "control.bandwidth_hz",
+            self.control.bandwidth_hz,
+            MAX_SETTING_RATE,
+            rate,
+        )?;
         pos("control.damping_ratio", self.control.damping_ratio)?;
-        nonneg("control.integral_time", self.control.integral_time)?;
+        nonneg_max(
+            "control.integral_time",
+            self.control.integral_time,
+            MAX_PHASE_TIME,
+            phase,
+        )?;
         crate::base_control::validate_overrides(self)?;
         let t = &self.tolerances;
         if let Some(e) = t.ee_error {
@@ -400,13 +445,23 @@ impl VerifySettings {
             ));
         }
         let c = &self.capture;
-        pos("capture.rate_hz", c.rate_hz)?;
+        pos_max("capture.rate_hz", c.rate_hz, MAX_SETTING_RATE, rate)?;
         pos("capture.gain", c.gain)?;
-        nonneg("capture.blend_time", c.blend_time)?;
+        nonneg_max("capture.blend_time", c.blend_time, MAX_PHASE_TIME, phase)?;
         if let Some(x) = c.timeout {
-            pos("capture.timeout", x)?;
+            pos_max(
+                "capture.timeout",
+                x,
+                MAX_PHASE_TIME,
+                "a finite value in (0, 1e3] s",
+            )?;
         }
-        nonneg("capture.latency", c.latency)?;
+        nonneg_max(
+            "capture.latency",
+            c.latency,
+            10.0,
+            "a finite value in [0, 10] s",
+        )?;
         nonneg("capture.noise_position", c.noise_position)?;
         nonneg("capture.noise_angle", c.noise_angle)?;
         nonneg("capture.damping", c.damping)?;

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use crate::bounds::{MAX_POSITION_M, MAX_SHAPE_EXTENT_M, MIN_SHAPE_EXTENT_M};
 use crate::spatial::SpatialInertia;
 
 use super::check::{finite, inertia_problem};
@@ -49,6 +50,83 @@ fn check_pose(file: &Path, element: &str, pose: &urdf_rs::Pose) -> Result<(), Ro
     }
     for (i, v) in pose.rpy.iter().enumerate() {
         finite(file, element, &format!("rpy[{i}]"), *v)?;
+    }
+    Ok(())
+}
+
+/// Every `<collision>` and `<visual>` of `link`: origins finite and within
+/// ±[`MAX_POSITION_M`], box edges, radii and lengths within
+/// [[`MIN_SHAPE_EXTENT_M`], [`MAX_SHAPE_EXTENT_M`]] and mesh scales within
+/// [1e-6, 1e6], so that no degenerate shape reaches the collision queries
+/// (parry's EPA panicked on them).
+fn check_geometry(file: &Path, link: &urdf_rs::Link) -> Result<(), RobotError> {
+    let shapes = link
+        .collision
+        .iter()
+        .map(|c| ("collision", &c.origin, &c.geometry))
+        .chain(
+            link.visual
+                .iter()
+                .map(|v| ("visual", &v.origin, &v.geometry)),
+        );
+    for (what, origin, geometry) in shapes {
+        let element = format!("link \"{}\" <{what}>", link.name);
+        check_pose(file, &format!("{element} <origin>"), origin)?;
+        let bad = |field: String, value: f64, expected: &'static str| RobotError::InvalidGeometry {
+            file: file.to_path_buf(),
+            element: element.clone(),
+            field,
+            value,
+            expected,
+        };
+        if let Some((i, v)) = origin
+            .xyz
+            .iter()
+            .enumerate()
+            .find(|(_, v)| v.abs() > MAX_POSITION_M)
+        {
+            return Err(bad(
+                format!("<origin> xyz[{i}]"),
+                *v,
+                "a coordinate in [-1e3, 1e3] m",
+            ));
+        }
+        let extent = "a finite size in [1e-4, 1e3] m";
+        let mut dims: Vec<(String, f64)> = Vec::new();
+        match geometry {
+            urdf_rs::Geometry::Box { size } => {
+                for (i, v) in size.iter().enumerate() {
+                    dims.push((format!("<box size>[{i}]"), *v));
+                }
+            }
+            urdf_rs::Geometry::Cylinder { radius, length } => {
+                dims.push(("<cylinder radius>".into(), *radius));
+                dims.push(("<cylinder length>".into(), *length));
+            }
+            urdf_rs::Geometry::Capsule { radius, length } => {
+                dims.push(("<capsule radius>".into(), *radius));
+                if *length != 0.0 {
+                    dims.push(("<capsule length>".into(), *length));
+                }
+            }
+            urdf_rs::Geometry::Sphere { radius } => dims.push(("<sphere radius>".into(), *radius)),
+            urdf_rs::Geometry::Mesh { scale, .. } => {
+                for (i, v) in scale.iter().flat_map(|s| s.iter()).enumerate() {
+                    if !(v.is_finite() && (1e-6..=1e6).contains(&v.abs())) {
+                        return Err(bad(
+                            format!("<mesh scale>[{i}]"),
+                            *v,
+                            "a finite scale with magnitude in [1e-6, 1e6]",
+                        ));
+                    }
+                }
+            }
+        }
+        for (field, v) in dims {
+            if !(v.is_finite() && (MIN_SHAPE_EXTENT_M..=MAX_SHAPE_EXTENT_M).contains(&v)) {
+                return Err(bad(field, v, extent));
+            }
+        }
     }
     Ok(())
 }
@@ -216,6 +294,7 @@ impl Model {
                 });
             }
             inertias.push(link_inertia(uf, l)?);
+            check_geometry(uf, l)?;
         }
         // Joints.
         let mut joint_names: HashMap<&str, usize> = HashMap::new();

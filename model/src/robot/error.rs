@@ -96,6 +96,16 @@ pub enum RobotError {
         y: f64,
         z: f64,
     },
+    /// A collision or visual shape that is degenerate or out of range.
+    #[error("{}: {element} {field} = {value}: expected {expected}", file.display())]
+    InvalidGeometry {
+        file: PathBuf,
+        /// E.g. `link "link1" <collision>`.
+        element: String,
+        field: String,
+        value: f64,
+        expected: &'static str,
+    },
     /// A link's inertial is not physical.
     #[error("{}: link `{link}` <inertial>: {reason}", file.display())]
     InvalidInertia {

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::bus::StationKeeping;
 use super::check::Checker;
 use super::pose::Pose;
+use crate::bounds::{MAX_SHAPE_EXTENT_M, MIN_SHAPE_EXTENT_M};
 
 /// What a body is (used by goals, reports and plots; all are collision bodies).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -69,23 +70,24 @@ impl ShapeSpec {
         match self {
             ShapeSpec::Box { size } => {
                 for (i, s) in size.iter().enumerate() {
-                    c.positive(&format!("{key}.size[{i}]"), *s, "m");
+                    extent(c, &format!("{key}.size[{i}]"), *s);
                 }
             }
             ShapeSpec::Cylinder { radius, length } | ShapeSpec::Capsule { radius, length } => {
-                c.positive(&format!("{key}.radius"), *radius, "m");
+                extent(c, &format!("{key}.radius"), *radius);
                 if matches!(self, ShapeSpec::Cylinder { .. }) {
-                    c.positive(&format!("{key}.length"), *length, "m");
-                } else {
-                    c.non_negative(&format!("{key}.length"), *length, "m");
+                    extent(c, &format!("{key}.length"), *length);
+                } else if *length != 0.0 {
+                    // A capsule of length 0 is a sphere.
+                    extent(c, &format!("{key}.length"), *length);
                 }
             }
             ShapeSpec::Sphere { radius } => {
-                c.positive(&format!("{key}.radius"), *radius, "m");
+                extent(c, &format!("{key}.radius"), *radius);
             }
             ShapeSpec::Mesh { obj, scale } => {
                 for (i, s) in scale.iter().enumerate() {
-                    c.positive(&format!("{key}.scale[{i}]"), *s, "-");
+                    c.positive_within(&format!("{key}.scale[{i}]"), *s, 1e-6, 1e6, "-");
                 }
                 if obj.extension().and_then(|e| e.to_str()) != Some("obj") {
                     c.fail(
@@ -103,6 +105,13 @@ impl ShapeSpec {
             }
         }
     }
+}
+
+/// A shape's edge, radius or length: in [[`MIN_SHAPE_EXTENT_M`],
+/// [`MAX_SHAPE_EXTENT_M`]] (thinner shapes are degenerate for the collision
+/// queries, larger ones are no lab or orbit object).
+fn extent(c: &mut Checker, key: &str, v: f64) {
+    c.positive_within(key, v, MIN_SHAPE_EXTENT_M, MAX_SHAPE_EXTENT_M, "m");
 }
 
 /// One `[[body]]`.

@@ -154,7 +154,7 @@ pub(crate) fn validate_body(k: &str, b: &Body, mounted: bool, c: &mut Checker) {
         None => {}
     }
     if let Some(com) = &b.com {
-        c.finite_all(&format!("{k}.com"), com, "m");
+        c.position(&format!("{k}.com"), com);
     }
     match &b.inertia {
         Some(i) if c.finite_all(&format!("{k}.inertia"), i, "kg*m^2") => {

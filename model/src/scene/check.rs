@@ -1,6 +1,7 @@
 //! Range checks that collect [`Issue`]s with key paths.
 
 use super::error::Issue;
+use crate::bounds::MAX_POSITION_M;
 
 /// Collects validation issues; each check names the key and the expected range.
 #[derive(Debug, Default)]
@@ -125,6 +126,24 @@ impl Checker {
                 key,
                 v,
                 format!("a finite number >= {lo}{}", unit_suffix(unit)),
+            );
+            false
+        }
+    }
+
+    /// A position: every component finite and within ±[`MAX_POSITION_M`].
+    pub fn position(&mut self, key: &str, v: &[f64]) -> bool {
+        if v.iter().all(|x| x.is_finite() && x.abs() <= MAX_POSITION_M) {
+            true
+        } else {
+            self.fail(
+                key,
+                format!("{v:?}"),
+                format!(
+                    "finite coordinates in [-{}, {}] (m)",
+                    bound(MAX_POSITION_M),
+                    bound(MAX_POSITION_M)
+                ),
             );
             false
         }

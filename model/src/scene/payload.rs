@@ -63,7 +63,7 @@ impl Payload {
             crate::bounds::MAX_PAYLOAD_KG,
             "kg",
         );
-        c.finite_all("payload.com", &self.com, "m");
+        c.position("payload.com", &self.com);
         c.name("payload.frame", &self.frame);
         if c.finite_all("payload.inertia", &self.inertia, "kg*m^2") {
             if let Err(why) = check_inertia(&self.inertia_matrix()) {

@@ -42,9 +42,10 @@ impl Pose {
         )
     }
 
-    /// Check that all six numbers are finite.
+    /// Check that all six numbers are finite and the position within
+    /// ±[`crate::bounds::MAX_POSITION_M`].
     pub fn validate(&self, key: &str, c: &mut Checker) {
-        c.finite_all(&format!("{key}.xyz"), &self.xyz, "m");
+        c.position(&format!("{key}.xyz"), &self.xyz);
         c.finite_all(&format!("{key}.rpy"), &self.rpy, "rad");
     }
 }

@@ -238,7 +238,7 @@ impl Task {
         c.non_negative("task.tolerance.hold", self.tolerance.hold, "s");
         match &self.goal {
             Goal::Position { xyz, .. } => {
-                c.finite_all("task.goal.xyz", xyz, "m");
+                c.position("task.goal.xyz", xyz);
             }
             Goal::Pose { pose, .. } => pose.validate("task.goal.pose", c),
             Goal::Grasp {
@@ -282,7 +282,7 @@ impl Task {
                     );
                 }
                 for (i, w) in waypoints.iter().enumerate() {
-                    c.finite_all(&format!("task.goal.waypoints[{i}].xyz"), &w.xyz, "m");
+                    c.position(&format!("task.goal.waypoints[{i}].xyz"), &w.xyz);
                     if let Some(rpy) = &w.rpy {
                         c.finite_all(&format!("task.goal.waypoints[{i}].rpy"), rpy, "rad");
                     }
