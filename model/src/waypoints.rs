@@ -12,10 +12,12 @@ use nalgebra::DVector;
 pub const MAX_WAYPOINTS: usize = 1_000_000;
 /// Largest number of joint columns: 64.
 pub const MAX_JOINT_COLUMNS: usize = 64;
-/// Largest magnitude of a joint value (rad or m): 1e4. The path length (and
-/// with it the duration and the sample count of the plan) grows with it; a
-/// revolute joint's range is a few radians, a prismatic one's a few metres.
-pub const MAX_JOINT_VALUE: f64 = 1e4;
+/// Largest magnitude of a joint value (rad or m): 100 (16 turns). The path
+/// length (and with it the duration, the sample count and the run time of the
+/// plan) grows with it: a waypoint at 1e4 rad retimed at 1 rad/s ran for more
+/// than 20 s. A revolute joint's range is a few radians, a prismatic one's a
+/// few metres.
+pub const MAX_JOINT_VALUE: f64 = 100.0;
 /// Largest magnitude of the path parameter `s`: 1e9 (it is mapped onto
 /// [0, 1]; beyond this the mapped steps lose their precision).
 pub const MAX_PATH_PARAMETER: f64 = 1e9;
@@ -180,7 +182,7 @@ pub fn parse_waypoints(
     for (k, r) in rows.iter().enumerate() {
         if let Some(c) = (first..width).find(|&c| r[c].abs() > MAX_JOINT_VALUE) {
             return Err(invalid(format!(
-                "waypoint {} column {} is {:e}: expected a joint value in [-{MAX_JOINT_VALUE:e}, {MAX_JOINT_VALUE:e}] (rad or m)",
+                "waypoint {} column {} is {:e}: expected a joint value in [-{MAX_JOINT_VALUE}, {MAX_JOINT_VALUE}] (rad or m)",
                 k + 1,
                 c + 1,
                 r[c]
@@ -234,6 +236,12 @@ mod tests {
         let e = parse("0,0\n1e9,1\n").unwrap_err().to_string();
         assert!(
             e.contains("p.csv") && e.contains("waypoint 2 column 1"),
+            "{e}"
+        );
+        // issue 13: 1e4 rad at 1 rad/s retimed for more than 20 s.
+        let e = parse("0,0\n1,1e4\n").unwrap_err().to_string();
+        assert!(
+            e.contains("waypoint 2 column 2 is 1e4") && e.contains("[-100, 100]"),
             "{e}"
         );
         let e = parse("s,a\n0,0\n1e20,1\n").unwrap_err().to_string();

@@ -156,11 +156,24 @@ fn safety_factor_below_one_is_invalid() {
 #[test]
 fn planner_ranges_are_checked() {
     for (line, key, range) in [
-        ("grid = 1", "planner.grid", ">= 2"),
+        ("grid = 1", "planner.grid", "in [2, 20000]"),
+        // issue 13: a grid of 1e5 planned for more than 20 s, 1e6 ran out of memory.
+        ("grid = 100000", "planner.grid", "in [2, 20000]"),
         ("rate = 0.0", "planner.rate", "> 0"),
-        ("clearance = -0.01", "planner.clearance", ">= 0"),
-        ("max_iterations = 0", "planner.max_iterations", ">= 1"),
+        ("clearance = -0.01", "planner.clearance", "in [0, 10]"),
+        ("clearance = 1e308", "planner.clearance", "in [0, 10]"),
+        (
+            "max_iterations = 0",
+            "planner.max_iterations",
+            "in [1, 1000000]",
+        ),
+        (
+            "max_iterations = 9223372036854775807",
+            "planner.max_iterations",
+            "in [1, 1000000]",
+        ),
         ("rrt_step = -1.0", "planner.rrt_step", "> 0"),
+        ("rrt_step = 1e-300", "planner.rrt_step", "[1e-4, 10]"),
     ] {
         let text = format!("{MINIMAL}[planner]\n{line}\n");
         let (k, expected, _) = single_issue(&text);
@@ -389,7 +402,7 @@ fn error_messages_read_well() {
         msg,
         "/somewhere/scenes/test_scene.toml: 2 invalid value(s):\n  \
          key `limits.ee.v0` = -0.1: expected a finite number > 0 (m/s)\n  \
-         key `planner.grid` = 1: expected an integer >= 2"
+         key `planner.grid` = 1: expected an integer in [2, 20000]"
     );
     let text = format!("{MINIMAL}[limits.ee]\nv0 = \"fast\"\n");
     let msg = parse(&text).unwrap_err().to_string();
@@ -530,4 +543,49 @@ fn bus_keys_on_another_body_and_incomplete_station_keeping_are_rejected() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// issue 13: positions beyond 1 km (a goal at 8e7 m made the Cartesian path
+/// allocate 4 GiB of steps) and degenerate body shapes (parry's EPA panicked
+/// on them) are refused at load with their key.
+#[test]
+fn far_positions_and_degenerate_shapes_are_rejected() {
+    let far_goal = MINIMAL.replace("xyz = [0.5, 0.0, 0.5]", "xyz = [-8e7, 0.0, 0.5]");
+    let (key, expected, _) = single_issue(&far_goal);
+    assert_eq!(key, "task.goal.xyz");
+    assert!(expected.contains("[-1000, 1000] (m)"), "{expected}");
+    for (shape, key) in [
+        (
+            r#"{ type = "box", size = [0.1, 1e-300, 0.1] }"#,
+            "body[0].shape.size[1]",
+        ),
+        (
+            r#"{ type = "box", size = [0.1, 0.1, 1e308] }"#,
+            "body[0].shape.size[2]",
+        ),
+        (
+            r#"{ type = "sphere", radius = 5e-324 }"#,
+            "body[0].shape.radius",
+        ),
+        (
+            r#"{ type = "cylinder", radius = 0.1, length = 1e-9 }"#,
+            "body[0].shape.length",
+        ),
+        (
+            r#"{ type = "capsule", radius = 1e9, length = 0.0 }"#,
+            "body[0].shape.radius",
+        ),
+    ] {
+        let text = format!(
+            "{MINIMAL}[[body]]\nname = \"b\"\nrole = \"obstacle\"\npose = {{ xyz = [1.0, 0.0, 0.0] }}\nshape = {shape}\n"
+        );
+        let (k, expected, _) = single_issue(&text);
+        assert_eq!(k, key, "{shape}");
+        assert!(expected.contains("[1e-4, 1000] (m)"), "{shape}: {expected}");
+    }
+    let text = format!(
+        "{MINIMAL}[[body]]\nname = \"b\"\nrole = \"obstacle\"\npose = {{ xyz = [1.0, 9.2e18, 0.0] }}\nshape = {{ type = \"sphere\", radius = 0.1 }}\n"
+    );
+    let (k, _, _) = single_issue(&text);
+    assert_eq!(k, "body[0].pose.xyz");
 }

@@ -515,3 +515,62 @@ fn malformed_urdf_file_names_the_file() {
     assert_names(&err, &dir.join("bad.urdf").display().to_string(), &[]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// issue 13: degenerate or out-of-range collision/visual geometry is refused at
+/// load, naming the link and the dimension (it used to reach parry's EPA).
+#[test]
+fn degenerate_geometry_is_rejected_naming_the_link() {
+    let with = |geometry: &str| {
+        edit(
+            URDF,
+            "<link name=\"l2\">",
+            &format!(
+                "<link name=\"l2\">\n    <collision>\n      <origin xyz=\"0 0 0\"/>\n      <geometry>{geometry}</geometry>\n    </collision>"
+            ),
+        )
+    };
+    assert!(convert(&with("<box size=\"0.1 0.1 0.1\"/>"), SIDECAR).is_ok());
+    for (geometry, field) in [
+        ("<box size=\"0.1 1e-300 0.1\"/>", "<box size>[1]"),
+        ("<box size=\"0.1 0.1 1e308\"/>", "<box size>[2]"),
+        (
+            "<cylinder radius=\"0\" length=\"0.2\"/>",
+            "<cylinder radius>",
+        ),
+        (
+            "<cylinder radius=\"0.05\" length=\"-1\"/>",
+            "<cylinder length>",
+        ),
+        ("<sphere radius=\"5e-324\"/>", "<sphere radius>"),
+    ] {
+        let err = convert(&with(geometry), SIDECAR).unwrap_err();
+        assert!(
+            matches!(err, RobotError::InvalidGeometry { .. }),
+            "{geometry}: {err}"
+        );
+        assert_names(&err, "small.urdf", &["link \"l2\" <collision>", field]);
+    }
+    let far = edit(
+        &with("<box size=\"0.1 0.1 0.1\"/>"),
+        "<origin xyz=\"0 0 0\"/>",
+        "<origin xyz=\"0 9.2e18 0\"/>",
+    );
+    let err = convert(&far, SIDECAR).unwrap_err();
+    assert_names(
+        &err,
+        "small.urdf",
+        &["<collision> <origin>", "xyz[1]", "[-1e3, 1e3]"],
+    );
+    // A joint origin at 9.2e18 m (the Cartesian path asked for 4 GiB of steps).
+    let far = edit(
+        URDF,
+        "<origin xyz=\"0.4 0 0\"",
+        "<origin xyz=\"0.4 0 9.2e18\"",
+    );
+    let err = convert(&far, SIDECAR).unwrap_err();
+    assert_names(
+        &err,
+        "small.urdf",
+        &["joint \"b\" <origin>", "xyz[2]", "[-1e3, 1e3]"],
+    );
+}

@@ -3,7 +3,7 @@
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
-use nalgebra::{DVector, Vector3};
+use nalgebra::Vector3;
 use popup_model::beam::Formulation;
 use popup_model::bounds::{
     MAX_GRAVITY, MAX_PAYLOAD_KG, MAX_PRESSURE_PA, MAX_RATE_LIMIT, MAX_SAFETY_FACTOR, MIN_RATE_LIMIT,

@@ -351,6 +351,8 @@ pub const MAX_PHASE_TIME: f64 = 1e3;
 /// Highest rate of recording, capture control or control bandwidth, Hz: 1e4
 /// (the recorded samples and control updates scale with it).
 pub const MAX_SETTING_RATE: f64 = 1e4;
+/// Smallest positive `max_bending_frequency_error`: 1e-3 (0.1 %).
+pub const MIN_BENDING_FREQUENCY_ERROR: f64 = 1e-3;
 /// Smallest verifier step, s: 1e-4 (the replay's step count is the plan's
 /// duration over it).
 pub const MIN_DT: f64 = 1e-4;
@@ -375,13 +377,15 @@ impl VerifySettings {
         if !(self.dt.is_finite() && self.dt >= MIN_DT && self.dt <= 0.02) {
             return Err(bad("dt", self.dt, "1e-4 s <= dt <= 0.02 s"));
         }
-        if !(self.max_bending_frequency_error.is_finite()
-            && (0.0..0.5).contains(&self.max_bending_frequency_error))
-        {
+        // A positive error below 1e-3 asks for steps at the 0.1 ms floor of
+        // the replay whatever the model (3e-6 ran for more than 20 s on the
+        // 3-DOF lab plan): 0 (always `dt`) or a fraction in [1e-3, 0.5).
+        let e = self.max_bending_frequency_error;
+        if !(e.is_finite() && (e == 0.0 || (MIN_BENDING_FREQUENCY_ERROR..0.5).contains(&e))) {
             return Err(bad(
                 "max_bending_frequency_error",
-                self.max_bending_frequency_error,
-                "a fraction in [0, 0.5)",
+                e,
+                "0 or a fraction in [1e-3, 0.5)",
             ));
         }
         if let Some(h) = self.prbm_hinge {
@@ -466,5 +470,42 @@ impl VerifySettings {
         nonneg("capture.noise_angle", c.noise_angle)?;
         nonneg("capture.damping", c.damping)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with(text: &str) -> Result<(), VerifyError> {
+        toml::from_str::<VerifySettings>(text)
+            .expect("settings parse")
+            .validate()
+    }
+
+    /// issue 13: values that made the replay hang or step without bound are
+    /// refused naming the key (found by the mutation campaign).
+    #[test]
+    fn hostile_values_are_refused_naming_the_key() {
+        assert!(with("").is_ok());
+        assert!(with("max_bending_frequency_error = 0.0\ndt = 1e-4").is_ok());
+        for (text, key) in [
+            ("dt = 1e-300", "dt"),
+            ("dt = 5e-5", "dt"),
+            ("preroll_time = 1e9", "preroll_time"),
+            ("settle_time = 1e308", "settle_time"),
+            ("record_rate = 1e308", "record_rate"),
+            (
+                "max_bending_frequency_error = 3e-6",
+                "max_bending_frequency_error",
+            ),
+            ("[capture]\nrate_hz = 1e308", "capture.rate_hz"),
+            ("[capture]\ntimeout = 1e20", "capture.timeout"),
+            ("[capture]\nlatency = 1e6", "capture.latency"),
+            ("[control]\nbandwidth_hz = 1e12", "control.bandwidth_hz"),
+        ] {
+            let e = with(text).expect_err(text).to_string();
+            assert!(e.contains(key), "{text}: {e}");
+        }
     }
 }

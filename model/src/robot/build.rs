@@ -44,9 +44,21 @@ pub fn pose_from_urdf(pose: &urdf_rs::Pose) -> Isometry3<f64> {
     )
 }
 
+/// Every number of an `<origin>` finite, and its position within
+/// ±[`MAX_POSITION_M`] (a joint origin at 9.2e18 m made the Cartesian path
+/// ask for 4 GiB of steps).
 fn check_pose(file: &Path, element: &str, pose: &urdf_rs::Pose) -> Result<(), RobotError> {
     for (i, v) in pose.xyz.iter().enumerate() {
         finite(file, element, &format!("xyz[{i}]"), *v)?;
+        if v.abs() > MAX_POSITION_M {
+            return Err(RobotError::InvalidGeometry {
+                file: file.to_path_buf(),
+                element: element.to_string(),
+                field: format!("xyz[{i}]"),
+                value: *v,
+                expected: "a coordinate in [-1e3, 1e3] m",
+            });
+        }
     }
     for (i, v) in pose.rpy.iter().enumerate() {
         finite(file, element, &format!("rpy[{i}]"), *v)?;
@@ -79,18 +91,6 @@ fn check_geometry(file: &Path, link: &urdf_rs::Link) -> Result<(), RobotError> {
             value,
             expected,
         };
-        if let Some((i, v)) = origin
-            .xyz
-            .iter()
-            .enumerate()
-            .find(|(_, v)| v.abs() > MAX_POSITION_M)
-        {
-            return Err(bad(
-                format!("<origin> xyz[{i}]"),
-                *v,
-                "a coordinate in [-1e3, 1e3] m",
-            ));
-        }
         let extent = "a finite size in [1e-4, 1e3] m";
         let mut dims: Vec<(String, f64)> = Vec::new();
         match geometry {

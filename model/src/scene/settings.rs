@@ -4,6 +4,12 @@ use serde::{Deserialize, Serialize};
 
 use super::check::Checker;
 
+/// Largest `planner.grid`: 20 000 points (the lab scene plans in ~9 s with it;
+/// 1e5 took more than 20 s, 1e6 ran out of a 3 GiB address space).
+pub const MAX_SCENE_GRID: usize = 20_000;
+/// Largest `planner.max_iterations` of the RRT: 1e6.
+pub const MAX_RRT_ITERATIONS: usize = 1_000_000;
+
 /// Time-scaling solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -75,20 +81,22 @@ impl Default for PlannerSettings {
 impl PlannerSettings {
     /// Check every value; issues name keys under `planner.`.
     pub fn validate(&self, c: &mut Checker) {
-        if self.grid < 2 {
-            c.fail("planner.grid", self.grid, "an integer >= 2");
-        } else if self.grid > 1_000_000 {
-            c.fail("planner.grid", self.grid, "an integer <= 1000000");
+        if !(2..=MAX_SCENE_GRID).contains(&self.grid) {
+            c.fail(
+                "planner.grid",
+                self.grid,
+                format!("an integer in [2, {MAX_SCENE_GRID}]"),
+            );
         }
         c.positive_within("planner.rate", self.rate, 0.0, 1e6, "Hz");
-        c.non_negative("planner.clearance", self.clearance, "m");
-        if self.max_iterations < 1 {
+        c.within("planner.clearance", self.clearance, 0.0, 10.0, "m");
+        if !(1..=MAX_RRT_ITERATIONS).contains(&self.max_iterations) {
             c.fail(
                 "planner.max_iterations",
                 self.max_iterations,
-                "an integer >= 1",
+                format!("an integer in [1, {MAX_RRT_ITERATIONS}]"),
             );
         }
-        c.positive("planner.rrt_step", self.rrt_step, "rad");
+        c.positive_within("planner.rrt_step", self.rrt_step, 1e-4, 10.0, "rad");
     }
 }
