@@ -208,7 +208,15 @@ fn plan(text: &str) -> Result<(), String> {
 /// joint count) and the spline through it.
 fn path_csv(text: &str) -> Result<(), String> {
     let file = Path::new("fuzz_path.csv");
-    let _ = parse_waypoints(text, file, Some(3));
+    if let Ok(w) = parse_waypoints(text, file, Some(3)) {
+        // `popup retime --robot`: names and limits against the prototype.
+        static ROBOT: std::sync::OnceLock<Option<Model>> = std::sync::OnceLock::new();
+        let robot =
+            ROBOT.get_or_init(|| load_robot(repo_dir().join("urdf/popup_prototype.urdf")).ok());
+        if let Some(m) = robot {
+            let _ = w.check_robot(file, m);
+        }
+    }
     let w = parse_waypoints(text, file, None).map_err(|e| e.to_string())?;
     let sp = match &w.s {
         Some(s) => {

@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::DVector;
 
+use crate::robot::Model;
+
 /// Largest number of waypoints in a path file: 1e6 (a path sampled at 1 kHz
 /// for 17 minutes; the spline and the time-scaling grid scale with it).
 pub const MAX_WAYPOINTS: usize = 1_000_000;
@@ -54,6 +56,52 @@ pub enum PathCsvError {
     /// The file as a whole does not describe a path.
     #[error("{}: {message}", file.display())]
     Invalid { file: PathBuf, message: String },
+}
+
+impl Waypoints {
+    /// The path against the robot it is retimed for: a header's joint names
+    /// must be the robot's, in its order (columns are mapped by position), and
+    /// every waypoint within the joint limits (the URDF's `<limit>`).
+    pub fn check_robot(&self, file: &Path, model: &Model) -> Result<(), PathCsvError> {
+        let invalid = |message: String| PathCsvError::Invalid {
+            file: file.to_path_buf(),
+            message,
+        };
+        let joints = model.joint_names();
+        if let Some(names) = &self.names {
+            if names.iter().map(String::as_str).ne(joints.iter().copied()) {
+                return Err(invalid(format!(
+                    "the header names the joints {:?}; expected the robot's joints in its order {joints:?} (columns are mapped by position)",
+                    names.iter().map(|n| shown(n)).collect::<Vec<_>>()
+                )));
+            }
+        }
+        let (lower, upper) = (model.lower_limits(), model.upper_limits());
+        for (k, q) in self.q.iter().enumerate() {
+            if q.len() != joints.len() {
+                return Err(invalid(format!(
+                    "waypoint {} has {} joint values, expected {}",
+                    k + 1,
+                    q.len(),
+                    joints.len()
+                )));
+            }
+            for j in 0..q.len() {
+                let tol = 1e-9 * (1.0 + q[j].abs());
+                if q[j] < lower[j] - tol || q[j] > upper[j] + tol {
+                    return Err(invalid(format!(
+                        "waypoint {} has {} = {}: expected a value within the joint limits [{}, {}] of the URDF",
+                        k + 1,
+                        joints[j],
+                        q[j],
+                        lower[j],
+                        upper[j]
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A cell for messages: at most 40 characters, control characters escaped.
@@ -246,6 +294,26 @@ mod tests {
         );
         let e = parse("s,a\n0,0\n1e20,1\n").unwrap_err().to_string();
         assert!(e.contains("s = 1e20"), "{e}");
+    }
+
+    /// issue 13: a header naming the joints in another order was mapped by
+    /// position; a waypoint outside the joint limits was accepted.
+    #[test]
+    fn checks_names_and_limits_against_the_robot() {
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../urdf/popup_prototype.urdf");
+        let model = crate::robot::load_robot(urdf).expect("shipped robot");
+        let f = Path::new("p.csv");
+        let ok = parse("joint1,joint2,joint3\n0,1,-2\n1,0.3,-2.4\n").unwrap();
+        ok.check_robot(f, &model).unwrap();
+        let swapped = parse("joint2,joint1,joint3\n0,1,-2\n1,0.3,-2.4\n").unwrap();
+        let e = swapped.check_robot(f, &model).unwrap_err().to_string();
+        assert!(e.contains("in its order") && e.contains("p.csv"), "{e}");
+        let outside = parse("0,1,-2\n1,0.3,-5\n").unwrap();
+        let e = outside.check_robot(f, &model).unwrap_err().to_string();
+        assert!(
+            e.contains("waypoint 2 has joint3 = -5") && e.contains("joint limits"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -574,3 +574,28 @@ fn degenerate_geometry_is_rejected_naming_the_link() {
         &["joint \"b\" <origin>", "xyz[2]", "[-1e3, 1e3]"],
     );
 }
+
+/// issue 13: a stiffness table with decreasing pressures was accepted; an
+/// inflatable root at 9.2e18 m too.
+#[test]
+fn stiffness_table_pressures_must_increase() {
+    let table = "nominal_pressure = 60000.0\nstiffness_table = [\n  { pressure = 20000.0, stiffness = 1.0, damping = 0.1 },\n  { pressure = 10000.0, stiffness = 2.0, damping = 0.1 },\n]\n";
+    let sc = edit(SIDECAR, "nominal_pressure = 60000.0\n", table);
+    let err = convert(URDF, &sc).unwrap_err();
+    assert_names(
+        &err,
+        "small.toml",
+        &["inflatable.l1.stiffness_table.pressure", "increasing"],
+    );
+    let sc = edit(
+        SIDECAR,
+        "root = [0.0, 0.0, 0.0]",
+        "root = [0.0, 9.2e18, 0.0]",
+    );
+    let err = convert(URDF, &sc).unwrap_err();
+    assert_names(
+        &err,
+        "small.toml",
+        &["inflatable.l1.root[1]", "[-1e3, 1e3]"],
+    );
+}

@@ -348,6 +348,7 @@ fn run_robot(
         load_robot(robot).with_context(|| format!("cannot load robot {}", robot.display()))?;
     let n = model.nq();
     let w = read_waypoints(&args.path, Some(n))?;
+    w.check_robot(&args.path, &model)?;
     let path = spline(&w)?;
     if !(1.0..=MAX_SAFETY_FACTOR).contains(&args.safety_factor) {
         bail!(

@@ -210,6 +210,13 @@ impl Sidecar {
             }
             for (i, v) in inf.root.iter().enumerate() {
                 finite(file, &el, &format!("root[{i}]"), *v)?;
+                if v.abs() > crate::bounds::MAX_POSITION_M {
+                    return Err(invalid(
+                        key(&format!("root[{i}]")),
+                        *v,
+                        "a coordinate in [-1e3, 1e3] m",
+                    ));
+                }
             }
             let n = inf.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
             if (n - 1.0).abs() > 1e-6 {
@@ -241,6 +248,17 @@ impl Sidecar {
                         ));
                     }
                 }
+            }
+            if let Some(w) = inf
+                .stiffness_table
+                .windows(2)
+                .find(|w| w[1].pressure <= w[0].pressure)
+            {
+                return Err(invalid(
+                    key("stiffness_table.pressure"),
+                    w[1].pressure,
+                    "pressures increasing from row to row",
+                ));
             }
             for s in &inf.sections {
                 finite(
