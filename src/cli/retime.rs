@@ -3,7 +3,7 @@
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
-use nalgebra::{DVector, Vector3};
+use nalgebra::Vector3;
 use popup_model::beam::Formulation;
 use popup_model::bounds::{
     MAX_GRAVITY, MAX_PAYLOAD_KG, MAX_PRESSURE_PA, MAX_RATE_LIMIT, MAX_SAFETY_FACTOR, MIN_RATE_LIMIT,
@@ -108,161 +108,7 @@ impl From<SolverArg> for Solver {
     }
 }
 
-/// Waypoints of a path file.
-pub struct Waypoints {
-    pub s: Option<Vec<f64>>,
-    pub q: Vec<DVector<f64>>,
-    pub names: Option<Vec<String>>,
-}
-
-/// Read a waypoint CSV. `joints`: the robot's joint count if known (then a file
-/// without header having one more column has `s` first).
-pub fn read_waypoints(file: &Path, joints: Option<usize>) -> Result<Waypoints> {
-    let text = std::fs::read_to_string(file)
-        .with_context(|| format!("{}: cannot read path", file.display()))?;
-    let mut rows: Vec<Vec<f64>> = Vec::new();
-    let mut header: Option<Vec<String>> = None;
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let parsed: Result<Vec<f64>, _> = cells.iter().map(|c| c.parse::<f64>()).collect();
-        match parsed {
-            Ok(v) => {
-                if let Some(bad) = v.iter().position(|x| !x.is_finite()) {
-                    bail!(
-                        "{}: line {}: column {} is {}, expected a finite number",
-                        file.display(),
-                        i + 1,
-                        bad + 1,
-                        v[bad]
-                    );
-                }
-                rows.push(v)
-            }
-            Err(_) if rows.is_empty() && header.is_none() => {
-                header = Some(cells.iter().map(|c| c.to_string()).collect());
-            }
-            Err(e) => bail!(
-                "{}: line {}: {e}; expected comma-separated numbers",
-                file.display(),
-                i + 1
-            ),
-        }
-    }
-    if rows.len() < 2 {
-        bail!(
-            "{}: {} waypoint(s), expected at least 2",
-            file.display(),
-            rows.len()
-        );
-    }
-    let width = rows[0].len();
-    if let Some(i) = rows.iter().position(|r| r.len() != width) {
-        bail!(
-            "{}: waypoint {} has {} columns, expected {width} like the first",
-            file.display(),
-            i + 1,
-            rows[i].len()
-        );
-    }
-    let has_s = match (&header, joints) {
-        (Some(h), _) => h.first().is_some_and(|c| c.eq_ignore_ascii_case("s")),
-        (None, Some(n)) => width == n + 1,
-        (None, None) => false,
-    };
-    let first = usize::from(has_s);
-    let n = width - first;
-    if n == 0 {
-        bail!("{}: no joint columns", file.display());
-    }
-    if let Some(nq) = joints {
-        if n != nq {
-            bail!(
-                "{}: {n} joint columns, expected {nq} (the robot's joints)",
-                file.display()
-            );
-        }
-    }
-    let s = has_s.then(|| rows.iter().map(|r| r[0]).collect::<Vec<_>>());
-    if let Some(s) = &s {
-        if let Some(i) = (1..s.len()).find(|&i| s[i] <= s[i - 1]) {
-            bail!(
-                "{}: column s must increase; waypoint {} has s = {} after {}",
-                file.display(),
-                i + 1,
-                s[i],
-                s[i - 1]
-            );
-        }
-    }
-    let q = rows
-        .iter()
-        .map(|r| DVector::from_column_slice(&r[first..]))
-        .collect();
-    let names = header.map(|h| h[first..].to_vec());
-    Ok(Waypoints { s, q, names })
-}
-
-/// The waypoints with their columns in the robot's joint order. A header
-/// that names the robot's joints maps the columns by name (in any order); a
-/// header naming only some of them, or one twice, is an error; a header that
-/// names none of them is taken as labels, the columns in the robot's order
-/// (said on stderr).
-pub fn in_joint_order(w: Waypoints, joints: &[&str], file: &Path) -> Result<Waypoints> {
-    let Some(names) = &w.names else {
-        return Ok(w);
-    };
-    let known = names
-        .iter()
-        .filter(|c| joints.contains(&c.as_str()))
-        .count();
-    if known == 0 {
-        errln!(
-            "popup retime: note: {}: the header names none of the robot's joints ({}): columns taken in that order",
-            file.display(),
-            joints.join(", ")
-        );
-        return Ok(w);
-    }
-    let mut order = Vec::with_capacity(joints.len());
-    for j in joints {
-        let cols: Vec<usize> = (0..names.len()).filter(|&c| names[c] == *j).collect();
-        match cols.as_slice() {
-            [c] => order.push(*c),
-            [] => bail!(
-                "{}: the header names joints of the robot but not `{}`: expected a column for each of {}",
-                file.display(),
-                escaped(j),
-                joints.join(", ")
-            ),
-            _ => bail!(
-                "{}: the header names joint `{}` twice",
-                file.display(),
-                escaped(j)
-            ),
-        }
-    }
-    if let Some(c) = names.iter().find(|c| !joints.contains(&c.as_str())) {
-        bail!(
-            "{}: header column `{}` is not a joint of the robot ({})",
-            file.display(),
-            escaped(c),
-            joints.join(", ")
-        );
-    }
-    let q =
-        w.q.iter()
-            .map(|r| DVector::from_iterator(order.len(), order.iter().map(|&c| r[c])))
-            .collect();
-    Ok(Waypoints {
-        s: w.s,
-        q,
-        names: Some(joints.iter().map(|j| j.to_string()).collect()),
-    })
-}
+pub use popup_model::waypoints::{read_waypoints, Waypoints};
 
 /// The spline through waypoints, with s mapped onto [0, 1].
 pub fn spline(w: &Waypoints) -> Result<CubicSpline> {
@@ -512,7 +358,11 @@ fn run_robot(
         load_robot(robot).with_context(|| format!("cannot load robot {}", robot.display()))?;
     let n = model.nq();
     let w = read_waypoints(&args.path, Some(n))?;
-    let w = in_joint_order(w, &model.joint_names(), &args.path)?;
+    let (w, note) = w.in_joint_order(&args.path, &model.joint_names())?;
+    if let Some(n) = note {
+        errln!("popup retime: note: {}", escaped(&n));
+    }
+    w.check_robot(&args.path, &model)?;
     let path = spline(&w)?;
     if !(1.0..=MAX_SAFETY_FACTOR).contains(&args.safety_factor) {
         bail!(
