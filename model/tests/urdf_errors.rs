@@ -599,3 +599,34 @@ fn stiffness_table_pressures_must_increase() {
         &["inflatable.l1.root[1]", "[-1e3, 1e3]"],
     );
 }
+
+/// issue 13 (mutation campaign seed 3, case 308): a rated torque of 1e-9 N·m
+/// planned for more than 20 s; drive data out of range is refused at load.
+#[test]
+fn drive_data_out_of_range_is_rejected() {
+    for (from, to, key) in [
+        (
+            "rated_torque = 5.0",
+            "rated_torque = 1e-9",
+            "joint.a.rated_torque",
+        ),
+        (
+            "peak_torque = 10.0",
+            "peak_torque = 1e300",
+            "joint.a.peak_torque",
+        ),
+        (
+            "gear_ratio = 50.0",
+            "gear_ratio = 1e12",
+            "joint.a.gear_ratio",
+        ),
+        (
+            "max_acceleration = 2.0",
+            "max_acceleration = 1e-300",
+            "joint.a.max_acceleration",
+        ),
+    ] {
+        let err = convert(URDF, &edit(SIDECAR, from, to)).unwrap_err();
+        assert_names(&err, "small.toml", &[key]);
+    }
+}

@@ -7,6 +7,12 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::check::{finite, positive};
+use crate::bounds::{MAX_RATE_LIMIT, MIN_RATE_LIMIT};
+
+/// Smallest rated or peak drive torque (N·m, N for prismatic joints): 1e-3.
+pub const MIN_TORQUE: f64 = 1e-3;
+/// Largest rated or peak drive torque (N·m, N for prismatic joints): 1e7.
+pub const MAX_TORQUE: f64 = 1e7;
 use super::error::RobotError;
 
 /// The whole sidecar file.
@@ -171,6 +177,42 @@ impl Sidecar {
             ] {
                 finite(file, &el, field, v)?;
                 positive(file, &format!("joint.{}.{field}", j.name), v)?;
+            }
+            // A drive below 1 mN·m only makes plans of days (1e-9 N·m planned
+            // for more than 20 s); a joint acceleration limit like the scenes'.
+            for (field, v, lo, hi, expected) in [
+                (
+                    "rated_torque",
+                    j.rated_torque,
+                    MIN_TORQUE,
+                    MAX_TORQUE,
+                    "a value in [1e-3, 1e7] N*m (N)",
+                ),
+                (
+                    "peak_torque",
+                    j.peak_torque,
+                    MIN_TORQUE,
+                    MAX_TORQUE,
+                    "a value in [1e-3, 1e7] N*m (N)",
+                ),
+                (
+                    "gear_ratio",
+                    j.gear_ratio,
+                    1e-3,
+                    1e5,
+                    "a ratio in [1e-3, 1e5]",
+                ),
+                (
+                    "max_acceleration",
+                    j.max_acceleration,
+                    MIN_RATE_LIMIT,
+                    MAX_RATE_LIMIT,
+                    "a value in [1e-9, 1e6] rad/s^2 (m/s^2)",
+                ),
+            ] {
+                if !(lo..=hi).contains(&v) {
+                    return Err(invalid(format!("joint.{}.{field}", j.name), v, expected));
+                }
             }
             finite(file, &el, "rotor_inertia", j.rotor_inertia)?;
             if j.rotor_inertia < 0.0 {
