@@ -42,7 +42,7 @@ fn prototype(extra: &[&str]) -> (i32, String, String) {
 }
 
 #[test]
-fn path_values_of_1e9_and_1e20_exit_2_at_the_sample_bound_instead_of_aborting() {
+fn path_values_of_1e9_and_1e20_exit_2_at_the_path_reader_instead_of_aborting() {
     let d = tmp("huge-path");
     for v in ["1e9", "1e20"] {
         let csv = d.join(format!("path_{v}.csv"));
@@ -50,10 +50,20 @@ fn path_values_of_1e9_and_1e20_exit_2_at_the_sample_bound_instead_of_aborting() 
         let (code, _, err) = retime(&[csv.to_str().unwrap(), "--vmax", "1", "--amax", "1"]);
         assert_eq!(code, 2, "{v}: {err}");
         assert!(
-            err.contains("samples, at most 10000000") && err.contains("1000 Hz"),
+            err.contains(&format!("waypoint 2 column 1 is {v}")) && err.contains("[-100, 100]"),
             "{v}: {err}"
         );
     }
+    // A path within the reader's bound that is still too long for the sample
+    // bound at its limits: the sample bound answers.
+    let csv = d.join("path_100.csv");
+    std::fs::write(&csv, "q\n0\n100\n").unwrap();
+    let (code, _, err) = retime(&[csv.to_str().unwrap(), "--vmax", "1e-6", "--amax", "1e-6"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("samples, at most 10000000") && err.contains("1000 Hz"),
+        "{err}"
+    );
 }
 
 #[test]
