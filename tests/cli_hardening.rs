@@ -97,7 +97,7 @@ fn grid_beyond_the_bound_is_rejected_naming_the_flag() {
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("--grid 100000000") && err.contains("1000000"),
+        err.contains("--grid 100000000") && err.contains("20000"),
         "{err}"
     );
 }

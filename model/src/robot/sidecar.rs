@@ -2,6 +2,11 @@
 //! INTERFACES.md). Parsed strictly (`deny_unknown_fields`); ranges are
 //! checked by [`Sidecar::validate`].
 
+/// Largest inflatable tube radius the sidecar accepts, m.
+pub const MAX_TUBE_RADIUS_M: f64 = 10.0;
+/// Largest inflatable tube free length the sidecar accepts, m.
+pub const MAX_TUBE_LENGTH_M: f64 = 100.0;
+
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -245,6 +250,26 @@ impl Sidecar {
             ] {
                 finite(file, &el, field, v)?;
                 positive(file, &key(field), v)?;
+            }
+            // A tube of 6 km ran `popup retime` for minutes (fuzz, sidecar
+            // free_length = 6e3): the sizes of a boom, not of a tether.
+            for (field, v, max, expected) in [
+                (
+                    "radius",
+                    inf.radius,
+                    MAX_TUBE_RADIUS_M,
+                    "a radius in (0, 10] m",
+                ),
+                (
+                    "free_length",
+                    inf.free_length,
+                    MAX_TUBE_LENGTH_M,
+                    "a length in (0, 100] m",
+                ),
+            ] {
+                if v > max {
+                    return Err(invalid(key(field), v, expected));
+                }
             }
             finite(file, &el, "nu_xtheta", inf.nu_xtheta)?;
             for (i, v) in inf.axis.iter().enumerate() {

@@ -12,9 +12,11 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// Largest number of grid points of a time-scaling problem (a user grid of
 /// [`MAX_GRID_INTERVALS`] plus refinements); beyond it
 /// [`TimeScalingError::GridTooLong`], and refinement stops short of it.
-pub const MAX_GRID_POINTS: usize = 4_000_001;
-/// Largest number of uniform grid intervals a caller should ask for.
-pub const MAX_GRID_INTERVALS: usize = 1_000_000;
+pub const MAX_GRID_POINTS: usize = 80_001;
+/// Largest number of uniform grid intervals a caller should ask for (as the
+/// scene's `planner.grid`: 10⁵ ran for minutes, 10⁶ ran out of memory in the
+/// convex program's assembly).
+pub const MAX_GRID_INTERVALS: usize = 20_000;
 /// Largest ṡ at either end (1/s): the whole path in 10⁻⁴ s; ṡ² stays well
 /// inside the solvers' working range.
 pub const MAX_END_SPEED: f64 = 1e4;
