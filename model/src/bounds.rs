@@ -34,3 +34,28 @@ pub const MAX_POSITION_M: f64 = 1e3;
 pub const MIN_SHAPE_EXTENT_M: f64 = 1e-4;
 /// Largest edge, radius or length of a scene body's shape (m): 1e3 (1 km).
 pub const MAX_SHAPE_EXTENT_M: f64 = 1e3;
+
+/// `v` for a message: plain where that is short (0.5, 120, 6000), in
+/// exponent form where plain would run to many digits (1e308, 1e-9).
+pub fn shown(v: f64) -> String {
+    let a = v.abs();
+    if v != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+#[cfg(test)]
+mod shown_tests {
+    #[test]
+    fn extreme_values_are_short() {
+        assert_eq!(super::shown(1e308), "1e308");
+        assert_eq!(super::shown(1e-9), "1e-9");
+        assert_eq!(super::shown(-2.5e-300), "-2.5e-300");
+        assert_eq!(super::shown(6000.0), "6000");
+        assert_eq!(super::shown(0.5), "0.5");
+        assert_eq!(super::shown(0.0), "0");
+        assert_eq!(super::shown(f64::NAN), "NaN");
+    }
+}

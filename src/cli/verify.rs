@@ -101,7 +101,10 @@ pub(crate) fn load_settings(
     if let Some(n) = segments {
         s.n_segments = n;
     }
-    s.validate().context("verifier settings")?;
+    s.validate().with_context(|| match file {
+        Some(p) => format!("{}: verifier settings", p.display()),
+        None => "verifier settings".to_string(),
+    })?;
     Ok(s)
 }
 

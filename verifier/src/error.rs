@@ -10,7 +10,7 @@ use crate::flex::FlexError;
 #[derive(Debug, Error)]
 pub enum VerifyError {
     /// A setting is out of range.
-    #[error("setting `{key}` = {value} is invalid: expected {expected}")]
+    #[error("setting `{key}` = {} is invalid: expected {expected}", popup_model::bounds::shown(*value))]
     Setting {
         key: String,
         value: f64,

@@ -146,7 +146,7 @@ pub enum RobotError {
         name: String,
     },
     /// A sidecar value is out of its allowed range.
-    #[error("{}: `{key}` = {value}: expected {expected}", file.display())]
+    #[error("{}: `{key}` = {}: expected {expected}", file.display(), crate::bounds::shown(*value))]
     InvalidValue {
         file: PathBuf,
         key: String,
