@@ -51,6 +51,30 @@ fn sweep(extra: &[&str]) -> Vec<String> {
     a
 }
 
+/// `popup` with [`sweep`]'s arguments and `extra`.
+fn run_sweep(extra: &[&str]) -> (i32, String, String) {
+    let args = sweep(extra);
+    run(&args.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+/// `popup campaign` on lab target A (2 samples, seed 1) with `spec`, into `out`.
+fn campaign(spec: &Path, out: &Path, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
+        "campaign",
+        "scenes/lab_target_a.toml",
+        "--samples",
+        "2",
+        "--seed",
+        "1",
+        "--defects-spec",
+        s(spec),
+        "-o",
+        s(out),
+    ];
+    args.extend_from_slice(extra);
+    run(&args)
+}
+
 /// Regression: `popup retime … -o FILE | head -1` panicked ("Broken pipe",
 /// exit 101) and never wrote FILE.
 #[test]
@@ -82,19 +106,13 @@ fn a_closed_pipe_ends_quietly_and_the_file_is_still_written() {
 /// Regression: `-o -` wrote a file named `-`.
 #[test]
 fn dash_is_standard_output_and_the_messages_go_to_stderr() {
-    let (code, out, err) = run(&sweep(&["-o", "-"])
-        .iter()
-        .map(|x| x.as_str())
-        .collect::<Vec<_>>());
+    let (code, out, err) = run_sweep(&["-o", "-"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("only JSON on stdout");
     assert_eq!(v["joint_names"].as_array().unwrap().len(), 7);
     assert!(err.contains("status    optimal"), "{err}");
     assert!(!root().join("-").exists(), "a file named `-` was written");
-    let (code, _, err) = run(&sweep(&["-o", "-", "--json"])
-        .iter()
-        .map(|x| x.as_str())
-        .collect::<Vec<_>>());
+    let (code, _, err) = run_sweep(&["-o", "-", "--json"]);
     assert_eq!(code, 2);
     assert!(err.contains("both write to standard output"), "{err}");
 }
@@ -112,10 +130,7 @@ fn a_fifo_is_written_in_place_not_renamed_over() {
         let fifo = fifo.clone();
         std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
     };
-    let (code, _, err) = run(&sweep(&["-o", s(&fifo)])
-        .iter()
-        .map(|x| x.as_str())
-        .collect::<Vec<_>>());
+    let (code, _, err) = run_sweep(&["-o", s(&fifo)]);
     // A path without the .csv extension is the JSON trajectory.
     assert_eq!(code, 0, "{err}");
     let text = reader.join().unwrap();
@@ -143,10 +158,7 @@ fn a_killed_runs_temporary_files_are_removed_by_the_next_run() {
     std::fs::write(d.join(".t.csv.tmp-4194305"), b"partial").unwrap();
     std::fs::write(d.join(".t.csv.tmp-4194306-3"), b"partial").unwrap();
     std::fs::write(d.join("notes.txt"), b"the user's").unwrap();
-    let (code, _, err) = run(&sweep(&["-o", s(&file)])
-        .iter()
-        .map(|x| x.as_str())
-        .collect::<Vec<_>>());
+    let (code, _, err) = run_sweep(&["-o", s(&file)]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(names(&d), vec!["notes.txt", "t.csv"]);
 }
@@ -166,18 +178,7 @@ fn campaign_refuses_a_bad_spec_and_a_bad_junit_path_before_planning() {
     .unwrap();
     let out = d.join("camp");
     let t0 = std::time::Instant::now();
-    let (code, _, err) = run(&[
-        "campaign",
-        "scenes/lab_target_a.toml",
-        "--samples",
-        "2",
-        "--seed",
-        "1",
-        "--defects-spec",
-        s(&spec),
-        "-o",
-        s(&out),
-    ]);
+    let (code, _, err) = campaign(&spec, &out, &[]);
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("encoder_offset[0].joint") && err.contains("joint9"),
@@ -185,20 +186,7 @@ fn campaign_refuses_a_bad_spec_and_a_bad_junit_path_before_planning() {
     );
     assert!(!out.exists(), "left {:?}", names(&d));
     std::fs::write(&spec, "pressure_scale = 1.0\n").unwrap();
-    let (code, _, err) = run(&[
-        "campaign",
-        "scenes/lab_target_a.toml",
-        "--samples",
-        "2",
-        "--seed",
-        "1",
-        "--defects-spec",
-        s(&spec),
-        "-o",
-        s(&out),
-        "--junit",
-        s(&d),
-    ]);
+    let (code, _, err) = campaign(&spec, &out, &["--junit", s(&d)]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("is a directory"), "{err}");
     assert!(!out.exists(), "left {:?}", names(&d));

@@ -218,15 +218,9 @@ fn path_csv(text: &str) -> Result<(), String> {
         }
     }
     let w = parse_waypoints(text, file, None).map_err(|e| e.to_string())?;
-    let sp = match &w.s {
-        Some(s) => {
-            let (a, b) = (s[0], s[s.len() - 1]);
-            let u: Vec<f64> = s.iter().map(|x| (x - a) / (b - a)).collect();
-            CubicSpline::not_a_knot(&u, &w.q)
-        }
-        None => CubicSpline::not_a_knot_uniform(&w.q),
-    };
-    sp.map(|_| ()).map_err(|e| e.to_string())
+    CubicSpline::through_waypoints(&w)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 fn defects(text: &str) -> Result<(), String> {

@@ -112,15 +112,7 @@ pub use popup_model::waypoints::{read_waypoints, Waypoints};
 
 /// The spline through waypoints, with s mapped onto [0, 1].
 pub fn spline(w: &Waypoints) -> Result<CubicSpline> {
-    let sp = match &w.s {
-        Some(s) => {
-            let (a, b) = (s[0], s[s.len() - 1]);
-            let u: Vec<f64> = s.iter().map(|x| (x - a) / (b - a)).collect();
-            CubicSpline::not_a_knot(&u, &w.q)
-        }
-        None => CubicSpline::not_a_knot_uniform(&w.q),
-    };
-    sp.map_err(|e| anyhow!("joint path: {e}"))
+    CubicSpline::through_waypoints(w).map_err(|e| anyhow!("joint path: {e}"))
 }
 
 fn per_joint(flag: &str, values: &[f64], n: usize, default: Option<Vec<f64>>) -> Result<Vec<f64>> {

@@ -61,6 +61,19 @@ impl CubicSpline {
         })
     }
 
+    /// Not-a-knot spline through a path file's waypoints, its `s` column (if
+    /// any) mapped onto [0, 1], else uniform knots (what `popup retime` times).
+    pub fn through_waypoints(w: &popup_model::waypoints::Waypoints) -> Result<Self, SplineError> {
+        match &w.s {
+            Some(s) => {
+                let (a, b) = (s[0], s[s.len() - 1]);
+                let u: Vec<f64> = s.iter().map(|x| (x - a) / (b - a)).collect();
+                Self::not_a_knot(&u, &w.q)
+            }
+            None => Self::not_a_knot_uniform(&w.q),
+        }
+    }
+
     /// Not-a-knot spline through `points` at uniform knots on [0, 1].
     pub fn not_a_knot_uniform(points: &[DVector<f64>]) -> Result<Self, SplineError> {
         let n = points.len();
