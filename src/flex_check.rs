@@ -15,6 +15,7 @@ use popup_model::planfile::{FlexibleMargin, PlanFile};
 use popup_planner::assemble::{Shaper, ShaperKind};
 use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
+use popup_verifier::progress::ProgressSlot;
 use popup_verifier::replay::{load_inputs, run, Job};
 use popup_verifier::report::Report;
 use popup_verifier::settings::VerifySettings;
@@ -23,8 +24,13 @@ use std::path::Path;
 /// Plan-and-verify rounds before `popup plan` gives up.
 pub const MAX_ROUNDS: usize = 6;
 
-/// `popup verify`'s default run of `file` (as if written at `plan_path`).
-pub fn verify_default(plan_path: &Path, file: &PlanFile) -> Result<Report> {
+/// `popup verify`'s default run of `file` (as if written at `plan_path`),
+/// reporting its simulated time into `progress` if given.
+pub fn verify_default(
+    plan_path: &Path,
+    file: &PlanFile,
+    progress: Option<ProgressSlot>,
+) -> Result<Report> {
     let (model, urdf, scene) = load_inputs(plan_path, file)?;
     let settings = VerifySettings::default();
     let terminal = terminal_for(
@@ -45,6 +51,7 @@ pub fn verify_default(plan_path: &Path, file: &PlanFile) -> Result<Report> {
         changed_inputs: Vec::new(),
         forced: false,
         terminal,
+        progress,
     })?;
     Ok(out.report)
 }

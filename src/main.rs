@@ -7,6 +7,7 @@ mod fsutil;
 mod cli;
 mod flex_check;
 mod plot;
+mod progress;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -45,6 +45,7 @@ pub fn verify_figures(scene_path: &Path) -> Result<()> {
         changed_inputs: Vec::new(),
         forced: false,
         terminal,
+        progress: None,
     })?;
     let steal = cpu_before
         .zip(super::cpu_steal::now())

@@ -20,7 +20,6 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand, ValueEnum};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use popup_model::robot::load_robot;
 use popup_model::scene::Scene;
 use popup_verifier::campaign::junit::campaign_xml;
@@ -35,10 +34,10 @@ use popup_verifier::replay::{handover_plan, load_inputs};
 use popup_verifier::robot::check_defect_names;
 use popup_verifier::settings::VerifySettings;
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::fsutil::atomic::check_writable;
@@ -252,29 +251,34 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         Some(s) => s.indices(n),
         None => (0..n).collect(),
     };
-    let bar = if std::io::stderr().is_terminal() && !args.json {
-        let b =
-            ProgressBar::with_draw_target(Some(indices.len() as u64), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} samples, {msg}, ETA {eta}",
-        ) {
-            b.set_style(style.progress_chars("=> "));
-        }
-        b
-    } else {
-        ProgressBar::hidden()
+    let failed = Arc::new(AtomicUsize::new(0));
+    let done = Arc::new(AtomicUsize::new(0));
+    let total = indices.len();
+    let shown = {
+        let (failed, done) = (failed.clone(), done.clone());
+        crate::progress::Ticker::start(
+            "popup campaign",
+            Box::new(move || {
+                let d = done.load(Ordering::Relaxed);
+                Some((
+                    Some(d as f64 / total.max(1) as f64),
+                    format!(
+                        "{d}/{total} samples, {} not passed",
+                        failed.load(Ordering::Relaxed)
+                    ),
+                ))
+            }),
+        )
     };
-    let failed = AtomicUsize::new(0);
     let wall = Instant::now();
     let records = ctx.run_samples(&indices, &|r| {
         if r.verdict != SampleVerdict::Pass {
             failed.fetch_add(1, Ordering::Relaxed);
         }
-        bar.set_message(format!("{} not passed", failed.load(Ordering::Relaxed)));
-        bar.inc(1);
+        done.fetch_add(1, Ordering::Relaxed);
     });
     let wall = wall.elapsed().as_secs_f64();
-    bar.finish_and_clear();
+    drop(shown);
     let summary = CampaignSummary::build(header, shard, records);
 
     let sim: f64 = summary
@@ -511,7 +515,7 @@ fn histograms(s: &CampaignSummary) -> Result<Vec<(&'static str, String)>> {
                         value: 1.0,
                     }],
                 },
-                900,
+                900 + crate::plot::LEGEND_WIDTH,
                 500,
             )?,
         ),
@@ -532,7 +536,7 @@ fn histograms(s: &CampaignSummary) -> Result<Vec<(&'static str, String)>> {
                         .into_iter()
                         .collect(),
                 },
-                900,
+                900 + crate::plot::LEGEND_WIDTH,
                 500,
             )?,
         ),
@@ -549,7 +553,7 @@ fn histograms(s: &CampaignSummary) -> Result<Vec<(&'static str, String)>> {
                         value: s.campaign.settings.tolerances.clearance,
                     }],
                 },
-                900,
+                900 + crate::plot::LEGEND_WIDTH,
                 500,
             )?,
         ),

@@ -25,6 +25,7 @@ pub mod campaign;
 pub mod cpu_steal;
 pub mod export;
 pub mod plan;
+pub mod plan_plots;
 pub mod retime;
 pub mod robot_tube;
 pub mod size;

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 
 use crate::flex_check;
 use crate::fsutil::{write_atomic, OutputSet};
-use crate::plot::{render_svg, Chart, Limit, Series};
+use crate::progress::Stage;
 
 /// The scene to plan and where to write the plan.
 #[derive(Debug, Args)]
@@ -40,6 +40,31 @@ pub struct PlanArgs {
     /// moment (the flexible check scales them further while it fails).
     #[arg(long, default_value_t = 1.0)]
     pub dynamic_scale: f64,
+    /// Draw revolute joint positions and velocities in degrees in the SVG
+    /// plots (plan.json and trajectory.csv stay in radians).
+    #[arg(long)]
+    pub degrees: bool,
+}
+
+/// How [`plan_into_with`] plans and draws.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanOptions {
+    /// Verify in the flexible model and slow down until it passes.
+    pub flex_check: bool,
+    /// Starting factor on the dynamic limits, (0, 1].
+    pub dynamic_scale: f64,
+    /// Joint plots in degrees.
+    pub degrees: bool,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            flex_check: true,
+            dynamic_scale: 1.0,
+            degrees: false,
+        }
+    }
 }
 
 /// Run `popup plan`.
@@ -55,13 +80,12 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             args.dynamic_scale
         );
     }
-    let (_, summary) = plan_into_with(
-        &args.scene,
-        &scene,
-        &dir,
-        !args.no_flex_check,
-        args.dynamic_scale,
-    )?;
+    let options = PlanOptions {
+        flex_check: !args.no_flex_check,
+        dynamic_scale: args.dynamic_scale,
+        degrees: args.degrees,
+    };
+    let (_, summary) = plan_into_with(&args.scene, &scene, &dir, options)?;
     out!("{summary}");
     Ok(ExitCode::SUCCESS)
 }
@@ -73,7 +97,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
 /// ([`crate::flex_check`]); `flex_check = false` skips that (the plan file
 /// then has no `margins.flexible`).
 pub fn plan_into(scene_path: &Path, scene: &Scene, dir: &Path) -> Result<(PlanFile, String)> {
-    plan_into_with(scene_path, scene, dir, true, 1.0)
+    plan_into_with(scene_path, scene, dir, PlanOptions::default())
 }
 
 /// [`plan_into`], with the flexible check on or off.
@@ -81,9 +105,13 @@ pub fn plan_into_with(
     scene_path: &Path,
     scene: &Scene,
     dir: &Path,
-    flex_check: bool,
-    dynamic_scale: f64,
+    options: PlanOptions,
 ) -> Result<(PlanFile, String)> {
+    let PlanOptions {
+        flex_check,
+        dynamic_scale,
+        degrees,
+    } = options;
     let dir = dir.to_path_buf();
     // Everything goes into a staging folder beside `dir`, renamed to `dir`
     // once complete: a failed or killed run leaves no partial set.
@@ -93,7 +121,14 @@ pub fn plan_into_with(
     settings.dynamic_scale = dynamic_scale;
     let mut rounds = Vec::new();
     let mut verifies = 0usize;
+    let stage = Stage::default();
+    let shown = stage.ticker("popup plan");
     let (plan, file) = loop {
+        stage.set(format!(
+            "route and time scaling, round {} (dynamic scale {:.3})",
+            verifies + 1,
+            settings.dynamic_scale
+        ));
         let mut plan = plan_scene_with(scene, settings.clone())
             .with_context(|| format!("{}: planning failed", scene_path.display()))?;
         if settings.time_scaling.solver == Solver::Socp
@@ -144,7 +179,11 @@ pub fn plan_into_with(
         }
         // The staging folder sits beside `dir`: the plan's relative input
         // paths resolve from it as from `dir`.
-        let report = flex_check::verify_default(&set.path().join("plan.json"), &file)
+        let slot = stage.replay(format!(
+            "flexible check, round {}: popup verify's default replay",
+            verifies + 1
+        ));
+        let report = flex_check::verify_default(&set.path().join("plan.json"), &file, Some(slot))
             .with_context(|| format!("{}: verifying the plan", scene_path.display()))?;
         verifies += 1;
         let m = flex_check::margin(&report, settings.dynamic_scale, verifies);
@@ -189,24 +228,20 @@ pub fn plan_into_with(
         }
         settings.dynamic_scale = flex_check::next_scale(settings.dynamic_scale, &report);
     };
+    drop(shown);
     // Never write a plan that `popup verify` would refuse.
     file.validate(&dir.join("plan.json"))
         .context("refusing to write an invalid plan")?;
     let json = file.to_json();
-    let prismatic: Vec<bool> = plan
-        .setup
-        .model
-        .joints()
-        .iter()
-        .map(|j| j.kind == JointKind::Prismatic)
-        .collect();
+    let kinds: Vec<JointKind> = plan.setup.model.joints().iter().map(|j| j.kind).collect();
+    let prismatic: Vec<bool> = kinds.iter().map(|k| *k == JointKind::Prismatic).collect();
     let staged = set.path();
     write_atomic(&staged.join("plan.json"), json.as_bytes())?;
     write_atomic(
         &staged.join("trajectory.csv"),
         trajectory_csv(&file, &prismatic).as_bytes(),
     )?;
-    for (name, svg) in plots(&file)? {
+    for (name, svg) in super::plan_plots::plots(&file, scene, &kinds, degrees)? {
         write_atomic(&staged.join(name), svg.as_bytes())?;
     }
     set.commit()?;
@@ -271,113 +306,6 @@ pub(crate) fn infeasible(plan: &ScenePlan) -> Option<String> {
             Some(format!("the convex solver failed ({clarabel_status})"))
         }
     }
-}
-
-fn plots(file: &PlanFile) -> Result<Vec<(&'static str, String)>> {
-    let t: Vec<f64> = file.samples.iter().map(|s| s.t).collect();
-    let series_of = |f: &dyn Fn(&popup_model::planfile::PlanSample) -> f64| -> Vec<(f64, f64)> {
-        file.samples
-            .iter()
-            .zip(&t)
-            .map(|(s, &t)| (t, f(s)))
-            .collect()
-    };
-    let n = file.joint_names.len();
-    let q: Vec<Vec<(f64, f64)>> = (0..n).map(|j| series_of(&|s| s.q[j])).collect();
-    let qd: Vec<Vec<(f64, f64)>> = (0..n).map(|j| series_of(&|s| s.qd[j])).collect();
-    let ratio: Vec<Vec<(f64, f64)>> = (0..file.sections.len())
-        .map(|i| series_of(&|s| s.sections.get(i).map_or(f64::NAN, |x| x.ratio)))
-        .collect();
-    let joints = |data: &[Vec<(f64, f64)>], title: &str, y: &str| -> Result<String> {
-        render_svg(
-            &Chart {
-                title: title.into(),
-                x_label: "t [s]".into(),
-                y_label: y.into(),
-                series: data
-                    .iter()
-                    .zip(&file.joint_names)
-                    .map(|(p, n)| Series {
-                        name: n.clone(),
-                        points: p,
-                    })
-                    .collect(),
-                limits: vec![],
-                equal_axes: false,
-            },
-            900,
-            500,
-        )
-    };
-    let mut out = vec![
-        (
-            "joint_positions.svg",
-            joints(&q, &format!("{}: joint positions", file.name), "q [rad]")?,
-        ),
-        (
-            "joint_velocities.svg",
-            joints(
-                &qd,
-                &format!("{}: joint velocities", file.name),
-                "dq/dt [rad/s]",
-            )?,
-        ),
-    ];
-    out.push((
-        "moment_ratios.svg",
-        render_svg(
-            &Chart {
-                title: format!("{}: bending moment / allowed moment", file.name),
-                x_label: "t [s]".into(),
-                y_label: "M / M_allowed [-]".into(),
-                series: ratio
-                    .iter()
-                    .zip(&file.sections)
-                    .map(|(p, s)| Series {
-                        name: s.name.clone(),
-                        points: p,
-                    })
-                    .collect(),
-                limits: vec![Limit {
-                    name: "limit".into(),
-                    value: 1.0,
-                }],
-                equal_axes: false,
-            },
-            900,
-            500,
-        )?,
-    ));
-    for (name, (a, b), (la, lb)) in [
-        ("ee_path_xy.svg", (0, 1), ("x", "y")),
-        ("ee_path_xz.svg", (0, 2), ("x", "z")),
-        ("ee_path_yz.svg", (1, 2), ("y", "z")),
-    ] {
-        let pts: Vec<(f64, f64)> = file
-            .samples
-            .iter()
-            .map(|s| (s.ee.position[a], s.ee.position[b]))
-            .collect();
-        out.push((
-            name,
-            render_svg(
-                &Chart {
-                    title: format!("{}: EE path, {la}{lb} projection (base frame)", file.name),
-                    x_label: format!("{la} [m]"),
-                    y_label: format!("{lb} [m]"),
-                    series: vec![Series {
-                        name: "EE".into(),
-                        points: &pts,
-                    }],
-                    limits: vec![],
-                    equal_axes: true,
-                },
-                600,
-                600,
-            )?,
-        ));
-    }
-    Ok(out)
 }
 
 /// The one-screen summary.

@@ -427,7 +427,13 @@ fn run_robot(
     let mut rounds: Vec<String> = Vec::new();
     let mut verifies = 0usize;
     let mut fallback: Option<String>;
+    let stage = crate::progress::Stage::default();
+    let shown = stage.ticker("popup retime");
     let (r, solve_time, plan) = loop {
+        stage.set(format!(
+            "time scaling, round {} (dynamic scale {sigma:.3})",
+            verifies + 1
+        ));
         let input = RetimeInput {
             model: &model,
             ee,
@@ -592,7 +598,11 @@ fn run_robot(
         if !check {
             break (r, solve_time, Some(plan));
         }
-        let report = crate::flex_check::verify_default(o, &plan)
+        let slot = stage.replay(format!(
+            "flexible check, round {}: popup verify's default replay",
+            verifies + 1
+        ));
+        let report = crate::flex_check::verify_default(o, &plan, Some(slot))
             .with_context(|| format!("{}: verifying the plan", args.path.display()))?;
         verifies += 1;
         let mut m = crate::flex_check::margin(&report, sigma, verifies);
@@ -629,6 +639,7 @@ fn run_robot(
         }
         sigma = crate::flex_check::next_scale(sigma, &report);
     };
+    drop(shown);
     let warnings = warnings_of(&r.checked, fallback.as_deref());
     report(
         args,

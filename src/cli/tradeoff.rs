@@ -25,7 +25,7 @@ use std::process::ExitCode;
 
 use crate::flex_check;
 use crate::fsutil::{escaped, write_atomic, OutputSet};
-use crate::plot::{render_svg, Chart, Limit, Series};
+use crate::plot::{render_svg, Chart, Series};
 
 /// The largest number of pressures one study plans.
 pub const MAX_PRESSURES: usize = 200;
@@ -277,7 +277,7 @@ fn point(
         // As if written beside the output: the plan's inputs resolve from there.
         let file = plan_file(&plan, &s, staging, "popup tradeoff")
             .with_context(|| format!("cannot hash the inputs of {}", scene_path.display()))?;
-        let report = flex_check::verify_default(&staging.join("plan.json"), &file)
+        let report = flex_check::verify_default(&staging.join("plan.json"), &file, None)
             .with_context(|| format!("{}: verifying the plan at {p} Pa", scene_path.display()))?;
         pt.flexible_max_ratio = report.margins.max_moment_ratio.as_ref().map(|m| m.value);
         pt.flexible_verdict = Some(report.verdict.clone());
@@ -401,15 +401,9 @@ fn plots(study: &Study) -> Result<Vec<(&'static str, String)>> {
     };
     let (b1, b2) = (boundary(&feasible), boundary(&gas));
     let chart = |title: &str, y: &str, name: &str, pts: &[(f64, f64)], b: &[(f64, f64)]| {
-        let mut series = vec![Series {
-            name: name.into(),
-            points: pts,
-        }];
+        let mut series = vec![Series::new(name, pts)];
         if !b.is_empty() {
-            series.push(Series {
-                name: "lowest feasible pressure".into(),
-                points: b,
-            });
+            series.push(Series::new("lowest feasible pressure", b));
         }
         render_svg(
             &Chart {
@@ -417,10 +411,9 @@ fn plots(study: &Study) -> Result<Vec<(&'static str, String)>> {
                 x_label: "link pressure [kPa]".into(),
                 y_label: y.into(),
                 series,
-                limits: Vec::<Limit>::new(),
-                equal_axes: false,
+                ..Default::default()
             },
-            900,
+            900 + crate::plot::LEGEND_WIDTH,
             500,
         )
     };

@@ -26,15 +26,16 @@ use popup_model::planfile::{hash::check_inputs, Integrity, PlanFile, CONTENT_HAS
 use popup_verifier::campaign::junit::{self, CaseOutcome, TestCase, TestSuite};
 use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
+use popup_verifier::progress::{Progress, ProgressSlot};
 use popup_verifier::replay::{handover_plan, load_inputs, run_all, Job, Outcome};
-use popup_verifier::report::Report;
+use popup_verifier::report::{Report, Violation, ViolationKind};
 use popup_verifier::settings::VerifySettings;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::campaign::FromArg;
 use crate::fsutil::{write_atomic, OutputSet};
-use crate::plot::{render_svg, Chart, Limit, Series};
+use crate::plot::{render_svg, Band, Chart, Limit, Series};
 
 /// Replay plans in the flexible verification model.
 #[derive(Debug, Args)]
@@ -181,44 +182,64 @@ fn out_dir(
     dir
 }
 
+/// Plot size, px (the legend column included).
+const WIDTH: u32 = 1130;
+const HEIGHT: u32 = 500;
+
 fn chart_svg(
     title: &str,
     y: &str,
-    series: Vec<(String, Vec<(f64, f64)>)>,
+    series: Vec<Series>,
     limits: Vec<Limit>,
+    bands: Vec<Band>,
 ) -> Result<String> {
     let chart = Chart {
         title: title.into(),
         x_label: "t [s]".into(),
         y_label: y.into(),
-        series: series
-            .iter()
-            .map(|(n, p)| Series {
-                name: n.clone(),
-                points: p,
-            })
-            .collect(),
+        series,
         limits,
-        equal_axes: false,
+        bands,
+        ..Default::default()
     };
-    render_svg(&chart, 900, 500)
+    render_svg(&chart, WIDTH, HEIGHT)
+}
+
+/// The phases of a run for the plots: the hold or capture after the plan.
+fn phases(r: &Report) -> Vec<Band> {
+    let end = r.plan_end;
+    let last = r.simulated_time.max(end);
+    if !(end.is_finite() && last > end + 1e-9) {
+        return Vec::new();
+    }
+    let name = match &r.capture {
+        Some(c) => format!("capture ({})", c.mode),
+        None => "hold".to_string(),
+    };
+    vec![Band {
+        name,
+        x0: end,
+        x1: last,
+    }]
 }
 
 /// Writes the report, the time series and the plots as one set into `dir`.
-fn write_outputs(dir: &Path, out: &Outcome) -> Result<()> {
+fn write_outputs(dir: &Path, out: &Outcome, set_name: &str) -> Result<()> {
     let set = OutputSet::begin(dir)?;
-    write_files(set.path(), out)?;
+    write_files(set.path(), out, set_name)?;
     set.commit()?;
     Ok(())
 }
 
-fn write_files(dir: &Path, out: &Outcome) -> Result<()> {
+fn write_files(dir: &Path, out: &Outcome, set_name: &str) -> Result<()> {
     let r = &out.report;
     let json = serde_json::to_string_pretty(r)?;
     write_atomic(&dir.join("report.json"), json.as_bytes())?;
     write_atomic(&dir.join("timeseries.csv"), out.series.to_csv().as_bytes())?;
+    // Every plot names its plan and defect set.
+    let title = |what: &str| format!("{} [{set_name}]: {what}", r.plan_name);
     let links: Vec<&str> = r.links.iter().map(|l| l.link.as_str()).collect();
-    let ratio = links
+    let ratio: Vec<(String, Vec<(f64, f64)>)> = links
         .iter()
         .map(|l| {
             (
@@ -228,32 +249,22 @@ fn write_files(dir: &Path, out: &Outcome) -> Result<()> {
         })
         .collect();
     let svg = chart_svg(
-        "Bending moment / wrinkling moment",
+        &title("bending moment / wrinkling moment"),
         "M / M_w [-]",
-        ratio,
+        ratio
+            .iter()
+            .map(|(n, p)| Series::new(n.clone(), p))
+            .collect(),
         vec![Limit {
             name: "wrinkling".into(),
             value: 1.0,
         }],
+        phases(r),
     )?;
     write_atomic(&dir.join("moment_ratio.svg"), svg.as_bytes())?;
-    let ee: Vec<(f64, f64)> = out
-        .series
-        .series("ee_error")
-        .iter()
-        .map(|(t, v)| (*t, v * 1e3))
-        .collect();
-    let svg = chart_svg(
-        "EE error vs plan",
-        "error [mm]",
-        vec![("EE error".into(), ee)],
-        vec![Limit {
-            name: "tolerance".into(),
-            value: r.ee_tolerance * 1e3,
-        }],
-    )?;
+    let svg = ee_error_svg(r, out, &title)?;
     write_atomic(&dir.join("ee_error.svg"), svg.as_bytes())?;
-    let defl = links
+    let defl: Vec<(String, Vec<(f64, f64)>)> = links
         .iter()
         .map(|l| {
             let s = out.series.series(&format!("deflection_{l}"));
@@ -263,7 +274,15 @@ fn write_files(dir: &Path, out: &Outcome) -> Result<()> {
             )
         })
         .collect();
-    let svg = chart_svg("Link tip deflection", "deflection [mm]", defl, Vec::new())?;
+    let svg = chart_svg(
+        &title("link tip deflection"),
+        "deflection [mm]",
+        defl.iter()
+            .map(|(n, p)| Series::new(n.clone(), p))
+            .collect(),
+        Vec::new(),
+        phases(r),
+    )?;
     write_atomic(&dir.join("deflection.svg"), svg.as_bytes())?;
     if let Some(c) = &r.capture {
         let d: Vec<(f64, f64)> = out
@@ -273,8 +292,8 @@ fn write_files(dir: &Path, out: &Outcome) -> Result<()> {
             .filter(|(_, v)| v.is_finite())
             .map(|(t, v)| (t, v * 1e3))
             .collect();
-        let title = format!(
-            "Capture ({}): EE distance to the target{}{}",
+        let what = format!(
+            "capture ({}), EE distance to the target{}{}",
             c.mode,
             c.t_switch
                 .map_or(String::new(), |t| format!(", EE camera from t = {t:.1} s")),
@@ -282,18 +301,135 @@ fn write_files(dir: &Path, out: &Outcome) -> Result<()> {
                 ", grasped at t = {t:.1} s"
             ))
         );
+        let mut bands = phases(r);
+        if let Some(ts) = c.t_switch {
+            bands.push(Band {
+                name: "EE camera".into(),
+                x0: ts,
+                x1: c.t_grasp.unwrap_or(r.simulated_time),
+            });
+        }
         let svg = chart_svg(
-            &title,
+            &title(&what),
             "distance [mm]",
-            vec![("EE to target".into(), d)],
+            vec![Series::new("EE to target", &d)],
             vec![Limit {
                 name: "grasp tolerance".into(),
                 value: c.tolerance_position * 1e3,
             }],
+            bands,
         )?;
         write_atomic(&dir.join("capture.svg"), svg.as_bytes())?;
     }
     Ok(())
+}
+
+/// The EE error against the plan's EE, drawn for the span the tolerance
+/// applies to; after the plan a capture follows its own target (judged by
+/// the grasp), so that part is context, faded and off the scale's range.
+fn ee_error_svg(r: &Report, out: &Outcome, title: &dyn Fn(&str) -> String) -> Result<String> {
+    let ee: Vec<(f64, f64)> = out
+        .series
+        .series("ee_error")
+        .iter()
+        .map(|(t, v)| (*t, v * 1e3))
+        .collect();
+    let capture = r.capture.is_some();
+    let split = ee.partition_point(|(t, _)| !capture || *t <= r.plan_end + 1e-9);
+    let (checked, after) = ee.split_at(split);
+    // The faded part starts at the last checked point so the curve is unbroken.
+    let after: Vec<(f64, f64)> = checked.last().into_iter().chain(after).copied().collect();
+    let mut series = vec![Series::new("EE error vs plan", checked)];
+    if after.len() > 1 {
+        series.push(Series::faded(
+            "after the plan: capture, not checked",
+            &after,
+        ));
+    }
+    let (limit, what) = if r.ee_error_checked {
+        ("tolerance", "EE error vs plan")
+    } else {
+        (
+            "tolerance (a margin)",
+            "EE error vs plan (the EE camera corrects the approach: a margin, not a violation)",
+        )
+    };
+    chart_svg(
+        &title(what),
+        "error [mm]",
+        series,
+        vec![Limit {
+            name: limit.into(),
+            value: r.ee_tolerance * 1e3,
+        }],
+        phases(r),
+    )
+}
+
+/// A violation in words with its units (the report's `value` and `limit`
+/// are in the kind's units: a ratio, m, s, rad).
+fn violation_text(v: &Violation) -> String {
+    let (what, value, limit) = match v.kind {
+        ViolationKind::Wrinkling => (
+            "M/M_w",
+            format!("{:.4}", v.value),
+            format!("{:.4}", v.limit),
+        ),
+        ViolationKind::Collapse => (
+            "M/M_c",
+            format!("{:.4}", v.value),
+            format!("{:.4}", v.limit),
+        ),
+        ViolationKind::Collision => (
+            "clearance",
+            format!("{:.4} m", -v.value),
+            format!("at least {:.4} m", -v.limit),
+        ),
+        ViolationKind::TorqueSaturation => (
+            "time at peak torque",
+            format!("{:.2} s", v.value),
+            format!("{:.2} s", v.limit),
+        ),
+        ViolationKind::EeError => (
+            "EE error",
+            format!("{:.1} mm", v.value * 1e3),
+            format!("{:.1} mm", v.limit * 1e3),
+        ),
+        ViolationKind::Tracking => (
+            "joint tracking error",
+            format!("{:.4} rad ({:.2} deg)", v.value, v.value.to_degrees()),
+            format!("{:.4} rad", v.limit),
+        ),
+        ViolationKind::BaseDrift if v.at.contains("attitude") => (
+            "base attitude drift",
+            format!("{:.4} rad ({:.2} deg)", v.value, v.value.to_degrees()),
+            format!("{:.4} rad", v.limit),
+        ),
+        ViolationKind::BaseDrift => (
+            "base drift",
+            format!("{:.4} m", v.value),
+            format!("{:.4} m", v.limit),
+        ),
+        ViolationKind::MomentumDrift => (
+            "momentum drift (relative)",
+            format!("{:.3e}", v.value),
+            format!("{:.3e}", v.limit),
+        ),
+        ViolationKind::Numerical => (
+            "numerical error (fraction of tolerance)",
+            format!("{:.3e}", v.value),
+            format!("{:.3e}", v.limit),
+        ),
+        ViolationKind::Grasp => (
+            "grasp position error / tolerance",
+            format!("{:.3}", v.value),
+            format!("{:.3}", v.limit),
+        ),
+    };
+    format!(
+        "{:?} at {}: t {:.3}-{:.3} s, worst {what} {value} at {:.3} s (limit {limit})",
+        v.kind, v.at, v.t_start, v.t_end, v.t_worst
+    )
 }
 
 fn summary(r: &Report, set: &str, dir: &Path) -> String {
@@ -375,11 +511,16 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
     }
     let m = &r.margins;
     if let Some(e) = &m.max_ee_error {
+        let why = if e.value > r.ee_tolerance && !r.ee_error_checked {
+            "; above it, but a margin only: the EE camera corrects the approach"
+        } else {
+            ""
+        };
         s += &format!(
-            "  EE error max {:.1} mm (tolerance {:.1} mm) at t {:.3} s\n",
+            "  EE error max {:.1} mm at t {:.3} s (tolerance {:.1} mm{why})\n",
             e.value * 1e3,
+            e.t,
             r.ee_tolerance * 1e3,
-            e.t
         );
     }
     match &m.min_clearance {
@@ -444,10 +585,7 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
             s += &format!("  ... {} more in report.json\n", r.violations.len() - 8);
             break;
         }
-        s += &format!(
-            "  ! {:?} at {}: t {:.3}-{:.3} s, worst {:.4} at {:.3} s (limit {:.4})\n",
-            v.kind, v.at, v.t_start, v.t_end, v.value, v.t_worst, v.limit
-        );
+        s += &format!("  ! {}\n", violation_text(v));
     }
     s
 }
@@ -465,6 +603,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     };
     let mut jobs = Vec::new();
     let mut meta: Vec<(PathBuf, String, String, PathBuf)> = Vec::new();
+    let progress = Progress::new();
     for plan_path in &args.plans {
         let (plan, integrity) = PlanFile::load_checked(plan_path)?;
         if integrity == Integrity::Unstamped {
@@ -527,10 +666,33 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
                 forced: !changed.is_empty(),
                 terminal: terminal_for(&plan, &model, scene.as_ref(), &settings, mode)
                     .with_context(|| format!("{}: terminal capture", plan_path.display()))?,
+                progress: Some(ProgressSlot {
+                    sink: progress.clone(),
+                    label: format!("{}/{}", meta.len(), meta[meta.len() - 1].1),
+                }),
             });
         }
     }
-    let results = run_all(jobs);
+    let runs = jobs.len();
+    let results = {
+        let _shown = crate::progress::Ticker::start(
+            "popup verify",
+            Box::new(move || {
+                progress.fraction().map(|(f, finest)| {
+                    let step = if finest < 1.0 {
+                        format!(", refining the step to h/{:.0}", 1.0 / finest)
+                    } else {
+                        String::new()
+                    };
+                    (
+                        Some(f),
+                        format!("{runs} replay(s) with step doubling{step}"),
+                    )
+                })
+            }),
+        );
+        run_all(jobs)
+    };
     let mut code = 0u8;
     let mut reports = Vec::new();
     let mut cases = Vec::new();
@@ -538,7 +700,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
         match res {
             Ok(out) => {
                 cases.push(junit::case_from_report(&plan_name, &set, &out.report));
-                write_outputs(&dir, &out)?;
+                write_outputs(&dir, &out, &set)?;
                 if !out.report.passed() {
                     code = code.max(1);
                 }

@@ -140,6 +140,7 @@ fn bench(c: &mut Criterion) {
                     changed_inputs: Vec::new(),
                     forced: false,
                     terminal: None,
+                    progress: None,
                 })
                 .expect("run");
                 assert!(out.report.simulated_time > 2.1);

@@ -11,6 +11,7 @@
 //! - [`momentum`] — momentum of the free-floating system and its conservation check.
 //! - [`replay`] — [`replay::run`]: one verification; [`replay::run_all`] in parallel.
 //! - [`convergence`] — the step-doubling estimate every verdict carries.
+//! - [`progress`] — simulated time of running replays, for a progress display.
 //! - [`report`] — `report.json` and the time series.
 //! - [`settings`] — [`settings::VerifySettings`].
 //! - [`error`] — [`error::VerifyError`].
@@ -30,6 +31,7 @@ pub mod episodes;
 pub mod error;
 pub mod flex;
 pub mod momentum;
+pub mod progress;
 pub mod replay;
 pub mod report;
 pub mod robot;

@@ -21,6 +21,7 @@ use crate::error::VerifyError;
 use crate::flex::modal::{first_bending, implicit_frequency_error, step_for, Mode};
 use crate::flex::StationLoad;
 use crate::momentum::{momentum, MomentumMonitor};
+use crate::progress::ProgressSlot;
 use crate::report::{
     LinkReport, Margin, Margins, ModalCheck, Report, Residual, TimeSeries, ViolationKind,
     REPORT_SCHEMA_VERSION,
@@ -44,6 +45,8 @@ pub struct Job {
     pub forced: bool,
     /// `None`: [`HoldFinal`] for `settings.settle_time`.
     pub terminal: Option<Box<dyn TerminalController>>,
+    /// Where the runs report their simulated time (`None`: nowhere).
+    pub progress: Option<ProgressSlot>,
 }
 
 /// What a run produces.
@@ -130,6 +133,7 @@ impl Job {
             changed_inputs: self.changed_inputs.clone(),
             forced: self.forced,
             terminal: self.terminal.as_ref().map(|t| t.boxed_clone()),
+            progress: self.progress.clone(),
         }
     }
 }
@@ -258,14 +262,22 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
 
     // Time series columns.
     let mut columns = vec!["t".to_string()];
-    for n in model.joint_names() {
+    let mut units = vec!["s"];
+    for (n, j) in model.joint_names().iter().zip(model.joints()) {
+        let (q_unit, tau_unit) = if j.kind == popup_model::robot::JointKind::Prismatic {
+            ("m", "N")
+        } else {
+            ("rad", "N*m")
+        };
         columns.push(format!("q_ref_{n}"));
         columns.push(format!("q_{n}"));
         columns.push(format!("tau_{n}"));
+        units.extend([q_unit, q_unit, tau_unit]);
     }
     for l in &sim.links {
         columns.push(format!("moment_ratio_{}", l.name));
         columns.push(format!("deflection_{}", l.name));
+        units.extend(["-", "m"]);
     }
     columns.extend(
         [
@@ -281,8 +293,10 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         .iter()
         .map(|c| c.to_string()),
     );
+    units.extend(["m"; 8]);
     let mut series = TimeSeries {
         columns,
+        units,
         rows: Vec::new(),
     };
 
@@ -296,7 +310,15 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
     let mut final_ee = [0.0; 3];
     let mut simulated = 0.0;
 
+    // Progress in steps (the pre-roll included), reported every 256 steps.
+    let shown = job
+        .progress
+        .as_ref()
+        .map(|p| (p, p.sink.start(&p.label, step_scale, steps as f64 * dt)));
     for step in 0..steps {
+        if let Some((p, i)) = shown.filter(|_| step % 256 == 0) {
+            p.sink.update(i, step as f64 * dt);
+        }
         let preroll = step < pre_steps;
         let t = t0 + (step as f64 - pre_steps as f64) * dt;
         let tn = t + dt;
@@ -635,6 +657,8 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         ee_frame: sim.ee_frame.clone(),
         terminal_controller: terminal.name().to_string(),
         ee_tolerance: ee_tol,
+        ee_error_checked: !terminal.corrects_ee(),
+        plan_end: t_plan_end,
         unchecked_bodies: collisions.skipped.clone(),
         simulated_time: simulated,
         wall_time: wall.elapsed().as_secs_f64(),

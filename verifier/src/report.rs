@@ -34,6 +34,10 @@ pub enum ViolationKind {
     Grasp,
 }
 
+fn checked_by_default() -> bool {
+    true
+}
+
 /// One violation episode: from `t_start` to `t_end`, worst at `t_worst`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Violation {
@@ -131,6 +135,16 @@ pub struct Report {
     pub terminal_controller: String,
     /// The EE-error tolerance used, m.
     pub ee_tolerance: f64,
+    /// Whether an EE error above `ee_tolerance` is a violation; false when
+    /// the terminal controller corrects the EE with its camera (a closed-loop
+    /// capture), which makes the approach's EE error a margin only. After
+    /// `plan_end` a capture is judged by its grasp instead.
+    #[serde(default = "checked_by_default")]
+    pub ee_error_checked: bool,
+    /// s, time-series time at which the plan's motion ends (a hold or a
+    /// capture follows until `simulated_time`).
+    #[serde(default)]
+    pub plan_end: f64,
     /// Scene bodies not checked for collision (meshes).
     pub unchecked_bodies: Vec<String>,
     /// s
@@ -384,13 +398,25 @@ impl Report {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct TimeSeries {
     pub columns: Vec<String>,
+    /// SI unit of each column ("-" for ratios), written into the CSV header.
+    pub units: Vec<&'static str>,
     pub rows: Vec<Vec<f64>>,
 }
 
 impl TimeSeries {
-    /// CSV text (header line, then one line per row; shortest round-trip floats).
+    /// CSV text: a header of `name [unit]` (the unit left out where none is
+    /// known), then one line per row; shortest round-trip floats.
     pub fn to_csv(&self) -> String {
-        let mut s = self.columns.join(",");
+        let header: Vec<String> = self
+            .columns
+            .iter()
+            .enumerate()
+            .map(|(i, c)| match self.units.get(i) {
+                Some(u) => format!("{c} [{u}]"),
+                None => c.clone(),
+            })
+            .collect();
+        let mut s = header.join(",");
         s.push('\n');
         for r in &self.rows {
             let line: Vec<String> = r.iter().map(|v| format!("{v}")).collect();

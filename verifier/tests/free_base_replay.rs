@@ -40,6 +40,7 @@ fn free_base_replay_reports_base_drift_momentum_and_clearance() {
         changed_inputs: Vec::new(),
         forced: false,
         terminal: None,
+        progress: None,
     })
     .expect("run");
     let r = &out.report;

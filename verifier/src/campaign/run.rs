@@ -71,6 +71,7 @@ pub fn sample_job(ctx: &CampaignContext, defects: Defects) -> Result<Job, Verify
         changed_inputs: Vec::new(),
         forced: false,
         terminal,
+        progress: None,
     })
 }
 

@@ -145,6 +145,7 @@ pub fn verify(
         changed_inputs: Vec::new(),
         forced: false,
         terminal: None,
+        progress: None,
     })
     .expect("run")
 }
