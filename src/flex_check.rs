@@ -17,7 +17,7 @@ use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
 use popup_verifier::progress::ProgressSlot;
 use popup_verifier::replay::{load_inputs, run, Job};
-use popup_verifier::report::Report;
+use popup_verifier::report::{Report, ViolationKind};
 use popup_verifier::settings::VerifySettings;
 use std::path::Path;
 
@@ -70,6 +70,49 @@ pub fn margin(report: &Report, dynamic_scale: f64, rounds: usize) -> FlexibleMar
         shaper: None,
     }
 }
+
+/// Why slowing down further cannot help, if so: both rounds failed on the
+/// EE error alone, and the slower round's EE error is still at least
+/// [`STATIC_EE_SHARE`] of the faster one's. An error that does not shrink
+/// with the accelerations is a static offset (the links' deflection under
+/// gravity or a payload, a model that does not match), not a dynamic one.
+pub fn futile(previous: Option<&Report>, now: &Report) -> Option<String> {
+    let ee_only = |r: &Report| {
+        !r.violations.is_empty()
+            && r.violations
+                .iter()
+                .all(|v| v.kind == ViolationKind::EeError)
+    };
+    let prev = previous?;
+    if !(ee_only(prev) && ee_only(now)) {
+        return None;
+    }
+    let a = prev.margins.max_ee_error.as_ref()?.value;
+    let b = now.margins.max_ee_error.as_ref()?.value;
+    let tracking = now
+        .margins
+        .max_tracking_error
+        .as_ref()
+        .map_or(String::new(), |t| {
+            format!(
+                "; the worst joint tracking error is {:.4} rad at {} (t = {:.2} s)",
+                t.value, t.at, t.t
+            )
+        });
+    (b >= STATIC_EE_SHARE * a).then(|| {
+        format!(
+            "the EE error stays at {:.1} mm ({:.1} mm in the faster round; tolerance {:.1} mm) although the motion is slower, so the motion's accelerations do not cause it and slowing down cannot remove it: it is a static offset (the links' deflection under gravity or a payload) or a joint loop that does not hold its set point (a weak loop sized on a small rotor_inertia, a torque limit){tracking} (to see where: run again with --no-flex-check, then popup verify on the result); check the robot's masses, stiffness and sidecar drive data",
+            b * 1e3,
+            a * 1e3,
+            now.ee_tolerance * 1e3
+        )
+    })
+}
+
+/// Share of the previous round's EE error that a slower round must go
+/// below for the error to count as dynamic ([`futile`]): a dynamic error
+/// falls with the accelerations, by 0.6 or more per round.
+pub const STATIC_EE_SHARE: f64 = 0.8;
 
 /// The next dynamic scale after a failed round at `sigma`.
 pub fn next_scale(sigma: f64, report: &Report) -> f64 {

@@ -119,3 +119,44 @@ fn plan_verifies_its_own_plan_and_records_the_flexible_verdict() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&dir2);
 }
+
+/// Found by the mutation run (seed 7, case 2450): a sidecar without joint3's
+/// `rotor_inertia` sizes that joint's loop on the small wrist inertia, the
+/// joint does not hold its set point (2.7 rad tracking error) and the EE is
+/// off by 1.3 m however slow the motion. The flexible check used to slow down
+/// six rounds (8.8 s, past the fuzzer's timeout under load); it now stops at
+/// the second round and says why.
+#[test]
+fn an_ee_error_that_slowing_does_not_shrink_stops_the_flexible_check() {
+    let dir = tmp("flexcheck", "static_ee");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        "urdf/popup_prototype.urdf",
+        dir.join("popup_prototype.urdf"),
+    )
+    .unwrap();
+    let sidecar = std::fs::read_to_string("urdf/popup_prototype.toml").unwrap();
+    // Drop the third joint's rotor inertia (the last `rotor_inertia` line).
+    let at = sidecar.rfind("rotor_inertia = 3.0e-5\n").unwrap();
+    let edited = format!("{}{}", &sidecar[..at], &sidecar[at + 23..]);
+    std::fs::write(dir.join("popup_prototype.toml"), edited).unwrap();
+    let out = dir.join("plan.json");
+    let (code, stdout, stderr) = run(&[
+        "retime",
+        "scenes/paths/prototype_q0_to_a.csv",
+        "--robot",
+        dir.join("popup_prototype.urdf").to_str().unwrap(),
+        "--grid",
+        "200",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(
+        stderr.contains("stopped after 2 rounds")
+            && stderr.contains("slowing down cannot remove it"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("at joint3"), "{stderr}");
+    assert!(!out.exists(), "a refused trajectory was written");
+}

@@ -121,6 +121,7 @@ pub fn plan_into_with(
     settings.dynamic_scale = dynamic_scale;
     let mut rounds = Vec::new();
     let mut verifies = 0usize;
+    let mut previous: Option<popup_verifier::report::Report> = None;
     let stage = Stage::default();
     let shown = stage.ticker("popup plan");
     let (plan, file) = loop {
@@ -218,6 +219,14 @@ pub fn plan_into_with(
                 _ => break (plan, file),
             }
         }
+        if let Some(why) = flex_check::futile(previous.as_ref(), &report) {
+            bail!(
+                "{}: no plan that the flexible model accepts, stopped after {} rounds of plan and verify: {why}; rounds: {}",
+                scene_path.display(),
+                verifies,
+                rounds.join("; ")
+            );
+        }
         if verifies >= flex_check::MAX_ROUNDS {
             bail!(
                 "{}: no plan that the flexible model accepts after {} rounds of plan and verify: {}",
@@ -227,6 +236,7 @@ pub fn plan_into_with(
             );
         }
         settings.dynamic_scale = flex_check::next_scale(settings.dynamic_scale, &report);
+        previous = Some(report);
     };
     drop(shown);
     // Never write a plan that `popup verify` would refuse.

@@ -426,6 +426,7 @@ fn run_robot(
     let mut shaper: Option<popup_planner::assemble::Shaper> = None;
     let mut rounds: Vec<String> = Vec::new();
     let mut verifies = 0usize;
+    let mut previous: Option<popup_verifier::report::Report> = None;
     let mut fallback: Option<String>;
     let stage = crate::progress::Stage::default();
     let shown = stage.ticker("popup retime");
@@ -629,6 +630,14 @@ fn run_robot(
                 _ => break (r, solve_time, Some(plan)),
             }
         }
+        if let Some(why) = crate::flex_check::futile(previous.as_ref(), &report) {
+            bail!(
+                "{}: no trajectory that the flexible model accepts, stopped after {} rounds of retime and verify: {why}; rounds: {}",
+                args.path.display(),
+                verifies,
+                rounds.join("; ")
+            );
+        }
         if verifies >= crate::flex_check::MAX_ROUNDS {
             bail!(
                 "{}: no trajectory that the flexible model accepts after {} rounds of retime and verify: {}",
@@ -638,6 +647,7 @@ fn run_robot(
             );
         }
         sigma = crate::flex_check::next_scale(sigma, &report);
+        previous = Some(report);
     };
     drop(shown);
     let warnings = warnings_of(&r.checked, fallback.as_deref());
