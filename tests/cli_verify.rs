@@ -149,7 +149,20 @@ fn verify_passes_writes_outputs_and_is_deterministic() {
     assert_eq!(r["verdict"], "pass");
     assert_eq!(r["forced"], false);
     assert!(r["simulated_time"].as_f64().unwrap() > 0.49);
+    // The plan's end is recorded; a hold follows it (no capture here).
+    let plan_end = r["plan_end"].as_f64().unwrap();
+    assert!(plan_end > 0.0 && plan_end < r["simulated_time"].as_f64().unwrap());
+    assert_eq!(r["ee_error_checked"], true);
     let csv1 = std::fs::read(v.join("timeseries.csv")).unwrap();
+    // Every column names its unit.
+    let header = String::from_utf8_lossy(&csv1).lines().next().unwrap().to_string();
+    assert!(header.starts_with("t [s],q_ref_"), "{header}");
+    assert!(header.contains(" [rad],") && header.contains(" [N*m],"), "{header}");
+    assert!(header.contains("moment_ratio_link1 [-]") && header.ends_with("target_distance [m]"));
+    assert!(header.split(',').all(|c| c.ends_with(']')), "{header}");
+    // Plots name the plan and the defect set.
+    let svg = std::fs::read_to_string(v.join("moment_ratio.svg")).unwrap();
+    assert!(svg.contains("[nominal]: bending moment / wrinkling moment"));
     let (code, _, _) = run_in(
         &dir,
         &[
