@@ -13,6 +13,7 @@ fn export_resamples_the_plan_at_the_motor_side() {
     let csv = d.join("upload.csv");
     popup_ok(&[
         "export",
+        "--unverified",
         plan.to_str().unwrap(),
         "--rate",
         "50",
@@ -117,7 +118,13 @@ fn export_refuses_non_increasing_t_negative_duration_and_huge_q() {
         let bad = d.join("bad.json");
         std::fs::write(&bad, serde_json::to_string_pretty(&v).unwrap()).unwrap();
         let csv = d.join("out.csv");
-        let out = popup(&["export", bad.to_str().unwrap(), "-o", csv.to_str().unwrap()]);
+        let out = popup(&[
+            "export",
+            "--unverified",
+            bad.to_str().unwrap(),
+            "-o",
+            csv.to_str().unwrap(),
+        ]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{key}: {err}");
         assert!(
@@ -141,6 +148,7 @@ fn export_motor_refuses_a_sidecar_changed_since_planning() {
     let csv = d.join("motor.csv");
     let out = popup(&[
         "export",
+        "--unverified",
         plan.to_str().unwrap(),
         "--motor",
         "-o",
@@ -158,6 +166,7 @@ fn export_motor_refuses_a_sidecar_changed_since_planning() {
     // The joint side does not read the sidecar: still exported.
     let out = popup(&[
         "export",
+        "--unverified",
         plan.to_str().unwrap(),
         "-o",
         csv.to_str().unwrap(),
@@ -176,7 +185,7 @@ fn export_output_extension_must_match_the_format() {
     let p = plan.to_str().unwrap();
     let txt = d.join("plan.txt");
     for extra in [vec![], vec!["--format", "json"]] {
-        let mut args = vec!["export", p, "-o", txt.to_str().unwrap()];
+        let mut args = vec!["export", "--unverified", p, "-o", txt.to_str().unwrap()];
         args.extend(extra.iter().copied());
         let out = popup(&args);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -191,6 +200,7 @@ fn export_output_extension_must_match_the_format() {
     let json_out = d.join("t.json");
     let out = popup(&[
         "export",
+        "--unverified",
         p,
         "--format",
         "csv",
@@ -200,12 +210,18 @@ fn export_output_extension_must_match_the_format() {
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(!json_out.exists());
     // No --format: the extension chooses (JSON here).
-    popup_ok(&["export", p, "-o", json_out.to_str().unwrap()]);
+    popup_ok(&[
+        "export",
+        "--unverified",
+        p,
+        "-o",
+        json_out.to_str().unwrap(),
+    ]);
     let v = common::json(&json_out);
     assert!(v["positions"].as_array().is_some_and(|a| !a.is_empty()));
     // The plan as the output: refused, the plan intact.
     let before = std::fs::read(&plan).unwrap();
-    let out = popup(&["export", p, "--format", "json", "-o", p]);
+    let out = popup(&["export", "--unverified", p, "--format", "json", "-o", p]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert_eq!(std::fs::read(&plan).unwrap(), before);
     let _ = std::fs::remove_dir_all(&d);

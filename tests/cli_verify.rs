@@ -155,9 +155,16 @@ fn verify_passes_writes_outputs_and_is_deterministic() {
     assert_eq!(r["ee_error_checked"], true);
     let csv1 = std::fs::read(v.join("timeseries.csv")).unwrap();
     // Every column names its unit.
-    let header = String::from_utf8_lossy(&csv1).lines().next().unwrap().to_string();
+    let header = String::from_utf8_lossy(&csv1)
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
     assert!(header.starts_with("t [s],q_ref_"), "{header}");
-    assert!(header.contains(" [rad],") && header.contains(" [N*m],"), "{header}");
+    assert!(
+        header.contains(" [rad],") && header.contains(" [N*m],"),
+        "{header}"
+    );
     assert!(header.contains("moment_ratio_link1 [-]") && header.ends_with("target_distance [m]"));
     assert!(header.split(',').all(|c| c.ends_with(']')), "{header}");
     // Plots name the plan and the defect set.

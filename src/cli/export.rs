@@ -1,15 +1,21 @@
 //! `popup export PLAN`: the joint trajectory the prototype uploads, at a fixed
-//! rate, as CSV or JSON, at the joints or at the motors (through the gear ratio).
+//! rate, as CSV, JSON or a ROS 2 `trajectory_msgs/msg/JointTrajectory` (YAML,
+//! also wrapped as a `FollowJointTrajectory` goal), at the joints or at the
+//! motors (through the gear ratio): positions, velocities, accelerations and
+//! efforts. Only a verified plan is exported ([`super::export_gate`]): a PASS
+//! report of exactly the plan's bytes for the nominal run and every defect
+//! set its scene requires; `--unverified` exports anyway, stamped UNVERIFIED.
+//! Every export carries the plan's and the reports' SHA-256.
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use popup_model::planfile::hash::sha256_hex;
 use popup_model::planfile::{HashedFile, Integrity, PlanFile, PlanSample};
 use popup_model::robot::load_robot;
-use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use super::export_format::{self, Export, Row};
 use crate::fsutil::write_output;
 
 /// Export a plan's joint trajectory for upload.
@@ -29,19 +35,38 @@ pub struct ExportArgs {
     /// Motor-side values: joint values times each joint's gear ratio (sidecar).
     #[arg(long)]
     pub motor: bool,
-    /// Output file [default: `trajectory_<rate>hz.<csv|json>` beside the plan];
-    /// its extension must be the format's (`.csv` or `.json`); `-` writes to
-    /// standard output (the format from --format, else CSV).
+    /// Output file [default: `trajectory_<rate>hz.<csv|json|yaml>` beside the
+    /// plan]; its extension must be the format's (`.csv`, `.json`, `.yaml`);
+    /// `-` writes to standard output (the format from --format, else CSV).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// `report.json` files of `popup verify` that verified this plan
+    /// [default: `verify/report.json` and `verify/*/report.json` beside it].
+    #[arg(long = "report", value_name = "FILE", num_args = 1..)]
+    pub reports: Vec<PathBuf>,
+    /// Export a plan without the PASS reports its scene requires; the output
+    /// is stamped UNVERIFIED (never upload it to hardware).
+    #[arg(long)]
+    pub unverified: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ExportFormat {
-    /// `t` then positions then velocities, one row per time step, header with units.
+    /// `t`, positions, velocities, accelerations, efforts: one row per time
+    /// step, header with units, `#` lines with the plan's and reports' hashes.
     Csv,
-    /// `{ joint_names, units, rate, t: [...], positions: [[...]], velocities: [[...]] }`.
+    /// `{ joint_names, units, rate, t, positions, velocities, accelerations,
+    /// efforts, verification }`.
     Json,
+    /// A ROS 2 `trajectory_msgs/msg/JointTrajectory` in YAML, as
+    /// `ros2 topic pub TOPIC trajectory_msgs/msg/JointTrajectory "$(cat FILE)"`
+    /// takes it (SI units, joint side).
+    #[value(name = "ros2-yaml")]
+    Ros2Yaml,
+    /// The same trajectory as a `control_msgs/action/FollowJointTrajectory`
+    /// goal (`trajectory:` …) for `ros2 action send_goal`.
+    #[value(name = "ros2-goal-yaml")]
+    Ros2GoalYaml,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -79,13 +104,38 @@ fn hermite(a: &PlanSample, b: &PlanSample, t: f64) -> (Vec<f64>, Vec<f64>) {
     (q, qd)
 }
 
-/// The plan resampled at `rate` Hz from t = 0 to its last sample (included).
-pub fn resample(samples: &[PlanSample], rate: f64) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
+/// Linear interpolation between two samples' vectors (accelerations, torques).
+fn lerp(a: &[f64], b: &[f64], u: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + u * (y - x)).collect()
+}
+
+/// The plan resampled at `rate` Hz from t = 0 to its last sample (included):
+/// q and q̇ by cubic Hermite interpolation, q̈ and τ linearly between samples
+/// (τ only when every sample has one per joint).
+pub fn resample(samples: &[PlanSample], rate: f64) -> Vec<Row> {
     let Some(last) = samples.last() else {
         return Vec::new();
     };
+    let nq = last.q.len();
+    let has_tau = samples.iter().all(|s| s.tau.len() == nq);
     let n = (last.t * rate).floor() as usize;
     let mut out = Vec::with_capacity(n + 2);
+    let row = |a: &PlanSample, b: &PlanSample, t: f64| {
+        let (q, qd) = hermite(a, b, t);
+        let h = b.t - a.t;
+        let u = if h > 0.0 {
+            ((t - a.t) / h).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        Row {
+            t,
+            q,
+            qd,
+            qdd: lerp(&a.qdd, &b.qdd, u),
+            tau: has_tau.then(|| lerp(&a.tau, &b.tau, u)),
+        }
+    };
     let mut k = 0;
     for i in 0..=n {
         let t = i as f64 / rate;
@@ -93,12 +143,12 @@ pub fn resample(samples: &[PlanSample], rate: f64) -> Vec<(f64, Vec<f64>, Vec<f6
             k += 1;
         }
         let b = &samples[(k + 1).min(samples.len() - 1)];
-        out.push((t, hermite(&samples[k], b, t)));
+        out.push(row(&samples[k], b, t));
     }
-    if out.last().is_some_and(|(t, _)| *t < last.t - 1e-12) {
-        out.push((last.t, (last.q.clone(), last.qd.clone())));
+    if out.last().is_some_and(|r| r.t < last.t - 1e-12) {
+        out.push(row(last, last, last.t));
     }
-    out.into_iter().map(|(t, (q, qd))| (t, q, qd)).collect()
+    out
 }
 
 impl ExportFormat {
@@ -106,13 +156,32 @@ impl ExportFormat {
         match self {
             ExportFormat::Csv => "csv",
             ExportFormat::Json => "json",
+            ExportFormat::Ros2Yaml | ExportFormat::Ros2GoalYaml => "yaml",
         }
     }
 
+    fn name(self) -> &'static str {
+        match self {
+            ExportFormat::Csv => "csv",
+            ExportFormat::Json => "json",
+            ExportFormat::Ros2Yaml => "ros2-yaml",
+            ExportFormat::Ros2GoalYaml => "ros2-goal-yaml",
+        }
+    }
+
+    /// The format an extension implies (`.yaml`: the message itself).
     fn of_extension(ext: &str) -> Option<Self> {
-        [ExportFormat::Csv, ExportFormat::Json]
-            .into_iter()
-            .find(|f| f.extension().eq_ignore_ascii_case(ext))
+        [
+            ExportFormat::Csv,
+            ExportFormat::Json,
+            ExportFormat::Ros2Yaml,
+        ]
+        .into_iter()
+        .find(|f| f.extension().eq_ignore_ascii_case(ext))
+    }
+
+    fn is_ros(self) -> bool {
+        matches!(self, ExportFormat::Ros2Yaml | ExportFormat::Ros2GoalYaml)
     }
 }
 
@@ -135,7 +204,7 @@ fn format_and_output(args: &ExportArgs) -> Result<(ExportFormat, PathBuf)> {
     let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("");
     let from_ext = ExportFormat::of_extension(ext);
     let format = match (args.format, from_ext) {
-        (Some(f), Some(e)) if f == e => f,
+        (Some(f), Some(_)) if f.extension().eq_ignore_ascii_case(ext) => f,
         (None, Some(e)) => e,
         (f, _) => {
             let found = if ext.is_empty() {
@@ -145,13 +214,13 @@ fn format_and_output(args: &ExportArgs) -> Result<(ExportFormat, PathBuf)> {
             };
             match f {
                 Some(f) => bail!(
-                    "-o {}: {found}, expected `.{}` for --format {} (the formats' extensions: `.csv`, `.json`)",
+                    "-o {}: {found}, expected `.{}` for --format {} (the formats' extensions: `.csv`, `.json`, `.yaml`)",
                     out.display(),
                     f.extension(),
-                    f.extension()
+                    f.name()
                 ),
                 None => bail!(
-                    "-o {}: {found}, expected `.csv` or `.json` (the export formats)",
+                    "-o {}: {found}, expected `.csv`, `.json` or `.yaml` (the export formats)",
                     out.display()
                 ),
             }
@@ -218,6 +287,7 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
     }
     let n = plan.joint_names.len();
     let mut scale = vec![1.0; n];
+    let mut effort_scale = vec![1.0; n];
     if args.motor {
         // The gear ratios come from the sidecar: it must be the plan's.
         let urdf = check_input(&args.plan, "inputs.urdf", &plan.inputs.urdf)?;
@@ -233,6 +303,8 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
                 )
             })?;
             scale[j] = model.joints()[idx].actuator.gear_ratio;
+            // The motor gives the joint torque through the gear (losses not modelled).
+            effort_scale[j] = 1.0 / scale[j];
         }
     }
     if args.units == AngleUnit::Deg {
@@ -248,17 +320,57 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
             last_t * args.rate
         );
     }
+    if format.is_ros() && (args.motor || args.units == AngleUnit::Deg) {
+        bail!(
+            "--format {}: a ROS 2 JointTrajectory is at the joints in SI units (rad, rad/s, N*m); drop --motor and --units deg",
+            format.name()
+        );
+    }
+    // The upload gate: a PASS report of exactly these bytes, for the nominal
+    // run and every defect set the scene requires.
+    let gate = super::export_gate::check(&args.plan, &plan, &args.reports)?;
+    if !gate.passed() {
+        let by = gate.required_by.as_ref().map_or(String::new(), |s| {
+            format!(
+                " (the nominal run and the defect sets of {} [verification])",
+                s.display()
+            )
+        });
+        let list = gate
+            .missing
+            .iter()
+            .enumerate()
+            .map(|(i, m)| format!(" ({}) {m}", i + 1))
+            .collect::<Vec<_>>()
+            .join(";");
+        if !args.unverified {
+            bail!(
+                "{}: not verified{by}, so not exported:{list}. (--report FILE names reports kept elsewhere; --unverified exports anyway, stamped UNVERIFIED)",
+                args.plan.display()
+            );
+        }
+        errln!(
+            "warning: {}: exporting UNVERIFIED (--unverified){by}:{list}",
+            args.plan.display()
+        );
+    }
     let rows = resample(&plan.samples, args.rate);
-    if let Some((t, _, _)) = rows.iter().find(|(t, q, qd)| {
-        !t.is_finite()
-            || q.iter()
-                .chain(qd)
-                .zip(scale.iter().chain(&scale))
+    if let Some(r) = rows.iter().find(|r| {
+        !r.t.is_finite()
+            || r.q
+                .iter()
+                .chain(&r.qd)
+                .chain(&r.qdd)
+                .zip(scale.iter().chain(&scale).chain(&scale))
                 .any(|(v, s)| !(v * s).is_finite())
+            || r.tau
+                .as_ref()
+                .is_some_and(|t| t.iter().any(|v| !v.is_finite()))
     }) {
         bail!(
-            "{}: the exported trajectory is not finite at t = {t} s",
-            args.plan.display()
+            "{}: the exported trajectory is not finite at t = {} s",
+            args.plan.display(),
+            r.t
         );
     }
     let unit = match args.units {
@@ -266,48 +378,42 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
         AngleUnit::Deg => "deg",
     };
     let side = if args.motor { "motor" } else { "joint" };
+    let export = Export {
+        plan_name: &plan.name,
+        joint_names: &plan.joint_names,
+        side,
+        unit,
+        rate: args.rate,
+        rows: &rows,
+        scale: &scale,
+        effort_scale: &effort_scale,
+        gate: &gate,
+    };
     let bytes = match format {
-        ExportFormat::Csv => {
-            let mut s = format!(
-                "# popup export of {} ({side} side), {} Hz\nt [s]",
-                plan.name, args.rate
-            );
-            for j in &plan.joint_names {
-                s.push_str(&format!(",{j} [{unit}]"));
-            }
-            for j in &plan.joint_names {
-                s.push_str(&format!(",{j}_vel [{unit}/s]"));
-            }
-            s.push('\n');
-            for (t, q, qd) in &rows {
-                s.push_str(&format!("{t:.6}"));
-                for (j, v) in q.iter().enumerate() {
-                    s.push_str(&format!(",{:.9}", v * scale[j] + 0.0)); // + 0.0: no "-0"
-                }
-                for (j, v) in qd.iter().enumerate() {
-                    s.push_str(&format!(",{:.9}", v * scale[j] + 0.0)); // + 0.0: no "-0"
-                }
-                s.push('\n');
-            }
-            s.into_bytes()
-        }
-        ExportFormat::Json => serde_json::to_vec_pretty(&json!({
-            "plan": plan.name,
-            "side": side,
-            "joint_names": plan.joint_names,
-            "units": { "t": "s", "position": unit, "velocity": format!("{unit}/s") },
-            "rate": args.rate,
-            "t": rows.iter().map(|r| r.0).collect::<Vec<_>>(),
-            "positions": rows.iter().map(|r| r.1.iter().zip(&scale).map(|(v, s)| v * s).collect::<Vec<_>>()).collect::<Vec<_>>(),
-            "velocities": rows.iter().map(|r| r.2.iter().zip(&scale).map(|(v, s)| v * s).collect::<Vec<_>>()).collect::<Vec<_>>(),
-        }))?,
+        ExportFormat::Csv => export_format::csv(&export).into_bytes(),
+        ExportFormat::Json => export_format::json(&export)?,
+        ExportFormat::Ros2Yaml => export_format::ros2_yaml(&export).into_bytes(),
+        ExportFormat::Ros2GoalYaml => export_format::ros2_goal_yaml(&export).into_bytes(),
     };
     write_output(&out, &bytes)?;
     let line = format!(
-        "wrote {} ({} rows at {} Hz, {side} side, {unit})",
+        "wrote {} ({} rows at {} Hz, {side} side, {unit}, {}; {})",
         out.display(),
         rows.len(),
-        args.rate
+        args.rate,
+        format.name(),
+        if gate.passed() {
+            format!(
+                "verified: {}",
+                gate.accepted
+                    .iter()
+                    .map(|a| format!("{} PASS", a.set))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        } else {
+            "UNVERIFIED".to_string()
+        }
     );
     // The data on standard output (`-o -`, `-o /dev/stdout`) stays clean.
     if crate::fsutil::atomic::is_stream(&out) {
@@ -350,11 +456,13 @@ mod tests {
             .map(|t| sample(t, t * t * t, 3.0 * t * t))
             .collect();
         let rows = resample(&samples, 37.0);
-        assert_eq!(rows.first().unwrap().0, 0.0);
-        assert!((rows.last().unwrap().0 - 1.0).abs() < 1e-12);
-        for (t, q, qd) in rows {
-            assert!((q[0] - t * t * t).abs() < 1e-12, "t = {t}");
-            assert!((qd[0] - 3.0 * t * t).abs() < 1e-10, "t = {t}");
+        assert_eq!(rows.first().unwrap().t, 0.0);
+        assert!((rows.last().unwrap().t - 1.0).abs() < 1e-12);
+        for r in rows {
+            let t = r.t;
+            assert!((r.q[0] - t * t * t).abs() < 1e-12, "t = {t}");
+            assert!((r.qd[0] - 3.0 * t * t).abs() < 1e-10, "t = {t}");
+            assert!(r.tau.is_none(), "samples without torques export none");
         }
     }
 }

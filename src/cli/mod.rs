@@ -24,6 +24,8 @@ pub mod bench_verify;
 pub mod campaign;
 pub mod cpu_steal;
 pub mod export;
+pub mod export_format;
+pub mod export_gate;
 pub mod plan;
 pub mod plan_plots;
 pub mod retime;

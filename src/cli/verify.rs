@@ -22,7 +22,8 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use popup_model::planfile::{hash::check_inputs, Integrity, PlanFile, CONTENT_HASH_KEY};
+use popup_model::planfile::hash::{check_inputs, sha256_hex};
+use popup_model::planfile::{Integrity, PlanFile, CONTENT_HASH_KEY};
 use popup_verifier::campaign::junit::{self, CaseOutcome, TestCase, TestSuite};
 use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
@@ -82,6 +83,8 @@ pub struct VerifyArgs {
 struct DefectSet {
     name: String,
     defects: Defects,
+    /// The files, as given.
+    files: Vec<String>,
 }
 
 /// The verifier settings of a settings file (missing keys default) with
@@ -159,6 +162,7 @@ fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
             Ok(Some(DefectSet {
                 name: unique,
                 defects,
+                files: files.iter().map(|f| f.display().to_string()).collect(),
             }))
         })
         .collect::<Result<Vec<_>>>()?;
@@ -602,10 +606,16 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
         CaptureMode::VisualServo
     };
     let mut jobs = Vec::new();
-    let mut meta: Vec<(PathBuf, String, String, PathBuf)> = Vec::new();
+    #[allow(clippy::type_complexity)]
+    let mut meta: Vec<(PathBuf, String, String, PathBuf, (String, Vec<String>))> = Vec::new();
     let progress = Progress::new();
     for plan_path in &args.plans {
         let (plan, integrity) = PlanFile::load_checked(plan_path)?;
+        // The report records the bytes it verified (the upload gate of `popup export`).
+        let plan_sha = sha256_hex(
+            &std::fs::read(plan_path)
+                .with_context(|| format!("cannot read {}", plan_path.display()))?,
+        );
         if integrity == Integrity::Unstamped {
             errln!("{}", unstamped_warning("verify", plan_path));
         }
@@ -639,7 +649,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
         };
         for set in &sets {
             let dir = out_dir(args, plan_path, &plan, set);
-            if let Some((_, _, _, other)) = meta.iter().find(|m| m.0 == dir) {
+            if let Some((_, _, _, other, _)) = meta.iter().find(|m| m.0 == dir) {
                 bail!(
                     "{} and {} would write their reports to the same folder {} (one would overwrite the other); verify them in separate runs with -o",
                     other.display(),
@@ -653,6 +663,10 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
                     .map_or("nominal".to_string(), |s| s.name.clone()),
                 plan.name.clone(),
                 plan_path.clone(),
+                (
+                    plan_sha.clone(),
+                    set.as_ref().map_or(Vec::new(), |s| s.files.clone()),
+                ),
             ));
             jobs.push(Job {
                 plan_path: plan_path.clone(),
@@ -696,9 +710,14 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     let mut code = 0u8;
     let mut reports = Vec::new();
     let mut cases = Vec::new();
-    for (res, (dir, set, plan_name, _)) in results.into_iter().zip(meta) {
+    for (res, (dir, set, plan_name, _, (plan_sha, files))) in results.into_iter().zip(meta) {
         match res {
-            Ok(out) => {
+            Ok(mut out) => {
+                out.report.plan_file_sha256 = Some(plan_sha);
+                out.report.settings_sha256 = Some(sha256_hex(
+                    serde_json::to_string(&out.report.settings)?.as_bytes(),
+                ));
+                out.report.defect_files = files;
                 cases.push(junit::case_from_report(&plan_name, &set, &out.report));
                 write_outputs(&dir, &out, &set)?;
                 if !out.report.passed() {

@@ -322,14 +322,17 @@ fn build_case(kind: &str, w: &Work, rng: &mut Rng) -> Case {
                     "-o".into(),
                     s(out.join("verify")),
                 ],
+                // --unverified: the mutated plan is the input under test, not the gate.
                 1 => vec![
                     "export".into(),
+                    "--unverified".into(),
                     s(p.clone()),
                     "-o".into(),
                     s(out.join("e.csv")),
                 ],
                 _ => vec![
                     "export".into(),
+                    "--unverified".into(),
                     s(p.clone()),
                     "--motor".into(),
                     "--rate".into(),

@@ -17,6 +17,7 @@
 //! - [`bus`]: the mounted spacecraft bus: mass properties and station keeping
 //! - [`task`]: section `task` and goals
 //! - [`settings`]: section `planner`
+//! - [`verification`]: section `verification` (what `popup export` requires)
 
 pub mod body;
 pub mod bus;
@@ -29,6 +30,7 @@ pub mod robot;
 pub mod settings;
 pub mod span;
 pub mod task;
+pub mod verification;
 
 use std::path::{Path, PathBuf};
 
@@ -47,6 +49,7 @@ pub use settings::{PlannerSettings, SolverName};
 pub use task::{
     CameraView, CaptureTolerance, CartesianWaypoint, Goal, GoalFrame, Task, DEFAULT_CAMERA_MARGIN,
 };
+pub use verification::Verification;
 
 /// A scene file. Field names are the TOML keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,6 +83,9 @@ pub struct Scene {
     /// `[planner]`.
     #[serde(default)]
     pub planner: PlannerSettings,
+    /// `[verification]`: the defect sets `popup export` requires PASS reports for.
+    #[serde(default)]
+    pub verification: Verification,
     /// The file this scene was loaded from (empty when parsed from a string).
     #[serde(skip)]
     pub source: PathBuf,
@@ -192,6 +198,7 @@ impl Scene {
         }
         self.task.validate(&self.bodies, c);
         self.planner.validate(c);
+        self.verification.validate(self.base_dir(), c);
     }
 
     /// The spacecraft bus the robot is mounted on (`robot.mounted_on` naming a
