@@ -44,6 +44,9 @@ pub struct ExportArgs {
     /// [default: `verify/report.json` and `verify/*/report.json` beside it].
     #[arg(long = "report", value_name = "FILE", num_args = 1..)]
     pub reports: Vec<PathBuf>,
+    /// The topic of the MCAP channel (`--format mcap`).
+    #[arg(long, default_value = "/popup/joint_trajectory")]
+    pub topic: String,
     /// Export a plan without the PASS reports its scene requires; the output
     /// is stamped UNVERIFIED (never upload it to hardware).
     #[arg(long)]
@@ -67,6 +70,9 @@ pub enum ExportFormat {
     /// goal (`trajectory:` …) for `ros2 action send_goal`.
     #[value(name = "ros2-goal-yaml")]
     Ros2GoalYaml,
+    /// The JointTrajectory CDR-encoded in an MCAP file (profile `ros2`), one
+    /// message on `--topic`.
+    Mcap,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -157,6 +163,7 @@ impl ExportFormat {
             ExportFormat::Csv => "csv",
             ExportFormat::Json => "json",
             ExportFormat::Ros2Yaml | ExportFormat::Ros2GoalYaml => "yaml",
+            ExportFormat::Mcap => "mcap",
         }
     }
 
@@ -166,6 +173,7 @@ impl ExportFormat {
             ExportFormat::Json => "json",
             ExportFormat::Ros2Yaml => "ros2-yaml",
             ExportFormat::Ros2GoalYaml => "ros2-goal-yaml",
+            ExportFormat::Mcap => "mcap",
         }
     }
 
@@ -175,13 +183,17 @@ impl ExportFormat {
             ExportFormat::Csv,
             ExportFormat::Json,
             ExportFormat::Ros2Yaml,
+            ExportFormat::Mcap,
         ]
         .into_iter()
         .find(|f| f.extension().eq_ignore_ascii_case(ext))
     }
 
     fn is_ros(self) -> bool {
-        matches!(self, ExportFormat::Ros2Yaml | ExportFormat::Ros2GoalYaml)
+        matches!(
+            self,
+            ExportFormat::Ros2Yaml | ExportFormat::Ros2GoalYaml | ExportFormat::Mcap
+        )
     }
 }
 
@@ -214,13 +226,13 @@ fn format_and_output(args: &ExportArgs) -> Result<(ExportFormat, PathBuf)> {
             };
             match f {
                 Some(f) => bail!(
-                    "-o {}: {found}, expected `.{}` for --format {} (the formats' extensions: `.csv`, `.json`, `.yaml`)",
+                    "-o {}: {found}, expected `.{}` for --format {} (the formats' extensions: `.csv`, `.json`, `.yaml`, `.mcap`)",
                     out.display(),
                     f.extension(),
                     f.name()
                 ),
                 None => bail!(
-                    "-o {}: {found}, expected `.csv`, `.json` or `.yaml` (the export formats)",
+                    "-o {}: {found}, expected `.csv`, `.json`, `.yaml` or `.mcap` (the export formats)",
                     out.display()
                 ),
             }
@@ -394,6 +406,7 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
         ExportFormat::Json => export_format::json(&export)?,
         ExportFormat::Ros2Yaml => export_format::ros2_yaml(&export).into_bytes(),
         ExportFormat::Ros2GoalYaml => export_format::ros2_goal_yaml(&export).into_bytes(),
+        ExportFormat::Mcap => super::export_mcap::mcap(&export, &args.topic),
     };
     write_output(&out, &bytes)?;
     let line = format!(

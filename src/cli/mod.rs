@@ -26,6 +26,7 @@ pub mod cpu_steal;
 pub mod export;
 pub mod export_format;
 pub mod export_gate;
+pub mod export_mcap;
 pub mod plan;
 pub mod plan_plots;
 pub mod retime;
