@@ -639,6 +639,9 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         schema_version: REPORT_SCHEMA_VERSION,
         generator: format!("popup-verifier {}", env!("CARGO_PKG_VERSION")),
         plan: job.plan_path.display().to_string(),
+        plan_file_sha256: None,
+        settings_sha256: None,
+        defect_files: Vec::new(),
         plan_name: plan.name.clone(),
         robot: model.name().to_string(),
         verdict: if violations.is_empty() {

@@ -117,6 +117,17 @@ pub struct Report {
     pub generator: String,
     /// The plan file as given, and its name.
     pub plan: String,
+    /// SHA-256 of the plan file's bytes as verified (set by `popup verify`;
+    /// `popup export` exports a plan only with a PASS report of these bytes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan_file_sha256: Option<String>,
+    /// SHA-256 of `settings` as JSON (the verifier settings of the run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settings_sha256: Option<String>,
+    /// The defect files of the run, as given (none: the nominal run);
+    /// `defects` holds their combined values.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub defect_files: Vec<String>,
     pub plan_name: String,
     pub robot: String,
     /// `pass` or `fail`.
