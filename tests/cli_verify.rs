@@ -105,6 +105,7 @@ fn setup(tag: &str) -> PathBuf {
             max_base_torque_ratio: None,
         },
         rate: 10.0,
+        compensation: None,
         samples,
     };
     std::fs::write(

@@ -57,7 +57,7 @@ impl Cdr {
         }
     }
     fn align(&mut self, n: usize) {
-        while !(self.buf.len() - 4).is_multiple_of(n) {
+        while (self.buf.len() - 4) % n != 0 {
             self.buf.push(0);
         }
     }

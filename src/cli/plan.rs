@@ -10,9 +10,10 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use popup_model::planfile::PlanFile;
 use popup_model::robot::JointKind;
+use popup_model::scene::task::Compensation;
 use popup_model::scene::Scene;
 use popup_planner::plan::{
-    plan_file, plan_scene_with, trajectory_csv, PlanSettings, RouteKind, ScenePlan,
+    compensate, plan_file, plan_scene_with, trajectory_csv, PlanSettings, RouteKind, ScenePlan,
 };
 use popup_planner::timescale::{Solver, Status};
 use std::fmt::Write as _;
@@ -175,6 +176,17 @@ pub fn plan_into_with(
         }
         let mut file = plan_file(&plan, scene, &dir, &generator)
             .with_context(|| format!("cannot hash the inputs of {}", scene_path.display()))?;
+        if scene.task.compensation == Compensation::Elastostatic {
+            stage.set("elastostatic compensation");
+            compensate(
+                &plan.setup.model,
+                plan.setup.ee,
+                &plan.setup.gravity,
+                &[],
+                &mut file,
+            )
+            .with_context(|| format!("{}: elastostatic compensation", scene_path.display()))?;
+        }
         if !flex_check {
             break (plan, file);
         }

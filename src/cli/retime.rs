@@ -594,6 +594,7 @@ fn run_robot(
                 max_base_torque_ratio: None,
             },
             rate: args.rate,
+            compensation: None,
             samples: r.samples.clone(),
         };
         if !check {

@@ -527,6 +527,19 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
             r.ee_tolerance * 1e3,
         );
     }
+    // After a capture the EE follows its target, not the plan: no such line.
+    if let (Some(e), Some(c), None) = (
+        &m.final_ee_error,
+        &m.final_ee_offset_from_commanded,
+        &r.capture,
+    ) {
+        s += &format!(
+            "  EE at the end (t {:.3} s): {:.1} mm from the planned EE, {:.1} mm from the rigid kinematics of the commanded joints\n",
+            e.t,
+            e.value * 1e3,
+            c.value * 1e3
+        );
+    }
     match &m.min_clearance {
         Some(c) => {
             s += &format!(

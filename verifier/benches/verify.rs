@@ -93,6 +93,7 @@ fn plan(model: &Model) -> PlanFile {
             max_base_torque_ratio: None,
         },
         rate: 10.0,
+        compensation: None,
         samples,
     }
 }

@@ -510,6 +510,21 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
             t: tn,
             at: sim.ee_frame.clone(),
         });
+        // The same at the commanded joints, and the error to the plan's EE, at the end.
+        let commanded = kin::link_poses(model, &sim.origins, &sp.q, &base_now);
+        let ee_cmd = (commanded[sim.ee_body] * sim.ee_placement)
+            .translation
+            .vector;
+        margins.final_ee_offset_from_commanded = Some(Margin {
+            value: (ee_w - ee_cmd).norm(),
+            t: tn,
+            at: sim.ee_frame.clone(),
+        });
+        margins.final_ee_error = Some(Margin {
+            value: ee_err,
+            t: tn,
+            at: sim.ee_frame.clone(),
+        });
         let defl = sim.deflections();
         for (li, d) in defl.iter().enumerate() {
             defl_max[li] = defl_max[li].max(*d);
@@ -886,6 +901,8 @@ pub fn handover_plan(plan: &PlanFile) -> PlanFile {
         p.samples = vec![last];
     }
     p.name = format!("{}_handover", plan.name);
+    // One sample: the compensation's per-sample record does not apply.
+    p.compensation = None;
     p.duration = 0.0;
     p.thesis_law_duration = None;
     p.binding.clear();
@@ -988,6 +1005,7 @@ mod tests {
                 max_base_torque_ratio: None,
             },
             rate: 1.0,
+            compensation: None,
             samples: vec![sample(0.0, 0.0), sample(1.0, 0.5), sample(2.0, 1.0)],
         };
         let h = handover_plan(&plan);

@@ -73,6 +73,17 @@ pub struct Margins {
     /// EE offset from the rigid kinematics at the measured joint state at the
     /// end of the run, m (the flexible-vs-rigid difference of Sec. 4.2).
     pub final_ee_flex_offset: Option<Margin>,
+    /// At the end of the run: the EE's distance from the plan's EE (the
+    /// intended pose; `max_ee_error` is its largest value over the checked
+    /// span), m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_ee_error: Option<Margin>,
+    /// At the end of the run: the EE's distance from the rigid forward
+    /// kinematics of the commanded joints (the plan's `q`, elastostatically
+    /// compensated or not; the run's geometry), m. With compensation this is
+    /// the deflection the set points anticipate.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_ee_offset_from_commanded: Option<Margin>,
     /// Smallest clearance robot ↔ scene, m.
     pub min_clearance: Option<Margin>,
     /// Largest joint tracking error, rad.

@@ -1,11 +1,13 @@
 //! Kinematics: forward kinematics of bodies, sections and named frames,
 //! spatial velocities/accelerations, geometric Jacobians, and the path
-//! derivatives of a frame.
+//! derivatives of a frame; the deflected arm's kinematics under its link
+//! loads ([`deflected`], elastostatic compensation).
 //!
 //! All world quantities are in the base frame (the root link's frame).
 //! Spatial vectors are `[angular; linear]` (see [`crate::spatial`]).
 
 pub mod chain;
+pub mod deflected;
 pub mod forward;
 pub mod jacobian;
 pub mod motion;

@@ -295,6 +295,44 @@ pub fn validate(plan: &PlanFile) -> Vec<Issue> {
     }
 
     c.positive(|| "rate".into(), plan.rate, "Hz");
+    if let Some(k) = &plan.compensation {
+        let ns = plan.samples.len();
+        if k.rigid_q.len() != ns || k.predicted_ee.len() != ns {
+            c.fail(
+                "compensation.rigid_q",
+                format!("{} / {} rows", k.rigid_q.len(), k.predicted_ee.len()),
+                format!("one row per sample ({ns}) in rigid_q and predicted_ee"),
+            );
+        }
+        for (j, q) in k.rigid_q.iter().enumerate() {
+            if q.len() != n {
+                c.fail(
+                    format!("compensation.rigid_q[{j}]"),
+                    format!("{} value(s)", q.len()),
+                    format!("one value per joint ({n})"),
+                );
+                break;
+            }
+            c.bounded(
+                &format!("compensation.rigid_q[{j}]"),
+                q,
+                MAX_JOINT_POSITION,
+                "rad or m",
+            );
+        }
+        for (j, p) in k.predicted_ee.iter().enumerate() {
+            c.finite_all(&format!("compensation.predicted_ee[{j}]"), p, "m");
+        }
+        c.margin(
+            "compensation.max_uncompensated_offset",
+            &Some(k.max_uncompensated_offset.clone()),
+        );
+        c.margin(
+            "compensation.max_correction",
+            &Some(k.max_correction.clone()),
+        );
+        c.finite(|| "compensation.max_residual".into(), k.max_residual, "m");
+    }
     if plan.samples.is_empty() {
         c.fail("samples", "[]", "at least one sample");
     }

@@ -279,7 +279,36 @@ pub struct PlanFile {
     pub margins: PlanMargins,
     /// Sample rate, Hz.
     pub rate: f64,
+    /// With elastostatic compensation the samples' `q` are the commanded
+    /// joints (the deflected arm's EE on the planned EE path, `ee`); this
+    /// records the rigid plan and the prediction. Absent without compensation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compensation: Option<Compensation>,
     pub samples: Vec<PlanSample>,
+}
+
+/// Elastostatic compensation of a plan (thesis Sec. 4.1.2): set points such
+/// that the deflected arm's EE follows the planned path.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Compensation {
+    /// `elastostatic`.
+    pub kind: String,
+    /// How each link was modelled, by link: `prbm k=… N·m/rad at l1=… m` or
+    /// `beam EI=… N·m²`.
+    pub links: Vec<String>,
+    /// m, largest EE offset the rigid plan would have had on the deflected arm.
+    pub max_uncompensated_offset: Margin,
+    /// rad, largest commanded-minus-rigid joint correction (`at`: the joint).
+    pub max_correction: Margin,
+    /// m, largest predicted distance of the deflected EE from the planned EE
+    /// with the commanded joints (the solver's residual).
+    pub max_residual: f64,
+    /// The rigid plan's joints per sample (before compensation).
+    pub rigid_q: Vec<Vec<f64>>,
+    /// The deflected EE position predicted per sample at the commanded
+    /// joints, base frame, m.
+    pub predicted_ee: Vec<[f64; 3]>,
 }
 
 /// Errors reading a plan file.

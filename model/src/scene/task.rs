@@ -30,6 +30,23 @@ pub struct Task {
     /// When the terminal capture counts as done (the verifier's grasp check).
     #[serde(default)]
     pub tolerance: CaptureTolerance,
+    /// Set points for the deflected arm (`elastostatic`: the commanded joints
+    /// put the deflected EE on the planned path, thesis Sec. 4.1.2) or the
+    /// rigid plan's joints (`none`, the default).
+    #[serde(default)]
+    pub compensation: Compensation,
+}
+
+/// `task.compensation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Compensation {
+    /// The rigid plan's joints are commanded.
+    #[default]
+    None,
+    /// Elastostatic compensation of the link deflections under gravity,
+    /// payload and the quasi-static inertial loads.
+    Elastostatic,
 }
 
 /// `[task.tolerance]`: the EE is at the goal (a grasp succeeds) when it is

@@ -119,6 +119,7 @@ pub fn plan_file(
             max_base_torque_ratio: r.max_base_torque_ratio.clone(),
         },
         rate: plan.settings.sampling.rate_hz,
+        compensation: None,
         samples: r.samples.clone(),
     })
 }

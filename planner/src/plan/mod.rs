@@ -11,10 +11,12 @@
 //! - [`goal`] — [`Request`]: the goal as a Cartesian or joint path in the base frame.
 //! - [`route`] — [`Route`]: IK, collision check, RRT fallback, spline re-check.
 //! - [`camera_check`] — [`check_camera`]: the EE camera sees the handle at q_end.
+//! - [`compensation`] — [`compensate`]: elastostatic set points for the deflected arm.
 //! - [`scene_plan`] — [`plan_scene`] and [`ScenePlan`].
 //! - [`file`] — [`plan_file`]: the `plan.json` contents, [`trajectory_csv`].
 
 pub mod camera_check;
+pub mod compensation;
 pub mod error;
 pub mod file;
 pub mod goal;
@@ -24,6 +26,7 @@ pub mod setup;
 pub mod world;
 
 pub use camera_check::{camera_sight, check_camera, CameraMiss, CameraSight};
+pub use compensation::compensate;
 pub use error::PlanError;
 pub use file::{plan_file, trajectory_csv};
 pub use goal::{request, Request};

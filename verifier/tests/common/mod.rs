@@ -115,6 +115,7 @@ pub fn hold_plan(
             max_base_torque_ratio: None,
         },
         rate: 10.0,
+        compensation: None,
         samples,
     }
 }
