@@ -445,6 +445,18 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
             );
         }
     }
+    if let Some(k) = &file.compensation {
+        let _ = writeln!(
+            s,
+            "  compensation: {} (set points for the deflected arm): the rigid joints would put the deflected EE up to {:.1} mm off (t = {:.2} s); largest correction {:.2} mrad at {}; predicted residual {:.1e} m",
+            k.kind,
+            k.max_uncompensated_offset.value * 1e3,
+            k.max_uncompensated_offset.t,
+            k.max_correction.value * 1e3,
+            k.max_correction.at,
+            k.max_residual
+        );
+    }
     if let Some(c) = &file.margins.min_clearance {
         let _ = writeln!(
             s,
