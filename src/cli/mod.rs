@@ -23,6 +23,7 @@ pub mod bench;
 pub mod bench_verify;
 pub mod campaign;
 pub mod cpu_steal;
+pub mod estimate;
 pub mod export;
 pub mod export_format;
 pub mod export_gate;
@@ -53,8 +54,10 @@ pub enum Command {
     Size(size::SizeArgs),
     /// Time-optimal scaling of a joint path (CSV waypoints) under joint, torque and wrinkling limits.
     Retime(retime::RetimeArgs),
-    /// The joint trajectory for upload: fixed rate, CSV or JSON, joint or motor side.
+    /// The joint trajectory for upload (verified plans only): CSV, JSON, ROS 2 YAML or MCAP.
     Export(export::ExportArgs),
+    /// External load, deflected EE and wrinkling alarm from a log of motor positions and torques.
+    Estimate(estimate::EstimateArgs),
     /// Timing figures of time scaling, planning and verification (run with --release).
     Bench(bench::BenchArgs),
     /// Replay plans in the flexible rapier model (defects, monitors, report).
@@ -72,6 +75,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Size(args) => size::run(&args),
         Command::Retime(args) => retime::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Estimate(args) => estimate::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Campaign(args) => campaign::run(&args),

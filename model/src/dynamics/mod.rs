@@ -6,10 +6,12 @@
 //! - [`nonlinear`] — `h(q, q̇)`.
 //! - [`affine`] — loads along a path, affine in `(s̈, ṡ²)`.
 //! - [`composite`] — the locked arm as one rigid body.
+//! - [`estimate`] — the external wrench at a frame from measured joint torques.
 
 pub mod affine;
 pub mod composite;
 pub mod crba;
+pub mod estimate;
 pub mod nonlinear;
 pub mod rnea;
 pub mod section;
