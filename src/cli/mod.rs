@@ -10,6 +10,7 @@
 //! | `popup verify` | [`verify`] — replay plans in the flexible model with defects |
 //! | `popup campaign` | [`campaign`] — Monte-Carlo defect campaigns, shards, merge, JUnit |
 //! | `popup tradeoff` | [`tradeoff`] — pressure against duration, moment ratios and gas |
+//! | `popup view` | [`view`] — a self-contained 3-D replay of a plan and its verify runs (HTML) |
 //!
 //! Beside them: [`bench_verify`] (`popup bench --verify`), [`robot_tube`] (a
 //! robot's link for `popup size`),
@@ -30,6 +31,7 @@ pub mod robot_tube;
 pub mod size;
 pub mod tradeoff;
 pub mod verify;
+pub mod view;
 
 /// Plan and verify motions of robot arms with inflatable links.
 #[derive(Debug, Parser)]
@@ -59,6 +61,8 @@ pub enum Command {
     Campaign(campaign::CampaignArgs),
     /// Trade study: for each pressure the plan's duration, moment ratios and gas; the lowest feasible pressure.
     Tradeoff(tradeoff::TradeoffArgs),
+    /// A 3-D replay of a plan (and its verify runs) in one self-contained HTML file.
+    View(view::ViewArgs),
 }
 
 /// Run a parsed command line; the exit code on success, an error otherwise (exit 2).
@@ -72,5 +76,6 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Verify(args) => verify::run(&args),
         Command::Campaign(args) => campaign::run(&args),
         Command::Tradeoff(args) => tradeoff::run(&args),
+        Command::View(args) => view::run(&args),
     }
 }
