@@ -366,6 +366,9 @@
     placeCamera();
     renderer.render(scene, camera);
     dirty = false;
+    // What the page loaded besides itself (0: all inline); read by the tests.
+    var loaded = window.performance && performance.getEntriesByType ? performance.getEntriesByType('resource').length : -1;
+    document.documentElement.setAttribute('data-resources', String(loaded));
   }
   function setPlaying(p) {
     playing = p && now < tEnd;
