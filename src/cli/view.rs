@@ -77,13 +77,24 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
         changed.push(line);
     }
     let (model, urdf, scene) = popup_verifier::replay::load_inputs(&args.plan, &plan)?;
+    if plan.joint_names.len() != model.nq() {
+        bail!(
+            "{}: {} joints ({}), the robot {} has {} ({})",
+            args.plan.display(),
+            plan.joint_names.len(),
+            plan.joint_names.join(", "),
+            model.name(),
+            model.nq(),
+            model.joint_names().join(", ")
+        );
+    }
     for (j, name) in plan.joint_names.iter().enumerate() {
         if model.joints().get(j).map(|x| &x.name) != Some(name) {
             bail!(
-                "{}: joint {j} is `{name}`, the robot {} has {:?}",
+                "{}: joint {j} is `{name}`, the robot {} has {}",
                 args.plan.display(),
                 model.name(),
-                model.joint_names()
+                model.joint_names().join(", ")
             );
         }
     }

@@ -342,11 +342,13 @@ fn run_view(
     kin: &mut Kin,
     camera: Option<FrameId>,
 ) -> Result<RunView> {
+    // The report's EE frame, else the last link's frame (reports always name one).
     let ee_id = run
         .ee_frame
         .as_deref()
         .and_then(|f| model.frame_id(f))
-        .unwrap_or(FrameId(model.frames().len().saturating_sub(1)));
+        .or_else(|| model.bodies().last().and_then(|b| model.frame_id(&b.name)))
+        .unwrap_or(FrameId(0));
     // The tubes, in the order of the run's links.
     let tubes: Vec<(usize, usize, &popup_model::robot::Inflatable)> = run
         .links

@@ -2,7 +2,9 @@
 // (see src/cli/view/data.rs for its fields), draws the scene with three.js
 // (global THREE) and replays the planned and simulated motions.
 // URL fragment: #t=SECONDS (time), &run=K (simulated run shown), &play=1,
-// &slider=SECONDS (moves the slider as a user would: an `input` event).
+// &slider=SECONDS (moves the slider as a user would: an `input` event),
+// &violation=K (clicks the K-th violation of the list), &az=DEG&el=DEG&zoom=F
+// (the view: azimuth about z from +x, elevation, distance / the fitted one).
 (function () {
   'use strict';
   var D = JSON.parse(document.getElementById('popup-data').textContent);
@@ -168,7 +170,8 @@
   box.expandByObject(bodyGroup);
   D.planned.ee.forEach(function (p) { box.expandByPoint(new THREE.Vector3(p[0], p[1], p[2])); });
   var size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.1);
-  var orbit = { target: box.getCenter(new THREE.Vector3()), dist: size * 1.5, az: -Math.PI / 3, el: 0.42 };
+  var fitDist = size * 1.5;
+  var orbit = { target: box.getCenter(new THREE.Vector3()), dist: fitDist, az: -Math.PI / 3, el: 0.42 };
   camera.near = size / 500;
   camera.far = size * 50;
   function placeCamera() {
@@ -406,6 +409,12 @@
     if (q.run !== undefined && simulated) { selectRun(Number(q.run)); }
     if (q.t !== undefined) { setTime(q.t); }
     if (q.slider !== undefined) { slider.value = q.slider; slider.dispatchEvent(new Event('input')); }
+    var items = document.querySelectorAll('#violations li');
+    if (q.violation !== undefined && items[Number(q.violation)]) { items[Number(q.violation)].click(); }
+    if (q.az !== undefined) { orbit.az = Number(q.az) * Math.PI / 180 || 0; }
+    if (q.el !== undefined) { orbit.el = Number(q.el) * Math.PI / 180 || 0; }
+    if (q.zoom !== undefined) { orbit.dist = fitDist * (Number(q.zoom) || 1); }
+    dirty = true;
     if (q.play === '1') { setPlaying(true); }
   }
   window.addEventListener('hashchange', fromHash);
