@@ -68,8 +68,12 @@ pub struct RunView {
     pub tubes: Vec<usize>,
     /// Per frame, per tube: the largest moment / M_w since the previous frame.
     pub ratio: Vec<Vec<f64>>,
-    /// Per frame, per tube: the tip displacement in the link frame (x, y, z), m.
+    /// Per frame, per tube: the bend as a vector in the link frame (x, y, z)
+    /// across the tube: direction of the bend, length the arc's turning
+    /// angle, rad ([`arc_angle`]).
     pub bend: Vec<Vec<f64>>,
+    /// Per frame, per tube: the verifier's tip deflection, m.
+    pub tip: Vec<Vec<f64>>,
     pub phases: Vec<Phase>,
     pub violations: Vec<ViolationView>,
     pub camera: Option<CameraShot>,
@@ -172,23 +176,54 @@ impl<'a> Kin<'a> {
     }
 }
 
-/// The cantilever's tip motion in the link frame: tip displaced by `d`
-/// (across the tube), tip section turned by 3|d|/(2L) towards `d`.
+/// rad, the largest turning angle of [`arc_angle`]: where the tip's offset
+/// L(1 − cos φ)/φ of an arc of length L is largest (0.7246 L).
+const MAX_ARC_ANGLE: f64 = 2.3311;
+
+/// rad, the turning angle φ of a circular arc of length `length` whose tip is
+/// `delta` off the straight line: L(1 − cos φ)/φ = δ (≈ 2δ/L when small),
+/// at most [`MAX_ARC_ANGLE`] (a larger δ is drawn at the widest arc).
+pub fn arc_angle(delta: f64, length: f64) -> f64 {
+    let offset = |phi: f64| (1.0 - phi.cos()) / phi;
+    if !(delta > 0.0 && length > 0.0) {
+        return 0.0;
+    }
+    let target = delta / length;
+    if target >= offset(MAX_ARC_ANGLE) {
+        return MAX_ARC_ANGLE;
+    }
+    let (mut lo, mut hi) = (0.0, MAX_ARC_ANGLE);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if mid > 0.0 && offset(mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The motion of a tube's tip section (link frame) when the tube, root fixed,
+/// bends into a circular arc of its length turning by `phi` towards the unit
+/// vector `n` across it: what moves everything beyond the tube.
 fn tip_bend(
     root: &Vector3<f64>,
     axis: &Unit<Vector3<f64>>,
     length: f64,
-    d: &Vector3<f64>,
+    n: &Vector3<f64>,
+    phi: f64,
 ) -> Isometry3<f64> {
-    let delta = d.norm();
-    if delta < 1e-9 || length <= 0.0 {
+    let Some(k) = Unit::try_new(axis.cross(n), 1e-12) else {
+        return Isometry3::identity();
+    };
+    if phi < 1e-12 || length <= 0.0 {
         return Isometry3::identity();
     }
-    let tip = root + axis.into_inner() * length;
-    let turn = Unit::try_new(axis.cross(d), 1e-12).map_or(UnitQuaternion::identity(), |k| {
-        UnitQuaternion::from_axis_angle(&k, 1.5 * delta / length)
-    });
-    Translation3::from(tip + d) * turn * Translation3::from(-tip)
+    let a = axis.into_inner();
+    let tip = root + a * length;
+    let bent = root + (a * phi.sin() + n * (1.0 - phi.cos())) * (length / phi);
+    Translation3::from(bent) * UnitQuaternion::from_axis_angle(&k, phi) * Translation3::from(-tip)
 }
 
 fn flat_poses(links: &[LinkView], poses: &[Isometry3<f64>]) -> Vec<f64> {
@@ -311,7 +346,7 @@ pub fn build(inp: &Inputs) -> Result<ViewData> {
     }
     if !runs.is_empty() {
         notes.push(
-            "simulated arm: joint angles of timeseries.csv on the planned base; each tube bent by the verifier's tip deflection, in the direction of the simulated EE's offset from the rigid arm (an estimate: the time series has no direction)"
+            "simulated arm: joint angles of timeseries.csv on the planned base; each tube bent into an arc whose tip is off by the verifier's tip deflection, in the direction of the simulated EE's offset from the rigid arm (an estimate: the time series has no direction)"
                 .into(),
         );
     }
@@ -369,7 +404,7 @@ fn run_view(
         poses: Vec::new(),
         ee: Vec::new(),
     };
-    let (mut ratio, mut bend) = (Vec::new(), Vec::new());
+    let (mut ratio, mut bend, mut tip) = (Vec::new(), Vec::new(), Vec::new());
     let mut prev = 0;
     for &i in &idx {
         let q = &run.q[i];
@@ -377,17 +412,19 @@ fn run_view(
         let ee_rigid = frame_world(model, &rigid, ee_id).translation.vector;
         let offset = Vector3::from(run.ee[i]) - ee_rigid;
         let mut bends = vec![None; model.nbodies()];
-        let mut frame_bend = Vec::new();
+        let (mut frame_bend, mut frame_tip) = (Vec::new(), Vec::new());
         for (k, _, f) in &tubes {
             let r = rigid[f.body].rotation;
             let local = r.inverse() * offset;
             let across = local - f.axis.into_inner() * local.dot(&f.axis);
-            let d = match across.try_normalize(1e-9) {
-                Some(n) => n * run.deflection[i][*k],
-                None => Vector3::zeros(),
+            let delta = run.deflection[i][*k];
+            let (n, phi) = match across.try_normalize(1e-9) {
+                Some(n) => (n, arc_angle(delta, f.params.free_length)),
+                None => (Vector3::zeros(), 0.0),
             };
-            bends[f.body] = Some(tip_bend(&f.root, &f.axis, f.params.free_length, &d));
-            frame_bend.extend([d.x, d.y, d.z].map(r4));
+            bends[f.body] = Some(tip_bend(&f.root, &f.axis, f.params.free_length, &n, phi));
+            frame_bend.extend([n.x * phi, n.y * phi, n.z * phi].map(r4));
+            frame_tip.push(r4(delta));
         }
         let poses = kin.bent(q, &bends);
         track.t.push(r4(run.t[i]));
@@ -406,6 +443,7 @@ fn run_view(
                 .collect(),
         );
         bend.push(frame_bend);
+        tip.push(frame_tip);
         prev = i + 1;
     }
     let mut phases = Vec::new();
@@ -443,6 +481,7 @@ fn run_view(
         tubes: tubes.iter().map(|(_, li, _)| *li).collect(),
         ratio,
         bend,
+        tip,
         phases,
         violations: run
             .violations
@@ -476,20 +515,27 @@ mod tests {
     }
 
     #[test]
-    fn a_tip_bend_moves_the_tip_and_turns_it_towards_the_load() {
-        let axis = Vector3::x_axis();
-        let b = tip_bend(&Vector3::zeros(), &axis, 2.0, &Vector3::new(0.0, 0.0, -0.1));
+    fn an_arc_bend_keeps_the_length_and_puts_the_tip_delta_off() {
+        let (l, delta) = (2.0, 0.1);
+        let phi = arc_angle(delta, l);
+        assert!((l * (1.0 - phi.cos()) / phi - delta).abs() < 1e-12, "{phi}");
+        assert!((phi - 2.0 * delta / l).abs() < 2e-3, "small bends: 2δ/L");
+        let (axis, down) = (Vector3::x_axis(), Vector3::new(0.0, 0.0, -1.0));
+        let b = tip_bend(&Vector3::zeros(), &axis, l, &down, phi);
         let tip = b * Point3::new(2.0, 0.0, 0.0);
-        assert!((tip.coords - Vector3::new(2.0, 0.0, -0.1)).norm() < 1e-12);
-        // beyond the tip the slope 3δ/(2L) = 0.075 rad carries on, downwards
-        let beyond = b * Point3::new(3.0, 0.0, 0.0);
+        assert!((tip.z + delta).abs() < 1e-12, "{tip}");
         assert!(
-            (beyond.z - (-0.1 - 0.075f64.sin())).abs() < 1e-9,
-            "{beyond}"
+            (tip.coords.norm() - l * (phi / 2.0).sin() / (phi / 2.0)).abs() < 1e-12,
+            "chord"
         );
+        // one metre beyond the tip: along the tip's tangent, turned by φ downwards
+        let beyond = b * Point3::new(3.0, 0.0, 0.0) - tip;
+        assert!((beyond - Vector3::new(phi.cos(), 0.0, -phi.sin())).norm() < 1e-12);
         assert_eq!(
-            tip_bend(&Vector3::zeros(), &axis, 2.0, &Vector3::zeros()),
+            tip_bend(&Vector3::zeros(), &axis, l, &down, 0.0),
             Isometry3::identity()
         );
+        assert_eq!(arc_angle(5.0, l), MAX_ARC_ANGLE, "past the widest arc");
+        assert_eq!(arc_angle(0.0, l), 0.0);
     }
 }

@@ -90,15 +90,30 @@
     mesh.userData.tube = tube;
     return mesh;
   }
-  function bendMesh(mesh, b) {
+  // Bend a tube into a circular arc of its length (root fixed): `v` is the
+  // bend vector of the data (direction across the tube, length the turning
+  // angle); each section is carried along the arc and turned with it.
+  function bendMesh(mesh, v) {
     var t = mesh.userData.tube, rest = mesh.userData.rest;
     var pos = mesh.geometry.attributes.position;
+    var phi = Math.hypot(v[0], v[1], v[2]);
+    var a = new THREE.Vector3().fromArray(t.axis), root = new THREE.Vector3().fromArray(t.root);
+    var n = phi > 1e-9 ? new THREE.Vector3(v[0] / phi, v[1] / phi, v[2] / phi) : new THREE.Vector3();
+    var k = new THREE.Vector3().crossVectors(a, n);
+    var p = new THREE.Vector3(), r = new THREE.Vector3();
     for (var i = 0; i < pos.count; i++) {
-      var x = rest[3 * i], y = rest[3 * i + 1], z = rest[3 * i + 2];
-      var s = ((x - t.root[0]) * t.axis[0] + (y - t.root[1]) * t.axis[1] + (z - t.root[2]) * t.axis[2]) / t.length;
-      s = Math.max(0, Math.min(1, s));
-      var w = s * s * (3 - s) / 2; // cantilever under a tip load
-      pos.setXYZ(i, x + w * b[0], y + w * b[1], z + w * b[2]);
+      p.set(rest[3 * i], rest[3 * i + 1], rest[3 * i + 2]);
+      var along = r.copy(p).sub(root).dot(a);
+      var u = Math.max(0, Math.min(t.length, along));
+      if (phi <= 1e-9 || along <= 0) { pos.setXYZ(i, p.x, p.y, p.z); continue; }
+      // offset from the centre line's point at u (across, plus any axial overhang)
+      r.copy(p).sub(root).addScaledVector(a, -u);
+      var th = phi * u / t.length, c = Math.cos(th), sn = Math.sin(th), rho = t.length / phi;
+      var kr = k.dot(r), kx = k.y * r.z - k.z * r.y, ky = k.z * r.x - k.x * r.z, kz = k.x * r.y - k.y * r.x;
+      pos.setXYZ(i,
+        root.x + rho * (sn * a.x + (1 - c) * n.x) + r.x * c + kx * sn + k.x * kr * (1 - c),
+        root.y + rho * (sn * a.y + (1 - c) * n.y) + r.y * c + ky * sn + k.y * kr * (1 - c),
+        root.z + rho * (sn * a.z + (1 - c) * n.z) + r.z * c + kz * sn + k.z * kr * (1 - c));
     }
     pos.needsUpdate = true;
     mesh.geometry.computeVertexNormals();
@@ -345,7 +360,7 @@
         simulated.tubeMeshes[li].forEach(function (m) { bendMesh(m, b); });
       });
       h += '<br>simulated t = ' + fmt(r.track.t[k]) + ' s: ' + r.tubes.map(function (li, j) {
-        return esc(D.links[li].name) + ' M/M_w ' + fmt(r.ratio[k][j], 3) + ', tip ' + fmt(1000 * Math.hypot.apply(null, r.bend[k].slice(3 * j, 3 * j + 3)), 1) + ' mm';
+        return esc(D.links[li].name) + ' M/M_w ' + fmt(r.ratio[k][j], 3) + ', tip ' + fmt(1000 * r.tip[k][j], 1) + ' mm';
       }).join('; ');
     }
     if (frustum) { h += '<br>camera view at ' + esc(frustum.userData.shot.label) + ' (t = ' + fmt(frustum.userData.shot.t) + ' s)'; }
