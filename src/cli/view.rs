@@ -108,6 +108,9 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
         .iter()
         .map(|dir| report::read_run(dir, &plan.name, &plan.joint_names, &tube_links))
         .collect::<Result<Vec<_>>>()?;
+    for note in runs.iter().flat_map(|r| &r.notes) {
+        errln!("popup view: warning: {note}");
+    }
     let urdf_path = PlanFile::resolve(&args.plan, &plan.inputs.urdf);
     let urdf_dir = urdf_path.parent().unwrap_or(Path::new("."));
     let mut view = data::build(&data::Inputs {

@@ -328,7 +328,9 @@ pub fn build(inp: &Inputs) -> Result<ViewData> {
             },
         }),
         _ => {
-            notes.push("no EE camera in the scene's goal: no field of view drawn".into());
+            if inp.scene.is_some() {
+                notes.push("no EE camera in the scene's goal: no field of view drawn".into());
+            }
             None
         }
     };
