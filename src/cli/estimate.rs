@@ -25,6 +25,7 @@ use popup_model::dynamics::estimate::external_wrench;
 use popup_model::dynamics::ExternalWrench;
 use popup_model::kinematics::deflected::{compliances, deflected_poses, LinkLoads};
 use popup_model::robot::{load_robot, Data};
+use popup_verifier::report::column_name;
 use serde_json::json;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -63,15 +64,6 @@ pub struct EstimateArgs {
 /// Largest log the estimate reads, rows.
 const MAX_ROWS: usize = 10_000_000;
 
-/// The name of a header cell without its ` [unit]` suffix.
-fn bare(cell: &str) -> &str {
-    let c = cell.trim();
-    match c.find(" [") {
-        Some(i) if c.ends_with(']') => &c[..i],
-        _ => c,
-    }
-}
-
 pub fn run(args: &EstimateArgs) -> Result<ExitCode> {
     let model = load_robot(&args.robot)?;
     if args.gravity.len() != 3 || args.gravity.iter().any(|g| !g.is_finite() || g.abs() > 1e3) {
@@ -102,7 +94,7 @@ pub fn run(args: &EstimateArgs) -> Result<ExitCode> {
         .next()
         .with_context(|| format!("{}: empty log, expected a header", args.log.display()))?
         .split(',')
-        .map(bare)
+        .map(column_name)
         .collect();
     let col = |name: &str| -> Result<usize> {
         header.iter().position(|h| *h == name).with_context(|| {

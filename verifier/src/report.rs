@@ -416,6 +416,16 @@ impl Report {
     }
 }
 
+/// A `timeseries.csv` header cell's column name, without its ` [unit]`
+/// (`"q_joint1 [rad]"` → `"q_joint1"`; a cell without a unit as it is).
+pub fn column_name(cell: &str) -> &str {
+    let c = cell.trim();
+    match c.find(" [") {
+        Some(i) if c.ends_with(']') => &c[..i],
+        _ => c,
+    }
+}
+
 /// Time series at the record rate.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct TimeSeries {
@@ -459,5 +469,33 @@ impl TimeSeries {
             Some(i) => self.rows.iter().map(|r| (r[0], r[i])).collect(),
             None => Vec::new(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_cells_lose_their_unit_and_csv_headers_carry_it() {
+        assert_eq!(column_name("q_joint1 [rad]"), "q_joint1");
+        assert_eq!(column_name(" t [s] "), "t");
+        assert_eq!(column_name("ee_x"), "ee_x");
+        assert_eq!(column_name("odd [name"), "odd [name");
+        let ts = TimeSeries {
+            columns: vec!["t".into(), "q_j".into()],
+            units: vec!["s", "rad"],
+            rows: vec![vec![0.0, 1.5]],
+        };
+        let csv = ts.to_csv();
+        assert_eq!(csv, "t [s],q_j [rad]\n0,1.5\n");
+        let names: Vec<&str> = csv
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .map(column_name)
+            .collect();
+        assert_eq!(names, ts.columns);
     }
 }

@@ -164,7 +164,11 @@ pub fn parse_timeseries(
             file.display()
         );
     };
-    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    // Names without their ` [unit]` (`timeseries.csv` headers carry units).
+    let columns: Vec<&str> = header
+        .split(',')
+        .map(popup_verifier::report::column_name)
+        .collect();
     let col = |name: &str, what: &str| -> Result<usize> {
         columns.iter().position(|c| *c == name).with_context(|| {
             format!(
