@@ -57,8 +57,8 @@ fn lab(scene: &str) {
     assert_eq!(c["grasped"], false);
     let miss = c["position_error"].as_f64().unwrap();
     // It misses by the flexible-vs-rigid EE difference at its final joint
-    // state (the rigid model sits on the target): Sec. 4.2's 24.4 / 29.6 mm
-    // with payload-only masses, more with the URDF's link masses.
+    // state (the rigid model sits on the target): about 34 / 42 mm with the
+    // URDF's masses (the thesis' simulated 24.4 / 29.6 mm used lighter ones).
     let flex = r["margins"]["final_ee_flex_offset"]["value"]
         .as_f64()
         .unwrap();

@@ -23,6 +23,7 @@ use nalgebra::{DVector, Vector3};
 use popup_model::beam::wrinkling_moment;
 use popup_model::dynamics::estimate::external_wrench;
 use popup_model::dynamics::ExternalWrench;
+use popup_model::kinematics::central_differences;
 use popup_model::kinematics::deflected::{compliances, deflected_poses, LinkLoads};
 use popup_model::robot::{load_robot, Data};
 use popup_verifier::report::column_name;
@@ -172,18 +173,8 @@ pub fn run(args: &EstimateArgs) -> Result<ExitCode> {
         );
     }
     let n = t.len();
-    let diff = |v: &[DVector<f64>], k: usize| -> DVector<f64> {
-        let (a, b) = if k == 0 {
-            (0, 1)
-        } else if k + 1 == n {
-            (n - 2, n - 1)
-        } else {
-            (k - 1, k + 1)
-        };
-        (&v[b] - &v[a]) / (t[b] - t[a])
-    };
-    let qd: Vec<DVector<f64>> = (0..n).map(|k| diff(&q, k)).collect();
-    let qdd: Vec<DVector<f64>> = (0..n).map(|k| diff(&qd, k)).collect();
+    let qd = central_differences(&t, &q);
+    let qdd = central_differences(&t, &qd);
     let pressures: Vec<f64> = model
         .inflatables()
         .iter()

@@ -87,14 +87,7 @@ fn requirements(plan_path: &Path, plan: &PlanFile) -> Result<(Vec<Requirement>, 
         let defects = Defects::load(&files).with_context(|| {
             format!("{}: [verification] required_defects", scene_path.display())
         })?;
-        let name = files
-            .iter()
-            .map(|f| {
-                f.file_stem()
-                    .map_or("defects".into(), |s| s.to_string_lossy().into_owned())
-            })
-            .collect::<Vec<_>>()
-            .join("+");
+        let name = popup_verifier::defects::set_name(&files);
         req.push(Requirement {
             name,
             files,

@@ -144,14 +144,7 @@ fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
                 );
             }
             let defects = Defects::load(&files)?;
-            let name = files
-                .iter()
-                .map(|f| {
-                    f.file_stem()
-                        .map_or("defects".into(), |s| s.to_string_lossy().into_owned())
-                })
-                .collect::<Vec<_>>()
-                .join("+");
+            let name = popup_verifier::defects::set_name(&files);
             let unique = distinct_name(&name, &names);
             if unique != name {
                 errln!(

@@ -151,8 +151,15 @@ pub fn edited_scene(
     robot: &str,
     edit: impl Fn(&str) -> String,
 ) -> PathBuf {
-    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    std::fs::create_dir_all(dir.join("scenes/defects")).unwrap();
     std::fs::create_dir_all(dir.join("urdf")).unwrap();
+    // The defect sets a scene's `[verification]` names resolve beside it.
+    for f in std::fs::read_dir(root().join("scenes/defects")).unwrap() {
+        let f = f.unwrap().path();
+        if f.extension().is_some_and(|e| e == "toml") {
+            std::fs::copy(&f, dir.join("scenes/defects").join(f.file_name().unwrap())).unwrap();
+        }
+    }
     for ext in ["urdf", "toml"] {
         let f = format!("{robot}.{ext}");
         std::fs::copy(root().join("urdf").join(&f), dir.join("urdf").join(&f)).unwrap();

@@ -346,6 +346,19 @@ impl DefectFile {
     }
 }
 
+/// The name of a defect set: its files' stems joined by `+` (the folder
+/// `popup verify` writes the set's report into).
+pub fn set_name(files: &[PathBuf]) -> String {
+    files
+        .iter()
+        .map(|f| {
+            f.file_stem()
+                .map_or("defects".into(), |s| s.to_string_lossy().into_owned())
+        })
+        .collect::<Vec<_>>()
+        .join("+")
+}
+
 impl Defects {
     /// Combine files in order.
     pub fn combine(files: &[(PathBuf, DefectFile)]) -> Self {

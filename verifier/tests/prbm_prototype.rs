@@ -3,18 +3,21 @@
 //! 60 kPa, Earth gravity, settled statically at q0, A and B. Thesis: 6.6,
 //! 24.4, 29.6 mm.
 //!
-//! Mass assumption. The thesis gives the 2 kg EE mass and the pressure but
-//! not the masses its Simscape PRBM gave the links, joints and motors
-//! (Sec. 3.2.1 only bounds the robot below 4 kg; Sec. 4.2 lists "mass of 2 kg
-//! on the EE" as the only mass parameter). With the URDF's own assumed
-//! masses (3.6 kg total, motors 0.8 kg each) the verifier sags ~1.4× the
-//! thesis (the URDF author's linear estimate: 10.0 / 33.3 / 40.7 mm), outside
-//! ±25 %. The ±25 % check therefore uses the one mass the thesis states: the
-//! 2 kg payload, with the robot's own masses scaled to 1e-6 (a "payload-only"
-//! Simscape model; the author's linear estimate: 5.9 / 25.8 / 32.1 mm). The
-//! URDF-mass run is checked too, against the linear estimate (±15 %), so both
-//! numbers are reported and neither is tuned. Stiffness: Table 3.2 at 60 kPa
-//! (k1 = 1432, k2 = 388 N·m/rad, hinge 30 mm from the root), Table 3.4 kinematics.
+//! What the thesis figures are: *simulated* differences between its
+//! Simscape PRBM and rigid models of the prototype, with the masses it gave
+//! them (not measurements). The thesis states only the 2 kg EE mass; its
+//! PRBM "includes the accurate masses" of links, joints and motors, which it
+//! does not list (Sec. 3.2.1 bounds the robot below 4 kg).
+//!
+//! popup runs with the URDF's own assumed masses (3.6 kg in all, motors 0.8 kg
+//! each) and gets 10.4 / 34.1 / 41.8 mm: about 1.4x the thesis' figures. That
+//! disagreement is reported, not tuned away: the likely cause is that the
+//! URDF's link and motor masses (ASSUMPTIONS in `urdf/popup_prototype.toml`)
+//! are heavier than the thesis model's. The check below is against an
+//! independent estimate of the same quantity, the URDF author's linear sag
+//! computation (10.0 / 33.3 / 40.7 mm, +-15 %); the thesis figures and the
+//! ratio are printed beside it. Stiffness: Table 3.2 at 60 kPa (k1 = 1432,
+//! k2 = 388 N·m/rad, hinge 30 mm from the root), Table 3.4 kinematics.
 
 mod common;
 
@@ -59,34 +62,20 @@ const POSES: [[f64; 3]; 3] = [
 ];
 
 #[test]
-fn payload_only_prbm_reproduces_thesis_ee_difference_within_25_percent() {
-    let model = robot_with_mass_scale("popup_prototype", 1e-6, "payload-only");
-    let thesis = [6.6e-3, 24.4e-3, 29.6e-3];
-    for (q, want) in POSES.iter().zip(thesis) {
-        let d = offset(&model, *q);
-        let e = (d - want) / want;
-        println!(
-            "payload only, q = {q:?} deg: {:.2} mm (thesis {:.1} mm, {:+.1} %)",
-            d * 1e3,
-            want * 1e3,
-            100.0 * e
-        );
-        assert!(e.abs() < 0.25, "q = {q:?}: {d} vs {want}");
-    }
-}
-
-#[test]
 fn urdf_mass_prbm_matches_linear_sag_estimate() {
     let (_, model) = robot("popup_prototype");
     let linear = [10.0e-3, 33.3e-3, 40.7e-3];
-    for (q, want) in POSES.iter().zip(linear) {
+    let thesis = [6.6e-3, 24.4e-3, 29.6e-3];
+    for ((q, want), th) in POSES.iter().zip(linear).zip(thesis) {
         let d = offset(&model, *q);
         let e = (d - want) / want;
         println!(
-            "URDF masses, q = {q:?} deg: {:.2} mm (linear estimate {:.1} mm, {:+.1} %)",
+            "URDF masses, q = {q:?} deg: {:.2} mm (linear estimate {:.1} mm, {:+.1} %; thesis' simulated PRBM-vs-rigid {:.1} mm, popup/thesis {:.2})",
             d * 1e3,
             want * 1e3,
-            100.0 * e
+            100.0 * e,
+            th * 1e3,
+            d / th
         );
         assert!(e.abs() < 0.15, "q = {q:?}: {d} vs {want}");
     }

@@ -172,6 +172,9 @@ fn setup(a: &Args) -> Result<Work, String> {
         "scenes/lab_target_b.toml",
         "scenes/campaigns/lab_target_a.toml",
         "scenes/campaigns/verify_fast.toml",
+        // Named by lab A's `[verification] required_defects`.
+        "scenes/defects/misalign_j3_4deg.toml",
+        "scenes/defects/underpressure_third.toml",
     ] {
         fs::copy(w.repo.join(f), w.p(f)).map_err(|e| format!("{f}: {e}"))?;
     }

@@ -8,12 +8,14 @@
 
 pub mod chain;
 pub mod deflected;
+pub mod differences;
 pub mod forward;
 pub mod jacobian;
 pub mod motion;
 pub mod path;
 
 pub use chain::chain_length;
+pub use differences::central_differences;
 pub use forward::{forward_kinematics, frame_pose, frame_pose_by_id, joint_local_pose};
 pub use jacobian::{frame_jacobian, ReferenceFrame};
 pub use motion::{forward_motion, frame_classical_acceleration, frame_velocity, motion_subspace};

@@ -173,26 +173,8 @@ pub fn compensate(
         .zip(&rigid_q)
         .map(|(c, r)| c - DVector::from_column_slice(r))
         .collect();
-    let deriv = |v: &[DVector<f64>], k: usize| -> DVector<f64> {
-        if n < 2 {
-            return DVector::zeros(nq);
-        }
-        let (a, b) = if k == 0 {
-            (0, 1)
-        } else if k + 1 == n {
-            (n - 2, n - 1)
-        } else {
-            (k - 1, k + 1)
-        };
-        let h = t[b] - t[a];
-        if h > 0.0 {
-            (&v[b] - &v[a]) / h
-        } else {
-            DVector::zeros(nq)
-        }
-    };
-    let ddq: Vec<DVector<f64>> = (0..n).map(|k| deriv(&dq, k)).collect();
-    let dddq: Vec<DVector<f64>> = (0..n).map(|k| deriv(&ddq, k)).collect();
+    let ddq = central_differences(&t, &dq);
+    let dddq = central_differences(&t, &ddq);
     let mut max_corr = Margin {
         value: 0.0,
         t: 0.0,
