@@ -37,7 +37,10 @@ mod tests {
     #[test]
     fn central_differences_are_exact_on_a_parabola_inside() {
         let t: Vec<f64> = (0..6).map(|i| 0.1 * i as f64).collect();
-        let v: Vec<DVector<f64>> = t.iter().map(|t| DVector::from_vec(vec![t * t, 3.0 * t])).collect();
+        let v: Vec<DVector<f64>> = t
+            .iter()
+            .map(|t| DVector::from_vec(vec![t * t, 3.0 * t]))
+            .collect();
         let d = central_differences(&t, &v);
         for k in 1..5 {
             assert!((d[k][0] - 2.0 * t[k]).abs() < 1e-12);

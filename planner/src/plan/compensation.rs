@@ -16,7 +16,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use popup_model::dynamics::rnea::ExternalWrench;
 use popup_model::kinematics::deflected::{compliances, deflected_poses, LinkCompliance, LinkLoads};
 use popup_model::kinematics::{
-    forward_kinematics, frame_jacobian, frame_pose_by_id, ReferenceFrame,
+    central_differences, forward_kinematics, frame_jacobian, frame_pose_by_id, ReferenceFrame,
 };
 use popup_model::planfile::{Compensation, Margin, PlanFile};
 use popup_model::robot::{Data, FrameId, Model};
@@ -166,7 +166,6 @@ pub fn compensate(
         commanded.push(qc);
     }
     // Velocities and accelerations of the correction Δq = q_c − q_p.
-    let n = file.samples.len();
     let t: Vec<f64> = file.samples.iter().map(|s| s.t).collect();
     let dq: Vec<DVector<f64>> = commanded
         .iter()
