@@ -1,6 +1,6 @@
 //! Elastostatic compensation (issue 12, thesis Sec. 4.1.2): lab targets A and
 //! B with the URDF's masses end within 2 mm of the planned EE open loop
-//! (`--no-capture`), against 34 / 41 mm uncompensated; with a ±20 % link
+//! (`--no-capture`: 0.79 / 1.16 mm), against 34.1 / 41.9 mm uncompensated; with a ±20 % link
 //! stiffness defect the residual is stated.
 //!
 //! The verifier's joint loops are PD by default: at rest they sag under
@@ -125,7 +125,7 @@ fn a_20_percent_stiffness_error_leaves_a_stated_residual() {
             "lab A, link stiffness x{scale}: EE error at rest {:.1} mm",
             e * 1e3
         );
-        // Measured: 9.2 mm at x0.8, 5.0 mm at x1.2 (the compensation assumes
+        // Measured: 9.3 mm at x0.8, 4.9 mm at x1.2 (the compensation assumes
         // the nominal table); a wrong stiffness leaves ~|1 - 1/s| of 34 mm.
         assert!(e < bound && e > 0.002, "x{scale}: {e} m");
     }

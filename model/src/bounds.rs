@@ -18,6 +18,13 @@ pub const MAX_RATE_LIMIT: f64 = 1e6;
 /// ran for minutes; and beyond ~1e4 kg the convex solver fails numerically
 /// (reachability takes over).
 pub const MAX_PAYLOAD_KG: f64 = 1e5;
+/// Largest mass of one URDF link (kg): the payload bound. A mutated URDF
+/// link of 2.1e9 kg made `popup retime`'s flexible check run 286 s and
+/// take 4.5 GB before its error (mutation seed 7, case 9919).
+pub const MAX_LINK_MASS_KG: f64 = 1e5;
+/// Largest principal moment of a URDF link's inertia (kg·m²): 1e5 kg at a
+/// radius of ~3 m.
+pub const MAX_LINK_INERTIA: f64 = 1e6;
 /// Largest inflation (gauge) pressure (Pa): 1e7 (100 bar), ~100× the shipped
 /// links' nominal pressures and far beyond any fabric tube's burst pressure.
 pub const MAX_PRESSURE_PA: f64 = 1e7;

@@ -50,6 +50,22 @@ pub fn inertia_problem(mass: f64, inertia: &Matrix3<f64>) -> Option<String> {
     if mass < 0.0 {
         return Some(format!("mass {mass} kg is negative; expected mass >= 0"));
     }
+    if mass > crate::bounds::MAX_LINK_MASS_KG {
+        return Some(format!(
+            "mass {} kg; expected at most {:e} kg",
+            crate::bounds::shown(mass),
+            crate::bounds::MAX_LINK_MASS_KG
+        ));
+    }
+    if inertia
+        .iter()
+        .any(|v| v.abs() > crate::bounds::MAX_LINK_INERTIA)
+    {
+        return Some(format!(
+            "an inertia entry beyond {:e} kg*m^2",
+            crate::bounds::MAX_LINK_INERTIA
+        ));
+    }
     let tr = inertia.trace().abs();
     let tol = 1e-9 * tr.max(1e-12);
     if (inertia - inertia.transpose()).abs().max() > tol {

@@ -11,6 +11,20 @@
 //! the position (and, with six or more joints, the orientation). The
 //! velocities and accelerations get the correction's derivatives (central
 //! differences of q_c − q_p).
+//!
+//! The arm stands at q0 before the motion, deflected: its EE is off the
+//! planned start by e₀. Commanding the compensated start would be a jump, so
+//! the target is X*(t) = X_p(t) + (1 − σ(t)) e₀ (orientation likewise), with
+//! σ the quintic smootherstep 6u⁵ − 15u⁴ + 10u³ of u = (t − t₀)/(T − t₀):
+//! the first commanded sample is q0 and the goal is reached exactly.
+//!
+//! The motion's inertial loads are left out: the time-optimal plan's q̈
+//! jumps where a constraint starts to bind, and compensating their
+//! quasi-static deflection commanded a matching jump in the correction (a
+//! 0.1 rad/s² spike above lab A's joint-acceleration limit after two
+//! numerical derivatives). At rest, where the set points matter most, the
+//! static loads are the whole load; during the motion the flexible check
+//! judges the dynamic part.
 
 use nalgebra::{DMatrix, DVector, Vector3};
 use popup_model::dynamics::rnea::ExternalWrench;
@@ -97,10 +111,37 @@ pub fn compensate(
     };
     let mut max_residual: f64 = 0.0;
     let mut warm: Option<DVector<f64>> = None;
+    // The start's deflection e₀ (position, rotation vector), blended out.
+    let (t0, t_end) = (
+        file.samples.first().map_or(0.0, |s| s.t),
+        file.samples.last().map_or(0.0, |s| s.t),
+    );
+    let start_offset = file.samples.first().map(|s| {
+        let q = DVector::from_column_slice(&s.q);
+        let (qd, qdd) = (DVector::zeros(nq), DVector::zeros(nq));
+        forward_kinematics(model, &mut data, &q);
+        let planned = frame_pose_by_id(model, &data, ee);
+        let loads = LinkLoads {
+            qd: &qd,
+            qdd: &qdd,
+            gravity,
+            external,
+        };
+        let (_, x, _) = deflected_poses(model, &mut data, &comp, &q, &loads, ee);
+        (
+            x.translation.vector - planned.translation.vector,
+            (x.rotation * planned.rotation.inverse()).scaled_axis(),
+        )
+    });
     for (k, s) in file.samples.iter().enumerate() {
         let qp = DVector::from_column_slice(&s.q);
-        let qd = DVector::from_column_slice(&s.qd);
-        let qdd = DVector::from_column_slice(&s.qdd);
+        // Static loads only (gravity, payload, external): the time-optimal
+        // plan's accelerations jump (bang-bang), and a quasi-static
+        // compensation of their inertial loads would command steps the
+        // links cannot follow (a 0.1 rad/s² spike over the joint limit on lab
+        // A); the flexible check covers the dynamic part.
+        let qd = DVector::zeros(nq);
+        let qdd = DVector::zeros(nq);
         let loads = LinkLoads {
             qd: &qd,
             qdd: &qdd,
@@ -108,7 +149,20 @@ pub fn compensate(
             external,
         };
         forward_kinematics(model, &mut data, &qp);
-        let target = frame_pose_by_id(model, &data, ee);
+        let planned = frame_pose_by_id(model, &data, ee);
+        let u = if t_end > t0 {
+            ((s.t - t0) / (t_end - t0)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let keep = 1.0 - u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+        let target = match start_offset {
+            Some((dp, dr)) => nalgebra::Isometry3::from_parts(
+                (planned.translation.vector + dp * keep).into(),
+                nalgebra::UnitQuaternion::from_scaled_axis(dr * keep) * planned.rotation,
+            ),
+            None => planned,
+        };
         // The start: the previous sample's correction on this sample's plan.
         let mut qc = match (&warm, k) {
             (Some(prev_c), k) if k > 0 => {
@@ -152,7 +206,7 @@ pub fn compensate(
         max_residual = max_residual.max(err_pos);
         // The uncompensated offset: the rigid joints on the deflected arm.
         let (_, x0, _) = deflected_poses(model, &mut data, &comp, &qp, &loads, ee);
-        let off = (target.translation.vector - x0.translation.vector).norm();
+        let off = (planned.translation.vector - x0.translation.vector).norm();
         if off > worst_offset.value {
             worst_offset = Margin {
                 value: off,
@@ -172,8 +226,23 @@ pub fn compensate(
         .zip(&rigid_q)
         .map(|(c, r)| c - DVector::from_column_slice(r))
         .collect();
-    let ddq = central_differences(&t, &dq);
-    let dddq = central_differences(&t, &ddq);
+    let mut ddq = central_differences(&t, &dq);
+    let mut dddq = central_differences(&t, &ddq);
+    // Rest to rest: the correction depends on q alone (static loads), so
+    // where the plan is at rest its rate is zero (not a one-sided
+    // difference) and its acceleration is its neighbour's (a one-sided
+    // difference of the rate would be a spike).
+    let last = ddq.len().saturating_sub(1);
+    for (k, next) in [(0, 1.min(last)), (last, last.saturating_sub(1))] {
+        if file
+            .samples
+            .get(k)
+            .is_some_and(|s| s.qd.iter().all(|v| v.abs() < 1e-9))
+        {
+            ddq[k].fill(0.0);
+            dddq[k] = dddq[next].clone();
+        }
+    }
     let mut max_corr = Margin {
         value: 0.0,
         t: 0.0,
