@@ -605,11 +605,24 @@ fn main() -> ExitCode {
         let case = build_case(&kind, &w, &mut rng);
         let _ = fs::remove_dir_all(w.p("out"));
         let _ = fs::create_dir_all(w.p("out"));
+        // Each case mutates one file of the work folder; the file is put back
+        // afterwards, so the next case (of another kind) starts from the
+        // pristine inputs. (Before: a mutated URDF stayed for the next
+        // sidecar case, e.g. seed 7 cases 9919 -> 9920.)
+        let pristine = fs::read(&case.input_path).ok();
         if let Err(e) = fs::write(&case.input_path, &case.input) {
             eprintln!("popup-mutate: {}: {e}", case.input_path.display());
             return ExitCode::from(2);
         }
         let ran = run_case(&a.popup, &case.args, a.timeout, a.mem_gib, &stderr_file);
+        let restored = match &pristine {
+            Some(bytes) => fs::write(&case.input_path, bytes),
+            None => fs::remove_file(&case.input_path),
+        };
+        if let Err(e) = restored {
+            eprintln!("popup-mutate: cannot restore {}: {e}", case.input_path.display());
+            return ExitCode::from(2);
+        }
         *counts
             .entry(kind.clone())
             .or_default()
