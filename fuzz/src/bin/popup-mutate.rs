@@ -620,7 +620,10 @@ fn main() -> ExitCode {
             None => fs::remove_file(&case.input_path),
         };
         if let Err(e) = restored {
-            eprintln!("popup-mutate: cannot restore {}: {e}", case.input_path.display());
+            eprintln!(
+                "popup-mutate: cannot restore {}: {e}",
+                case.input_path.display()
+            );
             return ExitCode::from(2);
         }
         *counts
