@@ -144,7 +144,7 @@ fn pressure_1e308_is_rejected_at_the_boundary_not_a_numerical_error() {
     let (code, _, err) = prototype(&["--pressure", "1e308"]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("--pressure") && err.contains("(0, 1e7] Pa"),
+        err.contains("--pressure") && err.contains("[1, 1e7] Pa"),
         "{err}"
     );
     assert!(!err.contains("convex solver failed"), "{err}");

@@ -25,6 +25,10 @@ pub const MAX_LINK_MASS_KG: f64 = 1e5;
 /// Largest principal moment of a URDF link's inertia (kg·m²): 1e5 kg at a
 /// radius of ~3 m.
 pub const MAX_LINK_INERTIA: f64 = 1e6;
+/// Smallest inflation (gauge) pressure (Pa): 1 Pa, far below any tube that
+/// holds its shape. A link at 1e-300 Pa (mutation seed 7, case 7544) made
+/// the time scaling run 195 s on subnormal numbers before the flexible check.
+pub const MIN_PRESSURE_PA: f64 = 1.0;
 /// Largest inflation (gauge) pressure (Pa): 1e7 (100 bar), ~100× the shipped
 /// links' nominal pressures and far beyond any fabric tube's burst pressure.
 pub const MAX_PRESSURE_PA: f64 = 1e7;

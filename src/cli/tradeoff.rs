@@ -126,9 +126,10 @@ pub fn pressures(spec: &str) -> Result<Vec<f64>> {
     );
     let n: usize = n.parse().map_err(|_| bad())?;
     let max = popup_model::bounds::MAX_PRESSURE_PA;
-    if !(lo > 0.0 && lo <= max && hi >= lo && hi <= max) {
+    let min = popup_model::bounds::MIN_PRESSURE_PA;
+    if !(lo >= min && lo <= max && hi >= lo && hi <= max) {
         bail!(
-            "--pressure `{}`: expected 0 < LO <= HI <= {max:e} Pa",
+            "--pressure `{}`: expected 1 <= LO <= HI <= {max:e} Pa",
             escaped(spec)
         );
     }

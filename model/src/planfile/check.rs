@@ -194,9 +194,10 @@ pub fn validate(plan: &PlanFile) -> Vec<Issue> {
                 "each link's pressure given once",
             );
         }
-        c.positive(
+        c.at_least(
             || format!("conditions.pressures[{j}].pressure"),
             p.pressure,
+            crate::bounds::MIN_PRESSURE_PA,
             "Pa",
         );
     }

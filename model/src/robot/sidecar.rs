@@ -271,6 +271,17 @@ impl Sidecar {
                     return Err(invalid(key(field), v, expected));
                 }
             }
+            let (lo, hi) = (
+                crate::bounds::MIN_PRESSURE_PA,
+                crate::bounds::MAX_PRESSURE_PA,
+            );
+            if !(lo..=hi).contains(&inf.nominal_pressure) {
+                return Err(invalid(
+                    key("nominal_pressure"),
+                    inf.nominal_pressure,
+                    "a gauge pressure in [1, 1e7] Pa",
+                ));
+            }
             finite(file, &el, "nu_xtheta", inf.nu_xtheta)?;
             for (i, v) in inf.axis.iter().enumerate() {
                 finite(file, &el, &format!("axis[{i}]"), *v)?;

@@ -104,14 +104,17 @@ impl Inflation {
     }
 
     pub(crate) fn validate(&self, c: &mut Checker) {
-        let max = crate::bounds::MAX_PRESSURE_PA;
-        c.positive_within("inflation.pressure", self.pressure, 0.0, max, "Pa");
+        let (min, max) = (
+            crate::bounds::MIN_PRESSURE_PA,
+            crate::bounds::MAX_PRESSURE_PA,
+        );
+        c.positive_within("inflation.pressure", self.pressure, min, max, "Pa");
         for (link, p) in &self.pressure_by_link {
             c.name("inflation.pressure_by_link", link);
             c.positive_within(
                 &format!("inflation.pressure_by_link.{}", link.escape_debug()),
                 *p,
-                0.0,
+                min,
                 max,
                 "Pa",
             );
