@@ -404,7 +404,7 @@ fn run_robot(
     limits.joint_acceleration = per_joint("amax", &args.amax, n, Some(limits.joint_acceleration))?;
     if let Some(p) = args.pressure {
         // At 0 Pa a tube has no wrinkling moment: no load is allowed at all.
-        if !(p >= popup_model::bounds::MIN_PRESSURE_PA && p <= MAX_PRESSURE_PA) {
+        if !(popup_model::bounds::MIN_PRESSURE_PA..=MAX_PRESSURE_PA).contains(&p) {
             bail!(
                 "--pressure {p}: expected a gauge pressure in [1, {MAX_PRESSURE_PA:e}] Pa (at 0 Pa the links carry no bending moment)"
             );
