@@ -283,7 +283,7 @@ fn plan_edited_to_negative_pressure_is_refused_with_exit_2() {
     assert!(
         err.contains("plan.json")
             && err.contains("`conditions.pressures[0].pressure` = -1.0")
-            && err.contains("expected a finite number > 0 (Pa)"),
+            && err.contains("expected a finite number >= 1 (Pa)"),
         "{err}"
     );
     assert!(!err.contains("panicked"), "{err}");
