@@ -172,8 +172,12 @@ pub fn compensate(
             _ => qp.clone(),
         };
         let mut err_pos = f64::INFINITY;
+        // The deflected EE at the final q_c: the loop's last evaluation (every
+        // exit leaves the loop right after evaluating at the current q_c).
+        let mut x_final = target;
         for it in 0..=MAX_ITERATIONS {
             let (_, x, _) = deflected_poses(model, &mut data, &comp, &qc, &loads, ee);
+            x_final = x;
             let dp = target.translation.vector - x.translation.vector;
             let dr = (target.rotation * x.rotation.inverse()).scaled_axis();
             err_pos = dp.norm();
@@ -214,8 +218,7 @@ pub fn compensate(
                 at: model.frame(ee).name.clone(),
             };
         }
-        let (_, xc, _) = deflected_poses(model, &mut data, &comp, &qc, &loads, ee);
-        predicted.push(xc.translation.vector.into());
+        predicted.push(x_final.translation.vector.into());
         warm = Some(qc.clone());
         commanded.push(qc);
     }
