@@ -183,6 +183,7 @@ pub fn plan_into_with(
                 plan.setup.ee,
                 &plan.setup.gravity,
                 &[],
+                scene.task.compensation_window,
                 &mut file,
             )
             .with_context(|| format!("{}: elastostatic compensation", scene_path.display()))?;
@@ -448,8 +449,13 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
     if let Some(k) = &file.compensation {
         let _ = writeln!(
             s,
-            "  compensation: {} (set points for the deflected arm): the rigid joints would put the deflected EE up to {:.1} mm off (t = {:.2} s); largest correction {:.2} mrad at {}; predicted residual {:.1e} m",
+            "  compensation: {} (set points for the deflected arm; {}): the rigid joints would put the deflected EE up to {:.1} mm off (t = {:.2} s); largest correction {:.2} mrad at {}; predicted residual {:.1e} m",
             k.kind,
+            if k.inertial_window > 0.0 {
+                format!("inertial loads of q̇, q̈ smoothed over {} s", k.inertial_window)
+            } else {
+                "static loads only".to_string()
+            },
             k.max_uncompensated_offset.value * 1e3,
             k.max_uncompensated_offset.t,
             k.max_correction.value * 1e3,

@@ -13,6 +13,7 @@ pub mod forward;
 pub mod jacobian;
 pub mod motion;
 pub mod path;
+pub mod smoothing;
 
 pub use chain::chain_length;
 pub use differences::central_differences;
@@ -20,3 +21,4 @@ pub use forward::{forward_kinematics, frame_pose, frame_pose_by_id, joint_local_
 pub use jacobian::{frame_jacobian, ReferenceFrame};
 pub use motion::{forward_motion, frame_classical_acceleration, frame_velocity, motion_subspace};
 pub use path::frame_path_derivatives;
+pub use smoothing::{smootherstep, triple_box};

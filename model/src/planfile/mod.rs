@@ -304,6 +304,10 @@ pub struct Compensation {
     /// m, largest predicted distance of the deflected EE from the planned EE
     /// with the commanded joints (the solver's residual).
     pub max_residual: f64,
+    /// s, the window the inertial loads were smoothed over (0: static loads
+    /// only; `task.compensation_window`).
+    #[serde(default)]
+    pub inertial_window: f64,
     /// The rigid plan's joints per sample (before compensation).
     pub rigid_q: Vec<Vec<f64>>,
     /// The deflected EE position predicted per sample at the commanded

@@ -35,6 +35,23 @@ pub struct Task {
     /// rigid plan's joints (`none`, the default).
     #[serde(default)]
     pub compensation: Compensation,
+    /// s, ≥ 0: the window over which `elastostatic` compensation smooths the
+    /// plan's velocities and accelerations before it compensates their
+    /// quasi-static inertial loads (a time-optimal plan's accelerations jump;
+    /// compensating a jump would command one). 0 compensates the static
+    /// loads only. Default [`DEFAULT_COMPENSATION_WINDOW`].
+    #[serde(default = "default_compensation_window")]
+    pub compensation_window: f64,
+}
+
+/// s, the default `task.compensation_window`.
+pub const DEFAULT_COMPENSATION_WINDOW: f64 = 1.0;
+
+/// s, the largest `task.compensation_window` (longer than any plan here).
+pub const MAX_COMPENSATION_WINDOW: f64 = 1000.0;
+
+fn default_compensation_window() -> f64 {
+    DEFAULT_COMPENSATION_WINDOW
 }
 
 /// `task.compensation`.
@@ -253,6 +270,13 @@ impl Task {
         );
         c.positive("task.tolerance.speed", self.tolerance.speed, "m/s");
         c.non_negative("task.tolerance.hold", self.tolerance.hold, "s");
+        c.within(
+            "task.compensation_window",
+            self.compensation_window,
+            0.0,
+            MAX_COMPENSATION_WINDOW,
+            "s",
+        );
         match &self.goal {
             Goal::Position { xyz, .. } => {
                 c.position("task.goal.xyz", xyz);

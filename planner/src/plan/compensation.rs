@@ -18,19 +18,23 @@
 //! σ the quintic smootherstep 6u⁵ − 15u⁴ + 10u³ of u = (t − t₀)/(T − t₀):
 //! the first commanded sample is q0 and the goal is reached exactly.
 //!
-//! The motion's inertial loads are left out: the time-optimal plan's q̈
-//! jumps where a constraint starts to bind, and compensating their
-//! quasi-static deflection commanded a matching jump in the correction (a
-//! 0.1 rad/s² spike above lab A's joint-acceleration limit after two
-//! numerical derivatives). At rest, where the set points matter most, the
-//! static loads are the whole load; during the motion the flexible check
-//! judges the dynamic part.
+//! The motion's quasi-static inertial loads (of q̇ and q̈) are compensated
+//! too, but smoothed: the time-optimal plan's q̈ jumps where a constraint
+//! starts to bind, and compensating a jump would command one (a 0.1 rad/s²
+//! spike above lab A's joint-acceleration limit after two numerical
+//! derivatives). q̇ and q̈ pass a triple moving average of `window` s
+//! ([`popup_model::kinematics::triple_box`], C² for a step) and are faded in
+//! and out by a smootherstep over `window` at both ends of the motion, so
+//! the correction starts from the static one at q0 and ends at the goal's.
+//! The link does not follow loads faster than its first modes anyway; what
+//! the smoothing leaves out the flexible check judges.
 
 use nalgebra::{DMatrix, DVector, Vector3};
 use popup_model::dynamics::rnea::ExternalWrench;
 use popup_model::kinematics::deflected::{compliances, deflected_poses, LinkCompliance, LinkLoads};
 use popup_model::kinematics::{
-    central_differences, forward_kinematics, frame_jacobian, frame_pose_by_id, ReferenceFrame,
+    central_differences, forward_kinematics, frame_jacobian, frame_pose_by_id, smootherstep,
+    triple_box, ReferenceFrame,
 };
 use popup_model::planfile::{Compensation, Margin, PlanFile};
 use popup_model::robot::{Data, FrameId, Model};
@@ -66,6 +70,38 @@ fn pressures(model: &Model, file: &PlanFile) -> Result<Vec<f64>, PlanError> {
         .collect()
 }
 
+/// The (q̇, q̈) whose quasi-static inertial loads are compensated at each
+/// sample: the plan's, smoothed over `window` s and faded in and out over
+/// `window` at the ends (zero at the first and last sample, and everywhere
+/// with `window` = 0).
+fn inertial_rates(file: &PlanFile, window: f64) -> (Vec<DVector<f64>>, Vec<DVector<f64>>) {
+    let n = file.samples.len();
+    let nq = file.samples.first().map_or(0, |s| s.q.len());
+    if window <= 0.0 || n < 2 {
+        return (vec![DVector::zeros(nq); n], vec![DVector::zeros(nq); n]);
+    }
+    let dt = if file.rate > 0.0 {
+        1.0 / file.rate
+    } else {
+        0.0
+    };
+    let column = |f: fn(&popup_model::planfile::PlanSample) -> &Vec<f64>| -> Vec<DVector<f64>> {
+        file.samples
+            .iter()
+            .map(|s| DVector::from_column_slice(f(s)))
+            .collect()
+    };
+    let mut qd = triple_box(&column(|s| &s.qd), dt, window);
+    let mut qdd = triple_box(&column(|s| &s.qdd), dt, window);
+    let (t0, t1) = (file.samples[0].t, file.samples[n - 1].t);
+    for (k, s) in file.samples.iter().enumerate() {
+        let fade = smootherstep((s.t - t0).min(t1 - s.t) / window);
+        qd[k] *= fade;
+        qdd[k] *= fade;
+    }
+    (qd, qdd)
+}
+
 fn describe(model: &Model, c: &[LinkCompliance]) -> Vec<String> {
     model
         .inflatables()
@@ -88,12 +124,14 @@ fn describe(model: &Model, c: &[LinkCompliance]) -> Vec<String> {
 /// Compensates `file`'s samples in place (their `q`, `qd`, `qdd` become the
 /// commanded joints; `ee` stays the planned EE) and records the rigid plan
 /// and the prediction in `file.compensation`. `model` is the planning model
-/// (payload attached), `ee` the EE frame, `gravity` in the base frame.
+/// (payload attached), `ee` the EE frame, `gravity` in the base frame,
+/// `window` (s) the inertial loads' smoothing (0: static loads only).
 pub fn compensate(
     model: &Model,
     ee: FrameId,
     gravity: &Vector3<f64>,
     external: &[ExternalWrench],
+    window: f64,
     file: &mut PlanFile,
 ) -> Result<(), PlanError> {
     let p = pressures(model, file)?;
@@ -133,18 +171,12 @@ pub fn compensate(
             (x.rotation * planned.rotation.inverse()).scaled_axis(),
         )
     });
+    let (inertial_qd, inertial_qdd) = inertial_rates(file, window);
     for (k, s) in file.samples.iter().enumerate() {
         let qp = DVector::from_column_slice(&s.q);
-        // Static loads only (gravity, payload, external): the time-optimal
-        // plan's accelerations jump (bang-bang), and a quasi-static
-        // compensation of their inertial loads would command steps the
-        // links cannot follow (a 0.1 rad/s² spike over the joint limit on lab
-        // A); the flexible check covers the dynamic part.
-        let qd = DVector::zeros(nq);
-        let qdd = DVector::zeros(nq);
         let loads = LinkLoads {
-            qd: &qd,
-            qdd: &qdd,
+            qd: &inertial_qd[k],
+            qdd: &inertial_qdd[k],
             gravity,
             external,
         };
@@ -155,7 +187,7 @@ pub fn compensate(
         } else {
             1.0
         };
-        let keep = 1.0 - u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+        let keep = 1.0 - smootherstep(u);
         let target = match start_offset {
             Some((dp, dr)) => nalgebra::Isometry3::from_parts(
                 (planned.translation.vector + dp * keep).into(),
@@ -231,10 +263,10 @@ pub fn compensate(
         .collect();
     let mut ddq = central_differences(&t, &dq);
     let mut dddq = central_differences(&t, &ddq);
-    // Rest to rest: the correction depends on q alone (static loads), so
-    // where the plan is at rest its rate is zero (not a one-sided
-    // difference) and its acceleration is its neighbour's (a one-sided
-    // difference of the rate would be a spike).
+    // Rest to rest: at the ends the inertial loads are faded out and the
+    // correction depends on q alone, so where the plan is at rest its rate
+    // is zero (not a one-sided difference) and its acceleration is its
+    // neighbour's (a one-sided difference of the rate would be a spike).
     let last = ddq.len().saturating_sub(1);
     for (k, next) in [(0, 1.min(last)), (last, last.saturating_sub(1))] {
         if file
@@ -273,6 +305,7 @@ pub fn compensate(
         max_uncompensated_offset: worst_offset,
         max_correction: max_corr,
         max_residual,
+        inertial_window: window,
         rigid_q,
         predicted_ee: predicted,
     });
