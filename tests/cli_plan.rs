@@ -110,7 +110,7 @@ fn check_plan(scene_path: &Path, out: &Path, plan: &PlanFile) {
     for s in &plan.samples {
         for (j, jt) in joints.iter().enumerate() {
             let v = jt.velocity * scene.limits.joint.velocity_scale;
-            let a = jt.actuator.max_acceleration * scene.limits.joint.acceleration_scale;
+            let a = jt.actuator.max_acceleration.unwrap() * scene.limits.joint.acceleration_scale;
             let tau = jt.actuator.rated_torque;
             assert!(
                 s.qd[j].abs() <= v * (1.0 + TOL),

@@ -64,7 +64,7 @@ fn setup(tag: &str) -> PathBuf {
         inputs: PlanInputs {
             scene: None,
             urdf: hashed_file(&dir, &dir.join("robot.urdf")).unwrap(),
-            sidecar: hashed_file(&dir, &dir.join("robot.toml")).unwrap(),
+            sidecar: Some(hashed_file(&dir, &dir.join("robot.toml")).unwrap()),
             path: None,
         },
         robot: "popup_prototype".into(),
@@ -105,6 +105,7 @@ fn setup(tag: &str) -> PathBuf {
             max_base_torque_ratio: None,
         },
         rate: 10.0,
+        ee_frame: None,
         compensation: None,
         samples,
     };

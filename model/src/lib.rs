@@ -24,6 +24,7 @@ pub mod bounds;
 pub mod camera;
 pub mod dynamics;
 pub mod kinematics;
+pub mod mesh;
 pub mod planfile;
 pub mod robot;
 pub mod scene;

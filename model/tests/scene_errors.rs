@@ -60,7 +60,7 @@ fn minimal_scene_parses_with_defaults_and_resolves_relative_urdf() {
         s.robot.sidecar(),
         Path::new("/somewhere/scenes/../urdf/r.toml")
     );
-    assert_eq!(s.robot.ee_frame, "ee");
+    assert_eq!(s.robot.ee_frame, None);
     assert_eq!(s.wrinkling.safety_factor, 1.0);
     assert_eq!(s.planner.grid, 200);
     assert!(s.bodies.is_empty() && s.payload.is_none());

@@ -57,8 +57,8 @@ fn lab_scenes_match_sec_4_2() {
             "{name}"
         );
         assert_eq!(s.environment.gravity, [0.0, 0.0, -9.81]);
-        assert_eq!(s.inflation.pressure, 60_000.0);
-        assert_eq!(s.inflation.pressure_of("link2"), 60_000.0);
+        assert_eq!(s.inflation.as_ref().unwrap().pressure, 60_000.0);
+        assert_eq!(s.inflation.as_ref().unwrap().pressure_of("link2"), 60_000.0);
         let deg: Vec<f64> = s.task.q0.iter().map(|q| q.to_degrees()).collect();
         for (d, e) in deg.iter().zip([0.0, 60.0, -120.0]) {
             assert!((d - e).abs() < 1e-9, "{name}: q0 {deg:?}");
@@ -88,7 +88,7 @@ fn debris_capture_uses_thesis_limits_and_ends_in_front_of_the_handle() {
     let s = load("debris_capture.toml");
     assert_eq!(s.robot.urdf.file_name().unwrap(), "popup_space7.urdf");
     assert_eq!(s.environment.gravity, [0.0; 3]);
-    assert_eq!(s.inflation.pressure, 50_000.0);
+    assert_eq!(s.inflation.as_ref().unwrap().pressure, 50_000.0);
     assert_eq!(s.task.q0.len(), 7);
     let e = &s.limits.ee;
     assert_eq!(
@@ -211,8 +211,8 @@ fn the_reference_block_of_scenes_readme_is_a_valid_scene() {
     };
     assert_eq!(s.limits.joint.overrides.len(), 1);
     assert_eq!(s.limits.pseudo_jerk, Some(5.0));
-    assert_eq!(s.inflation.pressure_of("link1"), 55000.0);
-    assert_eq!(s.inflation.pressure_of("link2"), 50000.0);
+    assert_eq!(s.inflation.as_ref().unwrap().pressure_of("link1"), 55000.0);
+    assert_eq!(s.inflation.as_ref().unwrap().pressure_of("link2"), 50000.0);
 }
 
 #[test]

@@ -389,13 +389,29 @@ fn sidecar_naming_fixed_joint_is_rejected() {
 }
 
 #[test]
-fn sidecar_missing_actuated_joint_is_rejected() {
+fn a_joint_the_sidecar_does_not_list_drives_with_its_urdf_effort() {
     let start = SIDECAR.find("[[joint]]\nname = \"b\"").expect("b entry");
     let end = SIDECAR.find("[[inflatable]]").expect("inflatable");
     let s = format!("{}{}", &SIDECAR[..start], &SIDECAR[end..]);
-    let err = convert(URDF, &s).expect_err("missing actuator");
-    assert!(matches!(&err, RobotError::MissingActuator { joint, .. } if joint == "b"));
-    assert_names(&err, "small.toml", &["`b`", "[[joint]]"]);
+    let model = convert(URDF, &s).expect("b from the URDF");
+    let b = &model.joints()[model.joint_index("b").unwrap()];
+    assert_eq!(b.actuator.peak_torque, b.effort);
+    assert_eq!(b.actuator.max_acceleration, None);
+    let a = &model.joints()[model.joint_index("a").unwrap()];
+    assert!(a.actuator.max_acceleration.is_some());
+    // Its effort is then a torque limit, within the sidecar's bounds.
+    let b_limit = r#"<axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>"#;
+    let tiny = edit(
+        URDF,
+        b_limit,
+        &b_limit.replace("effort=\"10\"", "effort=\"1e-9\""),
+    );
+    let err = convert(&tiny, &s).expect_err("1e-9 N*m drive");
+    assert!(
+        matches!(&err, RobotError::InvalidLimit { joint, field: "effort", .. } if joint == "b")
+    );
+    assert_names(&err, "small.urdf", &["`b`", "effort", "sidecar"]);
 }
 
 #[test]
@@ -484,16 +500,19 @@ fn load_robot_reads_sidecar_beside_urdf() {
 }
 
 #[test]
-fn load_robot_without_sidecar_names_the_expected_path() {
+fn load_robot_without_sidecar_is_a_rigid_robot_driven_by_its_urdf_efforts() {
     let dir = temp_dir("nosidecar");
     std::fs::write(dir.join("lonely.urdf"), URDF).expect("write");
-    let err = load_robot(dir.join("lonely.urdf")).expect_err("no sidecar");
-    assert!(matches!(&err, RobotError::SidecarNotFound { .. }));
-    assert_names(
-        &err,
-        &dir.join("lonely.toml").display().to_string(),
-        &["lonely.urdf"],
-    );
+    let model = load_robot(dir.join("lonely.urdf")).expect("no sidecar: rigid");
+    assert!(model.inflatables().is_empty());
+    let urdf = urdf_rs::read_from_string(URDF).unwrap();
+    for j in model.joints() {
+        let u = urdf.joints.iter().find(|u| u.name == j.name).unwrap();
+        assert_eq!(j.actuator.rated_torque, u.limit.effort);
+        assert_eq!(j.actuator.peak_torque, u.limit.effort);
+        assert_eq!(j.actuator.gear_ratio, 1.0);
+        assert_eq!(j.actuator.max_acceleration, None);
+    }
     // A missing URDF is an I/O error naming it.
     let err = load_robot(dir.join("absent.urdf")).expect_err("no urdf");
     assert!(matches!(&err, RobotError::Io { .. }));

@@ -303,7 +303,9 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
     if args.motor {
         // The gear ratios come from the sidecar: it must be the plan's.
         let urdf = check_input(&args.plan, "inputs.urdf", &plan.inputs.urdf)?;
-        check_input(&args.plan, "inputs.sidecar", &plan.inputs.sidecar)?;
+        if let Some(s) = &plan.inputs.sidecar {
+            check_input(&args.plan, "inputs.sidecar", s)?;
+        }
         let model = load_robot(&urdf)
             .with_context(|| format!("{}: robot of the plan", args.plan.display()))?;
         for (j, name) in plan.joint_names.iter().enumerate() {

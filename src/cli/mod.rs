@@ -33,6 +33,7 @@ pub mod plan;
 pub mod plan_plots;
 pub mod retime;
 pub mod robot_tube;
+pub mod sidecar;
 pub mod size;
 pub mod tradeoff;
 pub mod verify;
@@ -54,6 +55,8 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Wrinkling/collapse moments, allowed loads, stiffness, frequency and gas budget of a tube.
     Size(size::SizeArgs),
+    /// A robot's sidecar: `popup sidecar init ROBOT.urdf` writes a commented template.
+    Sidecar(sidecar::SidecarArgs),
     /// Time-optimal scaling of a joint path (CSV waypoints) under joint, torque and wrinkling limits.
     Retime(retime::RetimeArgs),
     /// The joint trajectory for upload (verified plans only): CSV, JSON, ROS 2 YAML or MCAP.
@@ -77,6 +80,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Plan(args) => plan::run(&args),
         Command::Size(args) => size::run(&args),
+        Command::Sidecar(args) => sidecar::run(&args),
         Command::Retime(args) => retime::run(&args),
         Command::Export(args) => export::run(&args),
         Command::Estimate(args) => estimate::run(&args),

@@ -45,6 +45,11 @@ pub struct PlanArgs {
     /// plots (plan.json and trajectory.csv stay in radians).
     #[arg(long)]
     pub degrees: bool,
+    /// Where `package://` mesh URIs are looked up, before the scene's
+    /// `robot.package_paths`, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH and the
+    /// folders above the URDF (repeatable).
+    #[arg(long = "package-path")]
+    pub package_paths: Vec<PathBuf>,
 }
 
 /// How [`plan_into_with`] plans and draws.
@@ -70,7 +75,11 @@ impl Default for PlanOptions {
 
 /// Run `popup plan`.
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
-    let scene = Scene::load(&args.scene)?;
+    let mut scene = Scene::load(&args.scene)?;
+    scene
+        .robot
+        .package_paths
+        .splice(0..0, args.package_paths.iter().cloned());
     let dir = args
         .output
         .clone()
@@ -188,7 +197,9 @@ pub fn plan_into_with(
             )
             .with_context(|| format!("{}: elastostatic compensation", scene_path.display()))?;
         }
-        if !flex_check {
+        // The flexible check is about the inflatable links' bending: a robot
+        // without any has nothing to check (`popup verify` still replays it).
+        if !flex_check || plan.setup.model.inflatables().is_empty() {
             break (plan, file);
         }
         // The staging folder sits beside `dir`: the plan's relative input
@@ -364,7 +375,10 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
         plan.retimed.checked.outcome.grid.len(),
         plan.retimed.checked.refinements
     );
+    let inflatable = !plan.setup.model.inflatables().is_empty();
     match file.thesis_law_duration {
+        // The thesis' law is the inflatable arm's (Eq. 4.11).
+        _ if !inflatable => {}
         Some(d) => {
             let law = &plan.settings.thesis_law;
             let rot = if plan.setup.limits.ee_omega0.is_some() {
@@ -391,6 +405,12 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
                 s,
                 "  wrinkling:    max M/M_allowed = {:.4} at {} (t = {:.2} s; rigid model, allowed moment x dynamic scale)",
                 m.value, m.at, m.t
+            );
+        }
+        None if !inflatable => {
+            let _ = writeln!(
+                s,
+                "  wrinkling:    none (no inflatable links); flexible check not needed (`popup verify` still replays the plan)"
             );
         }
         None => {
@@ -497,8 +517,13 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
     }
     let _ = writeln!(
         s,
-        "  wrote:        {}/{{plan.json, trajectory.csv, joint_positions.svg, joint_velocities.svg, moment_ratios.svg, ee_path_xy.svg, ee_path_xz.svg, ee_path_yz.svg}}",
-        dir.display()
+        "  wrote:        {}/{{plan.json, trajectory.csv, joint_positions.svg, joint_velocities.svg, {}ee_path_xy.svg, ee_path_xz.svg, ee_path_yz.svg}}",
+        dir.display(),
+        if file.sections.is_empty() {
+            ""
+        } else {
+            "moment_ratios.svg, "
+        }
     );
     s
 }

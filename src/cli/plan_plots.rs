@@ -74,28 +74,31 @@ pub fn plots(
             joints(&qd, &format!("{}: joint velocities", file.name), qdu)?,
         ),
     ];
-    out.push((
-        "moment_ratios.svg",
-        render_svg(
-            &Chart {
-                title: format!("{}: bending moment / allowed moment", file.name),
-                x_label: "t [s]".into(),
-                y_label: "M / M_allowed [-]".into(),
-                series: ratio
-                    .iter()
-                    .zip(&file.sections)
-                    .map(|(p, s)| Series::new(s.name.clone(), p))
-                    .collect(),
-                limits: vec![Limit {
-                    name: "allowed".into(),
-                    value: 1.0,
-                }],
-                ..Default::default()
-            },
-            WIDTH,
-            HEIGHT,
-        )?,
-    ));
+    // Only an arm with inflatable links has moments to draw.
+    if !file.sections.is_empty() {
+        out.push((
+            "moment_ratios.svg",
+            render_svg(
+                &Chart {
+                    title: format!("{}: bending moment / allowed moment", file.name),
+                    x_label: "t [s]".into(),
+                    y_label: "M / M_allowed [-]".into(),
+                    series: ratio
+                        .iter()
+                        .zip(&file.sections)
+                        .map(|(p, s)| Series::new(s.name.clone(), p))
+                        .collect(),
+                    limits: vec![Limit {
+                        name: "allowed".into(),
+                        value: 1.0,
+                    }],
+                    ..Default::default()
+                },
+                WIDTH,
+                HEIGHT,
+            )?,
+        ));
+    }
     let base_inv = scene.robot.base.to_isometry().inverse();
     for (name, (a, b), (la, lb)) in [
         ("ee_path_xy.svg", (0, 1), ("x", "y")),

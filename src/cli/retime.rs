@@ -40,9 +40,13 @@ pub struct RetimeArgs {
     #[arg(long, value_delimiter = ',')]
     pub vmax: Vec<f64>,
     /// Joint acceleration limits, rad/s²: one value or one per joint
-    /// [default with --robot: the sidecar's].
+    /// [default with --robot: the sidecar's; required for a joint without one].
     #[arg(long, value_delimiter = ',')]
     pub amax: Vec<f64>,
+    /// The EE frame of --robot (a URDF link or sidecar frame): where the payload sits
+    /// [default: `ee`, else the tip of the robot's chain].
+    #[arg(long, requires = "robot")]
+    pub ee_frame: Option<String>,
     /// Robot (URDF; its sidecar .toml beside it): adds rated-torque and wrinkling limits.
     #[arg(long)]
     pub robot: Option<PathBuf>,
@@ -55,7 +59,7 @@ pub struct RetimeArgs {
     /// Safety factor on the wrinkling moment (≥ 1).
     #[arg(long, default_value_t = 1.0)]
     pub safety_factor: f64,
-    /// Payload mass at the `ee` frame, kg (with --robot).
+    /// Payload mass at the EE frame (--ee-frame), kg (with --robot).
     #[arg(long)]
     pub payload: Option<f64>,
     /// Gravity in the robot base frame, m/s², as x,y,z (with --robot).
@@ -373,9 +377,17 @@ fn run_robot(
             args.gravity
         );
     }
-    let ee = model
-        .require_frame("ee")
-        .with_context(|| format!("{}: needs an `ee` frame", robot.display()))?;
+    let ee = match &args.ee_frame {
+        Some(name) => model.require_frame(name),
+        None => popup_model::robot::default_ee_frame(&model),
+    }
+    .with_context(|| {
+        format!(
+            "{}: an EE frame (--ee-frame) is needed for the payload, EE and wrinkling loads",
+            robot.display()
+        )
+    })?;
+    let ee_name = model.frame(ee).name.clone();
     let ee_link = model.bodies()[model.frame(ee).body].name.clone();
     let payload = match args.payload {
         Some(m) => {
@@ -401,6 +413,13 @@ fn run_robot(
         args.safety_factor,
     );
     limits.joint_velocity = per_joint("vmax", &args.vmax, n, Some(limits.joint_velocity))?;
+    let missing = limits.missing_accelerations(&model);
+    if args.amax.is_empty() && !missing.is_empty() {
+        bail!(
+            "{}: joint(s) {missing:?} have no acceleration limit (a URDF gives none, and no sidecar max_acceleration is given for them); expected --amax (rad/s², one value or one per joint)",
+            robot.display()
+        );
+    }
     limits.joint_acceleration = per_joint("amax", &args.amax, n, Some(limits.joint_acceleration))?;
     if let Some(p) = args.pressure {
         // At 0 Pa a tube has no wrinkling moment: no load is allowed at all.
@@ -421,7 +440,14 @@ fn run_robot(
         .output
         .as_ref()
         .filter(|o| o.extension().and_then(|e| e.to_str()) != Some("csv"));
-    let check = plan_out.is_some() && !args.no_flex_check;
+    // A robot without inflatable links has no bending to check.
+    let check = plan_out.is_some() && !args.no_flex_check && !model.inflatables().is_empty();
+    if plan_out.is_some() && !args.no_flex_check && !check {
+        errln!(
+            "popup retime: note: {} has no inflatable links: no flexible check (`popup verify` still replays the plan)",
+            model.name()
+        );
+    }
     let mut sigma = 1.0;
     let mut shaper: Option<popup_planner::assemble::Shaper> = None;
     let mut rounds: Vec<String> = Vec::new();
@@ -524,7 +550,6 @@ fn run_robot(
             .filter(|d| !d.as_os_str().is_empty())
             .unwrap_or(Path::new("."));
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let sidecar = robot.with_extension("toml");
         let hashed = |f: &Path| {
             hash::hashed_file(dir, f).with_context(|| format!("cannot hash {}", f.display()))
         };
@@ -539,7 +564,10 @@ fn run_robot(
             inputs: PlanInputs {
                 scene: None,
                 urdf: hashed(robot)?,
-                sidecar: hashed(&sidecar)?,
+                sidecar: match popup_model::robot::load::has_sidecar(robot) {
+                    Some(s) => Some(hashed(&s)?),
+                    None => None,
+                },
                 path: Some(hashed(&args.path)?),
             },
             robot: model.name().to_string(),
@@ -594,6 +622,7 @@ fn run_robot(
                 max_base_torque_ratio: None,
             },
             rate: args.rate,
+            ee_frame: Some(ee_name.clone()),
             compensation: None,
             samples: r.samples.clone(),
         };

@@ -1,6 +1,6 @@
 //! A robot's inflatable link as the subject of `popup size`.
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use popup_model::beam::Tube;
 use popup_model::kinematics::chain_length;
 use popup_model::robot::load_robot;
@@ -10,13 +10,13 @@ use std::path::Path;
 pub struct RobotTube {
     pub tube: Tube,
     pub nominal_pressure: f64,
-    /// Fully extended chain from the link's first section to the `ee` frame, m.
+    /// Fully extended chain from the link's first section to the EE frame, m.
     pub lever_arm: f64,
     /// Every inflatable tube of the robot.
     pub all_tubes: Vec<Tube>,
 }
 
-pub fn robot_tube(urdf: &Path, link: &str) -> Result<RobotTube> {
+pub fn robot_tube(urdf: &Path, link: &str, ee_frame: Option<&str>) -> Result<RobotTube> {
     let model =
         load_robot(urdf).with_context(|| format!("cannot load robot {}", urdf.display()))?;
     let names: Vec<String> = model
@@ -24,6 +24,16 @@ pub fn robot_tube(urdf: &Path, link: &str) -> Result<RobotTube> {
         .iter()
         .map(|i| model.bodies()[i.body].name.clone())
         .collect();
+    if names.is_empty() {
+        bail!(
+            "{}: --link {link}: the robot has no inflatable links ({}); `popup size --robot` sizes an inflatable link",
+            urdf.display(),
+            match popup_model::robot::load::has_sidecar(urdf) {
+                Some(s) => format!("its sidecar {} lists no [[inflatable]]", s.display()),
+                None => "it has no sidecar .toml beside the URDF to list them".to_string(),
+            }
+        );
+    }
     let index = names.iter().position(|n| n == link).ok_or_else(|| {
         anyhow!(
             "{}: --link {link} is not an inflatable link; expected one of: {}",
@@ -35,9 +45,13 @@ pub fn robot_tube(urdf: &Path, link: &str) -> Result<RobotTube> {
     let tube = infl
         .tube()
         .with_context(|| format!("{}: inflatable link {link}", urdf.display()))?;
-    let ee = model.require_frame("ee").with_context(|| {
+    let ee = match ee_frame {
+        Some(name) => model.require_frame(name),
+        None => popup_model::robot::default_ee_frame(&model),
+    }
+    .with_context(|| {
         format!(
-            "{}: the payload lever arm needs an `ee` frame",
+            "{}: the payload lever arm needs an EE frame (--ee-frame)",
             urdf.display()
         )
     })?;

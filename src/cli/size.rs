@@ -46,6 +46,10 @@ pub struct SizeArgs {
     /// The inflatable link of --robot.
     #[arg(long, requires = "robot")]
     pub link: Option<String>,
+    /// The EE frame of --robot (the payload's lever arm ends there)
+    /// [default: `ee`, else the tip of the robot's chain].
+    #[arg(long, requires = "robot")]
+    pub ee_frame: Option<String>,
     /// Design formulation for the allowed loads (the thesis uses Wielgosz, Sec. 3.2.1).
     #[arg(long, value_enum, default_value_t = FormulationArg::Wielgosz)]
     pub formulation: FormulationArg,
@@ -142,7 +146,7 @@ fn check_finite(key: &str, v: &Value) -> Result<()> {
 
 fn subject(args: &SizeArgs) -> Result<Subject> {
     if let (Some(robot), Some(link)) = (&args.robot, &args.link) {
-        let s = super::robot_tube::robot_tube(robot, link)?;
+        let s = super::robot_tube::robot_tube(robot, link, args.ee_frame.as_deref())?;
         let pressure = match args.pressure {
             Some(p) => p,
             None => s.nominal_pressure,

@@ -153,8 +153,10 @@ pub fn pressures(spec: &str) -> Result<Vec<f64>> {
 /// The scene with every inflatable link at `p`.
 fn at_pressure(scene: &Scene, p: f64) -> Scene {
     let mut s = scene.clone();
-    s.inflation.pressure = p;
-    s.inflation.pressure_by_link.clear();
+    s.inflation = Some(popup_model::scene::Inflation {
+        pressure: p,
+        pressure_by_link: Default::default(),
+    });
     s
 }
 

@@ -57,7 +57,7 @@ fn plan(model: &Model) -> PlanFile {
         inputs: PlanInputs {
             scene: None,
             urdf: hf("a.urdf"),
-            sidecar: hf("a.toml"),
+            sidecar: Some(hf("a.toml")),
             path: None,
         },
         robot: model.name().into(),
@@ -93,6 +93,7 @@ fn plan(model: &Model) -> PlanFile {
             max_base_torque_ratio: None,
         },
         rate: 10.0,
+        ee_frame: None,
         compensation: None,
         samples,
     }

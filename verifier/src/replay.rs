@@ -975,7 +975,7 @@ mod tests {
             inputs: PlanInputs {
                 scene: None,
                 urdf: file("r.urdf"),
-                sidecar: file("r.toml"),
+                sidecar: Some(file("r.toml")),
                 path: None,
             },
             robot: "r".into(),
@@ -1005,6 +1005,7 @@ mod tests {
                 max_base_torque_ratio: None,
             },
             rate: 1.0,
+            ee_frame: None,
             compensation: None,
             samples: vec![sample(0.0, 0.0), sample(1.0, 0.5), sample(2.0, 1.0)],
         };

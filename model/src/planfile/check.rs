@@ -135,7 +135,7 @@ pub fn validate(plan: &PlanFile) -> Vec<Issue> {
     for (key, h) in [
         ("inputs.scene", i.scene.as_ref()),
         ("inputs.urdf", Some(&i.urdf)),
-        ("inputs.sidecar", Some(&i.sidecar)),
+        ("inputs.sidecar", i.sidecar.as_ref()),
         ("inputs.path", i.path.as_ref()),
     ] {
         if let Some(h) = h {

@@ -74,7 +74,7 @@ pub fn check_inputs(plan_file: &Path, plan: &PlanFile) -> Vec<HashMismatch> {
     let i = &plan.inputs;
     [
         Some(&i.urdf),
-        Some(&i.sidecar),
+        i.sidecar.as_ref(),
         i.scene.as_ref(),
         i.path.as_ref(),
     ]

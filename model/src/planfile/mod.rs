@@ -60,7 +60,10 @@ pub struct PlanInputs {
     /// The scene (absent for `popup retime` plans).
     pub scene: Option<HashedFile>,
     pub urdf: HashedFile,
-    pub sidecar: HashedFile,
+    /// The robot's sidecar (absent for a robot without one: rigid links,
+    /// the URDF's limits).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sidecar: Option<HashedFile>,
     /// The joint path CSV of `popup retime`.
     pub path: Option<HashedFile>,
 }
@@ -279,6 +282,10 @@ pub struct PlanFile {
     pub margins: PlanMargins,
     /// Sample rate, Hz.
     pub rate: f64,
+    /// The EE frame the plan's `ee` samples are of (absent in older files:
+    /// the robot's default, [`crate::robot::default_ee_frame`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ee_frame: Option<String>,
     /// With elastostatic compensation the samples' `q` are the commanded
     /// joints (the deflected arm's EE on the planned EE path, `ee`); this
     /// records the rigid plan and the prediction. Absent without compensation.

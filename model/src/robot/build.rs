@@ -14,7 +14,7 @@ use super::model::{
     ActuatedJoint, Actuator, Body, BodyJoint, Frame, FrameKind, Inflatable, JointKind, Model,
     Section,
 };
-use super::sidecar::Sidecar;
+use super::sidecar::{Sidecar, MAX_TORQUE, MIN_TORQUE};
 
 /// The file names used in error messages.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -436,13 +436,8 @@ impl Model {
                             upper: lim.upper,
                             velocity: lim.velocity,
                             effort: lim.effort,
-                            actuator: Actuator {
-                                rated_torque: 0.0,
-                                peak_torque: 0.0,
-                                gear_ratio: 0.0,
-                                max_acceleration: 0.0,
-                                rotor_inertia: 0.0,
-                            },
+                            // The sidecar's entry replaces it below.
+                            actuator: Actuator::from_urdf(lim.effort),
                         });
                     }
                     (
@@ -493,11 +488,18 @@ impl Model {
             seen_entry[qi] = true;
             joints[qi].actuator = Actuator::from(e);
         }
-        if let Some(qi) = seen_entry.iter().position(|s| !s) {
-            return Err(RobotError::MissingActuator {
-                file: sf.to_path_buf(),
-                joint: joints[qi].name.clone(),
-            });
+        // A joint without an entry drives with its URDF effort: the same
+        // bounds as a sidecar torque.
+        for (j, _) in joints.iter().zip(&seen_entry).filter(|(_, s)| !**s) {
+            if !(MIN_TORQUE..=MAX_TORQUE).contains(&j.effort) {
+                return Err(RobotError::InvalidLimit {
+                    file: uf.to_path_buf(),
+                    joint: j.name.clone(),
+                    field: "effort",
+                    value: j.effort,
+                    expected: "1e-3 ..= 1e7 N*m (N): without a sidecar [[joint]] entry the effort is the joint's torque limit",
+                });
+            }
         }
         // Frames: links first.
         let mut frames: Vec<Frame> = bodies

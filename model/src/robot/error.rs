@@ -18,9 +18,6 @@ pub enum RobotError {
         #[source]
         source: std::io::Error,
     },
-    /// The sidecar `<stem>.toml` beside the URDF does not exist.
-    #[error("{}: sidecar not found; expected it beside the URDF {} (same file stem, extension .toml)", file.display(), urdf.display())]
-    SidecarNotFound { file: PathBuf, urdf: PathBuf },
     /// The URDF next to which the sidecar is looked up has no file stem.
     #[error("{}: expected a URDF path with a file name, to find the sidecar `<stem>.toml` beside it", file.display())]
     BadUrdfPath { file: PathBuf },
@@ -135,9 +132,6 @@ pub enum RobotError {
     /// The sidecar gives actuator data for a fixed joint.
     #[error("{}: `[[joint]] name = \"{joint}\"` is a fixed joint in the URDF; expected only actuated (revolute, continuous, prismatic) joints", file.display())]
     NotActuated { file: PathBuf, joint: String },
-    /// The sidecar lacks the `[[joint]]` entry of an actuated URDF joint.
-    #[error("{}: no `[[joint]]` entry for actuated URDF joint `{joint}`; expected one per actuated joint", file.display())]
-    MissingActuator { file: PathBuf, joint: String },
     /// The sidecar has the same entry twice.
     #[error("{}: `{key}` entry `{name}` appears twice; expected one", file.display())]
     DuplicateEntry {
@@ -158,6 +152,14 @@ pub enum RobotError {
         "robot `{robot}`: no frame named `{name}`; expected a link, section or added frame name"
     )]
     UnknownFrame { robot: String, name: String },
+    /// No frame `ee`, and the chain has several tips to choose from.
+    #[error(
+        "robot `{robot}`: no frame named `ee` and the chain has {} tips ({candidates:?}); expected an EE frame chosen by name (scene `robot.ee_frame`, or `--ee-frame`)", candidates.len()
+    )]
+    AmbiguousEe {
+        robot: String,
+        candidates: Vec<String>,
+    },
     /// A payload that is not physical.
     #[error("robot `{robot}`: payload on link `{link}`: {reason}")]
     InvalidPayload {

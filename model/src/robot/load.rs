@@ -1,6 +1,6 @@
 //! Loading a robot from files.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::build::SourceFiles;
 use super::error::RobotError;
@@ -20,7 +20,9 @@ pub fn read_urdf(file: &Path) -> Result<urdf_rs::Robot, RobotError> {
 }
 
 /// Load `robot.urdf` and its sidecar `robot.toml` (same directory, same
-/// file stem) into a [`Model`].
+/// file stem) into a [`Model`]. Without a sidecar the robot is rigid (no
+/// inflatable links) and its joints drive with what the URDF says
+/// ([`super::Actuator::from_urdf`]); see [`has_sidecar`].
 pub fn load_robot(urdf_path: impl AsRef<Path>) -> Result<Model, RobotError> {
     let urdf_path = urdf_path.as_ref();
     if urdf_path.file_stem().is_none() {
@@ -30,11 +32,15 @@ pub fn load_robot(urdf_path: impl AsRef<Path>) -> Result<Model, RobotError> {
     }
     let sidecar_path = urdf_path.with_extension("toml");
     let urdf = read_urdf(urdf_path)?;
-    if !sidecar_path.is_file() {
-        return Err(RobotError::SidecarNotFound {
-            file: sidecar_path,
-            urdf: urdf_path.to_path_buf(),
-        });
+    if !sidecar_path.exists() {
+        return Model::from_parts(
+            &urdf,
+            &Sidecar::rigid(&urdf.name),
+            &SourceFiles {
+                urdf: urdf_path.to_path_buf(),
+                sidecar: PathBuf::from("<no sidecar>"),
+            },
+        );
     }
     let sidecar = Sidecar::from_file(&sidecar_path)?;
     Model::from_parts(
@@ -45,4 +51,11 @@ pub fn load_robot(urdf_path: impl AsRef<Path>) -> Result<Model, RobotError> {
             sidecar: sidecar_path,
         },
     )
+}
+
+/// The sidecar file of `urdf_path` (same directory and stem, `.toml`), if
+/// there is one.
+pub fn has_sidecar(urdf_path: &Path) -> Option<PathBuf> {
+    let p = urdf_path.with_extension("toml");
+    p.exists().then_some(p)
 }

@@ -62,7 +62,8 @@ pub struct Body {
     pub inertia: SpatialInertia,
 }
 
-/// Actuator data from the sidecar `[[joint]]`.
+/// Actuator data from the sidecar `[[joint]]`, or from the URDF alone
+/// ([`Actuator::from_urdf`]) for a joint the sidecar does not list.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Actuator {
     /// N·m (N) continuous, at the joint output.
@@ -71,13 +72,27 @@ pub struct Actuator {
     pub peak_torque: f64,
     /// Gear ratio.
     pub gear_ratio: f64,
-    /// rad/s² (m/s²).
-    pub max_acceleration: f64,
+    /// rad/s² (m/s²); `None` where no sidecar gives it (the URDF has no
+    /// acceleration limit: a scene key or flag must).
+    pub max_acceleration: Option<f64>,
     /// Motor-side rotor inertia, kg·m² (the sidecar's `rotor_inertia`).
     pub rotor_inertia: f64,
 }
 
 impl Actuator {
+    /// What the URDF alone says about a joint's drive: its `<limit effort>`
+    /// as both the rated and the peak torque, a direct drive (gear ratio 1,
+    /// no rotor inertia) and no acceleration limit.
+    pub fn from_urdf(effort: f64) -> Self {
+        Self {
+            rated_torque: effort,
+            peak_torque: effort,
+            gear_ratio: 1.0,
+            max_acceleration: None,
+            rotor_inertia: 0.0,
+        }
+    }
+
     /// Rotor inertia reflected to the joint output, `J_r·N²`, kg·m².
     pub fn reflected_inertia(&self) -> f64 {
         self.rotor_inertia * self.gear_ratio * self.gear_ratio

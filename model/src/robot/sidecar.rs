@@ -1,5 +1,5 @@
 //! The robot sidecar `<robot>.toml`: what a URDF cannot carry (schema in
-//! INTERFACES.md). Parsed strictly (`deny_unknown_fields`); ranges are
+//! urdf/SIDECAR.md). Parsed strictly (`deny_unknown_fields`); ranges are
 //! checked by [`Sidecar::validate`].
 
 /// Largest inflatable tube radius the sidecar accepts, m.
@@ -56,8 +56,10 @@ pub struct JointEntry {
     pub peak_torque: f64,
     /// Gear ratio, -.
     pub gear_ratio: f64,
-    /// rad/s² (m/s² for prismatic).
-    pub max_acceleration: f64,
+    /// rad/s² (m/s² for prismatic). Optional: without it the scene's
+    /// `limits.joint.acceleration` (or `--amax`) must give one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_acceleration: Option<f64>,
     /// Rotor inertia on the motor side (motor rotor plus the gear's input
     /// stage), kg·m² (kg for prismatic). The joint output sees it as the
     /// reflected inertia `rotor_inertia · gear_ratio²`; the verifier's drive
@@ -160,6 +162,19 @@ impl Sidecar {
     }
 
     /// Check every number is finite and in range (independent of the URDF).
+    /// The sidecar of a robot that has none: rigid links, no `[[joint]]`
+    /// entries (the URDF's efforts drive), no damping.
+    pub fn rigid(name: &str) -> Self {
+        Self {
+            robot: RobotSection {
+                name: name.to_string(),
+                damping_beta: 0.0,
+            },
+            joints: Vec::new(),
+            inflatables: Vec::new(),
+        }
+    }
+
     pub fn validate(&self, file: &Path) -> Result<(), RobotError> {
         let invalid = |key: String, value: f64, expected: &'static str| RobotError::InvalidValue {
             file: file.to_path_buf(),
@@ -174,18 +189,19 @@ impl Sidecar {
         }
         for j in &self.joints {
             let el = format!("[[joint]] \"{}\"", j.name);
-            for (field, v) in [
+            let mut required = vec![
                 ("rated_torque", j.rated_torque),
                 ("peak_torque", j.peak_torque),
                 ("gear_ratio", j.gear_ratio),
-                ("max_acceleration", j.max_acceleration),
-            ] {
+            ];
+            required.extend(j.max_acceleration.map(|a| ("max_acceleration", a)));
+            for (field, v) in required {
                 finite(file, &el, field, v)?;
                 positive(file, &format!("joint.{}.{field}", j.name), v)?;
             }
             // A drive below 1 mN·m only makes plans of days (1e-9 N·m planned
             // for more than 20 s); a joint acceleration limit like the scenes'.
-            for (field, v, lo, hi, expected) in [
+            let mut ranges = vec![
                 (
                     "rated_torque",
                     j.rated_torque,
@@ -207,14 +223,17 @@ impl Sidecar {
                     1e5,
                     "a ratio in [1e-3, 1e5]",
                 ),
+            ];
+            ranges.extend(j.max_acceleration.map(|a| {
                 (
                     "max_acceleration",
-                    j.max_acceleration,
+                    a,
                     MIN_RATE_LIMIT,
                     MAX_RATE_LIMIT,
                     "a value in [1e-9, 1e6] rad/s^2 (m/s^2)",
-                ),
-            ] {
+                )
+            }));
+            for (field, v, lo, hi, expected) in ranges {
                 if !(lo..=hi).contains(&v) {
                     return Err(invalid(format!("joint.{}.{field}", j.name), v, expected));
                 }

@@ -32,9 +32,15 @@ pub struct JointLimits {
     /// -, fraction (0, 1] of the URDF velocity limit used by the planner.
     #[serde(default = "one")]
     pub velocity_scale: f64,
-    /// -, fraction (0, 1] of the sidecar `max_acceleration` used by the planner.
+    /// -, fraction (0, 1] of the sidecar `max_acceleration` (or of
+    /// `acceleration`) used by the planner.
     #[serde(default = "one")]
     pub acceleration_scale: f64,
+    /// rad/s² (m/s²), every joint's acceleration limit in place of the
+    /// sidecar's `max_acceleration`: what a robot without a sidecar needs
+    /// (a URDF has no acceleration limits). Overrides still apply.
+    #[serde(default)]
+    pub acceleration: Option<f64>,
     /// Per-joint overrides: `[[limits.joint.override]]`.
     #[serde(default, rename = "override")]
     pub overrides: Vec<JointOverride>,
@@ -45,6 +51,7 @@ impl Default for JointLimits {
         JointLimits {
             velocity_scale: 1.0,
             acceleration_scale: 1.0,
+            acceleration: None,
             overrides: Vec::new(),
         }
     }
@@ -137,6 +144,15 @@ impl Limits {
             1.0,
             "-",
         );
+        if let Some(v) = j.acceleration {
+            c.positive_within(
+                "limits.joint.acceleration",
+                v,
+                MIN_RATE_LIMIT,
+                MAX_RATE_LIMIT,
+                "rad/s^2",
+            );
+        }
         for (i, o) in j.overrides.iter().enumerate() {
             let k = format!("limits.joint.override[{i}]");
             c.name(&format!("{k}.name"), &o.name);

@@ -64,8 +64,10 @@ pub struct Scene {
     pub robot: RobotSpec,
     /// `[environment]`.
     pub environment: Environment,
-    /// `[inflation]`.
-    pub inflation: Inflation,
+    /// `[inflation]`: required when the robot has inflatable links (the
+    /// planner says so), absent for a rigid robot.
+    #[serde(default)]
+    pub inflation: Option<Inflation>,
     /// `[wrinkling]`.
     #[serde(default)]
     pub wrinkling: Wrinkling,
@@ -142,6 +144,9 @@ impl Scene {
     fn resolve_paths(&mut self) {
         let dir = self.base_dir().to_path_buf();
         self.robot.urdf = dir.join(&self.robot.urdf);
+        for p in &mut self.robot.package_paths {
+            *p = dir.join(&*p);
+        }
         for b in &mut self.bodies {
             if let ShapeSpec::Mesh { obj, .. } = &mut b.shape {
                 *obj = dir.join(&*obj);
@@ -154,7 +159,9 @@ impl Scene {
         c.name("name", &self.name);
         self.robot.validate(c);
         self.environment.validate(c);
-        self.inflation.validate(c);
+        if let Some(i) = &self.inflation {
+            i.validate(c);
+        }
         self.wrinkling.validate(c);
         self.limits.validate(c);
         if let Some(p) = &self.payload {

@@ -18,17 +18,21 @@ pub struct RobotSpec {
     /// Pose of the robot's root link in the world frame.
     #[serde(default)]
     pub base: Pose,
-    /// Name of the URDF frame (link) that is the end effector.
-    #[serde(default = "default_ee_frame")]
-    pub ee_frame: String,
+    /// Where `package://` mesh URIs are looked up first (written relative
+    /// to the scene file, resolved like `urdf`); then ROS_PACKAGE_PATH,
+    /// AMENT_PREFIX_PATH and the folders above the URDF
+    /// ([`crate::mesh::uri`]).
+    #[serde(default)]
+    pub package_paths: Vec<PathBuf>,
+    /// Name of the URDF frame (link) that is the end effector [default: `ee`
+    /// if the robot has it, else the tip of its chain;
+    /// [`crate::robot::default_ee_frame`]].
+    #[serde(default)]
+    pub ee_frame: Option<String>,
     /// Name of the scene body the base is mounted on; the robot's root link is not
     /// collision-checked against it.
     #[serde(default)]
     pub mounted_on: Option<String>,
-}
-
-fn default_ee_frame() -> String {
-    "ee".to_string()
 }
 
 impl RobotSpec {
@@ -52,7 +56,9 @@ impl RobotSpec {
             );
         }
         self.base.validate("robot.base", c);
-        c.name("robot.ee_frame", &self.ee_frame);
+        if let Some(ee) = &self.ee_frame {
+            c.name("robot.ee_frame", ee);
+        }
     }
 }
 

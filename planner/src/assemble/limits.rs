@@ -128,14 +128,27 @@ impl RobotLimits {
     }
 
     /// The robot's own limits: URDF joint velocities, sidecar accelerations and
-    /// rated torques; no EE, jerk or wrinkling limits.
+    /// rated torques; no EE, jerk or wrinkling limits. A joint without a
+    /// sidecar acceleration gets NaN: the caller must supply one
+    /// ([`RobotLimits::missing_accelerations`]).
+    /// The joints of `model` whose acceleration limit is still unknown (NaN).
+    pub fn missing_accelerations<'a>(&self, model: &'a Model) -> Vec<&'a str> {
+        model
+            .joints()
+            .iter()
+            .zip(&self.joint_acceleration)
+            .filter(|(_, a)| a.is_nan())
+            .map(|(j, _)| j.name.as_str())
+            .collect()
+    }
+
     pub fn of_model(model: &Model) -> Self {
         Self {
             joint_velocity: model.joints().iter().map(|j| j.velocity).collect(),
             joint_acceleration: model
                 .joints()
                 .iter()
-                .map(|j| j.actuator.max_acceleration)
+                .map(|j| j.actuator.max_acceleration.unwrap_or(f64::NAN))
                 .collect(),
             torque: Some(TorqueRating::Rated),
             ee_v0: None,

@@ -43,8 +43,12 @@ pub enum ShapeError {
         #[source]
         source: ObjError,
     },
-    #[error("link `{name}`: mesh `{filename}`: expected an OBJ file given as a path relative to the URDF (or file://); package:// and other formats are not supported")]
-    UnsupportedMesh { name: String, filename: String },
+    #[error("link `{name}`: {source}")]
+    Mesh {
+        name: String,
+        #[source]
+        source: popup_model::mesh::MeshError,
+    },
     #[error("shape `{name}`: OBJ file {file} has no vertices")]
     EmptyObj { name: String, file: PathBuf },
 }

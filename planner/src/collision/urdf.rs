@@ -1,10 +1,11 @@
 //! Robot link shapes from URDF `<collision>` elements.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Isometry3;
 
-use super::obj::read_obj;
+use popup_model::mesh::{load_mesh, resolve_mesh, PackagePaths};
+
 use super::shape::{Shape, ShapeError};
 
 /// The URDF `<origin xyz rpy>` as an isometry (rpy fixed-axis, `Rz Ry Rx`).
@@ -16,20 +17,13 @@ pub fn urdf_origin(pose: &urdf_rs::Pose) -> Isometry3<f64> {
     .to_isometry()
 }
 
-/// Resolve a URDF mesh `filename` (plain path or `file://`) against the URDF directory.
-fn mesh_path(filename: &str, urdf_dir: &Path) -> Option<PathBuf> {
-    if filename.starts_with("package://") {
-        return None;
-    }
-    let f = filename.strip_prefix("file://").unwrap_or(filename);
-    Some(urdf_dir.join(f))
-}
-
-/// A collision shape from a URDF geometry. Meshes must be OBJ files (their convex hull
-/// is used); `link` names the link in errors.
+/// A collision shape from a URDF geometry; `link` names the link in errors.
+/// A mesh (STL, COLLADA or OBJ; a path relative to the URDF, `file://` or
+/// `package://` found by `packages`) becomes its convex hull.
 pub fn shape_from_urdf(
     geometry: &urdf_rs::Geometry,
     urdf_dir: &Path,
+    packages: &PackagePaths,
     link: &str,
 ) -> Result<Shape, ShapeError> {
     Ok(match geometry {
@@ -44,16 +38,12 @@ pub fn shape_from_urdf(
         },
         urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
         urdf_rs::Geometry::Mesh { filename, scale } => {
-            let path = mesh_path(filename, urdf_dir)
-                .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("obj"))
-                .ok_or_else(|| ShapeError::UnsupportedMesh {
+            let mesh = resolve_mesh(filename, urdf_dir, packages)
+                .and_then(|path| load_mesh(&path))
+                .map_err(|source| ShapeError::Mesh {
                     name: link.to_string(),
-                    filename: filename.clone(),
+                    source,
                 })?;
-            let mesh = read_obj(&path).map_err(|source| ShapeError::Obj {
-                name: link.to_string(),
-                source,
-            })?;
             let s = scale.as_ref().map_or([1.0; 3], |v| **v);
             Shape::ConvexHull {
                 points: mesh
@@ -70,12 +60,13 @@ pub fn shape_from_urdf(
 pub fn link_collision_shapes(
     link: &urdf_rs::Link,
     urdf_dir: &Path,
+    packages: &PackagePaths,
 ) -> Result<Vec<(Shape, Isometry3<f64>)>, ShapeError> {
     link.collision
         .iter()
         .map(|c| {
             Ok((
-                shape_from_urdf(&c.geometry, urdf_dir, &link.name)?,
+                shape_from_urdf(&c.geometry, urdf_dir, packages, &link.name)?,
                 urdf_origin(&c.origin),
             ))
         })
@@ -99,7 +90,8 @@ mod tests {
           </link>
         </robot>"#;
         let robot = urdf_rs::read_from_string(xml).unwrap();
-        let shapes = link_collision_shapes(&robot.links[0], Path::new(".")).unwrap();
+        let none = PackagePaths::default();
+        let shapes = link_collision_shapes(&robot.links[0], Path::new("."), &none).unwrap();
         assert_eq!(
             shapes[0].0,
             Shape::Cylinder {
@@ -116,7 +108,11 @@ mod tests {
                 size: [0.1, 0.2, 0.3]
             }
         );
-        let err = link_collision_shapes(&robot.links[1], Path::new(".")).unwrap_err();
-        assert!(err.to_string().contains("l2") && err.to_string().contains("m.stl"));
+        let err = link_collision_shapes(&robot.links[1], Path::new("."), &none).unwrap_err();
+        let msg = err.to_string();
+        assert!(
+            msg.contains("l2") && msg.contains("package://x/m.stl"),
+            "{msg}"
+        );
     }
 }

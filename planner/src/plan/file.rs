@@ -74,7 +74,10 @@ pub fn plan_file(
         inputs: PlanInputs {
             scene: Some(hashed_file(dir, &scene.source)?),
             urdf: hashed_file(dir, &scene.robot.urdf)?,
-            sidecar: hashed_file(dir, &scene.robot.sidecar())?,
+            sidecar: match popup_model::robot::load::has_sidecar(&scene.robot.urdf) {
+                Some(s) => Some(hashed_file(dir, &s)?),
+                None => None,
+            },
             path: None,
         },
         robot: model.name().to_string(),
@@ -108,7 +111,10 @@ pub fn plan_file(
         }),
         status: status_text(&r.checked),
         duration: r.checked.outcome.duration,
-        thesis_law_duration: plan.thesis_law_duration,
+        // The thesis' law (Eq. 4.11) is the inflatable arm's comparison.
+        thesis_law_duration: plan
+            .thesis_law_duration
+            .filter(|_| !model.inflatables().is_empty()),
         binding: r.binding.clone(),
         margins: PlanMargins {
             max_moment_ratio: r.max_ratio.clone(),
@@ -119,6 +125,7 @@ pub fn plan_file(
             max_base_torque_ratio: r.max_base_torque_ratio.clone(),
         },
         rate: plan.settings.sampling.rate_hz,
+        ee_frame: Some(model.frame(setup.ee).name.clone()),
         compensation: None,
         samples: r.samples.clone(),
     })

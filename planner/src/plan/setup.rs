@@ -94,7 +94,10 @@ impl RobotSetup {
     /// Load the scene's robot and resolve its limits.
     pub fn new(scene: &Scene) -> Result<Self, PlanError> {
         let mut model = load_robot(&scene.robot.urdf)?;
-        let ee = model.require_frame(&scene.robot.ee_frame)?;
+        let ee = match &scene.robot.ee_frame {
+            Some(name) => model.require_frame(name)?,
+            None => popup_model::robot::default_ee_frame(&model)?,
+        };
         if let Some(p) = &scene.payload {
             if p.held_from == PayloadPhase::Start {
                 let payload = Payload {
@@ -128,10 +131,17 @@ impl RobotSetup {
             .iter()
             .map(|j| j.velocity * l.joint.velocity_scale)
             .collect();
+        // NaN marks a joint without an acceleration limit (no sidecar value,
+        // no `limits.joint.acceleration`) until an override gives one.
         let mut acc: Vec<f64> = model
             .joints()
             .iter()
-            .map(|j| j.actuator.max_acceleration * l.joint.acceleration_scale)
+            .map(|j| {
+                l.joint
+                    .acceleration
+                    .or(j.actuator.max_acceleration)
+                    .map_or(f64::NAN, |a| a * l.joint.acceleration_scale)
+            })
             .collect();
         for (i, o) in l.joint.overrides.iter().enumerate() {
             let j = model.joint_index(&o.name).ok_or_else(|| {
@@ -158,6 +168,21 @@ impl RobotSetup {
                 acc[j] = v;
             }
         }
+        let unlimited: Vec<&str> = (0..n)
+            .filter(|&j| acc[j].is_nan())
+            .map(|j| model.joints()[j].name.as_str())
+            .collect();
+        if !unlimited.is_empty() {
+            return Err(scene_err(
+                scene,
+                format!(
+                    "joint(s) {unlimited:?} of {} have no acceleration limit (a URDF gives none, and no \
+                     sidecar max_acceleration is given for them); expected `limits.joint.acceleration` \
+                     = rad/s^2 for every joint, or `[[limits.joint.override]]` with `acceleration` per joint",
+                    model.name(),
+                ),
+            ));
+        }
         if l.torque.scale != 1.0 {
             return Err(PlanError::Unsupported {
                 what: "limits.torque.scale".into(),
@@ -183,11 +208,29 @@ impl RobotSetup {
                 ));
             }
         }
-        let pressures = model
-            .inflatables()
-            .iter()
-            .map(|i| scene.inflation.pressure_of(&model.bodies()[i.body].name))
-            .collect();
+        let pressures: Vec<f64> = match (&scene.inflation, model.inflatables().is_empty()) {
+            (_, true) => Vec::new(),
+            (Some(inf), false) => model
+                .inflatables()
+                .iter()
+                .map(|i| inf.pressure_of(&model.bodies()[i.body].name))
+                .collect(),
+            (None, false) => {
+                return Err(scene_err(
+                    scene,
+                    format!(
+                        "key `inflation`: missing; expected `[inflation]` with `pressure` (Pa) for the \
+                         inflatable links {:?} of {}",
+                        model
+                            .inflatables()
+                            .iter()
+                            .map(|i| model.bodies()[i.body].name.as_str())
+                            .collect::<Vec<_>>(),
+                        model.name()
+                    ),
+                ))
+            }
+        };
         let limits = RobotLimits {
             joint_velocity: vel,
             joint_acceleration: acc,
@@ -200,7 +243,7 @@ impl RobotSetup {
             ee_omega0: l.ee.omega0,
             ee_alpha0: l.ee.alpha0,
             pseudo_jerk: l.pseudo_jerk,
-            wrinkling: Some(WrinklingLimit {
+            wrinkling: (!pressures.is_empty()).then(|| WrinklingLimit {
                 formulation: formulation(scene.wrinkling.formulation),
                 safety_factor: scene.wrinkling.safety_factor,
                 pressures,

@@ -10,6 +10,8 @@ use popup_model::scene::Scene;
 use std::cell::RefCell;
 
 use super::error::PlanError;
+use popup_model::mesh::PackagePaths;
+
 use crate::collision::{link_collision_shapes, CollisionReport, CollisionWorld, MotionReport};
 
 /// A scene's collision world with the robot's kinematics.
@@ -35,11 +37,15 @@ impl<'m> SceneWorld<'m> {
             .parent()
             .map(|p| p.to_path_buf())
             .unwrap_or_default();
+        let packages = PackagePaths::from_env(&scene.robot.package_paths);
         for link in &urdf.links {
             let Some(b) = model.body_index(&link.name) else {
                 continue;
             };
-            for (k, (shape, local)) in link_collision_shapes(link, &dir)?.into_iter().enumerate() {
+            for (k, (shape, local)) in link_collision_shapes(link, &dir, &packages)?
+                .into_iter()
+                .enumerate()
+            {
                 let name = if k == 0 {
                     link.name.clone()
                 } else {

@@ -257,7 +257,10 @@ pub fn build(inp: &Inputs) -> Result<ViewData> {
         rpy: plan.conditions.base_rpy,
     }
     .to_isometry();
-    let mut links = robot_links(model, inp.urdf, inp.urdf_dir, &mut notes)?;
+    let packages = popup_model::mesh::PackagePaths::from_env(
+        inp.scene.map_or(&[][..], |s| &s.robot.package_paths[..]),
+    );
+    let mut links = robot_links(model, inp.urdf, inp.urdf_dir, &packages, &mut notes)?;
     let mut kin = Kin::new(model, base);
 
     // Bodies carried from the start ride on the payload link.

@@ -3,10 +3,11 @@
 //! visuals), the scene's bodies from their shapes, each as primitives or
 //! triangle lists with a fixed pose in its frame and a colour.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use nalgebra::Isometry3;
+use popup_model::mesh::{load_mesh, resolve_mesh, PackagePaths, TriMesh};
 use popup_model::robot::{pose_from_urdf, Model};
 use popup_model::scene::{BodyRole, Scene, ShapeSpec};
 use popup_planner::collision::read_obj;
@@ -135,11 +136,24 @@ fn obj_mesh(path: &Path, scale: [f64; 3]) -> Result<ShapeView> {
     })
 }
 
-/// A URDF geometry as a drawn shape; None (with a note) for meshes that are
-/// not OBJ files given by path.
+/// A mesh file's triangles (STL, COLLADA, OBJ), each vertex scaled per axis.
+fn tri_mesh(mesh: &TriMesh, scale: [f64; 3]) -> ShapeView {
+    ShapeView::Mesh {
+        vertices: mesh
+            .vertices
+            .iter()
+            .flat_map(|v| (0..3).map(move |k| r4(v[k] * scale[k])))
+            .collect(),
+        triangles: mesh.triangles.iter().flatten().copied().collect(),
+    }
+}
+
+/// A URDF geometry as a drawn shape; None (with a note) for a mesh that
+/// cannot be found or read.
 fn urdf_shape(
     g: &urdf_rs::Geometry,
     urdf_dir: &Path,
+    packages: &PackagePaths,
     link: &str,
     notes: &mut Vec<String>,
 ) -> Result<Option<ShapeView>> {
@@ -159,16 +173,13 @@ fn urdf_shape(
             radius: r4(*radius),
         },
         urdf_rs::Geometry::Mesh { filename, scale } => {
-            let file = filename.strip_prefix("file://").unwrap_or(filename);
-            let path: PathBuf = urdf_dir.join(file);
-            let is_obj = path.extension().and_then(|e| e.to_str()) == Some("obj");
-            if filename.starts_with("package://") || !is_obj {
-                notes.push(format!(
-                    "link {link}: mesh {filename} not drawn (only OBJ files given by path are)"
-                ));
-                return Ok(None);
+            match resolve_mesh(filename, urdf_dir, packages).and_then(|p| load_mesh(&p)) {
+                Ok(mesh) => tri_mesh(&mesh, scale.as_ref().map_or([1.0; 3], |s| **s)),
+                Err(e) => {
+                    notes.push(format!("link {link}: not drawn: {e}"));
+                    return Ok(None);
+                }
             }
-            obj_mesh(&path, scale.as_ref().map_or([1.0; 3], |s| **s))?
         }
     }))
 }
@@ -194,6 +205,7 @@ pub fn robot_links(
     model: &Model,
     urdf: &urdf_rs::Robot,
     urdf_dir: &Path,
+    packages: &PackagePaths,
     notes: &mut Vec<String>,
 ) -> Result<Vec<LinkView>> {
     let mut links = Vec::new();
@@ -204,7 +216,8 @@ pub fn robot_links(
         let mut parts = Vec::new();
         if link.visual.is_empty() {
             for c in &link.collision {
-                if let Some(shape) = urdf_shape(&c.geometry, urdf_dir, &link.name, notes)? {
+                if let Some(shape) = urdf_shape(&c.geometry, urdf_dir, packages, &link.name, notes)?
+                {
                     parts.push(Part {
                         shape,
                         pose: pose7(&pose_from_urdf(&c.origin)),
@@ -214,7 +227,8 @@ pub fn robot_links(
             }
         } else {
             for v in &link.visual {
-                if let Some(shape) = urdf_shape(&v.geometry, urdf_dir, &link.name, notes)? {
+                if let Some(shape) = urdf_shape(&v.geometry, urdf_dir, packages, &link.name, notes)?
+                {
                     parts.push(Part {
                         shape,
                         pose: pose7(&pose_from_urdf(&v.origin)),
@@ -328,13 +342,14 @@ mod tests {
     }
 
     #[test]
-    fn unsupported_meshes_are_noted_not_fatal() {
+    fn meshes_not_found_are_noted_not_fatal() {
         let g = urdf_rs::Geometry::Mesh {
             filename: "package://x/m.stl".into(),
             scale: None,
         };
         let mut notes = Vec::new();
-        assert!(urdf_shape(&g, Path::new("."), "l", &mut notes)
+        let none = PackagePaths::default();
+        assert!(urdf_shape(&g, Path::new("."), &none, "l", &mut notes)
             .unwrap()
             .is_none());
         assert!(notes[0].contains("m.stl"));

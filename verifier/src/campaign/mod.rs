@@ -36,7 +36,7 @@ pub fn plan_sha256(plan: &PlanFile) -> Result<String, CampaignError> {
     for h in [
         p.inputs.scene.as_mut(),
         Some(&mut p.inputs.urdf),
-        Some(&mut p.inputs.sidecar),
+        p.inputs.sidecar.as_mut(),
         p.inputs.path.as_mut(),
     ]
     .into_iter()

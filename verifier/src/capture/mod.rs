@@ -68,7 +68,7 @@ pub fn terminal_for(
     let Some(last) = plan.samples.last() else {
         return Ok(None);
     };
-    let (ee_name, _, _) = crate::robot::build::ee_frame(model, Some(scene), settings)?;
+    let (ee_name, _, _) = crate::robot::build::ee_frame(model, plan, Some(scene), settings)?;
     let ee = model
         .frame_id(&ee_name)
         .ok_or_else(|| plan_err(plan, format!("EE frame `{ee_name}` is not in the robot")))?;

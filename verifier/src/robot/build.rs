@@ -307,23 +307,27 @@ pub fn resolve_flex_model(model: &Model, s: &VerifySettings) -> FlexModel {
 }
 
 /// The EE frame: its name, model body and placement in that body.
+/// The settings' `ee_frame`, else the plan's, else the scene's, else the
+/// robot's default (`ee`, or the chain's tip).
 pub fn ee_frame(
     model: &Model,
+    plan: &PlanFile,
     scene: Option<&Scene>,
     s: &VerifySettings,
 ) -> Result<(String, usize, Isometry3<f64>), VerifyError> {
-    let name = s
+    let name = match s
         .ee_frame
         .clone()
-        .or_else(|| scene.map(|sc| sc.robot.ee_frame.clone()))
-        .or_else(|| model.frame_id("ee").map(|_| "ee".to_string()))
-        .unwrap_or_else(|| {
-            model
-                .bodies()
-                .last()
-                .map(|b| b.name.clone())
-                .unwrap_or_default()
-        });
+        .or_else(|| plan.ee_frame.clone())
+        .or_else(|| scene.and_then(|sc| sc.robot.ee_frame.clone()))
+    {
+        Some(n) => n,
+        None => {
+            let id = popup_model::robot::default_ee_frame(model)
+                .map_err(|e| robot_err(model, e.to_string()))?;
+            model.frame(id).name.clone()
+        }
+    };
     let id = model.frame_id(&name).ok_or_else(|| {
         robot_err(
             model,
@@ -754,7 +758,7 @@ pub fn build_robot(
             mb.update_rigid_bodies(&mut world.bodies, true);
         }
     }
-    let (ee_name, ee_body, ee_placement) = ee_frame(model, scene, s)?;
+    let (ee_name, ee_body, ee_placement) = ee_frame(model, plan, scene, s)?;
     let mut sim = RobotSim {
         world,
         links,

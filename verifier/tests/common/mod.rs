@@ -78,7 +78,7 @@ pub fn hold_plan(
         inputs: PlanInputs {
             scene: None,
             urdf: hf("robot.urdf"),
-            sidecar: hf("robot.toml"),
+            sidecar: Some(hf("robot.toml")),
             path: None,
         },
         robot: model.name().into(),
@@ -115,6 +115,7 @@ pub fn hold_plan(
             max_base_torque_ratio: None,
         },
         rate: 10.0,
+        ee_frame: None,
         compensation: None,
         samples,
     }
