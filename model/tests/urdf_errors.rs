@@ -157,16 +157,138 @@ fn planar_joint_is_unsupported() {
     assert_names(&err, "small.urdf", &["`a`", "planar"]);
 }
 
-#[test]
-fn mimic_joint_is_unsupported() {
+/// `b` mimics `<mimic .../>` (its attributes given), the sidecar without `b`.
+fn with_mimic(attributes: &str) -> (String, String) {
     let u = edit(
         URDF,
         r#"<axis xyz="0 1 0"/>"#,
-        r#"<axis xyz="0 1 0"/><mimic joint="a"/>"#,
+        &format!(r#"<axis xyz="0 1 0"/><mimic {attributes}/>"#),
     );
-    let err = convert(&u, SIDECAR).expect_err("mimic");
-    assert!(matches!(&err, RobotError::UnsupportedMimic { joint, .. } if joint == "b"));
-    assert_names(&err, "small.urdf", &["`b`", "mimic"]);
+    let start = SIDECAR.find("[[joint]]\nname = \"b\"").expect("b entry");
+    let end = SIDECAR.find("[[inflatable]]").expect("inflatable");
+    (u, format!("{}{}", &SIDECAR[..start], &SIDECAR[end..]))
+}
+
+#[test]
+fn mimic_joint_follows_its_master_and_narrows_its_limits() {
+    let (u, s) = with_mimic(r#"joint="a" multiplier="2" offset="0.1""#);
+    let m = convert(&u, &s).expect("a mimic joint converts");
+    assert_eq!(m.joint_names(), vec!["a"]);
+    let l2 = &m.bodies()[m.body_index("l2").expect("l2")].joint;
+    let mimic = l2.mimic.clone().expect("mimic");
+    assert_eq!(
+        (mimic.master.as_str(), mimic.multiplier, mimic.offset),
+        ("a", 2.0, 0.1)
+    );
+    assert_eq!(l2.q_index, Some(0));
+    assert_eq!(l2.position(&[0.3]), Some(2.0 * 0.3 + 0.1));
+    // b ∈ [−1, 1] ⇒ a ∈ [−0.55, 0.45]; |ḃ| ≤ 1 ⇒ |ȧ| ≤ 0.5.
+    let a = &m.joints()[0];
+    assert!((a.lower + 0.55).abs() < 1e-15 && (a.upper - 0.45).abs() < 1e-15);
+    assert_eq!(a.velocity, 0.5);
+    // A mimic joint needs no <limit>.
+    let at = u.find(r#"<joint name="b""#).expect("b");
+    let (head, tail) = u.split_at(at);
+    let tail = tail.replacen(
+        r#"<limit lower="-1" upper="1" effort="10" velocity="1"/>"#,
+        "",
+        1,
+    );
+    let u2 = format!("{head}{tail}");
+    let m = convert(&u2, &s).expect("mimic without <limit>");
+    assert_eq!((m.joints()[0].lower, m.joints()[0].upper), (-1.0, 1.0));
+    assert_eq!(m.joints()[0].velocity, 1.0);
+}
+
+#[test]
+fn sidecar_entry_for_a_mimic_joint_is_rejected() {
+    let (u, _) = with_mimic(r#"joint="a""#);
+    let err = convert(&u, SIDECAR).expect_err("entry for mimic");
+    assert!(
+        matches!(&err, RobotError::MimicEntry { joint, master, .. } if joint == "b" && master == "a")
+    );
+    assert_names(&err, "small.toml", &["\"b\"", "mimic", "`a`"]);
+}
+
+#[test]
+fn mimic_of_an_unknown_joint_is_rejected() {
+    let (u, s) = with_mimic(r#"joint="ghost""#);
+    let err = convert(&u, &s).expect_err("unknown master");
+    assert!(
+        matches!(&err, RobotError::MimicUnknownJoint { joint, master, .. } if joint == "b" && master == "ghost")
+    );
+    assert_names(&err, "small.urdf", &["`b`", "ghost", "<mimic"]);
+}
+
+#[test]
+fn mimic_of_a_fixed_joint_is_rejected() {
+    let (u, s) = with_mimic(r#"joint="tip_mount""#);
+    let err = convert(&u, &s).expect_err("fixed master");
+    assert!(
+        matches!(&err, RobotError::MimicNotActuated { joint, master, .. } if joint == "b" && master == "tip_mount")
+    );
+    assert_names(&err, "small.urdf", &["`b`", "`tip_mount`", "fixed"]);
+}
+
+#[test]
+fn mimic_on_a_fixed_joint_is_rejected() {
+    let u = edit(
+        URDF,
+        r#"<child link="tip"/>"#,
+        r#"<child link="tip"/><mimic joint="a"/>"#,
+    );
+    let err = convert(&u, SIDECAR).expect_err("mimic on fixed");
+    assert!(matches!(&err, RobotError::MimicOnFixed { joint, .. } if joint == "tip_mount"));
+    assert_names(&err, "small.urdf", &["`tip_mount`", "fixed", "<mimic>"]);
+}
+
+#[test]
+fn mimic_cycle_is_rejected() {
+    let (u, s) = with_mimic(r#"joint="a""#);
+    let u = edit(
+        &u,
+        r#"<axis xyz="0 0 1"/>"#,
+        r#"<axis xyz="0 0 1"/><mimic joint="b"/>"#,
+    );
+    let err = convert(&u, &s).expect_err("cycle");
+    assert!(matches!(&err, RobotError::MimicCycle { chain, .. } if chain == &["a", "b", "a"]));
+    assert_names(&err, "small.urdf", &["`a`", "a -> b -> a", "loops"]);
+    // A joint that mimics itself.
+    let (u, s) = with_mimic(r#"joint="b""#);
+    let err = convert(&u, &s).expect_err("self");
+    assert!(matches!(&err, RobotError::MimicCycle { joint, .. } if joint == "b"));
+}
+
+#[test]
+fn mimic_with_non_finite_or_zero_coupling_is_rejected() {
+    for (attrs, field) in [
+        (r#"joint="a" multiplier="NaN""#, "multiplier"),
+        (r#"joint="a" offset="inf""#, "offset"),
+    ] {
+        let (u, s) = with_mimic(attrs);
+        let err = convert(&u, &s).expect_err("non-finite");
+        assert!(
+            matches!(&err, RobotError::NonFinite { element, field: f, .. } if element == "joint \"b\" <mimic>" && f == field),
+            "{err}"
+        );
+        assert_names(&err, "small.urdf", &["\"b\"", "<mimic>", field, "finite"]);
+    }
+    let (u, s) = with_mimic(r#"joint="a" multiplier="0""#);
+    let err = convert(&u, &s).expect_err("zero");
+    assert!(
+        matches!(&err, RobotError::MimicMultiplier { joint, value, .. } if joint == "b" && *value == 0.0)
+    );
+    assert_names(&err, "small.urdf", &["`b`", "multiplier", "non-zero"]);
+}
+
+#[test]
+fn mimic_limits_that_leave_the_master_no_range_are_rejected() {
+    let (u, s) = with_mimic(r#"joint="a" offset="5""#);
+    let err = convert(&u, &s).expect_err("no overlap");
+    assert!(
+        matches!(&err, RobotError::MimicLimits { joint, master, .. } if joint == "b" && master == "a")
+    );
+    assert_names(&err, "small.urdf", &["`b`", "`a`", "[-6, -4]"]);
 }
 
 #[test]

@@ -10,7 +10,8 @@ use crate::spatial::{angular, cross_force, linear, spatial, SpatialTransform};
 use super::section::{Loads, SectionWrench};
 
 /// Backward pass after [`propagate`]: body wrenches, joint torques, section
-/// wrenches.
+/// wrenches. `τ = Gᵀ τ_full`: every movable joint contributes
+/// `m · Sᵀ f` to the coordinate that drives it (m = 1 unless mimic).
 pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrench]) {
     for (b, body) in model.bodies().iter().enumerate() {
         let v = data.v[b];
@@ -29,10 +30,12 @@ pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrenc
         );
         data.f[fr.body] -= local;
     }
+    data.loads.tau.fill(0.0);
     for b in (0..model.nbodies()).rev() {
         let body = &model.bodies()[b];
         if let (Some(s), Some(i)) = (motion_subspace(&body.joint), body.joint.q_index) {
-            data.loads.tau[i] = s.dot(&data.f[b]);
+            // A mimic joint's transmitted force adds m·Sᵀf to its master's τ.
+            data.loads.tau[i] += body.joint.multiplier() * s.dot(&data.f[b]);
         }
         if let Some(p) = body.parent {
             let fp = data.x_parent[b].transpose_apply_force(&data.f[b]);

@@ -5,17 +5,17 @@ use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion};
 use crate::robot::{Body, Data, FrameId, JointKind, Model, RobotError};
 use crate::spatial::SpatialTransform;
 
-/// `parent_T_child(q) = origin · motion(axis, q)`: pose of the body frame in
-/// its parent's frame (URDF convention).
+/// `parent_T_child(q) = origin · motion(axis, θ)`: pose of the body frame in
+/// its parent's frame (URDF convention), `θ` the joint position
+/// ([`BodyJoint::position`](crate::robot::BodyJoint::position): `q[i]`, or
+/// `m · q[i] + o` for a mimic joint).
 pub fn joint_local_pose(body: &Body, q: &DVector<f64>) -> Isometry3<f64> {
     let j = &body.joint;
-    match (j.kind, j.q_index) {
-        (JointKind::Revolute | JointKind::Continuous, Some(i)) => {
-            j.origin * UnitQuaternion::from_axis_angle(&j.axis, q[i])
+    match (j.kind, j.position(q.as_slice())) {
+        (JointKind::Revolute | JointKind::Continuous, Some(theta)) => {
+            j.origin * UnitQuaternion::from_axis_angle(&j.axis, theta)
         }
-        (JointKind::Prismatic, Some(i)) => {
-            j.origin * Translation3::from(j.axis.into_inner() * q[i])
-        }
+        (JointKind::Prismatic, Some(d)) => j.origin * Translation3::from(j.axis.into_inner() * d),
         _ => j.origin,
     }
 }

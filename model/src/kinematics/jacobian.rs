@@ -22,7 +22,8 @@ pub enum ReferenceFrame {
 /// [`forward_kinematics`] at `q`.
 ///
 /// Column of a revolute joint with world axis `a` through `p_j`:
-/// `[a; a × (p − p_j)]`; of a prismatic joint: `[0; a]`.
+/// `[a; a × (p − p_j)]`; of a prismatic joint: `[0; a]`. A mimic joint adds
+/// `m ×` its column to its master's (`J = J_full G`, G the coupling matrix).
 pub fn frame_jacobian(
     model: &Model,
     data: &mut Data,
@@ -52,8 +53,11 @@ pub fn frame_jacobian(
                     pose.rotation.inverse_transform_vector(&v),
                 ),
             };
-            jac.fixed_view_mut::<3, 1>(0, qi).copy_from(&w);
-            jac.fixed_view_mut::<3, 1>(3, qi).copy_from(&v);
+            let m = body.joint.multiplier();
+            let mut w_col = jac.fixed_view_mut::<3, 1>(0, qi);
+            w_col += w * m;
+            let mut v_col = jac.fixed_view_mut::<3, 1>(3, qi);
+            v_col += v * m;
         }
         b = body.parent;
     }

@@ -20,7 +20,9 @@ pub fn motion_subspace(joint: &BodyJoint) -> Option<Vector6<f64>> {
 }
 
 /// Forward pass: FK, then body velocities `data.v` and accelerations
-/// `data.a` with the base accelerating at `a_base` (body 0 coordinates).
+/// `data.a` with the base accelerating at `a_base` (body 0 coordinates). A
+/// mimic joint's motion subspace is scaled by its multiplier: `S m` per unit
+/// of its master's coordinate.
 pub(crate) fn propagate(
     model: &Model,
     data: &mut Data,
@@ -41,6 +43,8 @@ pub(crate) fn propagate(
             None => (Vector6::zeros(), *a_base),
         };
         if let (Some(s), Some(i)) = (motion_subspace(&body.joint), body.joint.q_index) {
+            // A mimic joint moves at m·q̇ᵢ, m·q̈ᵢ (m = 1 for an independent joint).
+            let s = s * body.joint.multiplier();
             let vj = s * qd[i];
             v += vj;
             a += s * qdd[i] + cross_motion(&v, &vj);

@@ -10,9 +10,10 @@ use crate::spatial::SpatialInertia;
 
 use super::check::{finite, inertia_problem};
 use super::error::RobotError;
+use super::mimic;
 use super::model::{
-    ActuatedJoint, Actuator, Body, BodyJoint, Frame, FrameKind, Inflatable, JointKind, Model,
-    Section,
+    ActuatedJoint, Actuator, Body, BodyJoint, Frame, FrameKind, Inflatable, JointKind, Mimic,
+    Model, Section,
 };
 use super::sidecar::Sidecar;
 
@@ -309,12 +310,6 @@ impl Model {
                 });
             }
             let kind = joint_kind(uf, j)?;
-            if j.mimic.is_some() {
-                return Err(RobotError::UnsupportedMimic {
-                    file: uf.to_path_buf(),
-                    joint: j.name.clone(),
-                });
-            }
             let el = format!("joint \"{}\"", j.name);
             check_pose(uf, &format!("{el} <origin>"), &j.origin)?;
             for (i, v) in j.axis.xyz.iter().enumerate() {
@@ -358,15 +353,23 @@ impl Model {
                 link: urdf.links[0].name.clone(),
             });
         };
-        // Actuated joints in URDF order.
+        // Mimic couplings, then the actuated (independent) joints in URDF
+        // order; a mimic joint is moved by its master's coordinate.
+        let couplings = mimic::resolve(uf, &urdf.joints, &kinds, &joint_names)?;
         let mut q_index: Vec<Option<usize>> = vec![None; urdf.joints.len()];
         let mut nq = 0;
         for (ji, kind) in kinds.iter().enumerate() {
-            if *kind != JointKind::Fixed {
+            if *kind != JointKind::Fixed && couplings[ji].is_none() {
                 q_index[ji] = Some(nq);
                 nq += 1;
             }
         }
+        let drive: Vec<Option<usize>> = (0..urdf.joints.len())
+            .map(|ji| match couplings[ji] {
+                Some(c) => q_index[c.master],
+                None => q_index[ji],
+            })
+            .collect();
         // Depth-first topological order from the root.
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); urdf.links.len()];
         for j in &urdf.joints {
@@ -409,6 +412,7 @@ impl Model {
                         origin: Isometry3::identity(),
                         axis: Vector3::x_axis(),
                         q_index: None,
+                        mimic: None,
                     },
                 ),
                 Some(ji) => {
@@ -452,7 +456,12 @@ impl Model {
                             kind,
                             origin: pose_from_urdf(&j.origin),
                             axis,
-                            q_index: q_index[ji],
+                            q_index: drive[ji],
+                            mimic: couplings[ji].map(|c| Mimic {
+                                master: urdf.joints[c.master].name.clone(),
+                                multiplier: c.multiplier,
+                                offset: c.offset,
+                            }),
                         },
                     )
                 }
@@ -468,6 +477,11 @@ impl Model {
         // `joints` is fully populated: every actuated joint's child is a body.
         let mut joints: Vec<ActuatedJoint> = joints.into_iter().flatten().collect();
         debug_assert_eq!(joints.len(), nq);
+        for (ji, c) in couplings.iter().enumerate() {
+            if let (Some(c), Some(qi)) = (c, drive[ji]) {
+                mimic::narrow_master_limits(uf, &urdf.joints[ji], kinds[ji], c, &mut joints[qi])?;
+            }
+        }
         // Sidecar joints.
         let mut seen_entry = vec![false; nq];
         for e in &sidecar.joints {
@@ -477,6 +491,13 @@ impl Model {
                     joint: e.name.clone(),
                 });
             };
+            if let Some(c) = couplings[ji] {
+                return Err(RobotError::MimicEntry {
+                    file: sf.to_path_buf(),
+                    joint: e.name.clone(),
+                    master: urdf.joints[c.master].name.clone(),
+                });
+            }
             let Some(qi) = q_index[ji] else {
                 return Err(RobotError::NotActuated {
                     file: sf.to_path_buf(),

@@ -41,9 +41,55 @@ pub enum RobotError {
         joint: String,
         found: String,
     },
-    /// A `<mimic>` joint (coupled coordinates are not modelled).
-    #[error("{}: joint `{joint}` has a <mimic> element; expected independent joints (mimic joints are not supported)", file.display())]
-    UnsupportedMimic { file: PathBuf, joint: String },
+    /// A `<mimic>` names a joint the URDF does not have.
+    #[error("{}: joint `{joint}` <mimic joint=\"{master}\">: expected the name of a joint of the URDF", file.display())]
+    MimicUnknownJoint {
+        file: PathBuf,
+        joint: String,
+        master: String,
+    },
+    /// A `<mimic>` (or its chain of mimics) ends at a fixed joint.
+    #[error("{}: joint `{joint}` mimics `{master}`, a fixed joint; expected a revolute, continuous or prismatic master", file.display())]
+    MimicNotActuated {
+        file: PathBuf,
+        joint: String,
+        master: String,
+    },
+    /// A fixed joint with a `<mimic>` element.
+    #[error("{}: joint `{joint}` is fixed and has a <mimic>; expected <mimic> only on revolute, continuous or prismatic joints", file.display())]
+    MimicOnFixed { file: PathBuf, joint: String },
+    /// Mimic joints that mimic each other in a loop.
+    #[error("{}: joint `{joint}`: the <mimic> chain {} loops; expected it to end at an independent joint", file.display(), chain.join(" -> "))]
+    MimicCycle {
+        file: PathBuf,
+        joint: String,
+        /// The joints followed, from `joint` to the first repeated one.
+        chain: Vec<String>,
+    },
+    /// A zero multiplier (or a chain of mimics composing to a zero or
+    /// non-finite coupling).
+    #[error("{}: joint `{joint}` <mimic multiplier> = {value} (composed along its chain of mimics); expected a finite, non-zero coupling", file.display())]
+    MimicMultiplier {
+        file: PathBuf,
+        joint: String,
+        value: f64,
+    },
+    /// A mimic joint's position limits leave its master no range.
+    #[error("{}: joint `{joint}` mimics `{master}`: its <limit> needs {master} in [{lower}, {upper}], which does not overlap {master}'s own limits; expected overlapping ranges", file.display())]
+    MimicLimits {
+        file: PathBuf,
+        joint: String,
+        master: String,
+        lower: f64,
+        upper: f64,
+    },
+    /// The sidecar gives actuator data for a mimic joint.
+    #[error("{}: `[[joint]] name = \"{joint}\"` is a mimic joint of `{master}` in the URDF; expected no entry (it is driven through `{master}`'s)", file.display())]
+    MimicEntry {
+        file: PathBuf,
+        joint: String,
+        master: String,
+    },
     /// A joint refers to a link that does not exist.
     #[error("{}: joint `{joint}` names {role} link `{link}`, which is not a <link> of the URDF", file.display())]
     MissingLink {

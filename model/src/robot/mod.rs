@@ -4,6 +4,7 @@
 //! - [`sidecar`] — the sidecar schema (INTERFACES.md).
 //! - [`model`] — bodies, joints, inflatable links, sections, frames.
 //! - [`build`] — strict conversion ([`Model::from_parts`]).
+//! - [`mimic`] — URDF `<mimic>` couplings and their rules.
 //! - [`load`] — [`load_robot`] from files.
 //! - [`payload`] — payloads attached to links.
 //! - [`data`] — the algorithms' workspace.
@@ -14,6 +15,7 @@ mod check;
 pub mod data;
 pub mod error;
 pub mod load;
+pub mod mimic;
 pub mod model;
 pub mod payload;
 pub mod sidecar;
@@ -26,7 +28,7 @@ pub use error::RobotError;
 pub use load::{load_robot, read_urdf};
 pub use model::{
     ActuatedJoint, Actuator, Body, BodyJoint, Frame, FrameId, FrameKind, Inflatable, JointKind,
-    Model, Section,
+    Mimic, Model, Section,
 };
 pub use payload::Payload;
 pub use sidecar::{

@@ -43,8 +43,50 @@ pub struct BodyJoint {
     pub origin: Isometry3<f64>,
     /// Unit joint axis in the joint (= child body) frame.
     pub axis: Unit<Vector3<f64>>,
-    /// Index into `q` if actuated.
+    /// Index into `q` of the coordinate that moves the joint: its own for an
+    /// actuated joint, its master's for a mimic joint (`None` for fixed).
     pub q_index: Option<usize>,
+    /// The URDF `<mimic>` coupling, if the joint has one: its position is
+    /// then `multiplier · q[q_index] + offset` and it has no coordinate of
+    /// its own.
+    pub mimic: Option<Mimic>,
+}
+
+impl BodyJoint {
+    /// `dθ/dq[q_index]`: the mimic multiplier, 1 for an independent joint.
+    pub fn multiplier(&self) -> f64 {
+        self.mimic.as_ref().map_or(1.0, |m| m.multiplier)
+    }
+
+    /// The joint position (rad or m) at `q`: `q[i]`, or
+    /// `multiplier · q[i] + offset` for a mimic joint (`i = q_index`).
+    /// `None` for a fixed joint, or if `q` is too short.
+    pub fn position(&self, q: &[f64]) -> Option<f64> {
+        let qi = *q.get(self.q_index?)?;
+        Some(match &self.mimic {
+            Some(m) => m.multiplier * qi + m.offset,
+            None => qi,
+        })
+    }
+}
+
+/// A joint coupled to another by URDF `<mimic joint="J" multiplier="m"
+/// offset="o"/>`: its position is `m · q_J + o`, its velocity `m · q̇_J`, its
+/// acceleration `m · q̈_J`; the generalized force it transmits adds
+/// `m · (Sᵀ f)` to the master's `τ`.
+///
+/// A mimic of a mimic is resolved to the independent joint at the end of the
+/// chain (`m = m₂ m₁`, `o = m₂ o₁ + o₂`). The joint kinds may differ (a
+/// revolute master may drive a prismatic mimic: `m` is then in m/rad).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mimic {
+    /// The actuated joint whose coordinate drives this one (the URDF
+    /// `joint` attribute, or the end of the chain of mimics).
+    pub master: String,
+    /// `m`, non-zero (URDF default 1).
+    pub multiplier: f64,
+    /// `o`, rad or m (URDF default 0).
+    pub offset: f64,
 }
 
 /// One rigid body (one URDF link).
@@ -96,7 +138,8 @@ impl From<&JointEntry> for Actuator {
     }
 }
 
-/// An actuated joint (one coordinate of `q`).
+/// An actuated joint (one coordinate of `q`). Mimic joints are not actuated
+/// joints: they follow the coordinate of their master.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ActuatedJoint {
     /// URDF joint name.
@@ -105,11 +148,14 @@ pub struct ActuatedJoint {
     pub kind: JointKind,
     /// The body the joint moves (its child link).
     pub body: usize,
-    /// rad (m); `-inf` for continuous joints.
+    /// rad (m); `-inf` for continuous joints. The URDF `<limit lower>`,
+    /// raised where a mimic joint it drives would leave its own limits
+    /// (see [`crate::robot::mimic`]).
     pub lower: f64,
-    /// rad (m); `+inf` for continuous joints.
+    /// rad (m); `+inf` for continuous joints; narrowed like `lower`.
     pub upper: f64,
-    /// rad/s (m/s), URDF `<limit velocity>`.
+    /// rad/s (m/s), URDF `<limit velocity>`, lowered to `v_mimic / |m|`
+    /// where a mimic joint it drives has a lower velocity limit.
     pub velocity: f64,
     /// N·m (N), URDF `<limit effort>`.
     pub effort: f64,
@@ -196,7 +242,9 @@ pub struct FrameId(pub usize);
 ///   order); body 0 is the root link, fixed to the base (world) frame.
 /// - Coordinates `q`: one per actuated joint (revolute, continuous,
 ///   prismatic) **in URDF document order of the `<joint>` elements**;
-///   [`Model::joint_names`] lists them.
+///   [`Model::joint_names`] lists them. A `<mimic>` joint has no coordinate:
+///   its body's [`BodyJoint`] carries its master's `q_index` and the
+///   coupling ([`Mimic`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     pub(crate) name: String,
@@ -243,6 +291,13 @@ impl Model {
     /// Bodies in topological order.
     pub fn bodies(&self) -> &[Body] {
         &self.bodies
+    }
+
+    /// Indices of the bodies whose joint is a mimic joint, in body order.
+    pub fn mimic_bodies(&self) -> Vec<usize> {
+        (0..self.bodies.len())
+            .filter(|&b| self.bodies[b].joint.mimic.is_some())
+            .collect()
     }
 
     /// Inflatable links in sidecar order.
