@@ -172,7 +172,7 @@ pub(crate) fn narrow_master_limits(
             let b = (l.upper - c.offset) / c.multiplier;
             let lower = master.lower.max(a.min(b));
             let upper = master.upper.min(a.max(b));
-            if !(lower < upper) {
+            if lower >= upper {
                 return Err(RobotError::MimicLimits {
                     file: file.to_path_buf(),
                     joint: j.name.clone(),
