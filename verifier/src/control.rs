@@ -24,11 +24,15 @@
 //! for that step (spring and damper off, the integral frozen). The torque
 //! reported is the torque simulated.
 //!
+//! Mimic joints follow their masters' setpoints through their own stiff
+//! servos ([`crate::coupling`]).
+//!
 //! After the plan's last sample a [`TerminalController`] gives the setpoints
 //! (default [`HoldFinal`]: hold the final q for the settle time).
 
 use popup_model::planfile::PlanFile;
 
+use crate::coupling::CouplingServo;
 use crate::error::VerifyError;
 use crate::robot::build::dof_of;
 use crate::robot::RobotSim;
@@ -241,6 +245,8 @@ pub struct Servo {
     /// Explicit torque of the last step (for the post-step torque estimate).
     explicit: Vec<f64>,
     rest: Vec<f64>,
+    /// The mimic joints' servos (on their masters' set points).
+    pub coupling: CouplingServo,
 }
 
 impl Servo {
@@ -265,6 +271,7 @@ impl Servo {
             torque: vec![0.0; n],
             explicit: vec![0.0; n],
             rest: vec![0.0; n],
+            coupling: CouplingServo::new(sim, s),
         }
     }
 
@@ -335,7 +342,7 @@ impl Servo {
             sim.world.bodies[j.child].add_torque(axis_w * explicit, true);
             sim.world.bodies[j.parent].add_torque(-axis_w * explicit, true);
         }
-        Ok(())
+        self.coupling.apply(sim, sp)
     }
 
     /// The joints whose loop torque after the step (implicit part at the new

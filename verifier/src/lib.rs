@@ -5,6 +5,7 @@
 //! - [`flex`] — flexible links (distributed and PRBM) in a rapier multibody.
 //! - [`robot`] — the robot builder: description + plan conditions + defects → rapier.
 //! - [`control`] — joint servo loops, the plan reference, [`control::TerminalController`].
+//! - [`coupling`] — URDF mimic joints: servo'd couplings on their masters' set points.
 //! - [`defects`] — defect files and their combination.
 //! - [`collision`] — robot ↔ scene clearance.
 //! - [`episodes`] — violation intervals.
@@ -26,6 +27,7 @@ pub mod capture;
 pub mod collision;
 pub mod control;
 pub mod convergence;
+pub mod coupling;
 pub mod defects;
 pub mod episodes;
 pub mod error;

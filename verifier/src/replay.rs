@@ -15,6 +15,7 @@ use crate::base_control::BaseController;
 use crate::collision::CollisionModel;
 use crate::control::{HoldFinal, Reference, Servo, Setpoint, TerminalController, TerminalState};
 use crate::convergence;
+use crate::coupling::CouplingServo;
 use crate::defects::Defects;
 use crate::episodes::Episodes;
 use crate::error::VerifyError;
@@ -472,6 +473,17 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
                 sat_time[i],
                 tol.saturation_time,
             );
+        }
+        // Mimic joints: how far each coupling is from m·q_ref + o.
+        if !sim.mimics.is_empty() {
+            let theta = CouplingServo::positions(&sim);
+            for (m, th) in sim.mimics.iter().zip(theta) {
+                let e = (CouplingServo::target(m, &sp).0 - th).abs();
+                keep_max(&mut margins.max_tracking_error, e, tn, &m.name);
+                if let Some(tt) = tol.tracking {
+                    ep.observe(ViolationKind::Tracking, &m.name, tn, e, tt);
+                }
+            }
         }
         if !(step - pre_steps).is_multiple_of(every) && step + 1 != steps {
             continue;

@@ -4,7 +4,10 @@
 //! - Rigid links joined by fixed joints are merged into one rapier body
 //!   (combined mass properties), except where an inflatable link starts.
 //! - Revolute/continuous joints become revolute multibody joints driven by
-//!   the servo loops of [`crate::control`].
+//!   the servo loops of [`crate::control`]. A URDF `<mimic>` joint becomes a
+//!   revolute multibody joint of its own ([`SimMimic`]) held on
+//!   `m · q_ref + o` of its master's set point by a stiff servo
+//!   ([`crate::coupling`]): a servo'd coupling, not a kinematic constraint.
 //! - Each inflatable link becomes a flexible chain ([`attach_flexible_link`],
 //!   E_p and G_p of Eqs. (2.18)–(2.19) at the replay pressure, β from the
 //!   sidecar) or a PRBM ([`attach_prbm_link`], k(p), c(p) of the sidecar's
@@ -90,11 +93,37 @@ pub struct SimJoint {
     pub encoder_offset: f64,
 }
 
+/// A mimic joint of the built robot: a revolute multibody DoF of its own,
+/// servoed on `multiplier · q_ref[q_index] + offset` of its master's set
+/// point ([`crate::coupling::CouplingServo`]).
+#[derive(Debug, Clone)]
+pub struct SimMimic {
+    /// URDF joint name.
+    pub name: String,
+    /// Index into q of the master (the end of a chain of mimics).
+    pub q_index: usize,
+    /// `m`, `o` of the resolved coupling.
+    pub multiplier: f64,
+    pub offset: f64,
+    pub handle: MultibodyJointHandle,
+    pub parent: RigidBodyHandle,
+    pub child: RigidBodyHandle,
+    /// Joint axis in the child body frame.
+    pub axis_in_child: Vector,
+    /// What the coupling moves rigidly about its axis at the start pose, up
+    /// to the first flexible link, kg·m² ([`kin::rigid_inertia_about`]): the
+    /// inertia its servo gains are sized on.
+    pub inertia: f64,
+}
+
 /// The built robot.
 pub struct RobotSim {
     pub world: PhysicsWorld,
     pub links: Vec<SimLink>,
+    /// One per coordinate of q.
     pub joints: Vec<SimJoint>,
+    /// The mimic joints (no coordinate of their own).
+    pub mimics: Vec<SimMimic>,
     /// Per model body: its rapier body and the link frame in that body.
     pub body_of: Vec<(RigidBodyHandle, Pose)>,
     /// The multibody root (base).
@@ -491,6 +520,7 @@ pub fn build_robot(
     let mut body_of: Vec<(RigidBodyHandle, Pose)> = Vec::with_capacity(model.nbodies());
     let mut links = Vec::new();
     let mut joints = Vec::new();
+    let mut mimics = Vec::new();
     let flexible: Vec<bool> = (0..model.nbodies())
         .map(|b| inflatable_of(b).is_some())
         .collect();
@@ -686,6 +716,23 @@ pub fn build_robot(
                 let qi = b.joint.q_index.ok_or_else(|| {
                     robot_err(model, format!("joint `{}` has no q index", b.joint.name))
                 })?;
+                if let Some(mimic) = &b.joint.mimic {
+                    let inertia =
+                        kin::rigid_inertia_about(model, &origins, q0, &extra, &flexible, &[i])[0];
+                    mimics.push(SimMimic {
+                        name: b.joint.name.clone(),
+                        q_index: qi,
+                        multiplier: mimic.multiplier,
+                        offset: mimic.offset,
+                        handle: jh,
+                        parent: ph,
+                        child: h,
+                        axis_in_child: kin::to_vec(&axis),
+                        inertia: inertia.max(1e-6),
+                    });
+                    motor_q.push((jh, b.joint.position(q0).unwrap_or(0.0)));
+                    continue;
+                }
                 let aj = &model.joints()[qi];
                 let fr = |name: &str| {
                     defects
@@ -759,6 +806,7 @@ pub fn build_robot(
         world,
         links,
         joints,
+        mimics,
         body_of,
         base,
         free_base,
@@ -816,6 +864,10 @@ impl RobotSim {
             let (mb, _, a) = dof_of(mbj, j.handle, || format!("joint `{}`", j.name))?;
             mb.damping_mut()[a] = 0.0;
             mb.armature_mut()[a] = j.armature;
+        }
+        for m in &self.mimics {
+            let (mb, _, a) = dof_of(mbj, m.handle, || format!("mimic joint `{}`", m.name))?;
+            mb.damping_mut()[a] = 0.0;
         }
         for l in &self.links {
             l.flex.apply_parameters(mbj)?;

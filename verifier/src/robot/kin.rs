@@ -68,8 +68,9 @@ pub fn joint_motion(kind: JointKind, axis: &Vector3<f64>, q: f64) -> Isometry3<f
     }
 }
 
-/// World pose of every body's link frame: `T_b = T_parent · origin_b · motion_b(q)`
-/// with the given (possibly defect-modified) joint origins.
+/// World pose of every body's link frame: `T_b = T_parent · origin_b · motion_b(θ_b)`
+/// with the given (possibly defect-modified) joint origins; `θ_b` the joint
+/// position at `q` (`m · q_J + o` for a mimic joint).
 pub fn link_poses(
     model: &Model,
     origins: &[Isometry3<f64>],
@@ -82,12 +83,7 @@ pub fn link_poses(
             Some(p) if p < i => out[p],
             _ => *base,
         };
-        let qi = b
-            .joint
-            .q_index
-            .and_then(|k| q.get(k))
-            .copied()
-            .unwrap_or(0.0);
+        let qi = b.joint.position(q).unwrap_or(0.0);
         out.push(parent * origins[i] * joint_motion(b.joint.kind, &b.joint.axis, qi));
     }
     out
@@ -98,7 +94,8 @@ pub fn nominal_origins(model: &Model) -> Vec<Isometry3<f64>> {
     model.bodies().iter().map(|b| b.joint.origin).collect()
 }
 
-/// The inertia each actuated joint drives rigidly: about its axis at `q`,
+/// The inertia each actuated joint drives rigidly (in `q` order; see
+/// [`rigid_inertia_about`] for any body's joint): about its axis at `q`,
 /// the bodies of its subtree (link inertias plus `extra` per body) that are
 /// not a flexible link body (`flexible[b]`) or beyond one, kg·m² (kg for a
 /// prismatic joint). This is what a drive's servo feels at its own
@@ -111,12 +108,26 @@ pub fn rigid_inertia(
     extra: &[SpatialInertia],
     flexible: &[bool],
 ) -> Vec<f64> {
+    let bodies: Vec<usize> = model.joints().iter().map(|j| j.body).collect();
+    rigid_inertia_about(model, origins, q, extra, flexible, &bodies)
+}
+
+/// [`rigid_inertia`] about the joints of `bodies` (any movable joints, e.g.
+/// mimic joints, which are not in `q`).
+pub fn rigid_inertia_about(
+    model: &Model,
+    origins: &[Isometry3<f64>],
+    q: &[f64],
+    extra: &[SpatialInertia],
+    flexible: &[bool],
+    bodies: &[usize],
+) -> Vec<f64> {
     let n = model.nbodies();
     let mut behind = vec![false; n];
     for b in 0..n {
         behind[b] = flexible[b] || model.bodies()[b].parent.is_some_and(|p| p < b && behind[p]);
     }
-    inertia_about_joints(model, origins, q, extra, &behind)
+    inertia_about_joints(model, origins, q, extra, &behind, bodies)
 }
 
 fn inertia_about_joints(
@@ -125,6 +136,7 @@ fn inertia_about_joints(
     q: &[f64],
     extra: &[SpatialInertia],
     skip: &[bool],
+    joint_bodies: &[usize],
 ) -> Vec<f64> {
     // Sum of m·d⊥² + aᵀ I a over the subtree bodies not skipped.
     let poses = link_poses(model, origins, q, &Isometry3::identity());
@@ -140,11 +152,10 @@ fn inertia_about_joints(
         }
         false
     };
-    model
-        .joints()
+    joint_bodies
         .iter()
-        .map(|j| {
-            let jb = j.body;
+        .map(|&jb| {
+            let kind = model.bodies()[jb].joint.kind;
             let axis_w = poses[jb].rotation * model.bodies()[jb].joint.axis.into_inner();
             let p_w = poses[jb].translation.vector;
             let mut total = 0.0;
@@ -156,7 +167,7 @@ fn inertia_about_joints(
                 if si.mass <= 0.0 {
                     continue;
                 }
-                if j.kind == JointKind::Prismatic {
+                if kind == JointKind::Prismatic {
                     total += si.mass;
                     continue;
                 }

@@ -7,4 +7,4 @@
 pub mod build;
 pub mod kin;
 
-pub use build::{build_robot, check_defect_names, RobotSim, SimJoint, SimLink};
+pub use build::{build_robot, check_defect_names, RobotSim, SimJoint, SimLink, SimMimic};
