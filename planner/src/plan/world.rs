@@ -5,7 +5,7 @@
 
 use nalgebra::{DVector, Isometry3};
 use popup_model::kinematics::forward_kinematics;
-use popup_model::robot::{read_urdf, Data, Model};
+use popup_model::robot::{read_urdf, Data, JointKind, Model};
 use popup_model::scene::Scene;
 use std::cell::RefCell;
 
@@ -79,8 +79,7 @@ impl<'m> SceneWorld<'m> {
                 }
             }
         }
-        let joint_child: Vec<usize> = model.joints().iter().map(|j| j.body).collect();
-        let radius = world.serial_radius_bounds(&poses, &joint_child)?;
+        let radius = coordinate_radius_bounds(&world, model, &poses)?;
         Ok(SceneWorld {
             world,
             model,
@@ -129,9 +128,39 @@ pub fn link_poses(
     data.body_pose.iter().map(|p| base * p).collect()
 }
 
+/// m/rad (m/m) per coordinate: the bound on the displacement of any robot point
+/// per unit of the coordinate. Every movable joint — mimic joints included, which
+/// have no coordinate of their own — gets the serial bound r_k (in body order, so
+/// that a branch's joints bound every later link, as the serial bound needs; a
+/// prismatic joint's at least 1, the displacement it gives every distal point); a
+/// coordinate drives joint k at |m_k| per unit (m_k = 1 unless mimic), so its bound
+/// is Σ_k |m_k| r_k over the joints it drives.
+fn coordinate_radius_bounds(
+    world: &CollisionWorld,
+    model: &Model,
+    poses: &[Isometry3<f64>],
+) -> Result<Vec<f64>, PlanError> {
+    let movable: Vec<usize> = (0..model.nbodies())
+        .filter(|&b| model.bodies()[b].joint.q_index.is_some())
+        .collect();
+    let r = world.serial_radius_bounds(poses, &movable)?;
+    let mut out = vec![0.0; model.nq()];
+    for (&b, rb) in movable.iter().zip(r) {
+        let j = &model.bodies()[b].joint;
+        let rb = if j.kind == JointKind::Prismatic {
+            rb.max(1.0)
+        } else {
+            rb
+        };
+        if let Some(i) = j.q_index {
+            out[i] += j.multiplier().abs() * rb;
+        }
+    }
+    Ok(out)
+}
+
 /// Bodies rigidly joined to `body` through fixed joints (including itself).
 fn rigid_group(model: &Model, body: usize) -> Vec<usize> {
-    use popup_model::robot::JointKind;
     let bodies = model.bodies();
     let mut root = body;
     while bodies[root].joint.kind == JointKind::Fixed {
@@ -153,4 +182,108 @@ fn rigid_group(model: &Model, body: usize) -> Vec<usize> {
     }
     group.sort_unstable();
     group
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::Shape;
+    use popup_model::robot::{load_robot, Sidecar, SourceFiles};
+
+    /// Sphere of 1 cm at `local` on every link; the largest displacement of a
+    /// sphere centre over a step `h` of each coordinate, relative to the bound.
+    fn check_bounds(model: &Model, qs: &[Vec<f64>], local: Isometry3<f64>) -> f64 {
+        let mut world = CollisionWorld::new(0.01).expect("world");
+        for b in 0..model.nbodies() {
+            let shape = Shape::Sphere { radius: 0.01 };
+            world
+                .add_link_shape(b, &format!("s{b}"), &shape, local)
+                .expect("shape");
+        }
+        let mut data = Data::new(model);
+        let id = Isometry3::identity();
+        let h = 1e-5;
+        let mut tightest = 0.0_f64;
+        for q in qs {
+            let q = DVector::from_row_slice(q);
+            let poses = link_poses(model, &mut data, &id, &q);
+            let r = coordinate_radius_bounds(&world, model, &poses).expect("bounds");
+            for i in 0..model.nq() {
+                let mut q2 = q.clone();
+                q2[i] += h;
+                let moved = link_poses(model, &mut data, &id, &q2)
+                    .iter()
+                    .zip(&poses)
+                    .map(|(a, b)| {
+                        ((a * local).translation.vector - (b * local).translation.vector).norm()
+                    })
+                    .fold(0.0, f64::max);
+                assert!(
+                    moved <= r[i] * h * (1.0 + 1e-6),
+                    "coordinate {i}: moved {moved:e} > bound {:e}",
+                    r[i] * h
+                );
+                tightest = tightest.max(moved / (r[i] * h));
+            }
+        }
+        tightest
+    }
+
+    /// A step of one coordinate moves no point of any link more than
+    /// radius·|Δq|, mimic joints included (model/tests/fixtures/mimic_arm:
+    /// a mimic distal of its master, a gripper finger mimicking the other, a
+    /// mimic of a mimic, a prismatic mimic of a revolute).
+    #[test]
+    fn radius_bounds_cover_the_mimic_joints() {
+        let p = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../model/tests/fixtures/mimic_arm.urdf"
+        );
+        let model = load_robot(p).expect("fixture mimic_arm");
+        let qs = [vec![0.3, 0.2, 0.05, 0.02], vec![-1.0, -0.9, -0.08, 0.035]];
+        let tightest = check_bounds(&model, &qs, Isometry3::translation(0.05, 0.08, 0.02));
+        assert!(tightest > 0.1, "the bounds are not vacuous: {tightest}");
+    }
+
+    /// Where the bound over the independent joints alone fails: a mimic
+    /// turning 3× its master (the point moves ≈ 0.5 + 3·0.3 m/rad, the
+    /// master's own reach is ≈ 0.5 m), and a prismatic joint (1 m/m, its
+    /// reach to the sphere 6 cm).
+    #[test]
+    fn radius_bounds_add_the_mimics_share_and_one_per_prismatic_metre() {
+        let urdf = r#"<robot name="r">
+          <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/>
+          <joint name="j" type="revolute"><parent link="base"/><child link="l1"/>
+            <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+          <joint name="m" type="revolute"><origin xyz="0.2 0 0"/><parent link="l1"/>
+            <child link="l2"/><axis xyz="0 0 1"/><mimic joint="j" multiplier="3"/></joint>
+          <joint name="p" type="prismatic"><origin xyz="0 0 0.1"/><parent link="l2"/>
+            <child link="l3"/><axis xyz="0 0 1"/>
+            <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        </robot>"#;
+        let sidecar = r#"
+            [robot]
+            name = "r"
+            damping_beta = 0.05
+            [[joint]]
+            name = "j"
+            rated_torque = 1.0
+            peak_torque = 1.0
+            gear_ratio = 1.0
+            max_acceleration = 1.0
+            [[joint]]
+            name = "p"
+            rated_torque = 1.0
+            peak_torque = 1.0
+            gear_ratio = 1.0
+            max_acceleration = 1.0
+        "#;
+        let files = SourceFiles::in_memory();
+        let robot = urdf_rs::read_from_string(urdf).expect("urdf");
+        let sc = Sidecar::from_toml_str(sidecar, &files.sidecar).expect("sidecar");
+        let model = Model::from_parts(&robot, &sc, &files).expect("model");
+        let qs = [vec![0.0, 0.0], vec![0.7, 0.3]];
+        let tightest = check_bounds(&model, &qs, Isometry3::translation(0.3, 0.0, 0.0));
+        assert!(tightest > 0.5, "the bounds are not vacuous: {tightest}");
+    }
 }
