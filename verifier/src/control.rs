@@ -31,10 +31,12 @@
 //! (default [`HoldFinal`]: hold the final q for the settle time).
 
 use popup_model::planfile::PlanFile;
+use rapier3d_f64::dynamics::{RigidBodyHandle, RigidBodySet};
+use rapier3d_f64::math::Vector;
 
 use crate::coupling::CouplingServo;
 use crate::error::VerifyError;
-use crate::robot::build::dof_of;
+use crate::robot::build::{dof_of, PRISMATIC_DOF};
 use crate::robot::RobotSim;
 use crate::settings::ControlSettings;
 
@@ -202,6 +204,28 @@ impl TerminalController for HoldFinal {
     }
 }
 
+/// Adds the explicit generalized force `value` of a joint drive between its
+/// `(parent, child, axis in child, DoF axis)`: a torque couple about the axis
+/// (revolute), or a force pair along it at the child frame's origin
+/// (prismatic, [`PRISMATIC_DOF`]): one point for both bodies, so the pair has
+/// no net force or moment on the system.
+pub(crate) fn apply_drive_couple(
+    bodies: &mut RigidBodySet,
+    (parent, child, axis_in_child, dof_axis): (RigidBodyHandle, RigidBodyHandle, Vector, usize),
+    value: f64,
+) {
+    let pose = *bodies[child].position();
+    let axis_w = pose.rotation * axis_in_child;
+    if dof_axis == PRISMATIC_DOF {
+        let p = pose.translation;
+        bodies[child].add_force_at_point(axis_w * value, p, true);
+        bodies[parent].add_force_at_point(-axis_w * value, p, true);
+    } else {
+        bodies[child].add_torque(axis_w * value, true);
+        bodies[parent].add_torque(-axis_w * value, true);
+    }
+}
+
 /// Gains of one joint loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains {
@@ -336,11 +360,10 @@ impl Servo {
             })?;
             mb.damping_mut()[a] = c;
             if let Some(l) = mb.link_mut(id) {
-                l.joint.set_spring(3, k, rest);
+                l.joint.set_spring(j.dof_axis, k, rest);
             }
-            let axis_w = sim.world.bodies[j.child].position().rotation * j.axis_in_child;
-            sim.world.bodies[j.child].add_torque(axis_w * explicit, true);
-            sim.world.bodies[j.parent].add_torque(-axis_w * explicit, true);
+            let drive = (j.parent, j.child, j.axis_in_child, j.dof_axis);
+            apply_drive_couple(&mut sim.world.bodies, drive, explicit);
         }
         self.coupling.apply(sim, sp)
     }

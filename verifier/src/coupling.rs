@@ -3,12 +3,13 @@
 //!
 //! A mimic joint's position is `m · q_J + o` of its master `J`. rapier's
 //! multibody has one reduced coordinate per joint DoF and no constraint that
-//! ties two DoFs together, so each mimic joint is a revolute DoF of its own
-//! ([`SimMimic`]) held by an implicit PD — rapier's per-DoF spring and
+//! ties two DoFs together, so each mimic joint is a DoF of its own (revolute
+//! or prismatic, [`SimMimic`]) held by an implicit PD — rapier's per-DoF spring and
 //! damping, stable at any gain, like the drives of [`crate::control`] — on
 //! the coupling of its master's **set point**:
 //!
-//! τ = K_p (m·q_ref,J + o − θ) + K_d (m·q̇_ref,J − θ̇).
+//! τ = K_p (m·q_ref,J + o − θ) + K_d (m·q̇_ref,J − θ̇)  (a force for a
+//! prismatic joint).
 //!
 //! Why the set point and not the master's measured position: a spring
 //! between two DoFs needs an off-diagonal stiffness, which rapier's per-DoF
@@ -23,15 +24,15 @@
 //!
 //! The coupling is stiff: the gains of a drive of
 //! [`COUPLING_BANDWIDTH_FACTOR`] × `control.bandwidth_hz` on the inertia the
-//! mimic joint moves rigidly, critically damped by `control.damping_ratio`;
+//! mimic joint moves rigidly (its mass for a prismatic joint), damped by `control.damping_ratio`;
 //! no integral, no torque limit (a linkage has no peak torque of its own).
 //! The replay's step is not reduced for this faster pole: backward Euler on
 //! a critically damped PD is L-stable, it only adds lag (on
-//! `verifier/tests/mimic_replay.rs`: ≤ 0.2 mrad from `m · q_ref + o` at
-//! 0.02 s steps). The report's `max_tracking_error` includes each mimic
+//! `verifier/tests/mimic_replay.rs`: ≤ 0.2 mrad, 3 µm for a prismatic
+//! finger, from `m · q_ref + o` at 0.02 s steps). The report's `max_tracking_error` includes each mimic
 //! joint's distance from its coupled set point, under its own name.
 
-use crate::control::{Gains, Setpoint};
+use crate::control::{apply_drive_couple, Gains, Setpoint};
 use crate::error::VerifyError;
 use crate::robot::build::dof_of;
 use crate::robot::{RobotSim, SimMimic};
@@ -84,17 +85,15 @@ impl CouplingServo {
             })?;
             mb.damping_mut()[a] = g.kd;
             if let Some(l) = mb.link_mut(id) {
-                l.joint.set_spring(3, g.kp, rest);
+                l.joint.set_spring(m.dof_axis, g.kp, rest);
             }
-            let explicit = g.kd * rate;
-            let axis_w = sim.world.bodies[m.child].position().rotation * m.axis_in_child;
-            sim.world.bodies[m.child].add_torque(axis_w * explicit, true);
-            sim.world.bodies[m.parent].add_torque(-axis_w * explicit, true);
+            let drive = (m.parent, m.child, m.axis_in_child, m.dof_axis);
+            apply_drive_couple(&mut sim.world.bodies, drive, g.kd * rate);
         }
         Ok(())
     }
 
-    /// Position of every mimic joint now (rapier's coordinate), rad.
+    /// Position of every mimic joint now (rapier's coordinate), rad (m).
     pub fn positions(sim: &RobotSim) -> Vec<f64> {
         sim.mimics
             .iter()
@@ -103,7 +102,7 @@ impl CouplingServo {
                     .multibody_joints
                     .get(m.handle)
                     .and_then(|(mb, id)| mb.link(id))
-                    .map_or(f64::NAN, |l| l.joint.coords()[3])
+                    .map_or(f64::NAN, |l| l.joint.coords()[m.dof_axis])
             })
             .collect()
     }

@@ -3,11 +3,12 @@
 //!
 //! - Rigid links joined by fixed joints are merged into one rapier body
 //!   (combined mass properties), except where an inflatable link starts.
-//! - Revolute/continuous joints become revolute multibody joints driven by
-//!   the servo loops of [`crate::control`]. A URDF `<mimic>` joint becomes a
-//!   revolute multibody joint of its own ([`SimMimic`]) held on
-//!   `m · q_ref + o` of its master's set point by a stiff servo
-//!   ([`crate::coupling`]): a servo'd coupling, not a kinematic constraint.
+//! - Revolute/continuous (prismatic) joints become revolute (prismatic)
+//!   multibody joints driven by the servo loops of [`crate::control`]. A
+//!   URDF `<mimic>` joint becomes a multibody joint of its own
+//!   ([`SimMimic`]) held on `m · q_ref + o` of its master's set point by a
+//!   stiff servo ([`crate::coupling`]): a servo'd coupling, not a kinematic
+//!   constraint.
 //! - Each inflatable link becomes a flexible chain ([`attach_flexible_link`],
 //!   E_p and G_p of Eqs. (2.18)–(2.19) at the replay pressure, β from the
 //!   sidecar) or a PRBM ([`attach_prbm_link`], k(p), c(p) of the sidecar's
@@ -61,6 +62,12 @@ pub struct SimLink {
     pub allowed_moment: f64,
 }
 
+/// Index of a revolute joint's free DoF (angular x of its joint frame) in
+/// rapier's 6-DoF joint layout.
+pub const REVOLUTE_DOF: usize = 3;
+/// Index of a prismatic joint's free DoF (linear x of its joint frame).
+pub const PRISMATIC_DOF: usize = 0;
+
 /// An actuated joint of the built robot and its servo data.
 #[derive(Debug, Clone)]
 pub struct SimJoint {
@@ -72,6 +79,9 @@ pub struct SimJoint {
     pub child: RigidBodyHandle,
     /// Joint axis in the child body frame.
     pub axis_in_child: Vector,
+    /// Its free DoF in rapier's 6-DoF layout: [`REVOLUTE_DOF`] or
+    /// [`PRISMATIC_DOF`] (then q is m, the servo's "torque" a force, N).
+    pub dof_axis: usize,
     /// The drive's inertia, kg·m², on which the servo gains are sized: the
     /// rotor reflected to the output ([`SimJoint::armature`]) — the loop
     /// closes on the motor side, and the links and payload beyond are its
@@ -110,6 +120,9 @@ pub struct SimMimic {
     pub child: RigidBodyHandle,
     /// Joint axis in the child body frame.
     pub axis_in_child: Vector,
+    /// Its free DoF in rapier's 6-DoF layout: [`REVOLUTE_DOF`] or
+    /// [`PRISMATIC_DOF`] (then q is m, the servo's "torque" a force, N).
+    pub dof_axis: usize,
     /// What the coupling moves rigidly about its axis at the start pose, up
     /// to the first flexible link, kg·m² ([`kin::rigid_inertia_about`]): the
     /// inertia its servo gains are sized on.
@@ -369,6 +382,19 @@ fn revolute_joint(frame1: Pose, axis: &Vector3<f64>) -> rapier3d_f64::dynamics::
         section_rotation(axis),
     ));
     GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+        .local_frame1(frame1 * ra)
+        .local_frame2(ra)
+        .build()
+}
+
+/// A prismatic multibody joint along `axis` (child frame), its free DoF the
+/// joint frame's x (`PRISMATIC_DOF`).
+fn prismatic_joint(frame1: Pose, axis: &Vector3<f64>) -> rapier3d_f64::dynamics::GenericJoint {
+    let ra = to_pose(&Isometry3::from_parts(
+        Translation3::identity(),
+        section_rotation(axis),
+    ));
+    GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
         .local_frame1(frame1 * ra)
         .local_frame2(ra)
         .build()
@@ -702,12 +728,18 @@ pub fn build_robot(
                 add_mass(h, kin::mass_properties(&si), &mut mass);
                 body_of.push((h, Pose::IDENTITY));
             }
-            JointKind::Revolute | JointKind::Continuous => {
+            kind @ (JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic) => {
                 let h = world.bodies.insert(dynamic(to_pose(&poses[i])));
                 let axis = b.joint.axis.into_inner();
+                let prismatic = kind == JointKind::Prismatic;
+                let (joint, dof_axis) = if prismatic {
+                    (prismatic_joint(frame1, &axis), PRISMATIC_DOF)
+                } else {
+                    (revolute_joint(frame1, &axis), REVOLUTE_DOF)
+                };
                 let jh = world
                     .multibody_joints
-                    .insert(ph, h, revolute_joint(frame1, &axis), true)
+                    .insert(ph, h, joint, true)
                     .ok_or_else(|| {
                         robot_err(model, format!("rapier refused joint `{}`", b.joint.name))
                     })?;
@@ -728,6 +760,7 @@ pub fn build_robot(
                         parent: ph,
                         child: h,
                         axis_in_child: kin::to_vec(&axis),
+                        dof_axis,
                         inertia: inertia.max(1e-6),
                     });
                     motor_q.push((jh, b.joint.position(q0).unwrap_or(0.0)));
@@ -748,6 +781,7 @@ pub fn build_robot(
                     parent: ph,
                     child: h,
                     axis_in_child: kin::to_vec(&axis),
+                    dof_axis,
                     inertia: if aj.actuator.reflected_inertia() > 0.0 {
                         aj.actuator.reflected_inertia()
                     } else {
@@ -766,15 +800,6 @@ pub fn build_robot(
                         .sum(),
                 });
                 motor_q.push((jh, q0[qi]));
-            }
-            JointKind::Prismatic => {
-                return Err(robot_err(
-                    model,
-                    format!(
-                        "prismatic joint `{}` is not supported by the verifier",
-                        b.joint.name
-                    ),
-                ))
             }
         }
     }
@@ -915,7 +940,7 @@ impl RobotSim {
         for j in &self.joints {
             if let Some((mb, id)) = self.world.multibody_joints.get(j.handle) {
                 if let Some(l) = mb.link(id) {
-                    q[j.q_index] = l.joint.coords()[3];
+                    q[j.q_index] = l.joint.coords()[j.dof_axis];
                     qd[j.q_index] = mb.joint_velocity(l)[0];
                 }
             }
