@@ -4,9 +4,9 @@
 //! A mimic joint's position is `m · q_J + o` of its master `J`. rapier's
 //! multibody has one reduced coordinate per joint DoF and no constraint that
 //! ties two DoFs together, so each mimic joint is a DoF of its own (revolute
-//! or prismatic, [`SimMimic`]) held by an implicit PD — rapier's per-DoF spring and
-//! damping, stable at any gain, like the drives of [`crate::control`] — on
-//! the coupling of its master's **set point**:
+//! or prismatic, [`SimMimic`]) held by an implicit PD — rapier's per-DoF
+//! spring and damping, stable at any gain, like the drives of
+//! [`crate::control`] — on the coupling of its master's **set point**:
 //!
 //! τ = K_p (m·q_ref,J + o − θ) + K_d (m·q̇_ref,J − θ̇)  (a force for a
 //! prismatic joint).
@@ -24,13 +24,14 @@
 //!
 //! The coupling is stiff: the gains of a drive of
 //! [`COUPLING_BANDWIDTH_FACTOR`] × `control.bandwidth_hz` on the inertia the
-//! mimic joint moves rigidly (its mass for a prismatic joint), damped by `control.damping_ratio`;
-//! no integral, no torque limit (a linkage has no peak torque of its own).
-//! The replay's step is not reduced for this faster pole: backward Euler on
-//! a critically damped PD is L-stable, it only adds lag (on
-//! `verifier/tests/mimic_replay.rs`: ≤ 0.2 mrad, 3 µm for a prismatic
-//! finger, from `m · q_ref + o` at 0.02 s steps). The report's `max_tracking_error` includes each mimic
-//! joint's distance from its coupled set point, under its own name.
+//! mimic joint moves rigidly (its mass for a prismatic joint), damped by
+//! `control.damping_ratio`; no integral, no torque limit (a linkage has no
+//! peak torque of its own). The replay's step is not reduced for this faster
+//! pole: backward Euler on a critically damped PD is L-stable, it only adds
+//! lag (`verifier/tests/mimic_replay.rs`, stepped at 0.02 s: within 0.2 mrad,
+//! and 3 µm for a prismatic finger, of `m · q_ref + o`). The report's
+//! `max_tracking_error` includes each mimic joint's distance from its coupled
+//! set point, under its own name.
 
 use crate::control::{apply_drive_couple, Gains, Setpoint};
 use crate::error::VerifyError;
