@@ -24,13 +24,19 @@
 //! for that step (spring and damper off, the integral frozen). The torque
 //! reported is the torque simulated.
 //!
+//! Mimic joints follow their masters' setpoints through their own stiff
+//! servos ([`crate::coupling`]).
+//!
 //! After the plan's last sample a [`TerminalController`] gives the setpoints
 //! (default [`HoldFinal`]: hold the final q for the settle time).
 
 use popup_model::planfile::PlanFile;
+use rapier3d_f64::dynamics::{RigidBodyHandle, RigidBodySet};
+use rapier3d_f64::math::Vector;
 
+use crate::coupling::CouplingServo;
 use crate::error::VerifyError;
-use crate::robot::build::dof_of;
+use crate::robot::build::{dof_of, PRISMATIC_DOF};
 use crate::robot::RobotSim;
 use crate::settings::ControlSettings;
 
@@ -198,6 +204,28 @@ impl TerminalController for HoldFinal {
     }
 }
 
+/// Adds the explicit generalized force `value` of a joint drive between its
+/// `(parent, child, axis in child, DoF axis)`: a torque couple about the axis
+/// (revolute), or a force pair along it at the child frame's origin
+/// (prismatic, [`PRISMATIC_DOF`]): one point for both bodies, so the pair has
+/// no net force or moment on the system.
+pub(crate) fn apply_drive_couple(
+    bodies: &mut RigidBodySet,
+    (parent, child, axis_in_child, dof_axis): (RigidBodyHandle, RigidBodyHandle, Vector, usize),
+    value: f64,
+) {
+    let pose = *bodies[child].position();
+    let axis_w = pose.rotation * axis_in_child;
+    if dof_axis == PRISMATIC_DOF {
+        let p = pose.translation;
+        bodies[child].add_force_at_point(axis_w * value, p, true);
+        bodies[parent].add_force_at_point(-axis_w * value, p, true);
+    } else {
+        bodies[child].add_torque(axis_w * value, true);
+        bodies[parent].add_torque(-axis_w * value, true);
+    }
+}
+
 /// Gains of one joint loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains {
@@ -241,6 +269,8 @@ pub struct Servo {
     /// Explicit torque of the last step (for the post-step torque estimate).
     explicit: Vec<f64>,
     rest: Vec<f64>,
+    /// The mimic joints' servos (on their masters' set points).
+    pub coupling: CouplingServo,
 }
 
 impl Servo {
@@ -265,6 +295,7 @@ impl Servo {
             torque: vec![0.0; n],
             explicit: vec![0.0; n],
             rest: vec![0.0; n],
+            coupling: CouplingServo::new(sim, s),
         }
     }
 
@@ -329,13 +360,12 @@ impl Servo {
             })?;
             mb.damping_mut()[a] = c;
             if let Some(l) = mb.link_mut(id) {
-                l.joint.set_spring(3, k, rest);
+                l.joint.set_spring(j.dof_axis, k, rest);
             }
-            let axis_w = sim.world.bodies[j.child].position().rotation * j.axis_in_child;
-            sim.world.bodies[j.child].add_torque(axis_w * explicit, true);
-            sim.world.bodies[j.parent].add_torque(-axis_w * explicit, true);
+            let drive = (j.parent, j.child, j.axis_in_child, j.dof_axis);
+            apply_drive_couple(&mut sim.world.bodies, drive, explicit);
         }
-        Ok(())
+        self.coupling.apply(sim, sp)
     }
 
     /// The joints whose loop torque after the step (implicit part at the new
