@@ -1,4 +1,4 @@
-//! Robots described elsewhere (issue 14): the UR5, Panda and Kinova of
+//! Robots described elsewhere (issue 14): the UR5, Panda (mimic finger) and Kinova of
 //! example-robot-data 6.0.0 (its PyPI wheel, fetched and SHA-256 checked by
 //! tests/python/fetch_example_robot_data.py), unedited. No sidecar; their
 //! collision meshes are `package://example-robot-data/...` STL (UR5, Panda)
@@ -254,4 +254,63 @@ fn sidecar_init_writes_a_template_that_loads_and_never_overwrites() {
     let out = popup(&["sidecar", "init", us]);
     assert!(!out.status.success() && text(&out).contains("--force"));
     ok(&["sidecar", "init", us, "--force"]);
+}
+
+#[test]
+fn panda_with_its_mimic_finger_plans_and_names_its_two_tips() {
+    let d = dir("panda");
+    let panda = scene(
+        &d,
+        "panda_reach",
+        "panda",
+        "ee_frame = \"panda_hand_tcp\"\n[environment]\ngravity = [0.0, 0.0, -9.81]\n\
+         [limits.joint]\nacceleration = 2.0\n\
+         [task]\nq0 = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.03]\n\
+         [task.goal]\ntype = \"position\"\nxyz = [0.45, 0.2, 0.45]\nframe = \"base\"\n\
+         [planner]\nclearance = 0.005\n",
+    );
+    let out = d.join("out");
+    ok(&["plan", panda.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let plan = json(&out.join("plan.json"));
+    // Seven arm joints and one finger: the mimic finger has no coordinate.
+    let names: Vec<String> = serde_json::from_value(plan["joint_names"].clone()).unwrap();
+    assert_eq!(names.len(), 8, "{names:?}");
+    assert!(names.contains(&"panda_finger_joint1".to_string()));
+    assert!(!names.contains(&"panda_finger_joint2".to_string()));
+    let last = plan["samples"].as_array().unwrap().last().unwrap().clone();
+    let p: Vec<f64> = serde_json::from_value(last["ee"]["position"].clone()).unwrap();
+    let miss = ((p[0] - 0.45).powi(2) + (p[1] - 0.2).powi(2) + (p[2] - 0.45).powi(2)).sqrt();
+    assert!(miss < 1e-3, "EE ends {miss} m from the goal");
+    // Without a named EE the two fingers are the chain's tips: say so.
+    let wp = d.join("wp.csv");
+    std::fs::write(
+        &wp,
+        "0,-0.785,0,-2.356,0,1.571,0.785,0.03\n0.3,-0.6,0,-2.2,0,1.6,0.785,0.03\n",
+    )
+    .unwrap();
+    let u = urdf("panda");
+    let out = popup(&[
+        "retime",
+        wp.to_str().unwrap(),
+        "--robot",
+        u.to_str().unwrap(),
+        "--amax",
+        "2",
+    ]);
+    let msg = text(&out);
+    assert!(!out.status.success(), "{msg}");
+    assert!(
+        msg.contains("panda_leftfinger") && msg.contains("panda_rightfinger"),
+        "{msg}"
+    );
+    ok(&[
+        "retime",
+        wp.to_str().unwrap(),
+        "--robot",
+        u.to_str().unwrap(),
+        "--amax",
+        "2",
+        "--ee-frame",
+        "panda_hand_tcp",
+    ]);
 }

@@ -56,6 +56,16 @@ impl<'m> SceneWorld<'m> {
         }
         let parents: Vec<Option<usize>> = model.bodies().iter().map(|b| b.parent).collect();
         world.allow_adjacent(&parents);
+        // Links welded together by fixed joints cannot move against each
+        // other (a Panda's link7, link8 and hand): their overlap is designed.
+        let rigid = rigid_groups(model);
+        for a in 0..rigid.len() {
+            for b in a + 1..rigid.len() {
+                if rigid[a] == rigid[b] {
+                    world.allow_link_pair(a, b);
+                }
+            }
+        }
         if let Some(m) = &scene.robot.mounted_on {
             world.allow_link_body(0, m)?;
         }
@@ -292,4 +302,21 @@ mod tests {
         let tightest = check_bounds(&model, &qs, Isometry3::translation(0.3, 0.0, 0.0));
         assert!(tightest > 0.5, "the bounds are not vacuous: {tightest}");
     }
+}
+
+/// Per body, the body its fixed joints weld it to: the first ancestor (or
+/// itself) whose joint moves.
+fn rigid_groups(model: &Model) -> Vec<usize> {
+    let bodies = model.bodies();
+    (0..bodies.len())
+        .map(|mut b| {
+            while bodies[b].joint.kind == popup_model::robot::JointKind::Fixed {
+                match bodies[b].parent {
+                    Some(p) => b = p,
+                    None => break,
+                }
+            }
+            b
+        })
+        .collect()
 }
