@@ -200,6 +200,23 @@ fn rigid_group(model: &Model, body: usize) -> Vec<usize> {
     group
 }
 
+/// Per body, the body its fixed joints weld it to: the first ancestor (or
+/// itself) whose joint moves.
+fn rigid_groups(model: &Model) -> Vec<usize> {
+    let bodies = model.bodies();
+    (0..bodies.len())
+        .map(|mut b| {
+            while bodies[b].joint.kind == popup_model::robot::JointKind::Fixed {
+                match bodies[b].parent {
+                    Some(p) => b = p,
+                    None => break,
+                }
+            }
+            b
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -302,21 +319,4 @@ mod tests {
         let tightest = check_bounds(&model, &qs, Isometry3::translation(0.3, 0.0, 0.0));
         assert!(tightest > 0.5, "the bounds are not vacuous: {tightest}");
     }
-}
-
-/// Per body, the body its fixed joints weld it to: the first ancestor (or
-/// itself) whose joint moves.
-fn rigid_groups(model: &Model) -> Vec<usize> {
-    let bodies = model.bodies();
-    (0..bodies.len())
-        .map(|mut b| {
-            while bodies[b].joint.kind == popup_model::robot::JointKind::Fixed {
-                match bodies[b].parent {
-                    Some(p) => b = p,
-                    None => break,
-                }
-            }
-            b
-        })
-        .collect()
 }
