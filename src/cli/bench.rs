@@ -1,5 +1,6 @@
 //! `popup bench`: figures of the main computations on this machine (median
-//! wall time of repeated runs). Run it in release: `cargo run --release -- bench`.
+//! wall time of repeated runs; the time scaling split into preparing the
+//! problem and solving it). Run it in release: `cargo run --release -- bench`.
 //! The criterion benches in `planner/benches` and `verifier/benches` measure the
 //! same kernels with statistics.
 
@@ -12,8 +13,8 @@ use popup_planner::assemble::{constraints, section_limits, RobotLimits};
 use popup_planner::robot::RobotDynamics;
 use popup_planner::spline::CubicSpline;
 use popup_planner::timescale::{
-    time_scale, uniform_grid, Constraint, JointAcceleration, JointVelocity, PathDynamics, Solver,
-    TimeScalingSettings,
+    uniform_grid, Constraint, JointAcceleration, JointVelocity, PathDynamics, PreparedProblem,
+    Solver, TimeScalingSettings,
 };
 use std::path::Path;
 use std::process::ExitCode;
@@ -33,16 +34,76 @@ pub struct BenchArgs {
     pub scene: std::path::PathBuf,
 }
 
-fn median_ms(repeat: usize, mut f: impl FnMut() -> f64) -> (f64, f64) {
-    let mut times = Vec::with_capacity(repeat);
-    let mut value = f64::NAN;
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median wall times (ms) of one time scaling: preparing the problem (path
+/// and dynamics at the grid points, the stages' rows), solving it, and both
+/// together, with the duration (s; NaN unless optimal).
+struct Timing {
+    prepare: f64,
+    solve: f64,
+    total: f64,
+    duration: f64,
+}
+
+/// [`Timing`] of `repeat` time scalings of `path` on `grid` with `solver`.
+fn time_scaling(
+    repeat: usize,
+    path: &CubicSpline,
+    dynamics: Option<&dyn PathDynamics>,
+    constraints: &[Box<dyn Constraint>],
+    grid: &[f64],
+    solver: Solver,
+) -> Timing {
+    let settings = TimeScalingSettings {
+        solver,
+        ..Default::default()
+    };
+    let (mut prepare, mut solve, mut total) = (Vec::new(), Vec::new(), Vec::new());
+    let mut duration = f64::NAN;
     for _ in 0..repeat.max(1) {
         let t0 = Instant::now();
-        value = f();
-        times.push(t0.elapsed().as_secs_f64() * 1e3);
+        let problem = PreparedProblem::new(path, dynamics, constraints, grid, &settings);
+        let t1 = Instant::now();
+        duration = problem.map(|p| p.solve().duration).unwrap_or(f64::NAN);
+        let t2 = Instant::now();
+        prepare.push((t1 - t0).as_secs_f64() * 1e3);
+        solve.push((t2 - t1).as_secs_f64() * 1e3);
+        total.push((t2 - t0).as_secs_f64() * 1e3);
     }
-    times.sort_by(f64::total_cmp);
-    (times[times.len() / 2], value)
+    Timing {
+        prepare: median(prepare),
+        solve: median(solve),
+        total: median(total),
+        duration,
+    }
+}
+
+/// Header of the time-scaling tables after a first column `first` of width
+/// `width`.
+fn header(first: &str, width: usize) {
+    outln!(
+        "  {first:<width$}  {:>26}  {:>26}  {:>16}  {:>16}",
+        "ra [ms] = prep + solve",
+        "socp [ms] = prep + solve",
+        "ra duration [s]",
+        "socp duration [s]"
+    );
+}
+
+/// A row of the time-scaling tables.
+fn row(first: &str, width: usize, ra: &Timing, socp: &Timing) {
+    let cell = |t: &Timing| format!("{:.3} = {:.3} + {:.3}", t.total, t.prepare, t.solve);
+    outln!(
+        "  {first:<width$}  {:>26}  {:>26}  {:>16.12}  {:>16.12}",
+        cell(ra),
+        cell(socp),
+        ra.duration,
+        socp.duration
+    );
 }
 
 fn deg(v: &[f64]) -> DVector<f64> {
@@ -74,31 +135,16 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     );
     outln!();
     outln!("time scaling, 7-DOF path, joint velocity + acceleration limits");
-    outln!(
-        "  {:>6}  {:>10}  {:>10}  {:>12}",
-        "N",
-        "ra [ms]",
-        "socp [ms]",
-        "duration [s]"
-    );
+    header("N", 6);
     let kin: Vec<Box<dyn Constraint>> = vec![
         Box::new(JointVelocity::new(vec![0.5; 7])),
         Box::new(JointAcceleration::new(vec![1.0; 7])),
     ];
     for n in [100, 500, 1000, 2000] {
         let grid = uniform_grid(0.0, 1.0, n);
-        let solve = |solver: Solver| {
-            let s = TimeScalingSettings {
-                solver,
-                ..Default::default()
-            };
-            time_scale(&path, None, &kin, &grid, &s)
-                .map(|o| o.duration)
-                .unwrap_or(f64::NAN)
-        };
-        let (ra, d) = median_ms(args.repeat, || solve(Solver::Ra));
-        let (socp, _) = median_ms(args.repeat, || solve(Solver::Socp));
-        outln!("  {n:>6}  {ra:>10.3}  {socp:>10.2}  {d:>12.4}");
+        let ra = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Ra);
+        let socp = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Socp);
+        row(&n.to_string(), 6, &ra, &socp);
     }
 
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/popup_space7.urdf");
@@ -118,31 +164,16 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     let plain = constraints(&model, &no_cones, &[]);
     outln!();
     outln!("time scaling, space arm with 1000 kg, N = 1000: cost of the wrinkling cones");
-    outln!(
-        "  {:<34}  {:>10}  {:>10}  {:>12}",
-        "constraints",
-        "ra [ms]",
-        "socp [ms]",
-        "duration [s]"
-    );
+    header("constraints", 30);
     let grid = uniform_grid(0.0, 1.0, 1000);
     let dyn_ref: &dyn PathDynamics = &dynamics;
     for (label, cons) in [
         ("joint v, a, torque", &plain),
         ("joint v, a, torque + wrinkling", &full),
     ] {
-        let solve = |solver: Solver| {
-            let s = TimeScalingSettings {
-                solver,
-                ..Default::default()
-            };
-            time_scale(&path, Some(dyn_ref), cons, &grid, &s)
-                .map(|o| o.duration)
-                .unwrap_or(f64::NAN)
-        };
-        let (ra, d) = median_ms(args.repeat, || solve(Solver::Ra));
-        let (socp, _) = median_ms(args.repeat, || solve(Solver::Socp));
-        outln!("  {label:<34}  {ra:>10.2}  {socp:>10.2}  {d:>12.3}");
+        let ra = time_scaling(args.repeat, &path, Some(dyn_ref), cons, &grid, Solver::Ra);
+        let socp = time_scaling(args.repeat, &path, Some(dyn_ref), cons, &grid, Solver::Socp);
+        row(label, 30, &ra, &socp);
     }
     if args.verify {
         super::bench_verify::verify_figures(&args.scene)?;
