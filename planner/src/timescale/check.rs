@@ -7,11 +7,12 @@
 //! interval is inserted and the problem is solved again.
 use super::constraint::Constraint;
 use super::dynamics::PathDynamics;
+use super::emit::validate_constraints;
 use super::error::TimeScalingError;
 use super::form::PointRows;
 use super::outcome::{Status, TimeScalingOutcome};
 use super::path::{JointPath, Needs, PathPoint};
-use super::prepared::{time_scale, validate_constraints};
+use super::prepared::time_scale;
 use super::sample::{locate_samples, sample_trajectory, Trajectory};
 use super::settings::{SamplingSettings, TimeScalingSettings, MAX_GRID_POINTS};
 

@@ -7,9 +7,10 @@
 //! - [`form`]: the canonical row form at a grid point.
 //! - [`constraint`], [`constraints`]: the constraint trait and its types.
 //! - [`settings`], [`outcome`], [`error`]: settings, results, errors.
+//! - `emit`: the path and the constraints' rows at grid points ([`emit_rows`]).
 //! - [`prepared`]: stages shared by both solvers; [`time_scale`].
-//! - `stage`, `lp2`, `interval`, `inscribed`: stage form, 2-D LP, 1-D
-//!   intervals, polygonal cones (internal).
+//! - `stage`, `prune`, `lp2`, `interval`, `inscribed`: stage form, rows that
+//!   cannot bind, 2-D LP, 1-D intervals, polygonal cones (internal).
 //! - `ra`: reachability analysis; `socp`: the convex program.
 //! - [`sample`]: trajectories at a fixed rate; [`check`]: post-check and grid
 //!   refinement; [`search`]: minimum feasible parameter by bisection.
@@ -18,6 +19,7 @@ pub mod closed_form;
 pub mod constraint;
 pub mod constraints;
 pub mod dynamics;
+mod emit;
 pub mod error;
 pub mod form;
 mod inscribed;
@@ -26,6 +28,7 @@ mod lp2;
 pub mod outcome;
 pub mod path;
 pub mod prepared;
+mod prune;
 mod ra;
 pub mod sample;
 pub mod search;
@@ -38,11 +41,12 @@ pub use check::{check_trajectory, time_scale_checked, CheckReport, CheckedScalin
 pub use constraint::Constraint;
 pub use constraints::*;
 pub use dynamics::{FrameDerivs, PathDynamics, StageLoads};
+pub use emit::emit_rows;
 pub use error::TimeScalingError;
 pub use form::{ConeRow, LinearRow, PointRows};
 pub use outcome::{duration_of, Status, TimeScalingOutcome};
 pub use path::{JointPath, Needs, PathPoint};
-pub use prepared::{emit_rows, time_scale, uniform_grid, PreparedProblem};
+pub use prepared::{time_scale, uniform_grid, PreparedProblem};
 pub use sample::{sample_trajectory, Sample, Trajectory};
 pub use search::{minimum_feasible_parameter, ParameterSearch, SearchError};
 pub use settings::{

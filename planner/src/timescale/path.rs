@@ -74,25 +74,37 @@ impl PathPoint {
         s: f64,
     ) -> Self {
         let n = path.ndof();
-        let mut q = DVector::zeros(n);
-        let mut dq = DVector::zeros(n);
-        let mut ddq = DVector::zeros(n);
-        path.eval_into(s, &mut q, &mut dq, &mut ddq);
-        let loads = match (needs.loads, dynamics) {
-            (true, Some(d)) => Some(d.loads(&q, &dq, &ddq)),
-            _ => None,
-        };
-        let ee = match (needs.ee, dynamics) {
-            (true, Some(d)) => Some(d.ee(&q, &dq, &ddq)),
-            _ => None,
-        };
-        Self {
+        let mut pt = Self {
             s,
-            q,
-            dq,
-            ddq,
-            loads,
-            ee,
-        }
+            q: DVector::zeros(n),
+            dq: DVector::zeros(n),
+            ddq: DVector::zeros(n),
+            loads: None,
+            ee: None,
+        };
+        pt.evaluate_into(path, dynamics, needs, s);
+        pt
+    }
+
+    /// [`PathPoint::evaluate`] into this point (its joint vectors of length
+    /// `path.ndof()` are reused).
+    pub fn evaluate_into(
+        &mut self,
+        path: &dyn JointPath,
+        dynamics: Option<&dyn PathDynamics>,
+        needs: Needs,
+        s: f64,
+    ) {
+        self.s = s;
+        path.eval_into(s, &mut self.q, &mut self.dq, &mut self.ddq);
+        let (q, dq, ddq) = (&self.q, &self.dq, &self.ddq);
+        self.loads = match (needs.loads, dynamics) {
+            (true, Some(d)) => Some(d.loads(q, dq, ddq)),
+            _ => None,
+        };
+        self.ee = match (needs.ee, dynamics) {
+            (true, Some(d)) => Some(d.ee(q, dq, ddq)),
+            _ => None,
+        };
     }
 }

@@ -145,11 +145,12 @@ fn stage_rows<'a>(
 /// The last stage has no u of its own: x = b_N must admit some u there.
 pub(crate) fn check_last(
     p: &PreparedProblem,
+    stages: &[Stage],
     poly: &mut Vec<HalfPlane>,
 ) -> Option<TimeScalingOutcome> {
-    let n = p.stages.len() - 1;
+    let n = stages.len() - 1;
     let bn = p.settings.sd_end.powi(2);
-    let st = &p.stages[n];
+    let st = &stages[n];
     let (rows, cones) = stage_rows(p, st, poly);
     let it = u_interval(rows, &[], cones, bn);
     if !it.feasible(FEAS_TOL) || bn > st.x_hi * (1.0 + FEAS_TOL) || bn < st.x_lo * (1.0 - FEAS_TOL)
@@ -172,9 +173,10 @@ pub(crate) fn check_last(
     None
 }
 
-/// Solve by reachability analysis.
-pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
-    let n = p.stages.len() - 1;
+/// Solve by reachability analysis on `stages` (the problem's, with or
+/// without the rows that cannot bind within their stage).
+pub(crate) fn solve_ra(p: &PreparedProblem, stages: &[Stage]) -> TimeScalingOutcome {
+    let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let mut warnings = p.warnings.clone();
     if p.pseudo_jerk.is_some() {
@@ -182,13 +184,13 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
     }
     let mut poly = Vec::new();
     let mut buf: Vec<HalfPlane> = Vec::with_capacity(64);
-    if let Some(out) = check_last(p, &mut poly) {
+    if let Some(out) = check_last(p, stages, &mut poly) {
         return out;
     }
     let mut kset = vec![(0.0, 0.0); n + 1];
     kset[n] = (bn, bn);
     for k in (0..n).rev() {
-        let st = &p.stages[k];
+        let st = &stages[k];
         let (rows, cones) = stage_rows(p, st, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
@@ -231,7 +233,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
         kset[k] = (lo.max(0.0), hi.max(0.0));
     }
     if b0 > kset[0].1 * (1.0 + 1e-9) + 1e-12 || b0 < kset[0].0 * (1.0 - 1e-9) - 1e-12 {
-        let st = &p.stages[0];
+        let st = &stages[0];
         let (rows, cones) = stage_rows(p, st, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[1], &mut buf);
@@ -256,7 +258,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
     let mut a = vec![0.0; n];
     b[0] = b0;
     for k in 0..n {
-        let st = &p.stages[k];
+        let st = &stages[k];
         let (rows, cones) = stage_rows(p, st, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
@@ -283,7 +285,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
         b[k + 1] = xn;
     }
     b[n] = bn;
-    a[n - 1] = (b[n] - b[n - 1]) / (2.0 * p.stages[n - 1].delta);
+    a[n - 1] = (b[n] - b[n - 1]) / (2.0 * stages[n - 1].delta);
     finish(p, b, a, warnings)
 }
 

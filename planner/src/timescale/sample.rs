@@ -8,10 +8,10 @@ use serde::{Deserialize, Serialize};
 use super::constraint::Constraint;
 use super::constraints::BENDING_COMPONENTS;
 use super::dynamics::PathDynamics;
+use super::emit::validate_constraints;
 use super::error::TimeScalingError;
 use super::outcome::TimeScalingOutcome;
 use super::path::{JointPath, Needs, PathPoint};
-use super::prepared::validate_constraints;
 use super::settings::{SamplingSettings, MAX_SAMPLES};
 
 /// One sample of a trajectory.

@@ -205,10 +205,11 @@ fn solve_inner(
     stats: &mut SocpStats,
     t0: std::time::Instant,
 ) -> TimeScalingOutcome {
-    if let Some(out) = check_last(p, &mut Vec::new()) {
+    let stages = &p.pruned().stages;
+    if let Some(out) = check_last(p, stages, &mut Vec::new()) {
         return out;
     }
-    let n = p.stages.len() - 1;
+    let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let nb = n - 1;
     let bvar = |k: usize| {
@@ -234,7 +235,7 @@ fn solve_inner(
     let nvar = if exact { 2 * nb + n } else { nb };
     // Reachability's profile (≈1 ms at N = 1000) scales the variables, and
     // answers if the convex solver cannot.
-    let ra = solve_ra(p);
+    let ra = solve_ra(p, stages);
     let sc = Scales::of(p, &ra, n);
     // S_k = √β_k + √β_{k+1}: the scale of c_k + c_{k+1}.
     let ssum = |k: usize| sc.gamma(k) + sc.gamma(k + 1);
@@ -248,7 +249,7 @@ fn solve_inner(
     for k in (0..n).filter(|_| exact) {
         col[dcol(k)] = 1.0 / ssum(k);
     }
-    let est = p.stages.iter().map(|s| s.half.len() + 2).sum::<usize>() + 6 * n;
+    let est = stages.iter().map(|s| s.half.len() + 2).sum::<usize>() + 6 * n;
     let mut f = Form {
         ii: Vec::with_capacity(3 * est),
         jj: Vec::with_capacity(3 * est),
@@ -257,7 +258,7 @@ fn solve_inner(
         col,
     };
     // Linear rows (one nonnegative cone), each of unit norm in z.
-    for (k, st) in p.stages[..n].iter().enumerate() {
+    for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
         for h in &st.half {
             // au·(b_{k+1} − b_k)/(2Δ) + ax·b_k ≤ r
@@ -274,7 +275,7 @@ fn solve_inner(
     }
     if let Some(j) = p.pseudo_jerk {
         for k in 0..n.saturating_sub(1) {
-            let (d0, d1) = (p.stages[k].delta, p.stages[k + 1].delta);
+            let (d0, d1) = (stages[k].delta, stages[k + 1].delta);
             let lim = j * 0.5 * (d0 + d1);
             let (t0, t1) = (1.0 / (2.0 * d0), 1.0 / (2.0 * d1));
             // a_{k+1} − a_k = t1 (b_{k+2} − b_{k+1}) − t0 (b_{k+1} − b_k)
@@ -292,7 +293,7 @@ fn solve_inner(
     // Stage cones, each scaled as a whole (a cone is invariant under a
     // positive factor) by the largest of the Frobenius norm of its rows in
     // z, the norm of its constant and its bound.
-    for (k, st) in p.stages[..n].iter().enumerate() {
+    for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
         for c in st.cones.iter().filter(|c| c.dim > 0) {
             let terms = |i: usize| [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
@@ -313,7 +314,7 @@ fn solve_inner(
     if !exact {
         // Maximise Σ w_k b_k, normalised to Σ |q| = 1 in z.
         for k in 1..n {
-            q[k - 1] = -0.5 * (p.stages[k - 1].delta + p.stages[k].delta) * sc.beta[k];
+            q[k - 1] = -0.5 * (stages[k - 1].delta + stages[k].delta) * sc.beta[k];
         }
         let tot: f64 = q.iter().map(|v| v.abs()).sum();
         if tot > 0.0 {
@@ -332,7 +333,7 @@ fn solve_inner(
     // d_k (c_k + c_{k+1}) ≥ 1 as d̃_k X_k ≥ 1 with d̃_k = S_k d_k and
     // X_k = (c_k + c_{k+1})/S_k: ‖(2, X_k − d̃_k)‖ ≤ X_k + d̃_k.
     // The duration Σ 2Δ_k d_k is divided by its value at the scale profile.
-    let t_est: f64 = (0..n).map(|k| 2.0 * p.stages[k].delta / ssum(k)).sum();
+    let t_est: f64 = (0..n).map(|k| 2.0 * stages[k].delta / ssum(k)).sum();
     for k in (0..n).filter(|_| exact) {
         let d = Var::Col(dcol(k));
         let (is, s) = (1.0 / ssum(k), ssum(k));
@@ -340,7 +341,7 @@ fn solve_inner(
         f.row(&[], 2.0, 1.0);
         f.row(&[(cvar(k), is), (cvar(k + 1), is), (d, -s)], 0.0, 1.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
-        q[dcol(k)] = 2.0 * p.stages[k].delta / s / t_est;
+        q[dcol(k)] = 2.0 * stages[k].delta / s / t_est;
     }
     let m = f.rhs.len();
     let a = CscMatrix::new_from_triplets(m, nvar, f.ii, f.jj, f.vv);
@@ -450,7 +451,7 @@ fn solve_inner(
         b[k] = (sc.beta[k] * z[k - 1]).max(0.0);
     }
     let a: Vec<f64> = (0..n)
-        .map(|k| (b[k + 1] - b[k]) / (2.0 * p.stages[k].delta))
+        .map(|k| (b[k + 1] - b[k]) / (2.0 * stages[k].delta))
         .collect();
     let mut out = finish(p, b, a, warnings);
     out.reduced_accuracy = status == SolverStatus::AlmostSolved;

@@ -25,7 +25,13 @@ impl HalfPlane {
     /// Normalised half-plane; a zero normal keeps r's sign (−1 or 0 after
     /// normalisation by |r|) so that infeasible constants stay infeasible.
     pub fn new(au: f64, ax: f64, r: f64, source: u32, item: u32) -> Self {
-        let n = (au * au + ax * ax).sqrt();
+        Self::with_norm((au * au + ax * ax).sqrt(), au, ax, r, source, item)
+    }
+
+    /// [`HalfPlane::new`] with the norm of (au, ax) given as `n` (it is the
+    /// same for both sides of a row).
+    #[inline]
+    fn with_norm(n: f64, au: f64, ax: f64, r: f64, source: u32, item: u32) -> Self {
         if n > 1e-300 {
             Self {
                 au: au / n,
@@ -82,17 +88,29 @@ pub struct Stage {
     pub x_hi_binds: bool,
 }
 
+/// The half-planes of `row` with coefficients (au, ax), its norm computed
+/// once for both sides.
 fn push_linear(half: &mut Vec<HalfPlane>, row: &LinearRow, au: f64, ax: f64) {
+    let n = (au * au + ax * ax).sqrt();
+    let (source, item) = (row.source, row.item);
     if row.hi.is_finite() {
-        half.push(HalfPlane::new(au, ax, row.hi - row.c, row.source, row.item));
+        half.push(HalfPlane::with_norm(
+            n,
+            au,
+            ax,
+            row.hi - row.c,
+            source,
+            item,
+        ));
     }
     if row.lo.is_finite() {
-        half.push(HalfPlane::new(
+        half.push(HalfPlane::with_norm(
+            n,
             -au,
             -ax,
             row.c - row.lo,
-            row.source,
-            row.item,
+            source,
+            item,
         ));
     }
 }
@@ -111,8 +129,9 @@ fn push_cone(cones: &mut Vec<StageCone>, c: &ConeRow, ga: Vector3<f64>, gb: Vect
 
 /// Build stage k from the rows of point k and (interpolation) point k+1.
 pub(crate) fn build_stage(s: f64, delta: f64, own: &PointRows, next: Option<&PointRows>) -> Stage {
-    let mut half = Vec::with_capacity(2 * own.linear.len() * if next.is_some() { 2 } else { 1 });
-    let mut cones = Vec::new();
+    let (nl, nc) = next.map_or((0, 0), |nx| (nx.linear.len(), nx.cones.len()));
+    let mut half = Vec::with_capacity(2 * (own.linear.len() + nl));
+    let mut cones = Vec::with_capacity(own.cones.len() + nc);
     for r in &own.linear {
         push_linear(&mut half, r, r.ca, r.cb);
     }
