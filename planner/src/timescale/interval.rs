@@ -41,6 +41,12 @@ impl UInterval {
     pub fn feasible(&self, tol: f64) -> bool {
         self.x_slack >= -tol && self.hi - self.lo >= -tol * (1.0 + self.lo.abs().max(self.hi.abs()))
     }
+    /// A continuous measure of [`UInterval::feasible`]: ≥ 0 when it holds
+    /// (up to rounding), and how far from holding it is otherwise.
+    pub fn feasibility(&self, tol: f64) -> f64 {
+        let width = self.hi - self.lo + tol * (1.0 + self.lo.abs().max(self.hi.abs()));
+        (self.x_slack + tol).min(width)
+    }
 }
 
 const NONE: (u32, u32) = (u32::MAX, u32::MAX);

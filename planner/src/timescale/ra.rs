@@ -22,18 +22,55 @@ fn next_rows(delta: f64, k: (f64, f64), out: &mut Vec<HalfPlane>) {
     out.push(HalfPlane::new(-t, -1.0, -k.0, SRC_NEXT, 0));
 }
 
-/// Largest `good`-side point of the feasible set between a feasible and an
-/// infeasible x.
-fn bisect(mut good: f64, mut bad: f64, feasible: &dyn Fn(f64) -> bool) -> f64 {
+/// The feasible point next to the boundary of the feasible set between a
+/// feasible x `good` and an infeasible x `bad` (within 1e-14 relative, as a
+/// bisection would stop), with `at(x)` = (feasible, a continuous measure of
+/// it, ≥ 0 where feasible) and `fg`, `fb` its measures at the two ends.
+///
+/// Regula falsi with the Illinois modification (the measure at an end kept
+/// twice in a row is halved), falling back to bisection where the measures
+/// are not finite or the secant leaves the bracket: ~8 evaluations where
+/// bisection took ~45.
+fn boundary(
+    mut good: f64,
+    mut bad: f64,
+    mut fg: f64,
+    mut fb: f64,
+    at: &dyn Fn(f64) -> (bool, f64),
+) -> f64 {
+    // Which end the previous step replaced (1 good, −1 bad).
+    let mut side = 0i8;
     for _ in 0..200 {
         if (bad - good).abs() <= 1e-14 * (1.0 + good.abs()) {
             break;
         }
         let mid = 0.5 * (good + bad);
-        if feasible(mid) {
-            good = mid;
+        let (lo, hi) = (good.min(bad), good.max(bad));
+        let x = if fg.is_finite() && fb.is_finite() && fg > fb {
+            let x = good + (bad - good) * fg / (fg - fb);
+            if x > lo && x < hi {
+                x
+            } else {
+                mid
+            }
         } else {
-            bad = mid;
+            mid
+        };
+        let (ok, v) = at(x);
+        if ok {
+            good = x;
+            fg = v.max(0.0);
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        } else {
+            bad = x;
+            fb = v.min(0.0);
+            if side == -1 {
+                fg *= 0.5;
+            }
+            side = -1;
         }
     }
     good
@@ -48,7 +85,11 @@ fn cone_interval(
 ) -> Result<(f64, f64), (u32, u32)> {
     let at = |x: f64| u_interval(rows, &[], cones, x);
     let feasible = |x: f64| at(x).feasible(FEAS_TOL);
-    let (fmax, fmin) = (feasible(xmax), feasible(xmin));
+    let measure = |x: f64| {
+        let it = at(x);
+        (it.feasible(FEAS_TOL), it.feasibility(FEAS_TOL))
+    };
+    let ((fmax, vmax), (fmin, vmin)) = (measure(xmax), measure(xmin));
     if fmax && fmin {
         return Ok((xmin, xmax));
     }
@@ -92,15 +133,23 @@ fn cone_interval(
         }
         x
     };
+    let vf = if fmax {
+        vmax
+    } else if fmin {
+        vmin
+    } else {
+        measure(xf).1
+    }
+    .max(0.0);
     let hi = if fmax {
         xmax
     } else {
-        bisect(xf, xmax, &feasible)
+        boundary(xf, xmax, vf, vmax.min(0.0), &measure)
     };
     let lo = if fmin {
         xmin
     } else {
-        bisect(xf, xmin, &feasible)
+        boundary(xf, xmin, vf, vmin.min(0.0), &measure)
     };
     Ok((lo, hi))
 }

@@ -33,10 +33,11 @@ impl HalfPlane {
     #[inline]
     fn with_norm(n: f64, au: f64, ax: f64, r: f64, source: u32, item: u32) -> Self {
         if n > 1e-300 {
+            let inv = 1.0 / n;
             Self {
-                au: au / n,
-                ax: ax / n,
-                r: r / n,
+                au: au * inv,
+                ax: ax * inv,
+                r: r * inv,
                 source,
                 item,
             }
