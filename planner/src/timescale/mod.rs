@@ -9,8 +9,9 @@
 //! - [`settings`], [`outcome`], [`error`]: settings, results, errors.
 //! - `emit`: the path and the constraints' rows at grid points ([`emit_rows`]).
 //! - [`prepared`]: stages shared by both solvers; [`time_scale`].
-//! - `stage`, `prune`, `lp2`, `interval`, `inscribed`: stage form, rows that
-//!   cannot bind, 2-D LP, 1-D intervals, polygonal cones (internal).
+//! - `stage`, `stages`, `prune`, `lp2`, `interval`, `inscribed`: stage form,
+//!   stage storage, rows that cannot bind, 2-D LP, 1-D intervals, polygonal
+//!   cones (internal).
 //! - `ra`: reachability analysis; `socp`: the convex program.
 //! - [`sample`]: trajectories at a fixed rate; [`check`]: post-check and grid
 //!   refinement; [`search`]: minimum feasible parameter by bisection.
@@ -36,6 +37,7 @@ pub mod settings;
 mod socp;
 pub use socp::SocpStats;
 mod stage;
+mod stages;
 
 pub use check::{check_trajectory, time_scale_checked, CheckReport, CheckedScaling};
 pub use constraint::Constraint;

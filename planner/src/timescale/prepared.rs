@@ -13,7 +13,8 @@ use super::prune::{prune, Pruned};
 use super::ra::solve_ra;
 use super::settings::{Discretisation, Solver, TimeScalingSettings, MAX_GRID_POINTS};
 use super::socp::{solve_socp, solve_socp_stats, SocpStats};
-use super::stage::{build_stage, Stage, SRC_NEXT};
+use super::stage::SRC_NEXT;
+use super::stages::Stages;
 
 /// Uniform grid of `intervals` intervals on [s0, s1].
 pub fn uniform_grid(s0: f64, s1: f64, intervals: usize) -> Vec<f64> {
@@ -28,7 +29,7 @@ pub fn uniform_grid(s0: f64, s1: f64, intervals: usize) -> Vec<f64> {
 pub struct PreparedProblem {
     pub(crate) grid: Vec<f64>,
     /// All rows of every stage (what reachability solves on).
-    pub(crate) stages: Vec<Stage>,
+    pub(crate) stages: Stages,
     pub(crate) names: Vec<String>,
     pub(crate) pseudo_jerk: Option<f64>,
     pub(crate) settings: TimeScalingSettings,
@@ -81,12 +82,19 @@ impl PreparedProblem {
         let (mut own, mut next) = (PointRows::default(), PointRows::default());
         emitter.emit(grid[0], &mut own);
         let n = grid.len() - 1;
-        let mut stages = Vec::with_capacity(n + 1);
+        let mut stages = Stages::with_capacity(n + 1, 4 * own.linear.len(), 2 * own.cones.len());
         for k in 0..=n {
             if k < n {
                 emitter.emit(grid[k + 1], &mut next);
             }
-            stages.push(stage_at(grid, k, &own, (k < n).then_some(&next), settings));
+            push_stage(
+                &mut stages,
+                grid,
+                k,
+                &own,
+                (k < n).then_some(&next),
+                settings,
+            );
             std::mem::swap(&mut own, &mut next);
         }
         let names = constraints.iter().map(|c| c.name().to_string()).collect();
@@ -116,18 +124,17 @@ impl PreparedProblem {
             });
         }
         let n = grid.len() - 1;
-        let stages = (0..=n)
-            .map(|k| {
-                let next = (k < n).then(|| &rows[k + 1]);
-                stage_at(grid, k, &rows[k], next, settings)
-            })
-            .collect();
+        let mut stages = Stages::default();
+        for k in 0..=n {
+            let next = (k < n).then(|| &rows[k + 1]);
+            push_stage(&mut stages, grid, k, &rows[k], next, settings);
+        }
         Ok(Self::of_stages(grid, stages, names, pseudo_jerk, settings))
     }
 
     fn of_stages(
         grid: &[f64],
-        stages: Vec<Stage>,
+        stages: Stages,
         names: Vec<String>,
         pseudo_jerk: Option<f64>,
         settings: &TimeScalingSettings,
@@ -212,21 +219,22 @@ impl PreparedProblem {
     }
 }
 
-/// Stage k of `grid` from the rows of its point and of the next (None for
-/// the last point), as the discretisation asks.
-fn stage_at(
+/// Append stage k of `grid` from the rows of its point and of the next
+/// (None for the last point), as the discretisation asks.
+fn push_stage(
+    stages: &mut Stages,
     grid: &[f64],
     k: usize,
     own: &PointRows,
     next: Option<&PointRows>,
     settings: &TimeScalingSettings,
-) -> Stage {
+) {
     let delta = next.map_or(0.0, |_| grid[k + 1] - grid[k]);
     let next = match settings.discretisation {
         Discretisation::Interpolation => next,
         Discretisation::Collocation => None,
     };
-    build_stage(grid[k], delta, own, next)
+    stages.push(grid[k], delta, own, next);
 }
 
 /// Name of the constraint with index `source` in `names`.

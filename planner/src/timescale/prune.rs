@@ -8,41 +8,33 @@
 //! computes them once, on first use).
 use super::outcome::Status;
 use super::prepared::name_in;
-use super::stage::{nonredundant, Stage};
+use super::stage::{nonredundant, HalfPlane, Stage};
+use super::stages::Stages;
 
 /// The stages after row dropping, and the own-infeasibility of the first
 /// stage whose rows admit no point.
 #[derive(Debug, Clone)]
 pub(crate) struct Pruned {
-    pub stages: Vec<Stage>,
+    pub stages: Stages,
     pub infeasible: Option<Status>,
 }
 
 /// Drop the rows of `stages` that cannot bind within their own stage (if
 /// `drop`; else only find the stages infeasible on their own).
-pub(crate) fn prune(stages: &[Stage], names: &[String], drop: bool) -> Pruned {
-    let mut out = Vec::with_capacity(stages.len());
+pub(crate) fn prune(stages: &Stages, names: &[String], drop: bool) -> Pruned {
+    let mut out = Stages::default();
     let mut infeasible = None;
     for (k, st) in stages.iter().enumerate() {
-        let mut st = st.clone();
-        match nonredundant(&st.half, st.x_lo, st.x_hi) {
-            Ok((keep, x_hi_binds)) => {
-                if drop {
-                    st.x_hi_binds = x_hi_binds;
-                    let mut i = 0;
-                    st.half.retain(|_| {
-                        i += 1;
-                        keep[i - 1]
-                    });
-                }
-            }
+        match nonredundant(stages.half(k), st.x_lo, st.x_hi) {
+            Ok((keep, x_hi_binds)) if drop => out.push_kept(stages, k, Some(&keep), x_hi_binds),
+            Ok(_) => out.push_kept(stages, k, None, st.x_hi_binds),
             Err(row) => {
                 if infeasible.is_none() {
-                    infeasible = Some(own_infeasibility(k, &st, row, names));
+                    infeasible = Some(own_infeasibility(k, st, stages.half(k), row, names));
                 }
+                out.push_kept(stages, k, None, st.x_hi_binds);
             }
         }
-        out.push(st);
     }
     Pruned {
         stages: out,
@@ -50,9 +42,15 @@ pub(crate) fn prune(stages: &[Stage], names: &[String], drop: bool) -> Pruned {
     }
 }
 
-/// The status of stage `k` whose rows admit no point, `row` the half-plane
-/// that emptied its polygon (`usize::MAX`: its ṡ² bounds cross).
-fn own_infeasibility(k: usize, st: &Stage, row: usize, names: &[String]) -> Status {
+/// The status of stage `k` whose rows `half` admit no point, `row` the
+/// half-plane that emptied its polygon (`usize::MAX`: its ṡ² bounds cross).
+fn own_infeasibility(
+    k: usize,
+    st: &Stage,
+    half: &[HalfPlane],
+    row: usize,
+    names: &[String],
+) -> Status {
     let (src, item, what) = if row == usize::MAX {
         let s = st.x_lo_src.or(st.x_hi_src).unwrap_or((u32::MAX, 0));
         (
@@ -61,7 +59,7 @@ fn own_infeasibility(k: usize, st: &Stage, row: usize, names: &[String]) -> Stat
             format!("ṡ² bounds cross: [{}, {}]", st.x_lo, st.x_hi),
         )
     } else {
-        let h = st.half[row];
+        let h = half[row];
         (
             h.source,
             h.item,

@@ -12,7 +12,8 @@ use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
 use super::settings::ConeHandling;
-use super::stage::{HalfPlane, Stage, StageCone, SRC_NEXT};
+use super::stage::{HalfPlane, StageCone, SRC_NEXT};
+use super::stages::Stages;
 
 const FEAS_TOL: f64 = 1e-9;
 
@@ -175,15 +176,16 @@ fn infeasible(
 /// Rows of stage k as the solver sees them (cones linearised if asked).
 fn stage_rows<'a>(
     p: &PreparedProblem,
-    st: &'a Stage,
+    stages: &'a Stages,
+    k: usize,
     poly: &'a mut Vec<HalfPlane>,
 ) -> (&'a [HalfPlane], &'a [StageCone]) {
     match p.settings.cones {
-        ConeHandling::Exact => (&st.half, &st.cones),
+        ConeHandling::Exact => (stages.half(k), stages.cones(k)),
         ConeHandling::InscribedPolygon => {
             poly.clear();
-            poly.extend_from_slice(&st.half);
-            for c in &st.cones {
+            poly.extend_from_slice(stages.half(k));
+            for c in stages.cones(k) {
                 inscribed_polygon(c, p.settings.polygon_sides, poly);
             }
             (poly.as_slice(), &[])
@@ -194,13 +196,13 @@ fn stage_rows<'a>(
 /// The last stage has no u of its own: x = b_N must admit some u there.
 pub(crate) fn check_last(
     p: &PreparedProblem,
-    stages: &[Stage],
+    stages: &Stages,
     poly: &mut Vec<HalfPlane>,
 ) -> Option<TimeScalingOutcome> {
     let n = stages.len() - 1;
     let bn = p.settings.sd_end.powi(2);
     let st = &stages[n];
-    let (rows, cones) = stage_rows(p, st, poly);
+    let (rows, cones) = stage_rows(p, stages, n, poly);
     let it = u_interval(rows, &[], cones, bn);
     if !it.feasible(FEAS_TOL) || bn > st.x_hi * (1.0 + FEAS_TOL) || bn < st.x_lo * (1.0 - FEAS_TOL)
     {
@@ -224,7 +226,7 @@ pub(crate) fn check_last(
 
 /// Solve by reachability analysis on `stages` (the problem's, with or
 /// without the rows that cannot bind within their stage).
-pub(crate) fn solve_ra(p: &PreparedProblem, stages: &[Stage]) -> TimeScalingOutcome {
+pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutcome {
     let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let mut warnings = p.warnings.clone();
@@ -240,7 +242,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &[Stage]) -> TimeScalingOutc
     kset[n] = (bn, bn);
     for k in (0..n).rev() {
         let st = &stages[k];
-        let (rows, cones) = stage_rows(p, st, &mut poly);
+        let (rows, cones) = stage_rows(p, stages, k, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
         buf.extend_from_slice(rows);
@@ -283,7 +285,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &[Stage]) -> TimeScalingOutc
     }
     if b0 > kset[0].1 * (1.0 + 1e-9) + 1e-12 || b0 < kset[0].0 * (1.0 - 1e-9) - 1e-12 {
         let st = &stages[0];
-        let (rows, cones) = stage_rows(p, st, &mut poly);
+        let (rows, cones) = stage_rows(p, stages, 0, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[1], &mut buf);
         let it = u_interval(rows, &buf, cones, b0);
@@ -308,7 +310,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &[Stage]) -> TimeScalingOutc
     b[0] = b0;
     for k in 0..n {
         let st = &stages[k];
-        let (rows, cones) = stage_rows(p, st, &mut poly);
+        let (rows, cones) = stage_rows(p, stages, k, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
         let it = u_interval(rows, &buf, cones, b[k]);

@@ -260,7 +260,7 @@ fn solve_inner(
     // Linear rows (one nonnegative cone), each of unit norm in z.
     for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
-        for h in &st.half {
+        for h in stages.half(k) {
             // au·(b_{k+1} − b_k)/(2Δ) + ax·b_k ≤ r
             f.le(&[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)], h.r);
         }
@@ -295,7 +295,7 @@ fn solve_inner(
     // z, the norm of its constant and its bound.
     for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
-        for c in st.cones.iter().filter(|c| c.dim > 0) {
+        for c in stages.cones(k).iter().filter(|c| c.dim > 0) {
             let terms = |i: usize| [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
             let n2: f64 = (0..c.dim).map(|i| f.norm2(&terms(i))).sum();
             let g2: f64 = (0..c.dim)

@@ -4,6 +4,8 @@
 //! ‖(au, ax)‖ = 1) and the cones of point k — and, with interpolation, those
 //! of point k+1 rewritten through b_{k+1} = x + 2Δ_k·u. Stage N carries the
 //! rows of the last point with u free.
+use std::ops::Range;
+
 use nalgebra::Vector3;
 
 use super::form::{ConeRow, LinearRow, PointRows};
@@ -78,8 +80,9 @@ pub struct Stage {
     pub s: f64,
     /// Δ_k = s_{k+1} − s_k (0 for the last stage).
     pub delta: f64,
-    pub half: Vec<HalfPlane>,
-    pub cones: Vec<StageCone>,
+    /// Where its half-planes and cones are in [`super::stages::Stages`].
+    pub half: Range<usize>,
+    pub cones: Range<usize>,
     pub x_lo: f64,
     pub x_hi: f64,
     pub x_lo_src: Option<(u32, u32)>,
@@ -128,24 +131,30 @@ fn push_cone(cones: &mut Vec<StageCone>, c: &ConeRow, ga: Vector3<f64>, gb: Vect
     });
 }
 
-/// Build stage k from the rows of point k and (interpolation) point k+1.
-pub(crate) fn build_stage(s: f64, delta: f64, own: &PointRows, next: Option<&PointRows>) -> Stage {
-    let (nl, nc) = next.map_or((0, 0), |nx| (nx.linear.len(), nx.cones.len()));
-    let mut half = Vec::with_capacity(2 * (own.linear.len() + nl));
-    let mut cones = Vec::with_capacity(own.cones.len() + nc);
+/// Append the rows of stage k — those of point k and (interpolation) of
+/// point k+1 — to `half` and `cones`, and return the stage.
+pub(crate) fn build_stage(
+    s: f64,
+    delta: f64,
+    own: &PointRows,
+    next: Option<&PointRows>,
+    half: &mut Vec<HalfPlane>,
+    cones: &mut Vec<StageCone>,
+) -> Stage {
+    let (h0, c0) = (half.len(), cones.len());
     for r in &own.linear {
-        push_linear(&mut half, r, r.ca, r.cb);
+        push_linear(half, r, r.ca, r.cb);
     }
     for c in &own.cones {
-        push_cone(&mut cones, c, c.ga, c.gb);
+        push_cone(cones, c, c.ga, c.gb);
     }
     if let Some(nx) = next {
         let t = 2.0 * delta;
         for r in &nx.linear {
-            push_linear(&mut half, r, r.ca + t * r.cb, r.cb);
+            push_linear(half, r, r.ca + t * r.cb, r.cb);
         }
         for c in &nx.cones {
-            push_cone(&mut cones, c, c.ga + c.gb * t, c.gb);
+            push_cone(cones, c, c.ga + c.gb * t, c.gb);
         }
         // The b bounds of point k+1 are enforced by stage k+1 itself (and by
         // x + 2Δu ∈ K_{k+1} in reachability), so they are not repeated here.
@@ -153,8 +162,8 @@ pub(crate) fn build_stage(s: f64, delta: f64, own: &PointRows, next: Option<&Poi
     Stage {
         s,
         delta,
-        half,
-        cones,
+        half: h0..half.len(),
+        cones: c0..cones.len(),
         x_lo: own.b_lo,
         x_hi: own.b_hi,
         x_lo_src: own.b_lo_source,
