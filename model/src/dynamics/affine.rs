@@ -5,7 +5,9 @@ use nalgebra::{DVector, Vector3, Vector6};
 
 use crate::robot::{Data, Model};
 
-use super::rnea::rnea;
+use crate::kinematics::forward::forward_kinematics;
+
+use super::rnea::rnea_at_last_q;
 
 /// Joint torques and section wrenches as `W_a·a + W_b·b + W_c` with
 /// `a = s̈`, `b = ṡ²`.
@@ -40,7 +42,7 @@ impl AffineLoads {
 
 /// Along `q(s)`: `q̇ = q′√b`, `q̈ = q′a + q″b`; RNEA is linear in `q̈` and
 /// quadratic in `q̇`, so `W_c = RNEA(q, 0, 0)`, `W_a = RNEA(q, 0, q′) − W_c`,
-/// `W_b = RNEA(q, q′, q″) − W_c`.
+/// `W_b = RNEA(q, q′, q″) − W_c` (the three at one forward kinematics).
 pub fn affine_loads(
     model: &Model,
     data: &mut Data,
@@ -50,22 +52,30 @@ pub fn affine_loads(
     gravity: &Vector3<f64>,
 ) -> AffineLoads {
     let zero = DVector::zeros(model.nq());
-    let c = rnea(model, data, q, &zero, &zero, gravity).clone();
-    let a = rnea(model, data, q, &zero, dq_ds, gravity).clone();
-    let b = rnea(model, data, q, dq_ds, ddq_ds, gravity).clone();
-    let sections = (0..c.sections.len())
-        .map(|k| {
-            let wc = c.sections[k].to_vector();
-            [
-                a.sections[k].to_vector() - wc,
-                b.sections[k].to_vector() - wc,
-                wc,
-            ]
-        })
+    forward_kinematics(model, data, q);
+    let c = rnea_at_last_q(model, data, &zero, &zero, gravity);
+    let tau_c = c.tau.clone();
+    let root_c = c.root;
+    let mut sections: Vec<[Vector6<f64>; 3]> = c
+        .sections
+        .iter()
+        .map(|w| [Vector6::zeros(), Vector6::zeros(), w.to_vector()])
         .collect();
+    let a = rnea_at_last_q(model, data, &zero, dq_ds, gravity);
+    let tau_a = &a.tau - &tau_c;
+    let root_a = a.root - root_c;
+    for (s, w) in sections.iter_mut().zip(&a.sections) {
+        s[0] = w.to_vector() - s[2];
+    }
+    let b = rnea_at_last_q(model, data, dq_ds, ddq_ds, gravity);
+    let tau_b = &b.tau - &tau_c;
+    let root_b = b.root - root_c;
+    for (s, w) in sections.iter_mut().zip(&b.sections) {
+        s[1] = w.to_vector() - s[2];
+    }
     AffineLoads {
-        tau: [&a.tau - &c.tau, &b.tau - &c.tau, c.tau],
+        tau: [tau_a, tau_b, tau_c],
         sections,
-        root: [a.root - c.root, b.root - c.root, c.root],
+        root: [root_a, root_b, root_c],
     }
 }

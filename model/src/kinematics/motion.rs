@@ -29,9 +29,21 @@ pub(crate) fn propagate(
     qdd: &DVector<f64>,
     a_base: &Vector6<f64>,
 ) {
+    forward_kinematics(model, data, q);
+    propagate_motion(model, data, qd, qdd, a_base);
+}
+
+/// [`propagate`] without the forward kinematics: `data.x_parent` must hold
+/// the transforms at the wanted q already.
+pub(crate) fn propagate_motion(
+    model: &Model,
+    data: &mut Data,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+    a_base: &Vector6<f64>,
+) {
     check_len("q̇", qd, model.nq());
     check_len("q̈", qdd, model.nq());
-    forward_kinematics(model, data, q);
     for (b, body) in model.bodies().iter().enumerate() {
         let (mut v, mut a) = match body.parent {
             Some(p) => (
