@@ -7,12 +7,12 @@
 //! interval is inserted and the problem is solved again.
 use super::constraint::Constraint;
 use super::dynamics::PathDynamics;
-use super::emit::validate_constraints;
+use super::emit::{emit_rows, validate_constraints, Emitter};
 use super::error::TimeScalingError;
 use super::form::PointRows;
 use super::outcome::{Status, TimeScalingOutcome};
 use super::path::{JointPath, Needs, PathPoint};
-use super::prepared::time_scale;
+use super::prepared::{names_and_jerk, PreparedProblem};
 use super::sample::{locate_samples, sample_trajectory, Trajectory};
 use super::settings::{SamplingSettings, TimeScalingSettings, MAX_GRID_POINTS};
 
@@ -124,10 +124,17 @@ pub fn time_scale_checked(
     sampling: &SamplingSettings,
 ) -> Result<CheckedScaling, TimeScalingError> {
     sampling.validate()?;
+    settings.validate()?;
     let mut grid = grid.to_vec();
+    // The rows at the grid points, kept across refinements (which only add
+    // points): the path and the dynamics are evaluated once per point.
+    let mut rows = emit_rows(path, dynamics, constraints, &grid)?;
+    let mut emitter = Emitter::new(path, dynamics, constraints, grid[0])?;
+    let (names, pseudo_jerk) = names_and_jerk(constraints);
     let mut refinements = 0;
     loop {
-        let mut outcome = time_scale(path, dynamics, constraints, &grid, settings)?;
+        let mut outcome =
+            PreparedProblem::from_rows(&grid, &rows, names.clone(), pseudo_jerk, settings)?.solve();
         if !outcome.is_optimal() {
             let trajectory =
                 sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz)?;
@@ -165,9 +172,32 @@ pub fn time_scale_checked(
                 refinements,
             });
         };
+        rows = rows_on(&grid, rows, &refined, &mut emitter);
         grid = refined;
         refinements += 1;
     }
+}
+
+/// The rows on `refined` (`grid` with points inserted): those of `grid`'s
+/// points moved from `rows`, the new points' emitted.
+fn rows_on(
+    grid: &[f64],
+    rows: Vec<PointRows>,
+    refined: &[f64],
+    emitter: &mut Emitter,
+) -> Vec<PointRows> {
+    let mut old = grid.iter().zip(rows).peekable();
+    refined
+        .iter()
+        .map(|&s| match old.next_if(|(g, _)| **g == s) {
+            Some((_, r)) => r,
+            None => {
+                let mut r = PointRows::default();
+                emitter.emit(s, &mut r);
+                r
+            }
+        })
+        .collect()
 }
 
 /// Insert the midpoints of the given intervals.

@@ -97,11 +97,7 @@ impl PreparedProblem {
             );
             std::mem::swap(&mut own, &mut next);
         }
-        let names = constraints.iter().map(|c| c.name().to_string()).collect();
-        let pseudo_jerk = constraints
-            .iter()
-            .filter_map(|c| c.pseudo_jerk())
-            .reduce(f64::min);
+        let (names, pseudo_jerk) = names_and_jerk(constraints);
         Ok(Self::of_stages(grid, stages, names, pseudo_jerk, settings))
     }
 
@@ -217,6 +213,16 @@ impl PreparedProblem {
             self.warnings.clone(),
         ))
     }
+}
+
+/// The constraints' names, and the tightest pseudo-jerk bound among them.
+pub(crate) fn names_and_jerk(constraints: &[Box<dyn Constraint>]) -> (Vec<String>, Option<f64>) {
+    let names = constraints.iter().map(|c| c.name().to_string()).collect();
+    let pseudo_jerk = constraints
+        .iter()
+        .filter_map(|c| c.pseudo_jerk())
+        .reduce(f64::min);
+    (names, pseudo_jerk)
 }
 
 /// Append stage k of `grid` from the rows of its point and of the next
