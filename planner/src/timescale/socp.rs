@@ -7,9 +7,10 @@
 //! Σ 2Δ_k/(√b_k + √b_{k+1}) uses the standard reformulation
 //! c_k² ≤ b_k  (‖(2c_k, b_k − 1)‖ ≤ b_k + 1) and
 //! d_k(c_k + c_{k+1}) ≥ 1  (‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k),
-//! minimising Σ 2Δ_k d_k. Rows that cannot bind in their stage were dropped
-//! when the problem was prepared. Iterative refinement is off (halves the
-//! solve time, same result on this lean form) and so is verbose output.
+//! minimising Σ 2Δ_k d_k. Rows that cannot bind in their stage are dropped
+//! first (`PreparedProblem::pruned`, computed once per problem). Iterative
+//! refinement is off (halves the solve time, same result on this lean form)
+//! and so is verbose output.
 //!
 //! Scaling (issue 13). Unscaled, b = ṡ² is ~1e-4 on the space-arm sweep
 //! (~1e-6 at vmax 5e-4) against the 1's of the objective cones, d_k is
