@@ -12,7 +12,8 @@ use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
 use super::settings::ConeHandling;
-use super::stage::{HalfPlane, Stage, StageCone, SRC_NEXT};
+use super::stage::{HalfPlane, StageCone, SRC_NEXT};
+use super::stages::Stages;
 
 const FEAS_TOL: f64 = 1e-9;
 
@@ -22,18 +23,55 @@ fn next_rows(delta: f64, k: (f64, f64), out: &mut Vec<HalfPlane>) {
     out.push(HalfPlane::new(-t, -1.0, -k.0, SRC_NEXT, 0));
 }
 
-/// Largest `good`-side point of the feasible set between a feasible and an
-/// infeasible x.
-fn bisect(mut good: f64, mut bad: f64, feasible: &dyn Fn(f64) -> bool) -> f64 {
+/// The feasible point next to the boundary of the feasible set between a
+/// feasible x `good` and an infeasible x `bad` (within 1e-14 relative, as a
+/// bisection would stop), with `at(x)` = (feasible, a continuous measure of
+/// it, ≥ 0 where feasible) and `fg`, `fb` its measures at the two ends.
+///
+/// Regula falsi with the Illinois modification (the measure at an end kept
+/// twice in a row is halved), falling back to bisection where the measures
+/// are not finite or the secant leaves the bracket: ~8 evaluations where
+/// bisection took ~45.
+fn boundary(
+    mut good: f64,
+    mut bad: f64,
+    mut fg: f64,
+    mut fb: f64,
+    at: &dyn Fn(f64) -> (bool, f64),
+) -> f64 {
+    // Which end the previous step replaced (1 good, −1 bad).
+    let mut side = 0i8;
     for _ in 0..200 {
         if (bad - good).abs() <= 1e-14 * (1.0 + good.abs()) {
             break;
         }
         let mid = 0.5 * (good + bad);
-        if feasible(mid) {
-            good = mid;
+        let (lo, hi) = (good.min(bad), good.max(bad));
+        let x = if fg.is_finite() && fb.is_finite() && fg > fb {
+            let x = good + (bad - good) * fg / (fg - fb);
+            if x > lo && x < hi {
+                x
+            } else {
+                mid
+            }
         } else {
-            bad = mid;
+            mid
+        };
+        let (ok, v) = at(x);
+        if ok {
+            good = x;
+            fg = v.max(0.0);
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        } else {
+            bad = x;
+            fb = v.min(0.0);
+            if side == -1 {
+                fg *= 0.5;
+            }
+            side = -1;
         }
     }
     good
@@ -48,7 +86,11 @@ fn cone_interval(
 ) -> Result<(f64, f64), (u32, u32)> {
     let at = |x: f64| u_interval(rows, &[], cones, x);
     let feasible = |x: f64| at(x).feasible(FEAS_TOL);
-    let (fmax, fmin) = (feasible(xmax), feasible(xmin));
+    let measure = |x: f64| {
+        let it = at(x);
+        (it.feasible(FEAS_TOL), it.feasibility(FEAS_TOL))
+    };
+    let ((fmax, vmax), (fmin, vmin)) = (measure(xmax), measure(xmin));
     if fmax && fmin {
         return Ok((xmin, xmax));
     }
@@ -92,15 +134,23 @@ fn cone_interval(
         }
         x
     };
+    let vf = if fmax {
+        vmax
+    } else if fmin {
+        vmin
+    } else {
+        measure(xf).1
+    }
+    .max(0.0);
     let hi = if fmax {
         xmax
     } else {
-        bisect(xf, xmax, &feasible)
+        boundary(xf, xmax, vf, vmax.min(0.0), &measure)
     };
     let lo = if fmin {
         xmin
     } else {
-        bisect(xf, xmin, &feasible)
+        boundary(xf, xmin, vf, vmin.min(0.0), &measure)
     };
     Ok((lo, hi))
 }
@@ -126,15 +176,16 @@ fn infeasible(
 /// Rows of stage k as the solver sees them (cones linearised if asked).
 fn stage_rows<'a>(
     p: &PreparedProblem,
-    st: &'a Stage,
+    stages: &'a Stages,
+    k: usize,
     poly: &'a mut Vec<HalfPlane>,
 ) -> (&'a [HalfPlane], &'a [StageCone]) {
     match p.settings.cones {
-        ConeHandling::Exact => (&st.half, &st.cones),
+        ConeHandling::Exact => (stages.half(k), stages.cones(k)),
         ConeHandling::InscribedPolygon => {
             poly.clear();
-            poly.extend_from_slice(&st.half);
-            for c in &st.cones {
+            poly.extend_from_slice(stages.half(k));
+            for c in stages.cones(k) {
                 inscribed_polygon(c, p.settings.polygon_sides, poly);
             }
             (poly.as_slice(), &[])
@@ -145,12 +196,13 @@ fn stage_rows<'a>(
 /// The last stage has no u of its own: x = b_N must admit some u there.
 pub(crate) fn check_last(
     p: &PreparedProblem,
+    stages: &Stages,
     poly: &mut Vec<HalfPlane>,
 ) -> Option<TimeScalingOutcome> {
-    let n = p.stages.len() - 1;
+    let n = stages.len() - 1;
     let bn = p.settings.sd_end.powi(2);
-    let st = &p.stages[n];
-    let (rows, cones) = stage_rows(p, st, poly);
+    let st = &stages[n];
+    let (rows, cones) = stage_rows(p, stages, n, poly);
     let it = u_interval(rows, &[], cones, bn);
     if !it.feasible(FEAS_TOL) || bn > st.x_hi * (1.0 + FEAS_TOL) || bn < st.x_lo * (1.0 - FEAS_TOL)
     {
@@ -172,9 +224,10 @@ pub(crate) fn check_last(
     None
 }
 
-/// Solve by reachability analysis.
-pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
-    let n = p.stages.len() - 1;
+/// Solve by reachability analysis on `stages` (the problem's, with or
+/// without the rows that cannot bind within their stage).
+pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutcome {
+    let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let mut warnings = p.warnings.clone();
     if p.pseudo_jerk.is_some() {
@@ -182,14 +235,14 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
     }
     let mut poly = Vec::new();
     let mut buf: Vec<HalfPlane> = Vec::with_capacity(64);
-    if let Some(out) = check_last(p, &mut poly) {
+    if let Some(out) = check_last(p, stages, &mut poly) {
         return out;
     }
     let mut kset = vec![(0.0, 0.0); n + 1];
     kset[n] = (bn, bn);
     for k in (0..n).rev() {
-        let st = &p.stages[k];
-        let (rows, cones) = stage_rows(p, st, &mut poly);
+        let st = &stages[k];
+        let (rows, cones) = stage_rows(p, stages, k, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
         buf.extend_from_slice(rows);
@@ -231,8 +284,8 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
         kset[k] = (lo.max(0.0), hi.max(0.0));
     }
     if b0 > kset[0].1 * (1.0 + 1e-9) + 1e-12 || b0 < kset[0].0 * (1.0 - 1e-9) - 1e-12 {
-        let st = &p.stages[0];
-        let (rows, cones) = stage_rows(p, st, &mut poly);
+        let st = &stages[0];
+        let (rows, cones) = stage_rows(p, stages, 0, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[1], &mut buf);
         let it = u_interval(rows, &buf, cones, b0);
@@ -256,8 +309,8 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
     let mut a = vec![0.0; n];
     b[0] = b0;
     for k in 0..n {
-        let st = &p.stages[k];
-        let (rows, cones) = stage_rows(p, st, &mut poly);
+        let st = &stages[k];
+        let (rows, cones) = stage_rows(p, stages, k, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
         let it = u_interval(rows, &buf, cones, b[k]);
@@ -283,7 +336,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem) -> TimeScalingOutcome {
         b[k + 1] = xn;
     }
     b[n] = bn;
-    a[n - 1] = (b[n] - b[n - 1]) / (2.0 * p.stages[n - 1].delta);
+    a[n - 1] = (b[n] - b[n - 1]) / (2.0 * stages[n - 1].delta);
     finish(p, b, a, warnings)
 }
 
