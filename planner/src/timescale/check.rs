@@ -13,7 +13,9 @@ use super::form::PointRows;
 use super::outcome::{Status, TimeScalingOutcome};
 use super::path::{JointPath, Needs, PathPoint};
 use super::prepared::{names_and_jerk, PreparedProblem};
-use super::sample::{locate_samples, sample_trajectory, Trajectory};
+use super::sample::{
+    locate_samples, sample_at, sample_needs, sample_trajectory, Located, Trajectory,
+};
 use super::settings::{SamplingSettings, TimeScalingSettings, MAX_GRID_POINTS};
 
 /// Result of [`check_trajectory`].
@@ -47,34 +49,101 @@ pub fn check_trajectory(
         constraints,
         outcome.grid.first().copied().unwrap_or(0.0),
     )?;
-    let mut rows = PointRows::default();
-    let mut report = CheckReport {
-        max_violation: f64::NEG_INFINITY,
-        worst: None,
-        violating_intervals: Vec::new(),
-        samples_checked: 0,
-    };
+    let mut check = Checker::new(constraints, sampling.tolerance);
     for l in locate_samples(outcome, sampling.rate_hz)? {
+        check.sample(&PathPoint::evaluate(path, dynamics, needs, l.s), &l);
+    }
+    Ok(check.finish())
+}
+
+/// [`check_trajectory`] and [`sample_trajectory`] at `sampling.rate_hz` in
+/// one pass over the samples: each path point (dynamics and EE) is
+/// evaluated once for both.
+fn check_and_sample(
+    path: &dyn JointPath,
+    dynamics: Option<&dyn PathDynamics>,
+    constraints: &[Box<dyn Constraint>],
+    outcome: &TimeScalingOutcome,
+    sampling: &SamplingSettings,
+) -> Result<(CheckReport, Trajectory), TimeScalingError> {
+    sampling.validate()?;
+    let checked: Needs = validate_constraints(
+        path,
+        dynamics,
+        constraints,
+        outcome.grid.first().copied().unwrap_or(0.0),
+    )?;
+    let sampled = sample_needs(dynamics);
+    let needs = Needs {
+        loads: checked.loads || sampled.loads,
+        ee: checked.ee || sampled.ee,
+    };
+    let limits = constraints.iter().find_map(|c| c.section_limits());
+    let mut check = Checker::new(constraints, sampling.tolerance);
+    let located = locate_samples(outcome, sampling.rate_hz)?;
+    let mut samples = Vec::with_capacity(located.len());
+    for l in located {
         let pt = PathPoint::evaluate(path, dynamics, needs, l.s);
-        rows.clear();
-        for (ci, c) in constraints.iter().enumerate() {
-            c.emit(&pt, ci as u32, &mut rows);
+        check.sample(&pt, &l);
+        samples.push(sample_at(&pt, &l, limits));
+    }
+    Ok((
+        check.finish(),
+        Trajectory {
+            rate_hz: sampling.rate_hz,
+            duration: outcome.duration,
+            samples,
+        },
+    ))
+}
+
+/// The post-check's running state: each sample's worst violation.
+struct Checker<'c> {
+    constraints: &'c [Box<dyn Constraint>],
+    tolerance: f64,
+    rows: PointRows,
+    report: CheckReport,
+}
+
+impl<'c> Checker<'c> {
+    fn new(constraints: &'c [Box<dyn Constraint>], tolerance: f64) -> Self {
+        Self {
+            constraints,
+            tolerance,
+            rows: PointRows::default(),
+            report: CheckReport {
+                max_violation: f64::NEG_INFINITY,
+                worst: None,
+                violating_intervals: Vec::new(),
+                samples_checked: 0,
+            },
         }
-        let (v, who) = rows.worst_violation(l.sdd, l.sd * l.sd);
+    }
+
+    fn sample(&mut self, pt: &PathPoint, l: &Located) {
+        self.rows.clear();
+        for (ci, c) in self.constraints.iter().enumerate() {
+            c.emit(pt, ci as u32, &mut self.rows);
+        }
+        let (v, who) = self.rows.worst_violation(l.sdd, l.sd * l.sd);
+        let report = &mut self.report;
         report.samples_checked += 1;
         if v > report.max_violation {
             report.max_violation = v;
             let name = who
-                .and_then(|(s, _)| constraints.get(s as usize))
+                .and_then(|(s, _)| self.constraints.get(s as usize))
                 .map_or_else(|| "none".to_string(), |c| c.name().to_string());
             report.worst = Some((l.t, l.s, name));
         }
-        if v > sampling.tolerance && report.violating_intervals.last() != Some(&l.k) {
+        if v > self.tolerance && report.violating_intervals.last() != Some(&l.k) {
             report.violating_intervals.push(l.k);
         }
     }
-    report.violating_intervals.dedup();
-    Ok(report)
+
+    fn finish(mut self) -> CheckReport {
+        self.report.violating_intervals.dedup();
+        self.report
+    }
 }
 
 /// Result of [`time_scale_checked`].
@@ -145,7 +214,8 @@ pub fn time_scale_checked(
                 refinements,
             });
         }
-        let report = check_trajectory(path, dynamics, constraints, &outcome, sampling)?;
+        // The check's samples are the output's: one evaluation per sample.
+        let (report, sampled) = check_and_sample(path, dynamics, constraints, &outcome, sampling)?;
         let refined = (!report.violating_intervals.is_empty()
             && refinements < sampling.max_refinements)
             .then(|| refine(&grid, &report.violating_intervals))
@@ -163,12 +233,10 @@ pub fn time_scale_checked(
                     report.violating_intervals.len()
                 ));
             }
-            let trajectory =
-                sample_trajectory(path, dynamics, constraints, &outcome, sampling.rate_hz)?;
             return Ok(CheckedScaling {
                 outcome,
                 report: Some(report),
-                trajectory,
+                trajectory: sampled,
                 refinements,
             });
         };

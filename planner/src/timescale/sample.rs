@@ -154,6 +154,61 @@ pub(crate) fn locate_samples(
     Ok(res)
 }
 
+/// What a [`Sample`] needs of the path point: loads and EE derivatives
+/// whenever there are dynamics.
+pub(crate) fn sample_needs(dynamics: Option<&dyn PathDynamics>) -> Needs {
+    Needs {
+        loads: dynamics.is_some(),
+        ee: dynamics.is_some(),
+    }
+}
+
+/// The sample at `l` from its path point `pt` (evaluated with at least
+/// [`sample_needs`]); `limits` the sections' allowed moments, if any.
+pub(crate) fn sample_at(pt: &PathPoint, l: &Located, limits: Option<&[f64]>) -> Sample {
+    let (a, b) = (l.sdd, l.sd * l.sd);
+    let qd = &pt.dq * l.sd;
+    let qdd = &pt.dq * a + &pt.ddq * b;
+    let mut bending = Vec::new();
+    let mut tau = None;
+    if let Some(ld) = &pt.loads {
+        tau = Some(
+            (&ld.tau[0] * a + &ld.tau[1] * b + &ld.tau[2])
+                .as_slice()
+                .to_vec(),
+        );
+        bending = ld
+            .sections
+            .iter()
+            .map(|w| {
+                let v = w[0] * a + w[1] * b + w[2];
+                v[BENDING_COMPONENTS[0]].hypot(v[BENDING_COMPONENTS[1]])
+            })
+            .collect();
+    }
+    let ratio = match limits {
+        Some(m) => bending.iter().zip(m).map(|(b, m)| b / m).collect(),
+        None => Vec::new(),
+    };
+    let ee = pt.ee;
+    Sample {
+        t: l.t,
+        s: l.s,
+        sd: l.sd,
+        sdd: l.sdd,
+        q: pt.q.as_slice().to_vec(),
+        qd: qd.as_slice().to_vec(),
+        qdd: qdd.as_slice().to_vec(),
+        tau,
+        bending,
+        ratio,
+        ee_speed: ee.map(|e| e.p1.norm() * l.sd),
+        ee_angular_speed: ee.map(|e| e.w1.norm() * l.sd),
+        ee_accel: ee.map(|e| (e.p1 * a + e.p2 * b).norm()),
+        ee_angular_accel: ee.map(|e| (e.w1 * a + e.w2 * b).norm()),
+    }
+}
+
 /// Sample a time scaling at `rate_hz` (torques, section moments and their
 /// ratio to the allowed moment, end-effector speed and acceleration when
 /// `dynamics` is given).
@@ -177,56 +232,10 @@ pub fn sample_trajectory(
     )?;
     let located = locate_samples(outcome, rate_hz)?;
     let limits = constraints.iter().find_map(|c| c.section_limits());
-    let needs = Needs {
-        loads: dynamics.is_some(),
-        ee: dynamics.is_some(),
-    };
+    let needs = sample_needs(dynamics);
     let samples = located
         .into_iter()
-        .map(|l| {
-            let pt = PathPoint::evaluate(path, dynamics, needs, l.s);
-            let (a, b) = (l.sdd, l.sd * l.sd);
-            let qd = &pt.dq * l.sd;
-            let qdd = &pt.dq * a + &pt.ddq * b;
-            let mut bending = Vec::new();
-            let mut tau = None;
-            if let Some(ld) = &pt.loads {
-                tau = Some(
-                    (&ld.tau[0] * a + &ld.tau[1] * b + &ld.tau[2])
-                        .as_slice()
-                        .to_vec(),
-                );
-                bending = ld
-                    .sections
-                    .iter()
-                    .map(|w| {
-                        let v = w[0] * a + w[1] * b + w[2];
-                        v[BENDING_COMPONENTS[0]].hypot(v[BENDING_COMPONENTS[1]])
-                    })
-                    .collect();
-            }
-            let ratio = match limits {
-                Some(m) => bending.iter().zip(m).map(|(b, m)| b / m).collect(),
-                None => Vec::new(),
-            };
-            let ee = pt.ee;
-            Sample {
-                t: l.t,
-                s: l.s,
-                sd: l.sd,
-                sdd: l.sdd,
-                q: pt.q.as_slice().to_vec(),
-                qd: qd.as_slice().to_vec(),
-                qdd: qdd.as_slice().to_vec(),
-                tau,
-                bending,
-                ratio,
-                ee_speed: ee.map(|e| e.p1.norm() * l.sd),
-                ee_angular_speed: ee.map(|e| e.w1.norm() * l.sd),
-                ee_accel: ee.map(|e| (e.p1 * a + e.p2 * b).norm()),
-                ee_angular_accel: ee.map(|e| (e.w1 * a + e.w2 * b).norm()),
-            }
-        })
+        .map(|l| sample_at(&PathPoint::evaluate(path, dynamics, needs, l.s), &l, limits))
         .collect();
     Ok(Trajectory {
         rate_hz,
