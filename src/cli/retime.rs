@@ -377,16 +377,13 @@ fn run_robot(
             args.gravity
         );
     }
-    let ee = match &args.ee_frame {
-        Some(name) => model.require_frame(name),
-        None => popup_model::robot::default_ee_frame(&model),
-    }
-    .with_context(|| {
-        format!(
-            "{}: an EE frame (--ee-frame) is needed for the payload, EE and wrinkling loads",
-            robot.display()
-        )
-    })?;
+    let ee = popup_model::robot::ee_frame_or_default(&model, args.ee_frame.as_deref())
+        .with_context(|| {
+            format!(
+                "{}: an EE frame (--ee-frame) is needed for the payload, EE and wrinkling loads",
+                robot.display()
+            )
+        })?;
     let ee_name = model.frame(ee).name.clone();
     let ee_link = model.bodies()[model.frame(ee).body].name.clone();
     let payload = match args.payload {

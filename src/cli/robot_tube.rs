@@ -45,11 +45,7 @@ pub fn robot_tube(urdf: &Path, link: &str, ee_frame: Option<&str>) -> Result<Rob
     let tube = infl
         .tube()
         .with_context(|| format!("{}: inflatable link {link}", urdf.display()))?;
-    let ee = match ee_frame {
-        Some(name) => model.require_frame(name),
-        None => popup_model::robot::default_ee_frame(&model),
-    }
-    .with_context(|| {
+    let ee = popup_model::robot::ee_frame_or_default(&model, ee_frame).with_context(|| {
         format!(
             "{}: the payload lever arm needs an EE frame (--ee-frame)",
             urdf.display()

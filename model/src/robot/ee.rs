@@ -3,6 +3,14 @@
 use super::error::RobotError;
 use super::model::{FrameId, Model};
 
+/// The EE frame `name`, or [`default_ee_frame`] when none is named.
+pub fn ee_frame_or_default(model: &Model, name: Option<&str>) -> Result<FrameId, RobotError> {
+    match name {
+        Some(n) => model.require_frame(n),
+        None => default_ee_frame(model),
+    }
+}
+
 /// The EE frame when none is named: the frame `ee` if the robot has one,
 /// else the tip of the chain. The tip is the one moving body without moving
 /// descendants (the last actuated link); if fixed links hang below it and

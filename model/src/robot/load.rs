@@ -30,9 +30,8 @@ pub fn load_robot(urdf_path: impl AsRef<Path>) -> Result<Model, RobotError> {
             file: urdf_path.to_path_buf(),
         });
     }
-    let sidecar_path = urdf_path.with_extension("toml");
     let urdf = read_urdf(urdf_path)?;
-    if !sidecar_path.exists() {
+    let Some(sidecar_path) = has_sidecar(urdf_path) else {
         return Model::from_parts(
             &urdf,
             &Sidecar::rigid(&urdf.name),
@@ -41,7 +40,7 @@ pub fn load_robot(urdf_path: impl AsRef<Path>) -> Result<Model, RobotError> {
                 sidecar: PathBuf::from("<no sidecar>"),
             },
         );
-    }
+    };
     let sidecar = Sidecar::from_file(&sidecar_path)?;
     Model::from_parts(
         &urdf,

@@ -28,7 +28,7 @@ mod tube;
 pub use build::{pose_from_urdf, tube_segment_inertia, SourceFiles};
 pub use check::inertia_problem;
 pub use data::Data;
-pub use ee::default_ee_frame;
+pub use ee::{default_ee_frame, ee_frame_or_default};
 pub use error::RobotError;
 pub use load::{load_robot, read_urdf};
 pub use model::{

@@ -133,13 +133,7 @@ impl RobotLimits {
     /// ([`RobotLimits::missing_accelerations`]).
     /// The joints of `model` whose acceleration limit is still unknown (NaN).
     pub fn missing_accelerations<'a>(&self, model: &'a Model) -> Vec<&'a str> {
-        model
-            .joints()
-            .iter()
-            .zip(&self.joint_acceleration)
-            .filter(|(_, a)| a.is_nan())
-            .map(|(j, _)| j.name.as_str())
-            .collect()
+        missing_accelerations(model, &self.joint_acceleration)
     }
 
     pub fn of_model(model: &Model) -> Self {
@@ -255,4 +249,17 @@ pub fn constraints(
         )));
     }
     c
+}
+
+/// The joints of `model` whose acceleration limit in `acc` (joint order) is
+/// unknown: NaN, as [`RobotLimits::of_model`] leaves a joint without a
+/// sidecar `max_acceleration`.
+pub fn missing_accelerations<'a>(model: &'a Model, acc: &[f64]) -> Vec<&'a str> {
+    model
+        .joints()
+        .iter()
+        .zip(acc)
+        .filter(|(_, a)| a.is_nan())
+        .map(|(j, _)| j.name.as_str())
+        .collect()
 }

@@ -10,6 +10,7 @@ use popup_model::scene::{Bus, FormulationName, PayloadPhase, Scene, TorqueRating
 use popup_model::spatial::SpatialInertia;
 
 use super::error::PlanError;
+use crate::assemble::limits::missing_accelerations;
 use crate::assemble::{BaseReactionLimit, RobotLimits, WrinklingLimit};
 use crate::timescale::constraints::base_reaction::station_keeping_allowance;
 use crate::timescale::TorqueRating;
@@ -94,10 +95,7 @@ impl RobotSetup {
     /// Load the scene's robot and resolve its limits.
     pub fn new(scene: &Scene) -> Result<Self, PlanError> {
         let mut model = load_robot(&scene.robot.urdf)?;
-        let ee = match &scene.robot.ee_frame {
-            Some(name) => model.require_frame(name)?,
-            None => popup_model::robot::default_ee_frame(&model)?,
-        };
+        let ee = popup_model::robot::ee_frame_or_default(&model, scene.robot.ee_frame.as_deref())?;
         if let Some(p) = &scene.payload {
             if p.held_from == PayloadPhase::Start {
                 let payload = Payload {
@@ -168,10 +166,7 @@ impl RobotSetup {
                 acc[j] = v;
             }
         }
-        let unlimited: Vec<&str> = (0..n)
-            .filter(|&j| acc[j].is_nan())
-            .map(|j| model.joints()[j].name.as_str())
-            .collect();
+        let unlimited = missing_accelerations(&model, &acc);
         if !unlimited.is_empty() {
             return Err(scene_err(
                 scene,
