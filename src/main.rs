@@ -5,7 +5,6 @@
 #[macro_use]
 mod fsutil;
 mod cli;
-mod flex_check;
 mod plot;
 mod progress;
 

@@ -148,6 +148,32 @@ fn new_bar(what: &str, known: bool) -> ProgressBar {
     b
 }
 
+/// A [`Stage`] as the library's observer: stages and replays drive the
+/// ticker, warnings go to standard error as `warning: …`, notes as
+/// `{indent}{note}`.
+pub struct StageObserver {
+    pub stage: Stage,
+    pub indent: &'static str,
+}
+
+impl popup_api::Observer for StageObserver {
+    fn stage(&self, message: &str) {
+        self.stage.set(message);
+    }
+
+    fn replay(&self, message: &str) -> Option<ProgressSlot> {
+        Some(self.stage.replay(message))
+    }
+
+    fn warn(&self, message: &str) {
+        errln!("warning: {}", crate::fsutil::escaped(message));
+    }
+
+    fn note(&self, message: &str) {
+        errln!("{}{}", self.indent, crate::fsutil::escaped(message));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

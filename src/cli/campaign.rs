@@ -20,18 +20,13 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand, ValueEnum};
-use popup_model::robot::load_robot;
+use popup_api::campaign::CampaignRequest;
 use popup_model::scene::Scene;
 use popup_verifier::campaign::junit::campaign_xml;
 use popup_verifier::campaign::sample::draw;
 use popup_verifier::campaign::summary::{SampleVerdict, METRICS};
-use popup_verifier::campaign::{
-    merge, plan_sha256, CampaignContext, CampaignHeader, CampaignSpec, CampaignStart,
-    CampaignSummary, Shard,
-};
+use popup_verifier::campaign::{merge, CampaignStart, CampaignSummary, Shard};
 use popup_verifier::capture::CaptureMode;
-use popup_verifier::replay::{handover_plan, load_inputs};
-use popup_verifier::robot::check_defect_names;
 use popup_verifier::settings::VerifySettings;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -154,25 +149,6 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         bail!("--samples 0: expected at least 1 sample");
     }
     let scene = Scene::load(scene_path)?;
-    let spec_path = match &args.defects_spec {
-        Some(p) => p.clone(),
-        None => {
-            let p = scene_path
-                .parent()
-                .unwrap_or(Path::new("."))
-                .join("campaigns")
-                .join(format!("{}.toml", scene.name));
-            if !p.exists() {
-                bail!(
-                    "no defects spec for scene `{}`: {} does not exist; pass --defects-spec FILE",
-                    scene.name,
-                    p.display()
-                );
-            }
-            p
-        }
-    };
-    let spec = CampaignSpec::load(&spec_path)?;
     let settings = super::verify::load_settings(args.settings.as_deref(), args.segments)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let from = match args.from {
@@ -184,6 +160,15 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
     } else {
         CaptureMode::VisualServo
     };
+    let req = CampaignRequest {
+        samples: n,
+        seed,
+        spec: args.defects_spec.clone(),
+        shard,
+        settings,
+        mode,
+        from,
+    };
     let dir = args.out.clone().unwrap_or_else(|| {
         let d = Path::new("outputs").join(format!("campaign_{}", scene.name));
         match shard {
@@ -191,14 +176,9 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
             None => d,
         }
     });
-
     // The spec's names against the scene's robot, and the JUnit target,
     // before minutes of planning.
-    let robot = load_robot(&scene.robot.urdf)
-        .with_context(|| format!("cannot load robot {}", scene.robot.urdf.display()))?;
-    let first = draw(&spec, seed, 0, &spec_path)?;
-    check_defect_names(&robot, &first.defects(&spec_path))
-        .with_context(|| format!("{}: does not fit the scene's robot", spec_path.display()))?;
+    let checked = popup_api::campaign::check(scene_path, &scene, &req)?;
     if let Some(j) = &args.junit {
         check_writable(j)?;
     }
@@ -207,50 +187,19 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
     let set = OutputSet::begin(&dir)?;
     let staged = set.path().to_path_buf();
 
-    // Plan once.
+    // Plan once (as `popup plan` does, with its files).
     let plan_dir = staged.join("plan");
     let (full, _) = super::plan::plan_into(scene_path, &scene, &plan_dir)?;
-    let (plan_path, plan) = match from {
-        CampaignStart::Start => (plan_dir.join("plan.json"), full.clone()),
-        CampaignStart::Handover => {
-            let p = handover_plan(&full);
-            let path = plan_dir.join("handover_plan.json");
-            write_atomic(&path, p.to_json().as_bytes())?;
-            (path, p)
-        }
-    };
-    let (model, urdf, scene_loaded) = load_inputs(&plan_path, &plan)?;
-    let header = CampaignHeader {
-        scene: scene.name.clone(),
-        scene_sha256: full.inputs.scene.as_ref().map(|h| h.sha256.clone()),
-        plan_name: full.name.clone(),
-        plan_sha256: plan_sha256(&full)?,
-        from,
-        capture_mode: mode,
-        seed,
-        n_samples: n,
-        spec: spec.clone(),
-        settings: settings.clone(),
-    };
-    let ctx = CampaignContext {
-        plan_path: plan_path.clone(),
-        plan,
-        model,
-        urdf: Some(urdf),
-        scene: scene_loaded,
-        settings,
-        mode,
-        spec,
-        spec_file: spec_path.clone(),
-        seed,
-    };
-    ctx.check()
-        .with_context(|| format!("{}: cannot set up the campaign's runs", spec_path.display()))?;
+    let campaign = popup_api::campaign::prepare_with_plan(checked, &scene, &req, &plan_dir, full)?;
+    if req.from == CampaignStart::Handover {
+        let (path, plan) = &campaign.replayed;
+        write_atomic(path, plan.to_json().as_bytes())?;
+    }
+    let plan_path = campaign.replayed.0.clone();
+    let spec_path = campaign.spec_path.clone();
+    let ctx = &campaign.context;
 
-    let indices: Vec<usize> = match shard {
-        Some(s) => s.indices(n),
-        None => (0..n).collect(),
-    };
+    let indices = campaign.indices(&req);
     let failed = Arc::new(AtomicUsize::new(0));
     let done = Arc::new(AtomicUsize::new(0));
     let total = indices.len();
@@ -271,7 +220,7 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         )
     };
     let wall = Instant::now();
-    let records = ctx.run_samples(&indices, &|r| {
+    let summary = campaign.run(&req, &|r| {
         if r.verdict != SampleVerdict::Pass {
             failed.fetch_add(1, Ordering::Relaxed);
         }
@@ -279,7 +228,6 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
     });
     let wall = wall.elapsed().as_secs_f64();
     drop(shown);
-    let summary = CampaignSummary::build(header, shard, records);
 
     let sim: f64 = summary
         .samples

@@ -7,17 +7,7 @@ use serde_json::json;
 
 use super::export_gate::GateResult;
 
-/// One exported time step (joint side, SI units, before scaling).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// s
-    pub t: f64,
-    pub q: Vec<f64>,
-    pub qd: Vec<f64>,
-    pub qdd: Vec<f64>,
-    /// N·m (N for a prismatic joint); `None` when the plan has no torques.
-    pub tau: Option<Vec<f64>>,
-}
+pub use popup_model::planfile::resample::Row;
 
 /// Everything an export file says.
 pub struct Export<'a> {

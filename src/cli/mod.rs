@@ -12,8 +12,7 @@
 //! | `popup tradeoff` | [`tradeoff`] — pressure against duration, moment ratios and gas |
 //! | `popup view` | [`view`] — a self-contained 3-D replay of a plan and its verify runs (HTML) |
 //!
-//! Beside them: [`bench_verify`] (`popup bench --verify`), [`robot_tube`] (a
-//! robot's link for `popup size`),
+//! Beside them: [`bench_verify`] (`popup bench --verify`),
 //! [`cpu_steal`] (the host's CPU steal during a measurement).
 
 use anyhow::Result;
@@ -32,7 +31,6 @@ pub mod export_mcap;
 pub mod plan;
 pub mod plan_plots;
 pub mod retime;
-pub mod robot_tube;
 pub mod sidecar;
 pub mod size;
 pub mod tradeoff;

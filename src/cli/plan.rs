@@ -6,23 +6,19 @@
 //! grasp plan whose final pose leaves the handle outside the EE camera's field of view
 //! (`task.goal.camera`, with its margin and range).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
+use popup_api::plan::{plan_checked, PlanOptions as ApiPlanOptions, Planned};
 use popup_model::planfile::PlanFile;
 use popup_model::robot::JointKind;
-use popup_model::scene::task::Compensation;
 use popup_model::scene::Scene;
-use popup_planner::plan::{
-    compensate, plan_file, plan_scene_with, trajectory_csv, PlanSettings, RouteKind, ScenePlan,
-};
-use popup_planner::timescale::{Solver, Status};
+use popup_planner::plan::{trajectory_csv, RouteKind, ScenePlan};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::flex_check;
 use crate::fsutil::{write_atomic, OutputSet};
-use crate::progress::Stage;
+use crate::progress::{Stage, StageObserver};
 
 /// The scene to plan and where to write the plan.
 #[derive(Debug, Args)]
@@ -110,162 +106,35 @@ pub fn plan_into(scene_path: &Path, scene: &Scene, dir: &Path) -> Result<(PlanFi
     plan_into_with(scene_path, scene, dir, PlanOptions::default())
 }
 
-/// [`plan_into`], with the flexible check on or off.
+/// [`plan_into`], with the flexible check on or off: [`popup_api::plan::plan_checked`],
+/// then the files.
 pub fn plan_into_with(
     scene_path: &Path,
     scene: &Scene,
     dir: &Path,
     options: PlanOptions,
 ) -> Result<(PlanFile, String)> {
-    let PlanOptions {
-        flex_check,
-        dynamic_scale,
-        degrees,
-    } = options;
     let dir = dir.to_path_buf();
     // Everything goes into a staging folder beside `dir`, renamed to `dir`
-    // once complete: a failed or killed run leaves no partial set.
+    // once complete: a failed or killed run leaves no partial set. The plan's
+    // relative input paths resolve from the staging folder as from `dir`.
     let set = OutputSet::begin(&dir)?;
-    let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
-    let mut settings = PlanSettings::of_scene(scene);
-    settings.dynamic_scale = dynamic_scale;
-    let mut rounds = Vec::new();
-    let mut verifies = 0usize;
-    let mut previous: Option<popup_verifier::report::Report> = None;
-    let stage = Stage::default();
-    let shown = stage.ticker("popup plan");
-    let (plan, file) = loop {
-        stage.set(format!(
-            "route and time scaling, round {} (dynamic scale {:.3})",
-            verifies + 1,
-            settings.dynamic_scale
-        ));
-        let mut plan = plan_scene_with(scene, settings.clone())
-            .with_context(|| format!("{}: planning failed", scene_path.display()))?;
-        if settings.time_scaling.solver == Solver::Socp
-            && super::retime::needs_fallback(&plan.retimed.checked)
-        {
-            // The convex program can fail numerically, or stop short of its
-            // accuracy, where reachability answers (the same constraints,
-            // exact): use it, and say so.
-            let mut ra = settings.clone();
-            ra.time_scaling.solver = Solver::Ra;
-            let alt = plan_scene_with(scene, ra)
-                .with_context(|| format!("{}: planning failed", scene_path.display()))?;
-            if super::retime::take_fallback(&plan.retimed.checked, &alt.retimed.checked) {
-                errln!(
-                    "warning: {}",
-                    super::retime::fallback_warning(&plan.retimed.checked)
-                );
-                rounds.push(format!(
-                    "scale {:.3}: the convex solver did not solve cleanly, reachability (ra) used",
-                    settings.dynamic_scale
-                ));
-                plan = alt;
-            }
-        }
-        for w in &plan.retimed.checked.outcome.warnings {
-            errln!("warning: {}", crate::fsutil::escaped(w));
-        }
-        if let Some(message) = infeasible(&plan) {
-            let tightened = if settings.dynamic_scale < 1.0 {
-                format!(
-                    " (after {} flexible-check round(s) that scaled the dynamic limits to {:.3}: {})",
-                    rounds.len(),
-                    settings.dynamic_scale,
-                    rounds.join("; ")
-                )
-            } else {
-                String::new()
-            };
-            bail!(
-                "{}: no feasible trajectory: {message}{tightened}",
-                scene_path.display()
-            );
-        }
-        let mut file = plan_file(&plan, scene, &dir, &generator)
-            .with_context(|| format!("cannot hash the inputs of {}", scene_path.display()))?;
-        if scene.task.compensation == Compensation::Elastostatic {
-            stage.set("elastostatic compensation");
-            compensate(
-                &plan.setup.model,
-                plan.setup.ee,
-                &plan.setup.gravity,
-                &[],
-                scene.task.compensation_window,
-                &mut file,
-            )
-            .with_context(|| format!("{}: elastostatic compensation", scene_path.display()))?;
-        }
-        // The flexible check is about the inflatable links' bending: a robot
-        // without any has nothing to check (`popup verify` still replays it).
-        if !flex_check || plan.setup.model.inflatables().is_empty() {
-            break (plan, file);
-        }
-        // The staging folder sits beside `dir`: the plan's relative input
-        // paths resolve from it as from `dir`.
-        let slot = stage.replay(format!(
-            "flexible check, round {}: popup verify's default replay",
-            verifies + 1
-        ));
-        let report = flex_check::verify_default(&set.path().join("plan.json"), &file, Some(slot))
-            .with_context(|| format!("{}: verifying the plan", scene_path.display()))?;
-        verifies += 1;
-        let m = flex_check::margin(&report, settings.dynamic_scale, verifies);
-        let pass = report.verdict == "pass";
-        rounds.push(flex_check::round_line(
-            settings.dynamic_scale,
-            file.duration,
-            &m,
-            &report,
-        ));
-        errln!(
-            "  flexible check round {verifies}: {} ({:.1} s wall)",
-            rounds[rounds.len() - 1],
-            report.wall_time
-        );
-        let mut m = m;
-        m.shaper = flex_check::shaper_record(settings.shaper.as_ref());
-        file.margins.flexible = Some(m);
-        if pass {
-            // A quiet end: shape the motion while the EE still rings beyond the
-            // residual tolerance after the plan (ZV, then ZVD).
-            let next = flex_check::next_shaper(
-                &report,
-                settings.shaper.as_ref(),
-                settings.sampling.rate_hz,
-            );
-            match next {
-                Some(shaper) if verifies < flex_check::MAX_ROUNDS => {
-                    settings.shaper = Some(shaper);
-                    continue;
-                }
-                _ => break (plan, file),
-            }
-        }
-        if let Some(why) = flex_check::futile(previous.as_ref(), &report) {
-            bail!(
-                "{}: no plan that the flexible model accepts, stopped after {} rounds of plan and verify: {why}; rounds: {}",
-                scene_path.display(),
-                verifies,
-                rounds.join("; ")
-            );
-        }
-        if verifies >= flex_check::MAX_ROUNDS {
-            bail!(
-                "{}: no plan that the flexible model accepts after {} rounds of plan and verify: {}",
-                scene_path.display(),
-                verifies,
-                rounds.join("; ")
-            );
-        }
-        settings.dynamic_scale = flex_check::next_scale(settings.dynamic_scale, &report);
-        previous = Some(report);
+    let obs = StageObserver {
+        stage: Stage::default(),
+        indent: "  ",
     };
+    let shown = obs.stage.ticker("popup plan");
+    let Planned { plan, file, .. } = plan_checked(
+        scene_path,
+        scene,
+        &dir,
+        ApiPlanOptions {
+            flex_check: options.flex_check,
+            dynamic_scale: options.dynamic_scale,
+        },
+        &obs,
+    )?;
     drop(shown);
-    // Never write a plan that `popup verify` would refuse.
-    file.validate(&dir.join("plan.json"))
-        .context("refusing to write an invalid plan")?;
     let json = file.to_json();
     let kinds: Vec<JointKind> = plan.setup.model.joints().iter().map(|j| j.kind).collect();
     let prismatic: Vec<bool> = kinds.iter().map(|k| *k == JointKind::Prismatic).collect();
@@ -275,71 +144,12 @@ pub fn plan_into_with(
         &staged.join("trajectory.csv"),
         trajectory_csv(&file, &prismatic).as_bytes(),
     )?;
-    for (name, svg) in super::plan_plots::plots(&file, scene, &kinds, degrees)? {
+    for (name, svg) in super::plan_plots::plots(&file, scene, &kinds, options.degrees)? {
         write_atomic(&staged.join(name), svg.as_bytes())?;
     }
     set.commit()?;
     let text = summary(&plan, &file, &dir);
     Ok((file, text))
-}
-
-/// The reason a plan is infeasible (None if optimal).
-pub(crate) fn infeasible(plan: &ScenePlan) -> Option<String> {
-    let r = &plan.retimed;
-    match &r.checked.outcome.status {
-        Status::Optimal => {
-            let tol = plan.settings.sampling.tolerance;
-            let report = r.checked.report.as_ref()?;
-            (report.max_violation > tol).then(|| {
-                let (t, s, what) = report.worst.clone().unwrap_or((f64::NAN, f64::NAN, "?".into()));
-                format!(
-                    "the sampled trajectory violates `{what}` by {:.3e} (relative, tolerance {tol}) at \
-                     t = {t:.3} s, s = {s:.4}, after {} grid refinements",
-                    report.max_violation, r.checked.refinements
-                )
-            })
-        }
-        Status::Infeasible {
-            stage,
-            s,
-            constraint,
-            detail,
-        } => {
-            let mut m = format!(
-                "constraint `{constraint}` cannot hold at s = {s:.4} (grid stage {stage}, before any \
-                 time is assigned: t is undefined): {detail}"
-            );
-            if let Some(a) = plan
-                .setup
-                .limits
-                .base
-                .as_ref()
-                .and_then(|b| b.advice(constraint))
-            {
-                let _ = write!(m, "; {a}");
-            }
-            if let Some(a) = &r.pressure_advice {
-                let p: Vec<String> = a
-                    .pressures
-                    .iter()
-                    .map(|(l, p)| format!("{l} {:.0} Pa", p))
-                    .collect();
-                let _ = write!(
-                    m,
-                    "; wrinkling binds: raise the pressure x{:.3} ({}) for a {:.1} s plan",
-                    a.scale,
-                    p.join(", "),
-                    a.duration
-                );
-            } else if let Some(n) = &r.pressure_note {
-                let _ = write!(m, "; {n}");
-            }
-            Some(m)
-        }
-        Status::SolverFailure { clarabel_status } => {
-            Some(format!("the convex solver failed ({clarabel_status})"))
-        }
-    }
 }
 
 /// The one-screen summary.

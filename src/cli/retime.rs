@@ -3,29 +3,17 @@
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
-use nalgebra::Vector3;
-use popup_model::beam::Formulation;
-use popup_model::bounds::{
-    MAX_GRAVITY, MAX_PAYLOAD_KG, MAX_PRESSURE_PA, MAX_RATE_LIMIT, MAX_SAFETY_FACTOR, MIN_RATE_LIMIT,
-};
-use popup_model::planfile::{
-    hash, LinkPressure, PlanConditions, PlanFile, PlanInputs, PlanMargins, PlanPayload,
-    PLAN_SCHEMA_VERSION,
-};
-use popup_model::robot::{load_robot, Payload};
-use popup_planner::assemble::{retime, RetimeInput, RobotLimits};
-use popup_planner::spline::CubicSpline;
-use popup_planner::timescale::{
-    time_scale_checked, uniform_grid, CheckedScaling, Constraint, JointAcceleration, JointVelocity,
-    SamplingSettings, Solver, Status, TimeScalingSettings, Trajectory, MAX_GRID_INTERVALS,
-};
+use popup_api::retime::{retime_path, status_text, RetimeRequest};
+use popup_api::ApiError;
+use popup_model::bounds::MAX_GRAVITY;
+use popup_planner::timescale::{CheckedScaling, Solver, Trajectory};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
 use super::size::FormulationArg;
 use crate::fsutil::{escaped, write_output};
+use crate::progress::{Stage, StageObserver};
 
 /// Retime a joint path (CSV waypoints) time-optimally.
 #[derive(Debug, Args)]
@@ -112,87 +100,58 @@ impl From<SolverArg> for Solver {
     }
 }
 
-pub use popup_model::waypoints::{read_waypoints, Waypoints};
-
-/// The spline through waypoints, with s mapped onto [0, 1].
-pub fn spline(w: &Waypoints) -> Result<CubicSpline> {
-    CubicSpline::through_waypoints(w).map_err(|e| anyhow!("joint path: {e}"))
-}
-
-fn per_joint(flag: &str, values: &[f64], n: usize, default: Option<Vec<f64>>) -> Result<Vec<f64>> {
-    let v = match values.len() {
-        0 => default.ok_or_else(|| {
-            anyhow!("--{flag} is required without --robot (one value or {n} comma-separated)")
-        })?,
-        1 => vec![values[0]; n],
-        k if k == n => values.to_vec(),
-        k => bail!("--{flag} has {k} values, expected 1 or {n} (one per joint)"),
-    };
-    if let Some(bad) = v
-        .iter()
-        .find(|x| !(MIN_RATE_LIMIT..=MAX_RATE_LIMIT).contains(*x))
-    {
-        bail!(
-            "--{flag} {bad}: expected values in [{MIN_RATE_LIMIT:e}, {MAX_RATE_LIMIT:e}] (a slower limit only makes plans of 1e9 s and more)"
-        );
-    }
-    Ok(v)
-}
-
-fn settings(args: &RetimeArgs) -> Result<(TimeScalingSettings, SamplingSettings)> {
-    let ts = TimeScalingSettings {
-        solver: args.solver.unwrap_or(SolverArg::Socp).into(),
-        sd_start: args.start_speed,
-        sd_end: args.end_speed,
-        ..Default::default()
-    };
-    for (flag, v) in [
-        ("--start-speed", args.start_speed),
-        ("--end-speed", args.end_speed),
-    ] {
-        if !(0.0..=popup_planner::timescale::MAX_END_SPEED).contains(&v) {
-            bail!("{flag} {v}: expected a path speed in [0, 1e4] 1/s");
+impl RetimeArgs {
+    /// The library's request for these flags (`plan_path`: where a plan file goes).
+    fn request(&self, plan_path: Option<PathBuf>) -> Result<RetimeRequest> {
+        if self.gravity.len() != 3 {
+            bail!(
+                "--gravity {:?}: expected three numbers x,y,z in m/s², each within ±{MAX_GRAVITY:e}",
+                self.gravity
+            );
         }
+        Ok(RetimeRequest {
+            path: self.path.clone(),
+            robot: self.robot.clone(),
+            vmax: self.vmax.clone(),
+            amax: self.amax.clone(),
+            ee_frame: self.ee_frame.clone(),
+            pressure: self.pressure,
+            formulation: self.formulation.into(),
+            safety_factor: self.safety_factor,
+            payload: self.payload,
+            gravity: [self.gravity[0], self.gravity[1], self.gravity[2]],
+            grid: self.grid,
+            solver: self.solver.map(Solver::from),
+            rate: self.rate,
+            start_speed: self.start_speed,
+            end_speed: self.end_speed,
+            plan_path,
+            flex_check: !self.no_flex_check,
+        })
     }
-    ts.validate()
-        .map_err(|e| anyhow!("--start-speed/--end-speed: {e}"))?;
-    let sampling = SamplingSettings {
-        rate_hz: args.rate,
-        ..Default::default()
-    };
-    if !(args.rate > 0.0 && args.rate <= popup_planner::timescale::MAX_RATE_HZ) {
-        bail!(
-            "--rate {}: expected a sample rate in (0, 1e6] Hz",
-            args.rate
-        );
-    }
-    sampling.validate().map_err(|e| anyhow!("--rate: {e}"))?;
-    if !(2..=MAX_GRID_INTERVALS).contains(&args.grid) {
-        bail!(
-            "--grid {}: expected a number of intervals in [2, {MAX_GRID_INTERVALS}]",
-            args.grid
-        );
-    }
-    Ok((ts, sampling))
 }
 
-fn status_text(status: &Status) -> String {
-    match status {
-        Status::Optimal => "optimal".into(),
-        Status::Infeasible {
-            stage,
-            s,
-            constraint,
-            detail,
+/// A library error with its argument shown as the flag (`payload` → `--payload`).
+fn flagged(e: ApiError) -> anyhow::Error {
+    match e {
+        ApiError::Argument {
+            key,
+            value,
+            expected,
         } => {
-            format!("infeasible at stage {stage} (s = {s:.4}): {constraint}: {detail}")
+            let flag = key.replace('_', "-").replace("/", "/--");
+            if value == "(none)" {
+                anyhow!("--{flag} is required without --robot ({expected})")
+            } else {
+                anyhow!("--{flag} {value}: expected {expected}")
+            }
         }
-        Status::SolverFailure { clarabel_status } => format!("solver failure: {clarabel_status}"),
+        e => anyhow::Error::new(e),
     }
 }
 
 pub fn run(args: &RetimeArgs) -> Result<ExitCode> {
-    let (ts, sampling) = settings(args)?;
+    args.request(None)?.settings().map_err(flagged)?;
     if let Some(o) = &args.output {
         if o == Path::new("-") {
             if args.json {
@@ -202,10 +161,92 @@ pub fn run(args: &RetimeArgs) -> Result<ExitCode> {
         }
         crate::fsutil::atomic::check_writable(o)?;
     }
-    match &args.robot {
-        Some(robot) => run_robot(args, robot, ts, sampling),
-        None => run_joint_limits(args, ts, sampling),
+    // With `-o FILE.json` and a robot: a plan file that `popup verify` reads,
+    // checked in the flexible model first (popup_api::flex_check).
+    let plan_out = args
+        .output
+        .as_ref()
+        .filter(|o| args.robot.is_some() && o.extension().and_then(|e| e.to_str()) != Some("csv"))
+        .cloned();
+    let req = args.request(plan_out.clone())?;
+    let obs = StageObserver {
+        stage: Stage::default(),
+        indent: "",
+    };
+    let shown = obs.stage.ticker("popup retime");
+    let r = retime_path(&req, &obs).map_err(flagged)?;
+    drop(shown);
+    for n in &r.notes {
+        errln!("popup retime: note: {}", escaped(n));
     }
+    let robot = r.robot.as_ref();
+    if let (Some(why), true) = (&r.infeasible, robot.is_some()) {
+        bail!("{}: {why}", args.path.display());
+    }
+    report(
+        args,
+        &r.checked,
+        &r.warnings,
+        r.solve_time,
+        r.checked.outcome.grid.len() - 1,
+    )?;
+    if let Some(why) = &r.infeasible {
+        bail!("{}: {why}", args.path.display());
+    }
+    if let (Some(rr), false) = (robot, args.json) {
+        for b in &rr.binding {
+            outln!(
+                "binds     {} at {} grid points, t = {:.3}…{:.3} s",
+                b.constraint,
+                b.points,
+                b.t_first,
+                b.t_last
+            );
+        }
+        if let Some(m) = &rr.max_ratio {
+            outln!(
+                "moment    max ratio to M_w/SF {:.4} at {} (t = {:.3} s)",
+                m.value,
+                m.at,
+                m.t
+            );
+        }
+        if let Some(f) = r.plan.as_ref().and_then(|p| p.margins.flexible.as_ref()) {
+            outln!(
+                "flexible  popup verify (defaults) {}: max M/M_w {:.4} at {}; {} round(s), dynamic limits x{:.3}",
+                f.verdict.to_uppercase(),
+                f.max_moment_ratio,
+                f.at,
+                f.rounds,
+                f.dynamic_scale
+            );
+            if let Some([a, tol]) = f.residual {
+                outln!(
+                    "residual  EE oscillation after the end {:.1} mm ({} the {:.1} mm tolerance){}",
+                    a * 1e3,
+                    if a <= tol { "within" } else { "ABOVE" },
+                    tol * 1e3,
+                    f.shaper.as_ref().map_or(String::new(), |(k, hz)| format!(
+                        "; motion shaped ({} at {hz:.3} Hz)",
+                        k.to_uppercase()
+                    ))
+                );
+            }
+        }
+    }
+    let Some(o) = &args.output else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    match (&r.plan, &plan_out) {
+        (Some(plan), Some(_)) => {
+            plan.validate(o)
+                .context("refusing to write an invalid plan")?;
+            write_output(o, plan.to_json().as_bytes())?;
+            outln!("wrote     {}", escaped(&o.display().to_string()));
+        }
+        _ => write_trajectory(o, &r.joint_names, &r.checked, &r.warnings, r.sections())?,
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn report(
@@ -246,506 +287,6 @@ fn report(
         );
     }
     Ok(())
-}
-
-/// The warnings of a time scaling, and a solver fallback's, for the user.
-fn warnings_of(checked: &CheckedScaling, fallback: Option<&str>) -> Vec<String> {
-    fallback
-        .map(str::to_string)
-        .into_iter()
-        .chain(checked.outcome.warnings.iter().cloned())
-        .collect()
-}
-
-/// Whether a convex-program result calls for reachability instead: the
-/// solver failed (InsufficientProgress, NumericalError, …), stopped at
-/// reduced accuracy, or its trajectory fails the post-check.
-pub(crate) fn needs_fallback(c: &CheckedScaling) -> bool {
-    matches!(
-        c.status_name(),
-        "solver_failure" | "almost_solved" | "post_check_failed"
-    )
-}
-
-/// Whether the reachability result `ra` replaces the convex one `socp`.
-pub(crate) fn take_fallback(socp: &CheckedScaling, ra: &CheckedScaling) -> bool {
-    ra.status_name() == "optimal" || socp.status_name() == "solver_failure"
-}
-
-/// The warning of a fallback from the convex program to reachability.
-pub(crate) fn fallback_warning(socp: &CheckedScaling) -> String {
-    let why = match &socp.outcome.status {
-        Status::SolverFailure { clarabel_status } => format!("failed ({clarabel_status})"),
-        _ => format!("ended {}", socp.status_name()),
-    };
-    format!(
-        "the convex solver (socp) {why}; reachability (--solver ra, the same constraints) was used"
-    )
-}
-
-fn run_joint_limits(
-    args: &RetimeArgs,
-    ts: TimeScalingSettings,
-    sampling: SamplingSettings,
-) -> Result<ExitCode> {
-    let w = read_waypoints(&args.path, None)?;
-    let n = w.q[0].len();
-    let vmax = per_joint("vmax", &args.vmax, n, None)?;
-    let amax = per_joint("amax", &args.amax, n, None)?;
-    let path = spline(&w)?;
-    let cons: Vec<Box<dyn Constraint>> = vec![
-        Box::new(JointVelocity::new(vmax)),
-        Box::new(JointAcceleration::new(amax)),
-    ];
-    let grid = uniform_grid(0.0, 1.0, args.grid);
-    let t0 = Instant::now();
-    let solve = |ts: &TimeScalingSettings| {
-        time_scale_checked(&path, None, &cons, &grid, ts, &sampling).with_context(|| {
-            format!(
-                "{}: time scaling",
-                escaped(&args.path.display().to_string())
-            )
-        })
-    };
-    let mut checked = solve(&ts)?;
-    let mut fallback = None;
-    if args.solver.is_none() && needs_fallback(&checked) {
-        let ra = solve(&TimeScalingSettings {
-            solver: Solver::Ra,
-            ..ts.clone()
-        })?;
-        if take_fallback(&checked, &ra) {
-            fallback = Some(fallback_warning(&checked));
-            checked = ra;
-        }
-    }
-    let solve_time = t0.elapsed().as_secs_f64();
-    let warnings = warnings_of(&checked, fallback.as_deref());
-    report(
-        args,
-        &checked,
-        &warnings,
-        solve_time,
-        checked.outcome.grid.len() - 1,
-    )?;
-    if !checked.outcome.is_optimal() {
-        bail!(
-            "{}: {}",
-            args.path.display(),
-            status_text(&checked.outcome.status)
-        );
-    }
-    if let Some(o) = &args.output {
-        let names = w
-            .names
-            .unwrap_or_else(|| (1..=n).map(|i| format!("joint{i}")).collect());
-        write_trajectory(o, &names, &checked, &warnings, None)?;
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn run_robot(
-    args: &RetimeArgs,
-    robot: &Path,
-    ts: TimeScalingSettings,
-    sampling: SamplingSettings,
-) -> Result<ExitCode> {
-    let mut model =
-        load_robot(robot).with_context(|| format!("cannot load robot {}", robot.display()))?;
-    let n = model.nq();
-    let w = read_waypoints(&args.path, Some(n))?;
-    let (w, note) = w.in_joint_order(&args.path, &model.joint_names())?;
-    if let Some(n) = note {
-        errln!("popup retime: note: {}", escaped(&n));
-    }
-    w.check_robot(&args.path, &model)?;
-    let path = spline(&w)?;
-    if !(1.0..=MAX_SAFETY_FACTOR).contains(&args.safety_factor) {
-        bail!(
-            "--safety-factor {}: expected a factor in [1, {MAX_SAFETY_FACTOR:e}]",
-            args.safety_factor
-        );
-    }
-    if args.gravity.len() != 3
-        || args
-            .gravity
-            .iter()
-            .any(|g| g.is_nan() || g.abs() > MAX_GRAVITY)
-    {
-        bail!(
-            "--gravity {:?}: expected three numbers x,y,z in m/s², each within ±{MAX_GRAVITY:e}",
-            args.gravity
-        );
-    }
-    let ee = popup_model::robot::ee_frame_or_default(&model, args.ee_frame.as_deref())
-        .with_context(|| {
-            format!(
-                "{}: an EE frame (--ee-frame) is needed for the payload, EE and wrinkling loads",
-                robot.display()
-            )
-        })?;
-    let ee_name = model.frame(ee).name.clone();
-    let ee_link = model.bodies()[model.frame(ee).body].name.clone();
-    let payload = match args.payload {
-        Some(m) => {
-            if !(m > 0.0 && m <= MAX_PAYLOAD_KG) {
-                bail!(
-                    "--payload {m}: expected a mass in (0, {MAX_PAYLOAD_KG:e}] kg (see popup_model::bounds)"
-                );
-            }
-            let p = Payload::point(m, model.frame(ee).placement.translation.vector);
-            model.attach_payload(&ee_link, &p)?;
-            Some(PlanPayload {
-                link: ee_link,
-                mass: m,
-                com: p.com.into(),
-                inertia: [0.0; 6],
-            })
-        }
-        None => None,
-    };
-    let mut limits = RobotLimits::of_model(&model).with_nominal_wrinkling(
-        &model,
-        args.formulation.into(),
-        args.safety_factor,
-    );
-    limits.joint_velocity = per_joint("vmax", &args.vmax, n, Some(limits.joint_velocity))?;
-    let missing = limits.missing_accelerations(&model);
-    if args.amax.is_empty() && !missing.is_empty() {
-        bail!(
-            "{}: joint(s) {missing:?} have no acceleration limit (a URDF gives none, and no sidecar max_acceleration is given for them); expected --amax (rad/s², one value or one per joint)",
-            robot.display()
-        );
-    }
-    limits.joint_acceleration = per_joint("amax", &args.amax, n, Some(limits.joint_acceleration))?;
-    if let Some(p) = args.pressure {
-        // At 0 Pa a tube has no wrinkling moment: no load is allowed at all.
-        if !(popup_model::bounds::MIN_PRESSURE_PA..=MAX_PRESSURE_PA).contains(&p) {
-            bail!(
-                "--pressure {p}: expected a gauge pressure in [1, {MAX_PRESSURE_PA:e}] Pa (at 0 Pa the links carry no bending moment)"
-            );
-        }
-        if let Some(w) = limits.wrinkling.as_mut() {
-            w.pressures.iter_mut().for_each(|x| *x = p);
-        }
-    }
-    let gravity = Vector3::new(args.gravity[0], args.gravity[1], args.gravity[2]);
-    // With `-o FILE.json` the plan is verified in the flexible model at
-    // `popup verify`'s defaults and retimed with tighter dynamic limits until
-    // it passes (crate::flex_check), as `popup plan` does.
-    let plan_out = args
-        .output
-        .as_ref()
-        .filter(|o| o.extension().and_then(|e| e.to_str()) != Some("csv"));
-    // A robot without inflatable links has no bending to check.
-    let check = plan_out.is_some() && !args.no_flex_check && !model.inflatables().is_empty();
-    if plan_out.is_some() && !args.no_flex_check && !check {
-        errln!(
-            "popup retime: note: {} has no inflatable links: no flexible check (`popup verify` still replays the plan)",
-            model.name()
-        );
-    }
-    let mut sigma = 1.0;
-    let mut shaper: Option<popup_planner::assemble::Shaper> = None;
-    let mut rounds: Vec<String> = Vec::new();
-    let mut verifies = 0usize;
-    let mut previous: Option<popup_verifier::report::Report> = None;
-    let mut fallback: Option<String>;
-    let stage = crate::progress::Stage::default();
-    let shown = stage.ticker("popup retime");
-    let (r, solve_time, plan) = loop {
-        stage.set(format!(
-            "time scaling, round {} (dynamic scale {sigma:.3})",
-            verifies + 1
-        ));
-        let input = RetimeInput {
-            model: &model,
-            ee,
-            gravity,
-            limits: limits.scaled(sigma),
-            grid_intervals: args.grid,
-            settings: ts.clone(),
-            sampling: sampling.clone(),
-        };
-        let t0 = Instant::now();
-        let in_path = || {
-            format!(
-                "{}: time scaling",
-                escaped(&args.path.display().to_string())
-            )
-        };
-        let mut r = retime(&input, &path).with_context(in_path)?;
-        let mut used = ts.clone();
-        fallback = None;
-        if args.solver.is_none() && needs_fallback(&r.checked) {
-            // As `popup plan`: where the convex program fails numerically,
-            // reachability (the same constraints, exact) answers; say so.
-            let ra = RetimeInput {
-                model: input.model,
-                ee: input.ee,
-                gravity: input.gravity,
-                limits: input.limits.clone(),
-                grid_intervals: input.grid_intervals,
-                settings: TimeScalingSettings {
-                    solver: Solver::Ra,
-                    ..input.settings.clone()
-                },
-                sampling: input.sampling.clone(),
-            };
-            let alt = retime(&ra, &path).with_context(in_path)?;
-            if take_fallback(&r.checked, &alt.checked) {
-                fallback = Some(fallback_warning(&r.checked));
-                r = alt;
-                used.solver = Solver::Ra;
-                if check {
-                    rounds.push(format!(
-                        "scale {sigma:.3}: the convex solver did not solve cleanly, reachability (ra) used"
-                    ));
-                }
-            }
-        }
-        let solve_time = t0.elapsed().as_secs_f64();
-        if let (Some(sh), true) = (&shaper, r.checked.outcome.is_optimal()) {
-            r.shaped(&input, sh, sampling.rate_hz);
-        }
-        if !r.checked.outcome.is_optimal() {
-            let advice = match &r.pressure_advice {
-                Some(a) => format!(
-                    "; feasible from {} (×{:.3} the pressure, duration {:.3} s)",
-                    a.pressures
-                        .iter()
-                        .map(|(l, p)| format!("{l} at {p:.0} Pa"))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    a.scale,
-                    a.duration
-                ),
-                None => r
-                    .pressure_note
-                    .as_ref()
-                    .map_or(String::new(), |n| format!("; {n}")),
-            };
-            bail!(
-                "{}: {}{advice}{}",
-                args.path.display(),
-                status_text(&r.checked.outcome.status),
-                if rounds.is_empty() {
-                    String::new()
-                } else {
-                    format!(
-                        " (after flexible-check rounds that scaled the dynamic limits to {sigma:.3}: {})",
-                        rounds.join("; ")
-                    )
-                }
-            );
-        }
-        let Some(o) = plan_out else {
-            break (r, solve_time, None);
-        };
-        let dir = o
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let hashed = |f: &Path| {
-            hash::hashed_file(dir, f).with_context(|| format!("cannot hash {}", f.display()))
-        };
-        let mut plan = PlanFile {
-            schema_version: PLAN_SCHEMA_VERSION,
-            generator: format!("popup {}", env!("CARGO_PKG_VERSION")),
-            name: args
-                .path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            inputs: PlanInputs {
-                scene: None,
-                urdf: hashed(robot)?,
-                sidecar: match popup_model::robot::load::has_sidecar(robot) {
-                    Some(s) => Some(hashed(&s)?),
-                    None => None,
-                },
-                path: Some(hashed(&args.path)?),
-            },
-            robot: model.name().to_string(),
-            joint_names: model.joint_names().iter().map(|s| s.to_string()).collect(),
-            conditions: PlanConditions {
-                gravity: [gravity.x, gravity.y, gravity.z],
-                base_xyz: [0.0; 3],
-                base_rpy: [0.0; 3],
-                payload: payload.clone(),
-                pressures: model
-                    .inflatables()
-                    .iter()
-                    .zip(
-                        limits
-                            .wrinkling
-                            .as_ref()
-                            .map(|w| w.pressures.clone())
-                            .unwrap_or_default(),
-                    )
-                    .map(|(i, p)| LinkPressure {
-                        link: model.bodies()[i.body].name.clone(),
-                        pressure: p,
-                    })
-                    .collect(),
-                formulation: Formulation::from(args.formulation).name().to_string(),
-                safety_factor: args.safety_factor,
-            },
-            sections: r.sections.clone(),
-            limits: serde_json::to_value(&limits)?,
-            settings: match &fallback {
-                Some(why) => json!({
-                    "grid": args.grid,
-                    "time_scaling": used,
-                    "sampling": sampling,
-                    "solver_fallback": { "requested": ts.solver, "used": used.solver, "reason": why },
-                    "shaper": shaper,
-                }),
-                None => {
-                    json!({ "grid": args.grid, "time_scaling": used, "sampling": sampling, "shaper": shaper })
-                }
-            },
-            status: r.checked.status_name().into(),
-            duration: r.checked.outcome.duration,
-            thesis_law_duration: None,
-            binding: r.binding.clone(),
-            margins: PlanMargins {
-                max_moment_ratio: r.max_ratio.clone(),
-                min_clearance: None,
-                camera: None,
-                flexible: None,
-                max_base_force_ratio: None,
-                max_base_torque_ratio: None,
-            },
-            rate: args.rate,
-            ee_frame: Some(ee_name.clone()),
-            compensation: None,
-            samples: r.samples.clone(),
-        };
-        if !check {
-            break (r, solve_time, Some(plan));
-        }
-        let slot = stage.replay(format!(
-            "flexible check, round {}: popup verify's default replay",
-            verifies + 1
-        ));
-        let report = crate::flex_check::verify_default(o, &plan, Some(slot))
-            .with_context(|| format!("{}: verifying the plan", args.path.display()))?;
-        verifies += 1;
-        let mut m = crate::flex_check::margin(&report, sigma, verifies);
-        m.shaper = crate::flex_check::shaper_record(shaper.as_ref());
-        let pass = report.verdict == "pass";
-        rounds.push(crate::flex_check::round_line(
-            sigma,
-            plan.duration,
-            &m,
-            &report,
-        ));
-        errln!(
-            "flexible check round {verifies}: {} ({:.1} s wall)",
-            rounds[rounds.len() - 1],
-            report.wall_time
-        );
-        plan.margins.flexible = Some(m);
-        if pass {
-            match crate::flex_check::next_shaper(&report, shaper.as_ref(), sampling.rate_hz) {
-                Some(next) if verifies < crate::flex_check::MAX_ROUNDS => {
-                    shaper = Some(next);
-                    continue;
-                }
-                _ => break (r, solve_time, Some(plan)),
-            }
-        }
-        if let Some(why) = crate::flex_check::futile(previous.as_ref(), &report) {
-            bail!(
-                "{}: no trajectory that the flexible model accepts, stopped after {} rounds of retime and verify: {why}; rounds: {}",
-                args.path.display(),
-                verifies,
-                rounds.join("; ")
-            );
-        }
-        if verifies >= crate::flex_check::MAX_ROUNDS {
-            bail!(
-                "{}: no trajectory that the flexible model accepts after {} rounds of retime and verify: {}",
-                args.path.display(),
-                verifies,
-                rounds.join("; ")
-            );
-        }
-        sigma = crate::flex_check::next_scale(sigma, &report);
-        previous = Some(report);
-    };
-    drop(shown);
-    let warnings = warnings_of(&r.checked, fallback.as_deref());
-    report(
-        args,
-        &r.checked,
-        &warnings,
-        solve_time,
-        r.checked.outcome.grid.len() - 1,
-    )?;
-    if !args.json {
-        for b in &r.binding {
-            outln!(
-                "binds     {} at {} grid points, t = {:.3}…{:.3} s",
-                b.constraint,
-                b.points,
-                b.t_first,
-                b.t_last
-            );
-        }
-        if let Some(m) = &r.max_ratio {
-            outln!(
-                "moment    max ratio to M_w/SF {:.4} at {} (t = {:.3} s)",
-                m.value,
-                m.at,
-                m.t
-            );
-        }
-    }
-    if !args.json {
-        if let Some(f) = plan.as_ref().and_then(|p| p.margins.flexible.as_ref()) {
-            outln!(
-                "flexible  popup verify (defaults) {}: max M/M_w {:.4} at {}; {} round(s), dynamic limits x{:.3}",
-                f.verdict.to_uppercase(),
-                f.max_moment_ratio,
-                f.at,
-                f.rounds,
-                f.dynamic_scale
-            );
-            if let Some([a, tol]) = f.residual {
-                outln!(
-                    "residual  EE oscillation after the end {:.1} mm ({} the {:.1} mm tolerance){}",
-                    a * 1e3,
-                    if a <= tol { "within" } else { "ABOVE" },
-                    tol * 1e3,
-                    f.shaper.as_ref().map_or(String::new(), |(k, hz)| format!(
-                        "; motion shaped ({} at {hz:.3} Hz)",
-                        k.to_uppercase()
-                    ))
-                );
-            }
-        }
-    }
-    let Some(o) = &args.output else {
-        return Ok(ExitCode::SUCCESS);
-    };
-    if o.extension().and_then(|e| e.to_str()) == Some("csv") {
-        let names: Vec<String> = model.joint_names().iter().map(|s| s.to_string()).collect();
-        return write_trajectory(o, &names, &r.checked, &warnings, Some(&r.sections))
-            .map(|_| ExitCode::SUCCESS);
-    }
-    let Some(plan) = plan else {
-        let names: Vec<String> = model.joint_names().iter().map(|s| s.to_string()).collect();
-        return write_trajectory(o, &names, &r.checked, &warnings, Some(&r.sections))
-            .map(|_| ExitCode::SUCCESS);
-    };
-    plan.validate(o)
-        .context("refusing to write an invalid plan")?;
-    write_output(o, plan.to_json().as_bytes())?;
-    outln!("wrote     {}", escaped(&o.display().to_string()));
-    Ok(ExitCode::SUCCESS)
 }
 
 /// A sampled trajectory as `.json` ({status, warnings, duration, rate,

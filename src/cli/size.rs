@@ -4,8 +4,9 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use popup_model::beam::{self, Formulation, Tube, Wall};
-use serde_json::{json, Map, Value};
+use popup_api::size::{Material, SizeRequest, Subject, MAX_PRESSURE};
+use popup_model::beam::Formulation;
+use serde_json::{Map, Value};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -104,21 +105,6 @@ impl From<FormulationArg> for Formulation {
     }
 }
 
-/// What `popup size` sizes: a tube, its pressure, and the lever arm for payloads.
-struct Subject {
-    label: String,
-    tube: Tube,
-    pressure: f64,
-    lever_arm: f64,
-    lever_source: &'static str,
-    /// Every inflatable tube of the robot (for the gas budget), or just this one.
-    all_tubes: Vec<Tube>,
-}
-
-/// The highest pressure `popup size` takes, Pa (100 MPa: far beyond any
-/// inflatable wall, and the top of [`pressure_for_moment`]'s search).
-const MAX_PRESSURE: f64 = 1e8;
-
 fn finite_positive(name: &str, v: f64) -> Result<f64> {
     if !v.is_finite() || v <= 0.0 {
         bail!("--{name} must be a finite number > 0, got {v:?}");
@@ -126,94 +112,30 @@ fn finite_positive(name: &str, v: f64) -> Result<f64> {
     Ok(v)
 }
 
-/// Every number of the results finite (`json!` writes a non-finite number
-/// as `null`): inputs far out of the models' range overflow. The only `null`
-/// allowed is `tip_load.pressure_needed` (no pressure up to 100 MPa).
-fn check_finite(key: &str, v: &Value) -> Result<()> {
-    match v {
-        Value::Null if key != "tip_load.pressure_needed" => bail!(
-            "`{key}` is not a finite number: the inputs are out of the range the models cover (check the magnitudes of the flags)"
-        ),
-        Value::Number(n) if !n.as_f64().is_some_and(f64::is_finite) => {
-            bail!("`{key}` = {n} is not finite")
-        }
-        Value::Object(m) => m
-            .iter()
-            .try_for_each(|(k, v)| check_finite(&format!("{key}.{k}"), v)),
-        _ => Ok(()),
-    }
-}
-
 fn subject(args: &SizeArgs) -> Result<Subject> {
     if let (Some(robot), Some(link)) = (&args.robot, &args.link) {
-        let s = super::robot_tube::robot_tube(robot, link, args.ee_frame.as_deref())?;
-        let pressure = match args.pressure {
-            Some(p) => p,
-            None => s.nominal_pressure,
-        };
-        return Ok(Subject {
-            label: format!("{} link {}", robot.display(), link),
-            tube: s.tube,
-            pressure,
-            lever_arm: s.lever_arm,
-            lever_source: "fully extended chain from the link's root section to the EE",
-            all_tubes: s.all_tubes,
-        });
+        return Ok(Subject::robot_link(
+            robot,
+            link,
+            args.ee_frame.as_deref(),
+            args.pressure,
+        )?);
     }
     let (Some(r), Some(t), Some(l)) = (args.radius, args.thickness, args.length) else {
         bail!("give --radius, --thickness and --length, or --robot and --link");
     };
-    let e_x = args.e_x.unwrap_or(400e6);
-    let nu = args.nu.unwrap_or(0.2);
-    let wall = Wall {
-        e_x,
-        e_theta: args.e_theta.unwrap_or(e_x),
-        nu_xtheta: nu,
-        shear_modulus: args.shear_modulus.unwrap_or(e_x / (2.0 * (1.0 + nu))),
-        density: args.density.unwrap_or(1400.0),
-    };
-    let tube = Tube::new(r, t, l, wall)
-        .context("invalid tube (--radius/--thickness/--length or material flags)")?;
     let Some(pressure) = args.pressure else {
         bail!("--pressure (Pa) is required");
     };
-    Ok(Subject {
-        label: format!("tube r = {r} m, t = {t} m, L = {l} m"),
-        all_tubes: vec![tube],
-        tube,
-        pressure,
-        lever_arm: l,
-        lever_source: "tube length (load at the tip)",
-    })
-}
-
-/// Smallest pressure at which formulation `f` gives M_w / sf ≥ `moment`, by bisection
-/// (every formulation's M_w is non-decreasing in p). `None` if even 100 MPa is not enough.
-pub fn pressure_for_moment(f: Formulation, tube: &Tube, moment: f64, sf: f64) -> Option<f64> {
-    let ok = |p: f64| beam::wrinkling_moment(f, tube, p) / sf >= moment;
-    if ok(0.0) {
-        return Some(0.0);
-    }
-    let mut hi = 1e3;
-    while !ok(hi) {
-        hi *= 2.0;
-        if hi > 1e8 {
-            return None;
-        }
-    }
-    let mut lo = 0.0;
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if ok(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-        if hi - lo <= 1e-9 * hi {
-            break;
-        }
-    }
-    Some(hi)
+    let material = Material {
+        e_x: args.e_x,
+        e_theta: args.e_theta,
+        nu: args.nu,
+        shear_modulus: args.shear_modulus,
+        density: args.density,
+    };
+    Subject::tube(r, t, l, material, pressure)
+        .context("invalid tube (--radius/--thickness/--length or material flags)")
 }
 
 pub fn run(args: &SizeArgs) -> Result<ExitCode> {
@@ -229,82 +151,26 @@ pub fn run(args: &SizeArgs) -> Result<ExitCode> {
         );
     }
     let design: Formulation = args.formulation.into();
-    let sf = args.safety_factor;
-    let (tube, p) = (&s.tube, s.pressure);
-
-    let mut out = Map::new();
-    out.insert("subject".into(), json!(s.label));
-    out.insert("pressure".into(), json!(p));
-    out.insert("design_formulation".into(), json!(design.name()));
-    out.insert("safety_factor".into(), json!(sf));
-    for f in Formulation::ALL {
-        out.insert(
-            f.name().into(),
-            json!({
-                "equation": f.equation(),
-                "collapse_moment": beam::collapse_moment(f, tube, p),
-                "wrinkling_moment": beam::wrinkling_moment(f, tube, p),
-            }),
-        );
+    for (flag, v) in [
+        ("tip-load", args.tip_load),
+        ("accel", args.accel),
+        ("tank-pressure", args.tank_pressure),
+    ] {
+        if let Some(v) = v {
+            finite_positive(flag, v)?;
+        }
     }
-    let m_allow = beam::wrinkling_moment(design, tube, p) / sf;
-    let allowed_tip_force = m_allow / tube.length;
-    out.insert("allowed_moment".into(), json!(m_allow));
-    out.insert("allowed_tip_force".into(), json!(allowed_tip_force));
-
-    let e_p = beam::moduli::equivalent_young_modulus(tube, p);
-    let ei = beam::cantilever::bending_rigidity(tube, p);
-    let k_rot = beam::cantilever::equivalent_stiffness(tube, p);
-    let tip_compliance = beam::cantilever::tip_deflection(tube, p, 1.0);
-    let f1 = beam::dynamics::tube_first_frequency(tube, p, 0.0);
-    out.insert("equivalent_young_modulus".into(), json!(e_p));
-    out.insert("bending_rigidity".into(), json!(ei));
-    out.insert("rotational_stiffness".into(), json!(k_rot));
-    out.insert("tip_stiffness".into(), json!(1.0 / tip_compliance));
-    out.insert("first_bending_frequency".into(), json!(f1));
-
-    if let Some(load) = args.tip_load {
-        finite_positive("tip-load", load)?;
-        let need = pressure_for_moment(design, tube, load * tube.length, sf);
-        out.insert(
-            "tip_load".into(),
-            json!({ "force": load, "pressure_needed": need }),
-        );
-    }
-    if let Some(a) = args.accel {
-        finite_positive("accel", a)?;
-        let m = beam::sizing::max_payload_mass(m_allow, a, s.lever_arm)?;
-        out.insert(
-            "payload".into(),
-            json!({ "acceleration": a, "lever_arm": s.lever_arm, "lever_arm_source": s.lever_source, "max_mass": m }),
-        );
-    }
-    if let Some(pt) = args.tank_pressure {
-        finite_positive("tank-pressure", pt)?;
+    if args.tank_pressure.is_some() {
         finite_positive("tank-volume", args.tank_volume)?;
-        let supply = beam::gas::GasSupply {
-            tank_pressure: pt,
-            tank_volume: args.tank_volume,
-            ..Default::default()
-        };
-        let gas = beam::gas::inflation_gas_mass(&s.all_tubes, p, &supply)?;
-        let vol = beam::gas::tank_volume_per_inflation(&s.all_tubes, p, &supply)?;
-        let n = beam::gas::inflations_per_tank(&s.all_tubes, p, &supply)?;
-        out.insert(
-            "gas".into(),
-            json!({
-                "tubes": s.all_tubes.len(),
-                "links_volume": beam::gas::links_volume(&s.all_tubes),
-                "gas_mass_per_inflation": gas,
-                "tank_volume_per_inflation": vol,
-                "tank_pressure": pt,
-                "tank_volume": args.tank_volume,
-                "inflations_per_tank": n,
-            }),
-        );
     }
-
-    out.iter().try_for_each(|(k, v)| check_finite(k, v))?;
+    let req = SizeRequest {
+        formulation: design,
+        safety_factor: args.safety_factor,
+        tip_load: args.tip_load,
+        accel: args.accel,
+        tank: args.tank_pressure.map(|p| (p, args.tank_volume)),
+    };
+    let out = popup_api::size::size(&s, &req)?;
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&Value::Object(out))?);
     } else {

@@ -23,9 +23,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::flex_check;
 use crate::fsutil::{escaped, write_atomic, OutputSet};
 use crate::plot::{render_svg, Chart, Series};
+use popup_api::flex_check;
 
 /// The largest number of pressures one study plans.
 pub const MAX_PRESSURES: usize = 200;
@@ -263,7 +263,7 @@ fn point(
         gas_per_inflation,
         inflations_per_tank: inflations,
     };
-    if let Some(why) = super::plan::infeasible(&plan) {
+    if let Some(why) = popup_api::plan::infeasible(&plan) {
         pt.reason = Some(why);
         return Ok(pt);
     }
@@ -303,7 +303,7 @@ fn meets(
     let s = at_pressure(scene, p);
     let plan = plan_scene_with(&s, PlanSettings::of_scene(&s))
         .with_context(|| format!("{}: planning at {p} Pa failed", scene_path.display()))?;
-    if let Some(why) = super::plan::infeasible(&plan) {
+    if let Some(why) = popup_api::plan::infeasible(&plan) {
         return Ok(Err(why));
     }
     let d = plan.retimed.checked.outcome.duration;

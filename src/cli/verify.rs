@@ -20,15 +20,15 @@
 //! recorded input hashes no longer match, unless `--force`; unreadable
 //! files; invalid settings or defects).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
-use popup_model::planfile::hash::{check_inputs, sha256_hex};
-use popup_model::planfile::{Integrity, PlanFile, CONTENT_HASH_KEY};
+use popup_api::verify::{distinct_name, job, load_plan, run_jobs, DefectSet};
+use popup_model::planfile::PlanFile;
 use popup_verifier::campaign::junit::{self, CaseOutcome, TestCase, TestSuite};
-use popup_verifier::capture::{terminal_for, CaptureMode};
-use popup_verifier::defects::Defects;
+use popup_verifier::campaign::CampaignStart;
+use popup_verifier::capture::CaptureMode;
 use popup_verifier::progress::{Progress, ProgressSlot};
-use popup_verifier::replay::{handover_plan, load_inputs, run_all, Job, Outcome};
+use popup_verifier::replay::Outcome;
 use popup_verifier::report::{Report, Violation, ViolationKind};
 use popup_verifier::settings::VerifySettings;
 use std::path::{Path, PathBuf};
@@ -80,47 +80,13 @@ pub struct VerifyArgs {
     pub from: FromArg,
 }
 
-struct DefectSet {
-    name: String,
-    defects: Defects,
-    /// The files, as given.
-    files: Vec<String>,
-}
-
 /// The verifier settings of a settings file (missing keys default) with
 /// `--segments` applied, validated.
 pub(crate) fn load_settings(
     file: Option<&Path>,
     segments: Option<usize>,
 ) -> Result<VerifySettings> {
-    let mut s = match file {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read settings {}", p.display()))?;
-            toml::from_str::<VerifySettings>(&text)
-                .with_context(|| format!("{}: invalid verifier settings", p.display()))?
-        }
-        None => VerifySettings::default(),
-    };
-    if let Some(n) = segments {
-        s.n_segments = n;
-    }
-    s.validate().with_context(|| match file {
-        Some(p) => format!("{}: verifier settings", p.display()),
-        None => "verifier settings".to_string(),
-    })?;
-    Ok(s)
-}
-
-/// `name`, or `name-2`, `name-3`, ... : the first not in `taken`.
-fn distinct_name(name: &str, taken: &[String]) -> String {
-    let mut candidate = name.to_string();
-    let mut k = 1;
-    while taken.contains(&candidate) {
-        k += 1;
-        candidate = format!("{name}-{k}");
-    }
-    candidate
+    Ok(popup_api::verify::load_settings(file, segments)?)
 }
 
 /// The defect sets of `--defects`, each named after its files' stems; sets
@@ -143,20 +109,17 @@ fn load_defect_sets(args: &VerifyArgs) -> Result<Vec<Option<DefectSet>>> {
                     i + 1
                 );
             }
-            let defects = Defects::load(&files)?;
-            let name = popup_verifier::defects::set_name(&files);
-            let unique = distinct_name(&name, &names);
-            if unique != name {
+            let mut set = DefectSet::load(&files)?;
+            let unique = distinct_name(&set.name, &names);
+            if unique != set.name {
                 errln!(
-                    "popup verify: note: defect set `{spec}` has the name `{name}` of an earlier set; its outputs go to `{unique}`"
+                    "popup verify: note: defect set `{spec}` has the name `{}` of an earlier set; its outputs go to `{unique}`",
+                    set.name
                 );
             }
             names.push(unique.clone());
-            Ok(Some(DefectSet {
-                name: unique,
-                defects,
-                files: files.iter().map(|f| f.display().to_string()).collect(),
-            }))
+            set.name = unique;
+            Ok(Some(set))
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(sets)
@@ -613,49 +576,21 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     };
     let mut jobs = Vec::new();
     #[allow(clippy::type_complexity)]
-    let mut meta: Vec<(PathBuf, String, String, PathBuf, (String, Vec<String>))> = Vec::new();
+    let mut meta: Vec<(PathBuf, String, String, PathBuf)> = Vec::new();
     let progress = Progress::new();
+    let from = match args.from {
+        FromArg::Start => CampaignStart::Start,
+        FromArg::Handover => CampaignStart::Handover,
+    };
+    let mut loaded = Vec::new();
     for plan_path in &args.plans {
-        let (plan, integrity) = PlanFile::load_checked(plan_path)?;
-        // The report records the bytes it verified (the upload gate of `popup export`).
-        let plan_sha = sha256_hex(
-            &std::fs::read(plan_path)
-                .with_context(|| format!("cannot read {}", plan_path.display()))?,
-        );
-        if integrity == Integrity::Unstamped {
-            errln!("{}", unstamped_warning("verify", plan_path));
-        }
-        let changed = check_inputs(plan_path, &plan);
-        if !changed.is_empty() && !args.force {
-            let list: Vec<String> = changed
-                .iter()
-                .map(|c| {
-                    format!(
-                        "{} (recorded {}, now {})",
-                        c.path.display(),
-                        short(&c.expected),
-                        c.found.as_deref().map_or("unreadable".into(), short)
-                    )
-                })
-                .collect();
-            bail!(
-                "{}: input files changed since planning: {}; re-plan, or pass --force to verify anyway",
-                plan_path.display(),
-                list.join(", ")
-            );
-        }
-        let changed: Vec<String> = changed
-            .iter()
-            .map(|c| c.path.display().to_string())
-            .collect();
-        let (model, urdf, scene) = load_inputs(plan_path, &plan)?;
-        let plan = match args.from {
-            FromArg::Start => plan,
-            FromArg::Handover => handover_plan(&plan),
-        };
+        loaded.push(load_plan(plan_path, from, args.force, &PrintWarnings)?);
+    }
+    for l in &loaded {
+        let (plan_path, plan) = (&l.path, &l.plan);
         for set in &sets {
-            let dir = out_dir(args, plan_path, &plan, set);
-            if let Some((_, _, _, other, _)) = meta.iter().find(|m| m.0 == dir) {
+            let dir = out_dir(args, plan_path, plan, set);
+            if let Some((_, _, _, other)) = meta.iter().find(|m| m.0 == dir) {
                 bail!(
                     "{} and {} would write their reports to the same folder {} (one would overwrite the other); verify them in separate runs with -o",
                     other.display(),
@@ -669,28 +604,16 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
                     .map_or("nominal".to_string(), |s| s.name.clone()),
                 plan.name.clone(),
                 plan_path.clone(),
-                (
-                    plan_sha.clone(),
-                    set.as_ref().map_or(Vec::new(), |s| s.files.clone()),
-                ),
             ));
-            jobs.push(Job {
-                plan_path: plan_path.clone(),
-                plan: plan.clone(),
-                model: model.clone(),
-                urdf: Some(urdf.clone()),
-                scene: scene.clone(),
-                defects: set.as_ref().map(|s| s.defects.clone()).unwrap_or_default(),
-                settings: settings.clone(),
-                changed_inputs: changed.clone(),
-                forced: !changed.is_empty(),
-                terminal: terminal_for(&plan, &model, scene.as_ref(), &settings, mode)
-                    .with_context(|| format!("{}: terminal capture", plan_path.display()))?,
-                progress: Some(ProgressSlot {
-                    sink: progress.clone(),
-                    label: format!("{}/{}", meta.len(), meta[meta.len() - 1].1),
-                }),
-            });
+            let slot = ProgressSlot {
+                sink: progress.clone(),
+                label: format!("{}/{}", meta.len(), meta[meta.len() - 1].1),
+            };
+            jobs.push((
+                job(l, set.as_ref(), &settings, mode, Some(slot))?,
+                l,
+                set.as_ref(),
+            ));
         }
     }
     let runs = jobs.len();
@@ -711,19 +634,14 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
                 })
             }),
         );
-        run_all(jobs)
+        run_jobs(jobs)
     };
     let mut code = 0u8;
     let mut reports = Vec::new();
     let mut cases = Vec::new();
-    for (res, (dir, set, plan_name, _, (plan_sha, files))) in results.into_iter().zip(meta) {
+    for (res, (dir, set, plan_name, _)) in results.into_iter().zip(meta) {
         match res {
-            Ok(mut out) => {
-                out.report.plan_file_sha256 = Some(plan_sha);
-                out.report.settings_sha256 = Some(sha256_hex(
-                    serde_json::to_string(&out.report.settings)?.as_bytes(),
-                ));
-                out.report.defect_files = files;
+            Ok(out) => {
                 cases.push(junit::case_from_report(&plan_name, &set, &out.report));
                 write_outputs(&dir, &out, &set)?;
                 if !out.report.passed() {
@@ -767,14 +685,13 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode> {
     Ok(ExitCode::from(code))
 }
 
-/// The warning for a plan without `content_sha256` (`command`: the subcommand).
-pub(crate) fn unstamped_warning(command: &str, plan: &Path) -> String {
-    format!(
-        "popup {command}: warning: {}: no `{CONTENT_HASH_KEY}` (a plan from an older popup, or built by hand): an edit of it cannot be detected; re-plan to stamp it",
-        plan.display()
-    )
-}
+pub(crate) use popup_api::verify::unstamped_warning;
 
-fn short(h: &str) -> String {
-    h.chars().take(12).collect()
+/// Warnings of the library on standard error.
+struct PrintWarnings;
+
+impl popup_api::Observer for PrintWarnings {
+    fn warn(&self, message: &str) {
+        errln!("{message}");
+    }
 }

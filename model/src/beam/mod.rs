@@ -35,4 +35,5 @@ pub mod tube;
 pub use collapse::{collapse_moment, wrinkling_moment};
 pub use error::BeamError;
 pub use formulation::Formulation;
+pub use sizing::pressure_for_moment;
 pub use tube::{Tube, Wall};

@@ -36,6 +36,35 @@ pub fn max_payload_mass(
     Ok(wrinkling_moment / (acceleration * lever_arm))
 }
 
+/// Smallest pressure at which formulation `f` gives M_w / sf ≥ `moment`, by bisection
+/// (every formulation's M_w is non-decreasing in p). `None` if even 100 MPa is not enough.
+pub fn pressure_for_moment(f: Formulation, tube: &Tube, moment: f64, sf: f64) -> Option<f64> {
+    let ok = |p: f64| wrinkling_moment(f, tube, p) / sf >= moment;
+    if ok(0.0) {
+        return Some(0.0);
+    }
+    let mut hi = 1e3;
+    while !ok(hi) {
+        hi *= 2.0;
+        if hi > 1e8 {
+            return None;
+        }
+    }
+    let mut lo = 0.0;
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo <= 1e-9 * hi {
+            break;
+        }
+    }
+    Some(hi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

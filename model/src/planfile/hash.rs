@@ -15,6 +15,35 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
     s
 }
 
+/// `p` with `.` dropped and each `..` cancelling the component before it
+/// (lexically, no symlink resolution; a leading `..` of a relative path stays).
+/// A plan's inputs are recorded lexically ([`relative_path`]) and resolved so
+/// ([`super::PlanFile::resolve`]): a plan meant for a folder that does not
+/// exist yet still finds them.
+pub fn lexical(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::ParentDir => {
+                let last = out.components().next_back();
+                match last {
+                    Some(Component::Normal(_)) => {
+                        out.pop();
+                    }
+                    Some(Component::RootDir) | Some(Component::Prefix(_)) => {}
+                    _ => out.push(".."),
+                }
+            }
+            Component::CurDir => {}
+            other => out.push(other.as_os_str()),
+        }
+    }
+    if out.as_os_str().is_empty() {
+        out.push(".");
+    }
+    out
+}
+
 /// `target` relative to directory `base` (both made absolute against the
 /// current directory first), with forward slashes.
 pub fn relative_path(base: &Path, target: &Path) -> String {
@@ -102,6 +131,27 @@ mod tests {
             sha256_hex(b"abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
         );
+    }
+
+    /// Regression: a plan meant for a folder that does not exist yet (a
+    /// campaign's staged plan, a Python plan not saved) resolved its inputs
+    /// through that folder's `..` and found nothing.
+    #[test]
+    fn inputs_resolve_lexically_through_missing_folders() {
+        assert_eq!(
+            lexical(Path::new("/tmp/missing/plan/../../../work/u.urdf")),
+            PathBuf::from("/work/u.urdf")
+        );
+        assert_eq!(
+            lexical(Path::new("out/x/../../scenes/s.toml")),
+            PathBuf::from("scenes/s.toml")
+        );
+        assert_eq!(
+            lexical(Path::new("../../a/./b")),
+            PathBuf::from("../../a/b")
+        );
+        assert_eq!(lexical(Path::new("/../a")), PathBuf::from("/a"));
+        assert_eq!(lexical(Path::new("a/..")), PathBuf::from("."));
     }
 
     #[test]

@@ -24,6 +24,7 @@
 
 pub mod check;
 pub mod hash;
+pub mod resample;
 
 use crate::scene::Issues;
 use serde::{Deserialize, Serialize};
@@ -479,9 +480,10 @@ impl PlanFile {
         s
     }
 
-    /// An input path of this plan, resolved against the plan file's directory.
+    /// An input path of this plan, resolved lexically against the plan file's
+    /// directory ([`hash::lexical`]: the directory need not exist).
     pub fn resolve(plan_file: &Path, input: &HashedFile) -> PathBuf {
         let dir = plan_file.parent().unwrap_or(Path::new("."));
-        dir.join(&input.path)
+        hash::lexical(&dir.join(&input.path))
     }
 }

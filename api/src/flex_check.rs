@@ -1,4 +1,4 @@
-//! The flexible check of `popup plan`: the planner's wrinkling bound is a
+//! The flexible check of `popup plan` (and `popup retime -o plan.json`): the planner's wrinkling bound is a
 //! rigid-model bound, and the flexible arm exceeds it where the motion
 //! excites its bending modes (a moment ramp of duration T overshoots by
 //! |sin(ωT/2)|/(ωT/2); DESIGN.md, "When the arm is flexible"). So `popup plan`
@@ -10,11 +10,11 @@
 //! error, base drift, torque saturation all scale with the accelerations).
 //! A plan is called feasible only when the verifier passes it.
 
-use anyhow::Result;
 use popup_model::planfile::{FlexibleMargin, PlanFile};
 use popup_planner::assemble::{Shaper, ShaperKind};
 use popup_verifier::capture::{terminal_for, CaptureMode};
 use popup_verifier::defects::Defects;
+use popup_verifier::error::VerifyError;
 use popup_verifier::progress::ProgressSlot;
 use popup_verifier::replay::{load_inputs, run, Job};
 use popup_verifier::report::{Report, ViolationKind};
@@ -30,7 +30,7 @@ pub fn verify_default(
     plan_path: &Path,
     file: &PlanFile,
     progress: Option<ProgressSlot>,
-) -> Result<Report> {
+) -> Result<Report, VerifyError> {
     let (model, urdf, scene) = load_inputs(plan_path, file)?;
     let settings = VerifySettings::default();
     let terminal = terminal_for(
@@ -162,7 +162,12 @@ pub fn failures(report: &Report) -> String {
 /// tolerance or already ZVD-shaped. The design mode is the ringing the verifier saw in
 /// the hold (damped frequency and damping from its extrema), else the end pose's
 /// lowest undamped mode; impulse times on the plan's sample grid (`rate_hz`).
-pub fn next_shaper(report: &Report, current: Option<&Shaper>, rate_hz: f64) -> Option<Shaper> {
+/// The shaper and a line saying why.
+pub fn next_shaper(
+    report: &Report,
+    current: Option<&Shaper>,
+    rate_hz: f64,
+) -> Option<(Shaper, String)> {
     let r = report
         .residual
         .as_ref()
@@ -177,12 +182,12 @@ pub fn next_shaper(report: &Report, current: Option<&Shaper>, rate_hz: f64) -> O
         Some(ShaperKind::Zv) => ShaperKind::Zvd,
         Some(ShaperKind::Zvd) => return None,
     };
-    errln!(
-        "  residual EE oscillation {:.1} mm > {:.1} mm at {f:.3} Hz, damping {z:.2}: shaping the motion ({kind:?})",
+    let why = format!(
+        "residual EE oscillation {:.1} mm > {:.1} mm at {f:.3} Hz, damping {z:.2}: shaping the motion ({kind:?})",
         r.amplitude * 1e3,
         r.tolerance * 1e3
     );
-    Some(Shaper::new(kind, f, z, 1.0 / rate_hz))
+    Some((Shaper::new(kind, f, z, 1.0 / rate_hz), why))
 }
 
 /// The plan file's record of a shaper: (`zv` | `zvd`, design frequency Hz).

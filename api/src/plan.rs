@@ -1,0 +1,290 @@
+//! Plan a scene and check the plan in the flexible model: what `popup plan`
+//! prints and writes, and what `popup.plan` returns.
+//!
+//! The plan is verified at `popup verify`'s defaults and planned again with
+//! tighter dynamic limits until the flexible model passes it
+//! ([`crate::flex_check`]); `flex_check = false` skips that (the plan file
+//! then has no `margins.flexible`). Nothing is written here: the plan file
+//! records its inputs relative to `dir`, the folder it is meant for.
+
+use popup_model::planfile::PlanFile;
+use popup_model::scene::task::Compensation;
+use popup_model::scene::Scene;
+use popup_planner::plan::{compensate, plan_file, plan_scene_with, PlanSettings, ScenePlan};
+use popup_planner::timescale::{Solver, Status};
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::fallback::{fallback_warning, needs_fallback, take_fallback};
+use crate::{flex_check, ApiError, Observer};
+
+/// How [`plan_checked`] plans.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanOptions {
+    /// Verify in the flexible model and slow down until it passes.
+    pub flex_check: bool,
+    /// Starting factor on the dynamic limits, (0, 1].
+    pub dynamic_scale: f64,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            flex_check: true,
+            dynamic_scale: 1.0,
+        }
+    }
+}
+
+impl PlanOptions {
+    /// Checks that the dynamic scale is in (0, 1].
+    pub fn validate(&self) -> Result<(), ApiError> {
+        if !(self.dynamic_scale > 0.0 && self.dynamic_scale <= 1.0) {
+            return Err(ApiError::argument(
+                "dynamic_scale",
+                self.dynamic_scale,
+                "a factor in (0, 1]",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A plan that passed its checks: the planner's result, the plan file and
+/// the flexible-check rounds (one line each).
+pub struct Planned {
+    pub plan: ScenePlan,
+    pub file: PlanFile,
+    pub rounds: Vec<String>,
+}
+
+/// `popup plan`'s default output folder of a scene: `outputs/<scene name>/`.
+pub fn default_dir(scene: &Scene) -> std::path::PathBuf {
+    Path::new("outputs").join(&scene.name)
+}
+
+/// Plans `scene` (read from `scene_path`) for a plan file in `dir`.
+pub fn plan_checked(
+    scene_path: &Path,
+    scene: &Scene,
+    dir: &Path,
+    options: PlanOptions,
+    obs: &dyn Observer,
+) -> Result<Planned, ApiError> {
+    options.validate()?;
+    let failed = |e: popup_planner::plan::PlanError| {
+        ApiError::planner(format!("{}: planning failed", scene_path.display()), e)
+    };
+    let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
+    let mut settings = PlanSettings::of_scene(scene);
+    settings.dynamic_scale = options.dynamic_scale;
+    let mut rounds = Vec::new();
+    let mut verifies = 0usize;
+    let mut previous: Option<popup_verifier::report::Report> = None;
+    let plan_path = dir.join("plan.json");
+    loop {
+        obs.stage(&format!(
+            "route and time scaling, round {} (dynamic scale {:.3})",
+            verifies + 1,
+            settings.dynamic_scale
+        ));
+        let mut plan = plan_scene_with(scene, settings.clone()).map_err(failed)?;
+        if settings.time_scaling.solver == Solver::Socp && needs_fallback(&plan.retimed.checked) {
+            let mut ra = settings.clone();
+            ra.time_scaling.solver = Solver::Ra;
+            let alt = plan_scene_with(scene, ra).map_err(failed)?;
+            if take_fallback(&plan.retimed.checked, &alt.retimed.checked) {
+                obs.warn(&fallback_warning(&plan.retimed.checked));
+                rounds.push(format!(
+                    "scale {:.3}: the convex solver did not solve cleanly, reachability (ra) used",
+                    settings.dynamic_scale
+                ));
+                plan = alt;
+            }
+        }
+        for w in &plan.retimed.checked.outcome.warnings {
+            obs.warn(w);
+        }
+        if let Some(message) = infeasible(&plan) {
+            let tightened = if settings.dynamic_scale < 1.0 {
+                format!(
+                    " (after {} flexible-check round(s) that scaled the dynamic limits to {:.3}: {})",
+                    rounds.len(),
+                    settings.dynamic_scale,
+                    rounds.join("; ")
+                )
+            } else {
+                String::new()
+            };
+            return Err(ApiError::Infeasible {
+                input: scene_path.to_path_buf(),
+                reason: format!("no feasible trajectory: {message}{tightened}"),
+            });
+        }
+        let mut file = plan_file(&plan, scene, dir, &generator).map_err(|e| {
+            ApiError::planner(
+                format!("cannot hash the inputs of {}", scene_path.display()),
+                e,
+            )
+        })?;
+        if scene.task.compensation == Compensation::Elastostatic {
+            obs.stage("elastostatic compensation");
+            compensate(
+                &plan.setup.model,
+                plan.setup.ee,
+                &plan.setup.gravity,
+                &[],
+                scene.task.compensation_window,
+                &mut file,
+            )
+            .map_err(|e| {
+                ApiError::planner(
+                    format!("{}: elastostatic compensation", scene_path.display()),
+                    e,
+                )
+            })?;
+        }
+        // The flexible check is about the inflatable links' bending: a robot
+        // without any has nothing to check (`popup verify` still replays it).
+        if !options.flex_check || plan.setup.model.inflatables().is_empty() {
+            return finish(plan, file, rounds, dir);
+        }
+        let slot = obs.replay(&format!(
+            "flexible check, round {}: popup verify's default replay",
+            verifies + 1
+        ));
+        let report = flex_check::verify_default(&plan_path, &file, slot).map_err(|e| {
+            ApiError::verifier(format!("{}: verifying the plan", scene_path.display()), e)
+        })?;
+        verifies += 1;
+        let mut m = flex_check::margin(&report, settings.dynamic_scale, verifies);
+        let pass = report.verdict == "pass";
+        rounds.push(flex_check::round_line(
+            settings.dynamic_scale,
+            file.duration,
+            &m,
+            &report,
+        ));
+        obs.note(&format!(
+            "flexible check round {verifies}: {} ({:.1} s wall)",
+            rounds[rounds.len() - 1],
+            report.wall_time
+        ));
+        m.shaper = flex_check::shaper_record(settings.shaper.as_ref());
+        file.margins.flexible = Some(m);
+        if pass {
+            // A quiet end: shape the motion while the EE still rings beyond the
+            // residual tolerance after the plan (ZV, then ZVD).
+            let next = flex_check::next_shaper(
+                &report,
+                settings.shaper.as_ref(),
+                settings.sampling.rate_hz,
+            );
+            match next {
+                Some((shaper, why)) if verifies < flex_check::MAX_ROUNDS => {
+                    obs.note(&why);
+                    settings.shaper = Some(shaper);
+                    continue;
+                }
+                _ => return finish(plan, file, rounds, dir),
+            }
+        }
+        if let Some(why) = flex_check::futile(previous.as_ref(), &report) {
+            return Err(ApiError::Infeasible {
+                input: scene_path.to_path_buf(),
+                reason: format!(
+                    "no plan that the flexible model accepts, stopped after {} rounds of plan and verify: {why}; rounds: {}",
+                    verifies,
+                    rounds.join("; ")
+                ),
+            });
+        }
+        if verifies >= flex_check::MAX_ROUNDS {
+            return Err(ApiError::Infeasible {
+                input: scene_path.to_path_buf(),
+                reason: format!(
+                    "no plan that the flexible model accepts after {} rounds of plan and verify: {}",
+                    verifies,
+                    rounds.join("; ")
+                ),
+            });
+        }
+        settings.dynamic_scale = flex_check::next_scale(settings.dynamic_scale, &report);
+        previous = Some(report);
+    }
+}
+
+/// Never hand out a plan that `popup verify` would refuse.
+fn finish(
+    plan: ScenePlan,
+    file: PlanFile,
+    rounds: Vec<String>,
+    dir: &Path,
+) -> Result<Planned, ApiError> {
+    let at = dir.join("plan.json");
+    file.validate(&at).map_err(|e| ApiError::Input {
+        file: at.clone(),
+        message: format!("refusing to write an invalid plan: {e}"),
+    })?;
+    Ok(Planned { plan, file, rounds })
+}
+
+/// The reason a plan is infeasible (None if optimal): the binding
+/// constraint, where, and what would make it feasible.
+pub fn infeasible(plan: &ScenePlan) -> Option<String> {
+    let r = &plan.retimed;
+    match &r.checked.outcome.status {
+        Status::Optimal => {
+            let tol = plan.settings.sampling.tolerance;
+            let report = r.checked.report.as_ref()?;
+            (report.max_violation > tol).then(|| {
+                let (t, s, what) = report.worst.clone().unwrap_or((f64::NAN, f64::NAN, "?".into()));
+                format!(
+                    "the sampled trajectory violates `{what}` by {:.3e} (relative, tolerance {tol}) at \
+                     t = {t:.3} s, s = {s:.4}, after {} grid refinements",
+                    report.max_violation, r.checked.refinements
+                )
+            })
+        }
+        Status::Infeasible {
+            stage,
+            s,
+            constraint,
+            detail,
+        } => {
+            let mut m = format!(
+                "constraint `{constraint}` cannot hold at s = {s:.4} (grid stage {stage}, before any \
+                 time is assigned: t is undefined): {detail}"
+            );
+            if let Some(a) = plan
+                .setup
+                .limits
+                .base
+                .as_ref()
+                .and_then(|b| b.advice(constraint))
+            {
+                let _ = write!(m, "; {a}");
+            }
+            if let Some(a) = &r.pressure_advice {
+                let p: Vec<String> = a
+                    .pressures
+                    .iter()
+                    .map(|(l, p)| format!("{l} {:.0} Pa", p))
+                    .collect();
+                let _ = write!(
+                    m,
+                    "; wrinkling binds: raise the pressure x{:.3} ({}) for a {:.1} s plan",
+                    a.scale,
+                    p.join(", "),
+                    a.duration
+                );
+            } else if let Some(n) = &r.pressure_note {
+                let _ = write!(m, "; {n}");
+            }
+            Some(m)
+        }
+        Status::SolverFailure { clarabel_status } => {
+            Some(format!("the convex solver failed ({clarabel_status})"))
+        }
+    }
+}
