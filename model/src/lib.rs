@@ -17,7 +17,7 @@
 //!
 //! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
 //! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
-//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law), [`bounds`] (the ranges of user-given quantities).
+//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law), [`bounds`] (the ranges of user-given quantities), [`pneumatic`] (the pneumatic line of Fig. 2.2 as an ODE).
 
 pub mod beam;
 pub mod bounds;
@@ -26,6 +26,7 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod mesh;
 pub mod planfile;
+pub mod pneumatic;
 pub mod robot;
 pub mod scene;
 pub mod spatial;
