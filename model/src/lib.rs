@@ -17,11 +17,12 @@
 //!
 //! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
 //! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
-//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law), [`bounds`] (the ranges of user-given quantities), [`pneumatic`] (the pneumatic line of Fig. 2.2 as an ODE).
+//! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law), [`bounds`] (the ranges of user-given quantities), [`pneumatic`] (the pneumatic line of Fig. 2.2 as an ODE), [`deployment`] (deployment and withdrawal sequences, the mission's gas account, M_w during inflation).
 
 pub mod beam;
 pub mod bounds;
 pub mod camera;
+pub mod deployment;
 pub mod dynamics;
 pub mod kinematics;
 pub mod mesh;

@@ -56,11 +56,11 @@ fn run_to(line: &Line, s: &LineState, valves: &Valves, t: f64) -> LineState {
         line,
         s,
         valves,
-        Until::Time(t),
+        &[Until::Time(t)],
         1e9,
         &mut Sampler::new(f64::INFINITY),
     ) {
-        Advance::Reached(s) => s,
+        Advance::Reached(s, _) => s,
         other => panic!("did not reach t = {t}: {other:?}"),
     }
 }
@@ -226,10 +226,10 @@ fn undersized_tank_equalises_below_p_r() {
         &line,
         &line.initial_state(),
         &fill_valves(&line, 0),
-        Until::Rising {
+        &[Until::Rising {
             link: 0,
             pressure: 0.99 * 50e3,
-        },
+        }],
         1e5,
         &mut Sampler::new(f64::INFINITY),
     );

@@ -1,6 +1,7 @@
-//! Integration of the line ODE ([`Line::step`], fixed-step RK4) up to an event: a link
-//! pressure crossing a threshold, or a time. The crossing is located by bisection on the
-//! last step (to ~1e-12 of the step), so event times do not depend on the step grid.
+//! Integration of the line ODE ([`Line::step`], fixed-step RK4) up to the first of a set
+//! of events: a link pressure crossing a threshold, or a time. The crossing is located by
+//! bisection on the last step (to ~1e-15 of the step), so event times do not depend on the
+//! step grid.
 
 use super::line::{Line, LineState, Valves};
 use super::sample::Sampler;
@@ -29,8 +30,9 @@ pub enum Until {
 /// How an [`advance`] ended. Each carries the state it ended at.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Advance {
-    /// The condition was met (at the returned state's time).
-    Reached(LineState),
+    /// The condition of index `.1` in the `until` list was met (the first one, at the
+    /// returned state's time; the lowest index if several were met together).
+    Reached(LineState, usize),
     /// The flow that would meet the condition has stopped: the threshold is out of reach
     /// (e.g. the regulator outlet is below it).
     Stalled(LineState),
@@ -42,7 +44,7 @@ impl Advance {
     /// The state it ended at.
     pub fn state(&self) -> &LineState {
         match self {
-            Advance::Reached(s) | Advance::Stalled(s) | Advance::TimedOut(s) => s,
+            Advance::Reached(s, _) | Advance::Stalled(s) | Advance::TimedOut(s) => s,
         }
     }
 }
@@ -51,24 +53,26 @@ impl Advance {
 /// choked flow of its valve at p_R.
 const STALL_RELATIVE_FLOW: f64 = 1e-9;
 
-/// Integrates from `start` with `valves` held until `until` holds, the driving flow stalls,
-/// or `max_duration` s pass; records samples in `sampler` (the start and end forced).
+/// Integrates from `start` with `valves` held until one of `until` holds, the flow
+/// driving a pressure condition stalls, or `max_duration` s pass; records samples in
+/// `sampler` (the start and end forced).
 pub fn advance(
     line: &Line,
     start: &LineState,
     valves: &Valves,
-    until: Until,
+    until: &[Until],
     max_duration: f64,
     sampler: &mut Sampler,
 ) -> Advance {
-    let met = |s: &LineState| match until {
+    let met_one = |u: &Until, s: &LineState| match *u {
         Until::Rising { link, pressure } => line.link_pressure(s, link) >= pressure,
         Until::Falling { link, pressure } => line.link_pressure(s, link) <= pressure,
         Until::Time(t) => s.time >= t,
     };
+    let which = |s: &LineState| until.iter().position(|u| met_one(u, s));
     sampler.record(line, start, true);
-    if met(start) {
-        return Advance::Reached(start.clone());
+    if let Some(i) = which(start) {
+        return Advance::Reached(start.clone(), i);
     }
     let dt = line.settings().step;
     let t_end = start.time + max_duration;
@@ -77,46 +81,67 @@ pub fn advance(
     let stall_flow = |valve: &super::Valve| {
         STALL_RELATIVE_FLOW * valve.mass_flow(p_ref, 0.0, gas.temperature, gas.gas_constant)
     };
+    let next_time = until
+        .iter()
+        .filter_map(|u| match *u {
+            Until::Time(t) => Some(t),
+            _ => None,
+        })
+        .fold(f64::INFINITY, f64::min);
     let mut s = start.clone();
     loop {
-        if let Until::Time(t) = until {
-            if t - s.time <= dt {
-                let end = line.step(&s, valves, t - s.time);
-                let end = LineState { time: t, ..end };
-                sampler.record(line, &end, true);
-                return Advance::Reached(end);
-            }
-        }
         let h = dt.min(t_end - s.time);
         if h <= 0.0 {
             sampler.record(line, &s, true);
             return Advance::TimedOut(s);
         }
-        let next = line.step(&s, valves, h);
-        if met(&next) {
-            // bisection on the step length: met(step(s, hi)) holds, met(step(s, lo)) not
-            let (mut lo, mut hi) = (0.0, h);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if met(&line.step(&s, valves, mid)) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            let end = line.step(&s, valves, hi);
-            sampler.record(line, &end, true);
-            return Advance::Reached(end);
+        // land exactly on the next time event
+        let (h, lands) = if next_time - s.time <= h {
+            (next_time - s.time, true)
+        } else {
+            (h, false)
+        };
+        let mut next = line.step(&s, valves, h);
+        if lands {
+            next.time = next_time;
         }
-        let stalled = match until {
+        if let Some(i) = which(&next) {
+            let pressure_met = until
+                .iter()
+                .any(|u| !matches!(u, Until::Time(_)) && met_one(u, &next));
+            let end = if pressure_met {
+                // bisection on the step length: some condition holds at hi, none at lo
+                let (mut lo, mut hi) = (0.0, h);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if which(&line.step(&s, valves, mid)).is_some() {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                let mut end = line.step(&s, valves, hi);
+                if lands && hi == h {
+                    end.time = next_time;
+                }
+                end
+            } else {
+                next
+            };
+            let i = which(&end).unwrap_or(i);
+            sampler.record(line, &end, true);
+            return Advance::Reached(end, i);
+        }
+        let flows = line.flows(&next, valves);
+        let stalled = until.iter().any(|u| match *u {
             Until::Rising { link, .. } => {
-                line.flows(&next, valves).inlet[link] <= stall_flow(&line.settings().valve_in)
+                flows.inlet[link] <= stall_flow(&line.settings().valve_in)
             }
             Until::Falling { link, .. } => {
-                line.flows(&next, valves).outlet[link] <= stall_flow(&line.settings().valve_out)
+                flows.outlet[link] <= stall_flow(&line.settings().valve_out)
             }
             Until::Time(_) => false,
-        };
+        });
         s = next;
         if stalled {
             sampler.record(line, &s, true);
@@ -142,11 +167,11 @@ pub fn time_to_fill(
         line,
         start,
         &valves,
-        Until::Rising { link, pressure },
+        &[Until::Rising { link, pressure }],
         max_duration,
         &mut Sampler::new(f64::INFINITY),
     ) {
-        Advance::Reached(s) => Some(s.time - start.time),
+        Advance::Reached(s, _) => Some(s.time - start.time),
         _ => None,
     }
 }
@@ -167,11 +192,11 @@ pub fn time_to_vent(
         line,
         start,
         &valves,
-        Until::Falling { link, pressure },
+        &[Until::Falling { link, pressure }],
         max_duration,
         &mut Sampler::new(f64::INFINITY),
     ) {
-        Advance::Reached(s) => Some(s.time - start.time),
+        Advance::Reached(s, _) => Some(s.time - start.time),
         _ => None,
     }
 }
