@@ -220,10 +220,9 @@ pub fn mission_budget(
         s = deployed.end.clone();
         // working phase: leaks and top-ups, closed form per link
         let drop = mission.leak_rate * mission.work_duration;
-        let mut top_ups = vec![0u64; line.links()];
+        let mut top_ups = Vec::with_capacity(line.links());
         let (mut top_up_gas, mut leaked) = (0.0, 0.0);
-        for k in 0..line.links() {
-            let v = line.volumes()[k];
+        for (k, &v) in line.volumes().iter().enumerate() {
             let p0 = line.link_pressure(&s, k);
             let band = p0 - mission.top_up_fraction * p_r;
             let n = if drop > 0.0 && band > 0.0 {
@@ -248,7 +247,7 @@ pub fn mission_budget(
             let leak = drop * v / rt;
             s.tank_mass -= need;
             s.link_mass[k] += need - leak;
-            top_ups[k] = n as u64;
+            top_ups.push(n as u64);
             top_up_gas += need;
             leaked += leak;
         }

@@ -8,9 +8,9 @@
 //!
 //! q_in,k = [Valve::mass_flow](super::Valve::mass_flow)(p_reg(p_T), p_k) if Vk_in is open
 //! (non-relieving regulator: never negative), q_out,k = mass_flow(p_k, p_ambient) if Vk_out
-//! is open. p_T from [`tank_pressure`](super::tank::tank_pressure), p_reg from
+//! is open. p_T from [`tank_pressure`], p_reg from
 //! [`Regulator::outlet_pressure`](super::Regulator::outlet_pressure), p_k from
-//! [`link::absolute_pressure`](super::link::absolute_pressure). The flows use the line
+//! [`link::absolute_pressure`]. The flows use the line
 //! temperature `gas.temperature` (the gas warms to it in the line, also after an adiabatic
 //! tank). The masses are conserved: m_T + Σ m_k + m_v is constant, and stays so under
 //! the RK4 step (a linear invariant), to round-off.
@@ -245,8 +245,8 @@ impl Line {
             inlet: vec![0.0; n],
             outlet: vec![0.0; n],
         };
-        for k in 0..n {
-            let p = link::absolute_pressure(link_mass[k], self.volumes[k], &self.gas);
+        for (k, (&m, &v)) in link_mass.iter().zip(&self.volumes).enumerate() {
+            let p = link::absolute_pressure(m, v, &self.gas);
             if valves.inlet[k] {
                 flows.inlet[k] = self.settings.valve_in.mass_flow(p_reg, p, t, r);
             }

@@ -17,7 +17,7 @@
 //! - [`valve`] — [`Valve`]: ISO 6358 mass flow, C and b.
 //! - [`link`] — link pressure of its gas mass (bag, then rigid).
 //! - [`settings`] — [`LineSettings`], the `[pneumatic]` table.
-//! - [`line`] — [`Line`], [`LineState`], [`Valves`]: the ODE and its RK4 step.
+//! - [`line`](mod@line) — [`Line`], [`LineState`], [`Valves`]: the ODE and its RK4 step.
 //! - [`integrate`] — [`advance`] to an event, [`time_to_fill`], [`time_to_vent`].
 //! - [`sample`] — [`Sample`], [`Sampler`].
 //! - [`error`] — [`PneumaticError`].

@@ -10,6 +10,7 @@
 //! - at or below `gas.residual_pressure` the tank is shut (outlet 0);
 //! - non-relieving: gas never flows back from a link into the line (see
 //!   [`super::line`]).
+//!
 //! The line volume between regulator and valves is neglected.
 
 use serde::{Deserialize, Serialize};
