@@ -433,3 +433,122 @@ fn deterministic() {
         serde_json::to_string(&b).unwrap()
     );
 }
+
+/// Adiabatic tank (p_T = p_S (m/m₀)^γ): the regulator drops out with more gas left, so
+/// the laboratory prototype gets ⌊p_S V_t (1 − (p_min/p_S)^(1/γ)) / ((0.99 p_R + p_amb) ΣV)⌋
+/// = 19 deployments instead of the isothermal 20.
+#[test]
+fn adiabatic_tank_gives_fewer_deployments() {
+    let ambient = 101_325.0;
+    let gas = GasSupply {
+        ambient_pressure: ambient,
+        ..GasSupply::default()
+    };
+    let settings = LineSettings {
+        tank_process: popup_model::pneumatic::TankProcess::Adiabatic,
+        ..LineSettings::default()
+    };
+    let v = volume(0.085) + volume(0.055);
+    let p_min = 50e3 + ambient + 100e3;
+    let closed = (30e6 * 2e-3 * (1.0 - (p_min / 30e6f64).powf(1.0 / 1.4))
+        / ((0.99 * 50e3 + ambient) * v))
+        .floor() as usize;
+    assert_eq!(closed, 19);
+    let line = Line::new(&gas, &settings, &links()).unwrap();
+    let mission = MissionSettings {
+        deployments: 100,
+        work_duration: 0.0,
+        ..MissionSettings::default()
+    };
+    let rules = SequenceSettings {
+        sample_interval: 1e4,
+        ..SequenceSettings::default()
+    };
+    let budget = mission_budget(&line, &line.initial_state(), &rules, &mission).unwrap();
+    let BudgetStatus::Short { cycle, .. } = budget.status else {
+        panic!("{:?}", budget.status)
+    };
+    assert_eq!(cycle, closed);
+}
+
+/// Sec. 1.2.1: two Canadarm1-sized links (L = 6 m, r = 165 mm) at 100 kPa from a 30 MPa
+/// tank need "4 dm³" of tank per inflation cycle. Through the line (valves of
+/// 1 dm³/(s·bar), vacuum) the gas drawn, as tank volume drained from p_S to
+/// p_R + Δp, is 3.4 dm³ (the static budget's figure, less 1 % for the valve closing at
+/// 0.99 p_R): within ±25 % of the thesis' rounded 4 dm³. With the default 0.1 dm³/(s·bar)
+/// valves the 0.51 m³ links take longer than `max_phase_duration`, which is an error
+/// naming the link.
+#[test]
+fn canadarm_deployment_gas() {
+    let arm = Tube::new(
+        0.165,
+        0.002,
+        6.0,
+        Wall::isotropic(75e9, 0.3, 1400.0).unwrap(),
+    )
+    .unwrap();
+    let tubes = vec![arm, arm];
+    let gas = GasSupply {
+        tank_volume: 0.1,
+        ..GasSupply::default()
+    };
+    let mut settings = LineSettings::default();
+    settings.regulator.pressure = 100e3;
+    let slow = Line::new(&gas, &settings, &tubes).unwrap();
+    let err = deploy(&slow, &slow.initial_state(), &SequenceSettings::default()).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            DeploymentError::PhaseTimeout {
+                link: 1,
+                kind: SequenceKind::Deployment,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    settings.valve_in.sonic_conductance = 1e-8;
+    settings.valve_out.sonic_conductance = 1e-8;
+    let line = Line::new(&gas, &settings, &tubes).unwrap();
+    let rules = SequenceSettings {
+        sample_interval: 60.0,
+        ..SequenceSettings::default()
+    };
+    let tl = deploy(&line, &line.initial_state(), &rules).unwrap();
+    let tank_volume = tl.gas_drawn * R_GAS * T / (30e6 - 200e3);
+    println!(
+        "Canadarm: {:.3} dm^3 of tank per deployment, {:.0} s",
+        tank_volume * 1e3,
+        tl.duration()
+    );
+    let expected = 0.99 * 100e3 * 2.0 * PI * 0.165 * 0.165 * 6.0 / (30e6 - 200e3);
+    assert!(rel(tank_volume, expected) < 1e-9);
+    assert!((tank_volume - 4e-3).abs() / 4e-3 < 0.25);
+}
+
+/// Mission settings are checked before anything runs, naming the key.
+#[test]
+fn mission_settings_are_checked() {
+    let line = Line::new(&GasSupply::default(), &LineSettings::default(), &links()).unwrap();
+    let bad = MissionSettings {
+        top_up_fraction: 0.995,
+        ..MissionSettings::default()
+    };
+    let err = mission_budget(
+        &line,
+        &line.initial_state(),
+        &SequenceSettings::default(),
+        &bad,
+    )
+    .unwrap_err();
+    assert!(matches!(
+        err,
+        DeploymentError::OutOfRange {
+            key: "mission.top_up_fraction",
+            ..
+        }
+    ));
+    let parsed: MissionSettings = toml::from_str("deployments = 3\nleak_rate = 2.5\n").unwrap();
+    assert_eq!((parsed.deployments, parsed.leak_rate), (3, 2.5));
+    assert!(toml::from_str::<MissionSettings>("leak = 2.5\n").is_err());
+}
