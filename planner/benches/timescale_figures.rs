@@ -48,7 +48,7 @@ fn main() {
         return;
     }
     println!(
-        "N\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\trel"
+        "N\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\trel\tobjective\tprograms"
     );
     for n in [100usize, 500, 1000, 2000] {
         let grid = uniform_grid(0.0, 1.0, n);
@@ -67,7 +67,7 @@ fn main() {
         let (tl, (lin, lst)) = best_of(5, || lin_prob.solve_socp_with_stats());
         let rel_lin = (ra.duration - lin.duration).abs() / ra.duration;
         println!(
-            "{n}\t{:.3}\t{:.3}\t{:.2} ({:.2}+{:.2}+{:.2})\t{}\t{}\t{}\t{:.9}\t{:.9}\t{:.2e}\tkkt {} L {}",
+            "{n}\t{:.3}\t{:.3}\t{:.2} ({:.2}+{:.2}+{:.2})\t{}\t{}\t{}\t{:.9}\t{:.9}\t{:.2e}\t{:?}\t{}\tkkt {} L {}",
             tp * 1e3,
             tr * 1e3,
             ts * 1e3,
@@ -80,6 +80,8 @@ fn main() {
             ra.duration,
             socp.duration,
             rel,
+            st.objective,
+            st.programs,
             st.kkt_nnz,
             st.factor_nnz
         );

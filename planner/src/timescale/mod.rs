@@ -12,7 +12,9 @@
 //! - `stage`, `stages`, `prune`, `lp2`, `interval`, `inscribed`: stage form,
 //!   stage storage, rows that cannot bind, 2-D LP, 1-D intervals, polygonal
 //!   cones (internal).
-//! - `ra`: reachability analysis; `socp`: the convex program.
+//! - `ra`: reachability analysis; `socp`: the convex program; `greatest`:
+//!   a lower bound on every feasible duration (where it meets reachability's,
+//!   the convex program may use its linear objective).
 //! - [`sample`]: trajectories at a fixed rate; [`check`]: post-check and grid
 //!   refinement; [`search`]: minimum feasible parameter by bisection.
 pub mod check;
@@ -23,6 +25,7 @@ pub mod dynamics;
 mod emit;
 pub mod error;
 pub mod form;
+mod greatest;
 mod inscribed;
 mod interval;
 mod lp2;

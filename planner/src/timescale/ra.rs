@@ -174,7 +174,7 @@ fn infeasible(
 }
 
 /// Rows of stage k as the solver sees them (cones linearised if asked).
-fn stage_rows<'a>(
+pub(crate) fn stage_rows<'a>(
     p: &PreparedProblem,
     stages: &'a Stages,
     k: usize,
@@ -227,6 +227,32 @@ pub(crate) fn check_last(
 /// Solve by reachability analysis on `stages` (the problem's, with or
 /// without the rows that cannot bind within their stage).
 pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutcome {
+    solve_ra_into(p, stages, &mut Vec::new())
+}
+
+/// Reachability's answer with what the convex program uses of it.
+pub(crate) struct Reach {
+    pub outcome: TimeScalingOutcome,
+    /// The controllable sets K_k = [lo, hi] of ṡ² (empty unless optimal):
+    /// every feasible profile has b_k ∈ K_k.
+    pub kset: Vec<(f64, f64)>,
+}
+
+/// [`solve_ra`] with the controllable sets.
+pub(crate) fn solve_ra_sets(p: &PreparedProblem, stages: &Stages) -> Reach {
+    let mut kset = Vec::new();
+    let outcome = solve_ra_into(p, stages, &mut kset);
+    if !outcome.is_optimal() {
+        kset.clear();
+    }
+    Reach { outcome, kset }
+}
+
+fn solve_ra_into(
+    p: &PreparedProblem,
+    stages: &Stages,
+    kset: &mut Vec<(f64, f64)>,
+) -> TimeScalingOutcome {
     let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let mut warnings = p.warnings.clone();
@@ -238,7 +264,8 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutco
     if let Some(out) = check_last(p, stages, &mut poly) {
         return out;
     }
-    let mut kset = vec![(0.0, 0.0); n + 1];
+    kset.clear();
+    kset.resize(n + 1, (0.0, 0.0));
     kset[n] = (bn, bn);
     for k in (0..n).rev() {
         let st = &stages[k];
@@ -330,6 +357,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutco
         } else {
             0.5 * (it.lo + it.hi)
         };
+        // Capped by K_{k+1}, or else the step must not fall as b_k rises.
         let t = 2.0 * st.delta;
         let xn = (b[k] + t * u).clamp(kset[k + 1].0, kset[k + 1].1);
         a[k] = (xn - b[k]) / t;

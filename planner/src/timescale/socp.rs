@@ -35,6 +35,19 @@
 //! The velocity bound b_k ≤ x_hi is left out where the stage's own rows
 //! imply it (−5 % rows, −2 iterations).
 //!
+//! Linear objective where it has the same minimiser. Where no feasible
+//! profile can be faster than reachability's (the bound of
+//! `greatest::duration_lower_bound` within 1e-7 relative of its duration),
+//! reachability's profile is the greatest feasible one, and it is both the
+//! duration's minimiser and the maximiser of Σ w_k b_k; the program is then
+//! solved with [`SocpObjective::MaxSpeed`] (no objective cones: 2N fewer
+//! cones, 2N − 1 fewer variables, 6N fewer rows). Its answer is accepted if
+//! Clarabel solved it and its duration is reachability's within 1e-7; else
+//! the duration program is solved as before. Pseudo-jerk keeps the duration
+//! program. On the 7-DOF bench path (vmax 1.7–2.6, amax 5–8) this holds at
+//! N = 1000 and 2000 (bound 5e-8 and 7e-9 below), not at N = 100 or 500
+//! (where the convex optimum is 9e-5 and 2e-7 faster than reachability).
+//!
 //! Measured before scaling at N = 1000 (7-DOF velocity + acceleration
 //! bench, 2-core machine shared with other builds, best of 5): 11.7k rows,
 //! 2k cones, 27 iterations, 65–100 ms; the KKT factor has only 32k
@@ -46,10 +59,14 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
-use super::outcome::{Status, TimeScalingOutcome};
+use std::time::Instant;
+
+use super::greatest::duration_lower_bound;
+use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
-use super::ra::{check_last, finish, solve_ra};
+use super::ra::{check_last, finish, solve_ra_sets};
 use super::settings::SocpObjective;
+use super::stages::Stages;
 
 /// Clarabel form `A z + s = rhs`, s in the cones, assembled row by row in
 /// the scaled variables z (see [`Scales`]).
@@ -171,18 +188,27 @@ impl Scales {
 /// Size and timing of one convex solve.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SocpStats {
-    /// Variables and constraint rows of the Clarabel problem.
+    /// Variables and constraint rows of the (last) Clarabel problem.
     pub variables: usize,
     pub rows: usize,
     /// Second-order cones.
     pub cones: usize,
+    /// Interior-point iterations over all Clarabel runs.
     pub iterations: u32,
     /// Nonzeros of the KKT matrix and of its LDLᵀ factor.
     pub kkt_nnz: usize,
     pub factor_nnz: usize,
-    /// Wall times (s): assembly of A, b, cones (with the reachability solve
-    /// whose profile scales the variables); `DefaultSolver::new`; `solve`
-    /// (both Clarabel runs when the first one is repeated with refinement).
+    /// The objective of the answer: the settings', or
+    /// [`SocpObjective::MaxSpeed`] in place of the duration where the
+    /// feasible set is shown to have a greatest element (`lattice`).
+    pub objective: SocpObjective,
+    /// Programs assembled and solved (a second when the linear objective's
+    /// answer is not reachability's duration and the duration is solved).
+    pub programs: u32,
+    /// Wall times (s), summed over the programs: assembly of A, b, cones
+    /// (with the reachability solve whose profile scales the variables);
+    /// `DefaultSolver::new`; `solve` (both Clarabel runs when the first one
+    /// is repeated with refinement).
     pub assembly: f64,
     pub setup: f64,
     pub solve: f64,
@@ -196,20 +222,93 @@ pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
 /// Solve by the convex program, with size and timing.
 pub(crate) fn solve_socp_stats(p: &PreparedProblem) -> (TimeScalingOutcome, SocpStats) {
     let mut stats = SocpStats::default();
-    let t0 = std::time::Instant::now();
-    let out = solve_inner(p, &mut stats, t0);
+    let t0 = Instant::now();
+    let out = solve_inner(p, &mut stats, t0, true);
     (out, stats)
 }
 
+/// One program solved by Clarabel: its status and the profile b = ṡ² at
+/// the grid points (the fixed ends included).
+struct Run {
+    status: SolverStatus,
+    b: Vec<f64>,
+}
+
+/// `linear_where_greatest`: solve the linear objective in place of the
+/// duration where reachability's profile is shown to be the greatest
+/// feasible one (always, but in the tests that compare the two).
 fn solve_inner(
     p: &PreparedProblem,
     stats: &mut SocpStats,
-    t0: std::time::Instant,
+    t0: Instant,
+    linear_where_greatest: bool,
 ) -> TimeScalingOutcome {
     let stages = &p.pruned().stages;
     if let Some(out) = check_last(p, stages, &mut Vec::new()) {
         return out;
     }
+    let n = stages.len() - 1;
+    // Reachability's profile (≈1 ms at N = 1000) scales the variables, and
+    // answers if the convex solver cannot; its controllable sets bound ṡ².
+    let reach = solve_ra_sets(p, stages);
+    let ra = reach.outcome;
+    let sc = Scales::of(p, &ra, n);
+    let asked = p.settings.socp_objective;
+    // Where no feasible profile can be faster than reachability's (beyond
+    // 1e-7 relative), that profile is the greatest feasible one and the
+    // linear objective has the duration's minimiser.
+    let lattice = linear_where_greatest
+        && asked == SocpObjective::Duration
+        && p.pseudo_jerk.is_none()
+        && ra.is_optimal()
+        && duration_lower_bound(p, stages, &reach.kset) >= ra.duration * (1.0 - 1e-7);
+    let first = if lattice {
+        SocpObjective::MaxSpeed
+    } else {
+        asked
+    };
+    let mut run = match solve_program(p, stages, &sc, first, stats, t0) {
+        Ok(r) => r,
+        Err(out) => return out,
+    };
+    stats.objective = first;
+    if lattice && !same_duration(p, &run, &ra) {
+        // The greatest element is the duration's minimiser; an answer that
+        // is not reachability's duration means a numerical failure of one
+        // of them: the duration program decides, as without the shortcut.
+        run = match solve_program(
+            p,
+            stages,
+            &sc,
+            SocpObjective::Duration,
+            stats,
+            Instant::now(),
+        ) {
+            Ok(r) => r,
+            Err(out) => return out,
+        };
+        stats.objective = SocpObjective::Duration;
+    }
+    answer(p, stages, run, ra)
+}
+
+/// Whether `run` solved and its duration is reachability's within 1e-7
+/// relative (measured: ~1e-8 where the greatest element exists).
+fn same_duration(p: &PreparedProblem, run: &Run, ra: &TimeScalingOutcome) -> bool {
+    let t = duration_of(&p.grid, &run.b);
+    run.status == SolverStatus::Solved && (t - ra.duration).abs() <= 1e-7 * ra.duration
+}
+
+/// Assemble the program with `objective` in the scaled variables, and solve
+/// it (once more with iterative refinement if Clarabel does not finish).
+fn solve_program(
+    p: &PreparedProblem,
+    stages: &Stages,
+    sc: &Scales,
+    objective: SocpObjective,
+    stats: &mut SocpStats,
+    t0: Instant,
+) -> Result<Run, TimeScalingOutcome> {
     let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let nb = n - 1;
@@ -231,13 +330,9 @@ fn solve_inner(
             Var::Col(nb + k - 1)
         }
     };
-    let exact = p.settings.socp_objective == SocpObjective::Duration;
+    let exact = objective == SocpObjective::Duration;
     let dcol = |k: usize| 2 * nb + k;
     let nvar = if exact { 2 * nb + n } else { nb };
-    // Reachability's profile (≈1 ms at N = 1000) scales the variables, and
-    // answers if the convex solver cannot.
-    let ra = solve_ra(p, stages);
-    let sc = Scales::of(p, &ra, n);
     // S_k = √β_k + √β_{k+1}: the scale of c_k + c_{k+1}.
     let ssum = |k: usize| sc.gamma(k) + sc.gamma(k + 1);
     let mut col = vec![1.0; nvar];
@@ -350,8 +445,9 @@ fn solve_inner(
     stats.variables = nvar;
     stats.rows = m;
     stats.cones = cones.len() - usize::from(nlin > 0);
-    stats.assembly = t0.elapsed().as_secs_f64();
-    let t1 = std::time::Instant::now();
+    stats.programs += 1;
+    stats.assembly += t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
     let mut settings = DefaultSettings::<f64>::default();
     settings.verbose = false;
     settings.iterative_refinement_enable = false;
@@ -359,19 +455,19 @@ fn solve_inner(
     let mut solver = match DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings.clone()) {
         Ok(s) => s,
         Err(e) => {
-            return TimeScalingOutcome::failed(
+            return Err(TimeScalingOutcome::failed(
                 Status::SolverFailure {
                     clarabel_status: format!("setup failed: {e}"),
                 },
                 p.grid.clone(),
                 p.warnings.clone(),
-            )
+            ))
         }
     };
-    stats.setup = t1.elapsed().as_secs_f64();
-    let t2 = std::time::Instant::now();
+    stats.setup += t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
     solver.solve();
-    stats.iterations = solver.solution.iterations;
+    stats.iterations += solver.solution.iterations;
     let mut status = solver.solution.status;
     if !matches!(
         status,
@@ -394,9 +490,29 @@ fn solve_inner(
             }
         }
     }
-    stats.solve = t2.elapsed().as_secs_f64();
+    stats.solve += t2.elapsed().as_secs_f64();
     stats.kkt_nnz = solver.info.linsolver.nnzA;
     stats.factor_nnz = solver.info.linsolver.nnzL;
+    let z = &solver.solution.x;
+    let mut b = vec![0.0; n + 1];
+    b[0] = b0;
+    b[n] = bn;
+    for k in 1..n {
+        b[k] = (sc.beta[k] * z[k - 1]).max(0.0);
+    }
+    Ok(Run { status, b })
+}
+
+/// The outcome of a solved program (reachability's where Clarabel fails and
+/// reachability can stand in for it).
+fn answer(
+    p: &PreparedProblem,
+    stages: &Stages,
+    run: Run,
+    ra: TimeScalingOutcome,
+) -> TimeScalingOutcome {
+    let n = stages.len() - 1;
+    let status = run.status;
     let mut warnings = p.warnings.clone();
     match status {
         SolverStatus::Solved => {}
@@ -444,17 +560,72 @@ fn solve_inner(
             );
         }
     }
-    let z = &solver.solution.x;
-    let mut b = vec![0.0; n + 1];
-    b[0] = b0;
-    b[n] = bn;
-    for k in 1..n {
-        b[k] = (sc.beta[k] * z[k - 1]).max(0.0);
-    }
+    let b = run.b;
     let a: Vec<f64> = (0..n)
         .map(|k| (b[k + 1] - b[k]) / (2.0 * stages[k].delta))
         .collect();
     let mut out = finish(p, b, a, warnings);
     out.reduced_accuracy = status == SolverStatus::AlmostSolved;
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spline::CubicSpline;
+    use crate::timescale::greatest::duration_lower_bound;
+    use crate::timescale::prepared::uniform_grid;
+    use crate::timescale::ra::solve_ra_sets;
+    use crate::timescale::{Constraint, JointAcceleration, JointVelocity, TimeScalingSettings};
+    use nalgebra::DVector;
+
+    fn problem(n: usize) -> PreparedProblem {
+        let w = [
+            [0.0, -0.4, 0.2, -1.2, 0.0, 0.8, 0.0],
+            [0.6, -0.1, 0.5, -0.9, 0.4, 1.1, -0.3],
+            [1.1, 0.3, 0.1, -1.5, 0.9, 0.7, 0.5],
+            [0.7, 0.6, -0.4, -1.0, 0.5, 0.2, 1.0],
+            [0.2, 0.2, -0.1, -0.6, -0.2, 0.5, 0.4],
+        ];
+        let pts: Vec<DVector<f64>> = w.iter().map(|p| DVector::from_row_slice(p)).collect();
+        let path = CubicSpline::not_a_knot_uniform(&pts).unwrap();
+        let cons: Vec<Box<dyn Constraint>> = vec![
+            Box::new(JointVelocity::new(vec![1.7, 1.7, 1.7, 1.7, 2.6, 2.6, 2.6])),
+            Box::new(JointAcceleration::new(vec![
+                5.0, 5.0, 5.0, 5.0, 8.0, 8.0, 8.0,
+            ])),
+        ];
+        let grid = uniform_grid(0.0, 1.0, n);
+        PreparedProblem::new(&path, None, &cons, &grid, &TimeScalingSettings::default()).unwrap()
+    }
+
+    #[test]
+    fn the_linear_objective_answers_only_where_reachability_is_shown_optimal_and_agrees() {
+        for (n, linear) in [(100, false), (1000, true), (2000, true)] {
+            let p = problem(n);
+            let (fast, st) = solve_socp_stats(&p);
+            let mut st2 = SocpStats::default();
+            let exact = solve_inner(&p, &mut st2, Instant::now(), false);
+            assert_eq!(st.objective == SocpObjective::MaxSpeed, linear, "N = {n}");
+            assert_eq!(st2.objective, SocpObjective::Duration);
+            // The bound holds against the duration program's optimum
+            // (an independent formulation) ...
+            let stages = &p.pruned().stages;
+            let bound = duration_lower_bound(&p, stages, &solve_ra_sets(&p, stages).kset);
+            assert!(
+                bound <= exact.duration * (1.0 + 1e-9),
+                "N = {n}: {bound} > {}",
+                exact.duration
+            );
+            // ... and where it lets the linear objective answer, that answer
+            // is the duration program's within 1e-7.
+            let rel = (fast.duration - exact.duration).abs() / exact.duration;
+            assert!(
+                rel < 1e-7,
+                "N = {n}: {} vs {}: {rel:e}",
+                fast.duration,
+                exact.duration
+            );
+        }
+    }
 }
