@@ -17,6 +17,7 @@
 //!   the convex program may use its linear objective).
 //! - [`sample`]: trajectories at a fixed rate; [`check`]: post-check and grid
 //!   refinement; [`search`]: minimum feasible parameter by bisection.
+mod active;
 pub mod check;
 pub mod closed_form;
 pub mod constraint;

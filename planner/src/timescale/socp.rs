@@ -35,18 +35,27 @@
 //! The velocity bound b_k ≤ x_hi is left out where the stage's own rows
 //! imply it (−5 % rows, −2 iterations).
 //!
-//! Linear objective where it has the same minimiser. Where no feasible
-//! profile can be faster than reachability's (the bound of
-//! `greatest::duration_lower_bound` within 1e-7 relative of its duration),
-//! reachability's profile is the greatest feasible one, and it is both the
-//! duration's minimiser and the maximiser of Σ w_k b_k; the program is then
-//! solved with [`SocpObjective::MaxSpeed`] (no objective cones: 2N fewer
-//! cones, 2N − 1 fewer variables, 6N fewer rows). Its answer is accepted if
-//! Clarabel solved it and its duration is reachability's within 1e-7; else
-//! the duration program is solved as before. Pseudo-jerk keeps the duration
-//! program. On the 7-DOF bench path (vmax 1.7–2.6, amax 5–8) this holds at
-//! N = 1000 and 2000 (bound 5e-8 and 7e-9 below), not at N = 100 or 500
-//! (where the convex optimum is 9e-5 and 2e-7 faster than reachability).
+//! Linear objective where it has the same minimiser. Every feasible
+//! duration is at least `greatest::duration_lower_bound` (the duration of
+//! the largest ṡ² each point can have). Where reachability's duration is
+//! within `GAP` = 1e-6 relative of that bound, its profile is (to that
+//! accuracy) the greatest feasible one, which minimises the duration and
+//! maximises Σ w_k b_k alike; the program is then solved with
+//! [`SocpObjective::MaxSpeed`] (no objective cones: 2N − 1 fewer variables,
+//! 2N fewer cones, 6N fewer rows), and its answer is taken if Clarabel
+//! solved it and its duration is within `GAP` of the bound — else the
+//! duration program is solved as before. Pseudo-jerk keeps the duration
+//! program. 1e-6 is the accuracy the duration program itself reaches (5e-7
+//! slower than reachability on the space arm with wrinkling cones). On the
+//! 7-DOF bench path (vmax 1.7–2.6, amax 5–8) the bound is 4.6e-7, 5e-8 and
+//! 7e-9 below reachability at N = 500, 1000, 2000, and 1.5e-4 at N = 100
+//! (where the convex optimum is 9e-5 faster than reachability).
+//!
+//! Rows near binding first (`active`): the program is solved on the rows
+//! whose slack at reachability's profile is within 5 %, plus the implied
+//! bounds b_k ≤ max K_k; dropped rows its answer violates are added and it
+//! is solved again (whole program after three rounds). 7-DOF bench path at
+//! N = 1000: 5.7k → 2.8k rows, 16 → 9 ms.
 //!
 //! Measured before scaling at N = 1000 (7-DOF velocity + acceleration
 //! bench, 2-core machine shared with other builds, best of 5): 11.7k rows,
@@ -61,10 +70,11 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 
 use std::time::Instant;
 
+use super::active::Selection;
 use super::greatest::duration_lower_bound;
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
-use super::ra::{check_last, finish, solve_ra_sets};
+use super::ra::{check_last, finish, solve_ra_sets, Reach};
 use super::settings::SocpObjective;
 use super::stages::Stages;
 
@@ -250,37 +260,42 @@ fn solve_inner(
     let n = stages.len() - 1;
     // Reachability's profile (≈1 ms at N = 1000) scales the variables, and
     // answers if the convex solver cannot; its controllable sets bound ṡ².
-    let reach = solve_ra_sets(p, stages);
-    let ra = reach.outcome;
+    let Reach { outcome: ra, kset } = solve_ra_sets(p, stages);
     let sc = Scales::of(p, &ra, n);
     let asked = p.settings.socp_objective;
-    // Where no feasible profile can be faster than reachability's (beyond
-    // 1e-7 relative), that profile is the greatest feasible one and the
-    // linear objective has the duration's minimiser.
-    let lattice = linear_where_greatest
+    // Where no feasible profile can be faster than reachability's by more
+    // than GAP, the linear objective's answer is the duration's minimiser
+    // to within GAP (see the module docs).
+    let bound = if linear_where_greatest
         && asked == SocpObjective::Duration
         && p.pseudo_jerk.is_none()
         && ra.is_optimal()
-        && duration_lower_bound(p, stages, &reach.kset) >= ra.duration * (1.0 - 1e-7);
+    {
+        duration_lower_bound(p, stages, &kset)
+    } else {
+        f64::NEG_INFINITY
+    };
+    let lattice = ra.duration - bound <= GAP * ra.duration;
     let first = if lattice {
         SocpObjective::MaxSpeed
     } else {
         asked
     };
-    let mut run = match solve_program(p, stages, &sc, first, stats, t0) {
+    let mut run = match solve_active(p, stages, &sc, first, (&ra, &kset), stats, t0) {
         Ok(r) => r,
         Err(out) => return out,
     };
     stats.objective = first;
-    if lattice && !same_duration(p, &run, &ra) {
+    if lattice && !within_gap(p, &run, bound) {
         // The greatest element is the duration's minimiser; an answer that
         // is not reachability's duration means a numerical failure of one
         // of them: the duration program decides, as without the shortcut.
-        run = match solve_program(
+        run = match solve_active(
             p,
             stages,
             &sc,
             SocpObjective::Duration,
+            (&ra, &kset),
             stats,
             Instant::now(),
         ) {
@@ -292,20 +307,62 @@ fn solve_inner(
     answer(p, stages, run, ra)
 }
 
-/// Whether `run` solved and its duration is reachability's within 1e-7
-/// relative (measured: ~1e-8 where the greatest element exists).
-fn same_duration(p: &PreparedProblem, run: &Run, ra: &TimeScalingOutcome) -> bool {
+/// Largest relative excess over the lower bound of every feasible duration
+/// with which the linear objective's answer stands for the duration's
+/// minimiser: the accuracy the duration program itself reaches (it answered
+/// 5e-7 slower than reachability on the space arm with wrinkling cones).
+const GAP: f64 = 1e-6;
+
+/// Whether `run` solved and its duration is within [`GAP`] of `bound`.
+fn within_gap(p: &PreparedProblem, run: &Run, bound: f64) -> bool {
     let t = duration_of(&p.grid, &run.b);
-    run.status == SolverStatus::Solved && (t - ra.duration).abs() <= 1e-7 * ra.duration
+    run.status == SolverStatus::Solved && t - bound <= GAP * t
 }
 
-/// Assemble the program with `objective` in the scaled variables, and solve
-/// it (once more with iterative refinement if Clarabel does not finish).
+/// Solve the program with `objective` on the rows near binding at
+/// reachability's profile `ra` (with its controllable sets `kset`), adding
+/// the dropped rows its answer violates ([`super::active`]); the whole
+/// program where that does not settle in three rounds or Clarabel does not
+/// solve it, and where reachability has no profile or pseudo-jerk couples
+/// the stages (reachability's profile is no guide to its binding rows).
+fn solve_active(
+    p: &PreparedProblem,
+    stages: &Stages,
+    sc: &Scales,
+    objective: SocpObjective,
+    (ra, kset): (&TimeScalingOutcome, &[(f64, f64)]),
+    stats: &mut SocpStats,
+    t0: Instant,
+) -> Result<Run, TimeScalingOutcome> {
+    if !ra.is_optimal() || p.pseudo_jerk.is_some() || kset.len() != stages.len() {
+        return solve_program(p, stages, sc, objective, None, stats, t0);
+    }
+    let b: Vec<f64> = ra.sd.iter().map(|v| v * v).collect();
+    let mut sel = Selection::near(stages, &b);
+    let mut t = t0;
+    for _ in 0..3 {
+        let run = solve_program(p, stages, sc, objective, Some((&sel, kset)), stats, t)?;
+        if run.status != SolverStatus::Solved {
+            break;
+        }
+        if sel.add_violated(stages, &run.b) == 0 {
+            return Ok(run);
+        }
+        t = Instant::now();
+    }
+    solve_program(p, stages, sc, objective, None, stats, Instant::now())
+}
+
+/// Assemble the program with `objective` in the scaled variables — with
+/// the rows of `active` and the bounds b_k ≤ max K_k of its controllable
+/// sets, or all rows — and solve it (once more with iterative refinement if
+/// Clarabel does not finish).
 fn solve_program(
     p: &PreparedProblem,
     stages: &Stages,
     sc: &Scales,
     objective: SocpObjective,
+    active: Option<(&Selection, &[(f64, f64)])>,
     stats: &mut SocpStats,
     t0: Instant,
 ) -> Result<Run, TimeScalingOutcome> {
@@ -354,15 +411,27 @@ fn solve_program(
         col,
     };
     // Linear rows (one nonnegative cone), each of unit norm in z.
+    let keep_half = |j: usize| active.is_none_or(|(s, _)| s.half[j]);
+    let keep_cone = |j: usize| active.is_none_or(|(s, _)| s.cones[j]);
     for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
-        for h in stages.half(k) {
+        for (i, h) in stages.half(k).iter().enumerate() {
+            if !keep_half(st.half.start + i) {
+                continue;
+            }
             // au·(b_{k+1} − b_k)/(2Δ) + ax·b_k ≤ r
             f.le(&[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)], h.r);
         }
         if k > 0 {
-            if st.x_hi.is_finite() && st.x_hi_binds {
-                f.le(&[(bvar(k), 1.0)], st.x_hi);
+            match active {
+                // max K_k ≤ x_hi: implied by the whole program.
+                Some((_, kset)) if kset[k].1.is_finite() => {
+                    f.le(&[(bvar(k), 1.0)], kset[k].1);
+                }
+                _ if st.x_hi.is_finite() && st.x_hi_binds => {
+                    f.le(&[(bvar(k), 1.0)], st.x_hi);
+                }
+                _ => {}
             }
             if st.x_lo > 0.0 {
                 f.le(&[(bvar(k), -1.0)], -st.x_lo);
@@ -391,7 +460,10 @@ fn solve_program(
     // z, the norm of its constant and its bound.
     for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
-        for c in stages.cones(k).iter().filter(|c| c.dim > 0) {
+        let first = st.cones.start;
+        for (_, c) in
+            (stages.cones(k).iter().enumerate()).filter(|&(i, c)| c.dim > 0 && keep_cone(first + i))
+        {
             let terms = |i: usize| [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
             let n2: f64 = (0..c.dim).map(|i| f.norm2(&terms(i))).sum();
             let g2: f64 = (0..c.dim)
@@ -601,7 +673,7 @@ mod tests {
 
     #[test]
     fn the_linear_objective_answers_only_where_reachability_is_shown_optimal_and_agrees() {
-        for (n, linear) in [(100, false), (1000, true), (2000, true)] {
+        for (n, linear) in [(100, false), (500, true), (1000, true), (2000, true)] {
             let p = problem(n);
             let (fast, st) = solve_socp_stats(&p);
             let mut st2 = SocpStats::default();
@@ -618,10 +690,10 @@ mod tests {
                 exact.duration
             );
             // ... and where it lets the linear objective answer, that answer
-            // is the duration program's within 1e-7.
+            // is the duration program's within the gap.
             let rel = (fast.duration - exact.duration).abs() / exact.duration;
             assert!(
-                rel < 1e-7,
+                rel < GAP,
                 "N = {n}: {} vs {}: {rel:e}",
                 fast.duration,
                 exact.duration
