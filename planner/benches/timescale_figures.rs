@@ -31,6 +31,10 @@ fn main() {
     let settings = TimeScalingSettings::default();
     // `profile-socp [max_speed]`: only repeat the N = 1000 convex solve (for perf).
     let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "space") {
+        space_arm(args.iter().any(|a| a == "profile"));
+        return;
+    }
     if args.iter().any(|a| a == "profile-socp") {
         let objective = if args.iter().any(|a| a == "max_speed") {
             SocpObjective::MaxSpeed
@@ -108,6 +112,83 @@ fn main() {
             lst.cones,
             lin.duration,
             rel_lin
+        );
+    }
+}
+
+/// `space [profile]`: the space arm of `popup bench` (1000 kg payload, joint
+/// velocity, acceleration and torque limits, with and without the nominal
+/// wrinkling cones) on its 7-DOF bench path at N = 1000: preparation,
+/// reachability and the convex program's size and split (with `profile`,
+/// only the convex program with cones, repeated, for perf).
+fn space_arm(profile: bool) {
+    use nalgebra::{DVector, Vector3};
+    use popup_model::beam::Formulation;
+    use popup_model::robot::{load_robot, Payload};
+    use popup_planner::assemble::{constraints, section_limits, RobotLimits};
+    use popup_planner::robot::RobotDynamics;
+    use popup_planner::spline::CubicSpline;
+    use popup_planner::timescale::PathDynamics;
+    let deg = |v: [f64; 7]| DVector::from_iterator(7, v.iter().map(|d| d.to_radians()));
+    let path = CubicSpline::not_a_knot_uniform(&[
+        deg([0.0, 30.0, 0.0, 60.0, 0.0, 30.0, 0.0]),
+        deg([15.0, 40.0, -10.0, 50.0, 20.0, 20.0, 10.0]),
+        deg([30.0, 35.0, 10.0, 70.0, -10.0, 35.0, 20.0]),
+        deg([20.0, 50.0, 20.0, 40.0, 10.0, 25.0, -10.0]),
+        deg([40.0, 45.0, 5.0, 55.0, 30.0, 30.0, 0.0]),
+    ])
+    .expect("bench path");
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../urdf/popup_space7.urdf");
+    let mut model = load_robot(std::path::Path::new(urdf)).expect("space arm");
+    model
+        .attach_payload(
+            "gripper_link",
+            &Payload::point(1000.0, Vector3::new(0.0, 0.0, 0.25)),
+        )
+        .expect("payload");
+    let ee = model.require_frame("ee").expect("ee");
+    let dynamics = RobotDynamics::new(&model, ee, Vector3::zeros());
+    let limits =
+        RobotLimits::of_model(&model).with_nominal_wrinkling(&model, Formulation::Wielgosz, 1.0);
+    let sections = section_limits(&model, limits.wrinkling.as_ref()).expect("sections");
+    let full = constraints(&model, &limits, &sections);
+    let mut no_cones = limits.clone();
+    no_cones.wrinkling = None;
+    let plain = constraints(&model, &no_cones, &[]);
+    let grid = uniform_grid(0.0, 1.0, 1000);
+    let d: &dyn PathDynamics = &dynamics;
+    let settings = TimeScalingSettings::default();
+    if profile {
+        let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+        let (t, _) = best_of(20, || prob.solve_with(Solver::Socp));
+        println!(
+            "socp space arm + wrinkling N=1000 best of 20: {:.2} ms",
+            t * 1e3
+        );
+        return;
+    }
+    println!("label\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\tobjective\tprograms");
+    for (label, cons) in [("plain", &plain), ("wrinkling", &full)] {
+        let (tp, prob) = best_of(10, || {
+            PreparedProblem::new(&path, Some(d), cons, &grid, &settings).expect("valid")
+        });
+        let (tr, ra) = best_of(10, || prob.solve_with(Solver::Ra));
+        let (ts, (socp, st)) = best_of(5, || prob.solve_socp_with_stats());
+        println!(
+            "{label}\t{:.3}\t{:.3}\t{:.2} ({:.2}+{:.2}+{:.2})\t{}\t{}\t{}\t{:.9}\t{:.9}\t{:?}\t{}",
+            tp * 1e3,
+            tr * 1e3,
+            ts * 1e3,
+            st.assembly * 1e3,
+            st.setup * 1e3,
+            st.solve * 1e3,
+            st.iterations,
+            st.rows,
+            st.cones,
+            ra.duration,
+            socp.duration,
+            st.objective,
+            st.programs
         );
     }
 }

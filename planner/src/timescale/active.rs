@@ -14,7 +14,7 @@ use super::stage::{HalfPlane, StageCone};
 use super::stages::Stages;
 
 /// Rows with a relative slack up to this at the profile are kept.
-pub(crate) const NEAR: f64 = 0.05;
+pub(crate) const NEAR: f64 = 0.01;
 /// A dropped row violated by more than this (relative) at the answer is added.
 pub(crate) const TOL: f64 = 1e-8;
 

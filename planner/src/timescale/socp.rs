@@ -52,7 +52,7 @@
 //! (where the convex optimum is 9e-5 faster than reachability).
 //!
 //! Rows near binding first (`active`): the program is solved on the rows
-//! whose slack at reachability's profile is within 5 %, plus the implied
+//! whose slack at reachability's profile is within 1 %, plus the implied
 //! bounds b_k ≤ max K_k; dropped rows its answer violates are added and it
 //! is solved again (whole program after three rounds). 7-DOF bench path at
 //! N = 1000: 5.7k → 2.8k rows, 16 → 9 ms.
