@@ -32,7 +32,10 @@ fn main() {
     // `profile-socp [max_speed]`: only repeat the N = 1000 convex solve (for perf).
     let args: Vec<String> = std::env::args().collect();
     if args.iter().any(|a| a == "space") {
-        space_arm(args.iter().any(|a| a == "profile"));
+        space_arm(
+            args.iter().any(|a| a == "profile"),
+            args.iter().any(|a| a == "profile-ra"),
+        );
         return;
     }
     if args.iter().any(|a| a == "profile-socp") {
@@ -116,12 +119,13 @@ fn main() {
     }
 }
 
-/// `space [profile]`: the space arm of `popup bench` (1000 kg payload, joint
+/// `space [profile|profile-ra]`: the space arm of `popup bench` (1000 kg payload, joint
 /// velocity, acceleration and torque limits, with and without the nominal
 /// wrinkling cones) on its 7-DOF bench path at N = 1000: preparation,
 /// reachability and the convex program's size and split (with `profile`,
-/// only the convex program with cones, repeated, for perf).
-fn space_arm(profile: bool) {
+/// only the convex program with cones, repeated, for perf; with
+/// `profile-ra`, preparation and reachability with cones).
+fn space_arm(profile: bool, profile_ra: bool) {
     use nalgebra::{DVector, Vector3};
     use popup_model::beam::Formulation;
     use popup_model::robot::{load_robot, Payload};
@@ -158,6 +162,14 @@ fn space_arm(profile: bool) {
     let grid = uniform_grid(0.0, 1.0, 1000);
     let d: &dyn PathDynamics = &dynamics;
     let settings = TimeScalingSettings::default();
+    if profile_ra {
+        let (t, _) = best_of(200, || {
+            let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+            prob.solve_with(Solver::Ra)
+        });
+        println!("ra space arm + wrinkling N=1000 (prep + solve) best of 200: {:.3} ms", t * 1e3);
+        return;
+    }
     if profile {
         let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
         let (t, _) = best_of(20, || prob.solve_with(Solver::Socp));
