@@ -164,10 +164,14 @@ fn space_arm(profile: bool, profile_ra: bool) {
     let settings = TimeScalingSettings::default();
     if profile_ra {
         let (t, _) = best_of(200, || {
-            let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+            let prob =
+                PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
             prob.solve_with(Solver::Ra)
         });
-        println!("ra space arm + wrinkling N=1000 (prep + solve) best of 200: {:.3} ms", t * 1e3);
+        println!(
+            "ra space arm + wrinkling N=1000 (prep + solve) best of 200: {:.3} ms",
+            t * 1e3
+        );
         return;
     }
     if profile {

@@ -27,7 +27,9 @@ pub const MAX_REFINEMENTS: usize = 20;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
-    /// Convex program (Verscheure et al. 2009), one Clarabel solve.
+    /// Convex program (Verscheure et al. 2009) in Clarabel (with the linear
+    /// objective where it has the same minimiser, on the rows near binding
+    /// first: `timescale::socp`).
     Socp,
     /// Reachability analysis (Pham & Pham 2018, TOPP-RA); the default.
     #[default]
@@ -62,7 +64,9 @@ pub enum ConeHandling {
 #[serde(rename_all = "snake_case")]
 pub enum SocpObjective {
     /// The duration Σ 2Δs_k/(√b_k + √b_{k+1}) through 2N second-order cones
-    /// (Verscheure et al. 2009); the default.
+    /// (Verscheure et al. 2009); the default. Where no feasible profile is
+    /// faster than reachability's by more than 1e-6 relative, the program is
+    /// solved with the linear objective instead (the same minimiser).
     #[default]
     Duration,
     /// Maximise Σ w_k b_k (w_k the grid weight of point k): a linear

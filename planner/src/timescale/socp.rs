@@ -1,4 +1,5 @@
-//! The convex program (Verscheure et al. 2009) in one Clarabel solve.
+//! The convex program (Verscheure et al. 2009) in Clarabel: one solve, more
+//! where a first answer does not stand (see the last two sections).
 //!
 //! The only variables are b_1 … b_{N−1}: a_k = (b_{k+1} − b_k)/(2Δ_k) is
 //! substituted, so every stage row touches two neighbouring b's and there is
@@ -46,10 +47,12 @@
 //! solved it and its duration is within `GAP` of the bound — else the
 //! duration program is solved as before. Pseudo-jerk keeps the duration
 //! program. 1e-6 is the accuracy the duration program itself reaches (5e-7
-//! slower than reachability on the space arm with wrinkling cones). On the
-//! 7-DOF bench path (vmax 1.7–2.6, amax 5–8) the bound is 4.6e-7, 5e-8 and
-//! 7e-9 below reachability at N = 500, 1000, 2000, and 1.5e-4 at N = 100
-//! (where the convex optimum is 9e-5 faster than reachability).
+//! slower than reachability on the space arm with wrinkling cones). The
+//! bound lies 2.9e-4, 4.3e-7, 5.3e-8 and 6.5e-9 below reachability's
+//! duration at N = 100, 500, 1000, 2000 on the criterion benches' 7-DOF
+//! path (vmax 1.7–2.6, amax 5–8; at N = 100 the convex optimum is 9e-5
+//! faster than reachability), 1.5e-4, 4.6e-7, 5.0e-8, 6.7e-9 on `popup
+//! bench`'s, and 1.5e-7 on its space arm with and without wrinkling cones.
 //!
 //! Rows near binding first (`active`): the program is solved on the rows
 //! whose slack at reachability's profile is within 1 %, plus the implied
