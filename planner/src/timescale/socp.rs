@@ -316,10 +316,12 @@ fn solve_inner(
 /// 5e-7 slower than reachability on the space arm with wrinkling cones).
 const GAP: f64 = 1e-6;
 
-/// Whether `run` solved and its duration is within [`GAP`] of `bound`.
+/// Whether `run` solved and its duration is within [`GAP`] of `bound`
+/// (above it, or below by no more than GAP: a profile faster than every
+/// feasible one is not an answer).
 fn within_gap(p: &PreparedProblem, run: &Run, bound: f64) -> bool {
     let t = duration_of(&p.grid, &run.b);
-    run.status == SolverStatus::Solved && t - bound <= GAP * t
+    run.status == SolverStatus::Solved && (t - bound).abs() <= GAP * t
 }
 
 /// Solve the program with `objective` on the rows near binding at
@@ -527,6 +529,11 @@ fn solve_program(
     settings.verbose = false;
     settings.iterative_refinement_enable = false;
     settings.max_iter = p.settings.max_iter;
+    // The linear program's rows are already of unit norm in z and its
+    // objective of unit sum: equilibration only costs (7-DOF bench path at
+    // N = 1000: 21 -> 17 iterations, 9 -> 7.5 ms; the duration program
+    // needs one more iteration without it).
+    settings.equilibrate_enable = exact;
     let mut solver = match DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings.clone()) {
         Ok(s) => s,
         Err(e) => {
