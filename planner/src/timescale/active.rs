@@ -15,6 +15,10 @@ use super::stages::Stages;
 
 /// Rows with a relative slack up to this at the profile are kept.
 pub(crate) const NEAR: f64 = 0.01;
+/// The same where the answer is the profile itself (reachability's profile
+/// shown the greatest, the linear objective): 1958 -> 1514 cones on the
+/// space arm with wrinkling cones.
+pub(crate) const NEAR_GREATEST: f64 = 0.001;
 /// A dropped row violated by more than this (relative) at the answer is added.
 pub(crate) const TOL: f64 = 1e-8;
 
@@ -24,6 +28,8 @@ pub(crate) const TOL: f64 = 1e-8;
 pub(crate) struct Selection {
     pub half: Vec<bool>,
     pub cones: Vec<bool>,
+    /// The relative slack below which rows are kept.
+    near: f64,
 }
 
 /// Relative slack of a half-plane at (u, x): ≥ 0 where it holds.
@@ -47,13 +53,14 @@ fn point(stages: &Stages, b: &[f64], k: usize) -> (f64, f64) {
 
 impl Selection {
     /// The rows of the stages below the last whose relative slack at the
-    /// profile `b` is at most [`NEAR`].
-    pub fn near(stages: &Stages, b: &[f64]) -> Self {
+    /// profile `b` is at most `near` ([`NEAR`] or [`NEAR_GREATEST`]).
+    pub fn near(stages: &Stages, b: &[f64], near: f64) -> Self {
         let mut sel = Self {
             half: vec![false; stages.last().map_or(0, |s| s.half.end)],
             cones: vec![false; stages.last().map_or(0, |s| s.cones.end)],
+            near,
         };
-        sel.add(stages, b, NEAR);
+        sel.add(stages, b, near);
         sel
     }
 
@@ -83,7 +90,7 @@ impl Selection {
     }
 
     /// If a dropped row is violated beyond [`TOL`] at `b`, add every
-    /// dropped row near binding there (slack ≤ [`NEAR`]) and return how
+    /// dropped row near binding there (slack ≤ `near`) and return how
     /// many; else 0 (the answer holds for the whole program).
     pub fn add_violated(&mut self, stages: &Stages, b: &[f64]) -> usize {
         let n = stages.len() - 1;
@@ -100,7 +107,7 @@ impl Selection {
             })
         });
         if violated {
-            self.add(stages, b, NEAR)
+            self.add(stages, b, self.near)
         } else {
             0
         }
@@ -132,7 +139,7 @@ mod tests {
         stages.push(0.0, 0.5, &own, None);
         stages.push(0.5, 0.0, &PointRows::default(), None);
         // At b = (0, 1): u = 1, the first row binds, the second has slack 0.8.
-        let mut sel = Selection::near(&stages, &[0.0, 1.0]);
+        let mut sel = Selection::near(&stages, &[0.0, 1.0], NEAR);
         assert_eq!(sel.half, vec![true, false]);
         assert_eq!(sel.add_violated(&stages, &[0.0, 5.0]), 0);
         // At b = (0, 11) the dropped row is violated and added.

@@ -55,7 +55,8 @@
 //! bench`'s, and 1.5e-7 on its space arm with and without wrinkling cones.
 //!
 //! Rows near binding first (`active`): the program is solved on the rows
-//! whose slack at reachability's profile is within 1 %, plus the implied
+//! whose slack at reachability's profile is within 1 % (0.1 % for the
+//! linear objective where it stands in: its answer is that profile), plus the implied
 //! bounds b_k ≤ max K_k; dropped rows its answer violates are added and it
 //! is solved again (whole program after three rounds). 7-DOF bench path at
 //! N = 1000: 5.7k → 2.8k rows, 16 → 9 ms.
@@ -73,7 +74,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 
 use std::time::Instant;
 
-use super::active::Selection;
+use super::active::{Selection, NEAR, NEAR_GREATEST};
 use super::greatest::duration_lower_bound;
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
@@ -284,7 +285,8 @@ fn solve_inner(
     } else {
         asked
     };
-    let mut run = match solve_active(p, stages, &sc, first, (&ra, &kset), stats, t0) {
+    let near = if lattice { NEAR_GREATEST } else { NEAR };
+    let mut run = match solve_active(p, stages, &sc, first, (&ra, &kset, near), stats, t0) {
         Ok(r) => r,
         Err(out) => return out,
     };
@@ -298,7 +300,7 @@ fn solve_inner(
             stages,
             &sc,
             SocpObjective::Duration,
-            (&ra, &kset),
+            (&ra, &kset, NEAR),
             stats,
             Instant::now(),
         ) {
@@ -325,7 +327,8 @@ fn within_gap(p: &PreparedProblem, run: &Run, bound: f64) -> bool {
 }
 
 /// Solve the program with `objective` on the rows near binding at
-/// reachability's profile `ra` (with its controllable sets `kset`), adding
+/// reachability's profile `ra` (relative slack up to `near`, with the
+/// bounds of its controllable sets `kset`), adding
 /// the dropped rows its answer violates ([`super::active`]); the whole
 /// program where that does not settle in three rounds or Clarabel does not
 /// solve it, and where reachability has no profile or pseudo-jerk couples
@@ -335,7 +338,7 @@ fn solve_active(
     stages: &Stages,
     sc: &Scales,
     objective: SocpObjective,
-    (ra, kset): (&TimeScalingOutcome, &[(f64, f64)]),
+    (ra, kset, near): (&TimeScalingOutcome, &[(f64, f64)], f64),
     stats: &mut SocpStats,
     t0: Instant,
 ) -> Result<Run, TimeScalingOutcome> {
@@ -343,7 +346,7 @@ fn solve_active(
         return solve_program(p, stages, sc, objective, None, stats, t0);
     }
     let b: Vec<f64> = ra.sd.iter().map(|v| v * v).collect();
-    let mut sel = Selection::near(stages, &b);
+    let mut sel = Selection::near(stages, &b, near);
     let mut t = t0;
     for _ in 0..3 {
         let run = solve_program(p, stages, sc, objective, Some((&sel, kset)), stats, t)?;
