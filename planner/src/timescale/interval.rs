@@ -114,3 +114,95 @@ pub(crate) fn u_interval(
     }
     it
 }
+
+/// The rows of `rows` that can set an end of the u-interval somewhere on
+/// x ∈ [a, b], appended to `out` in their order: the rows on x alone, and
+/// every row bounding u from above (below) except those above (below) the
+/// lowest (highest) one at a, or the one at b, at both a and b by a margin
+/// far beyond rounding — linear in x, such a row is above (below) it on all
+/// of [a, b]. [`u_interval`] at any x in [a, b] is then the same on `out`
+/// as on `rows`, bit for bit (the bound is set by the same row).
+pub(crate) fn rows_on(rows: &[HalfPlane], a: f64, b: f64, out: &mut Vec<HalfPlane>) {
+    let xm = a.abs().max(b.abs());
+    // Each row's bound on u at a and b and its rounding scale (0 for rows
+    // on x alone), computed once.
+    let vals: Vec<(f64, f64, f64)> = rows
+        .iter()
+        .map(|h| {
+            if h.au.abs() < 1e-13 {
+                (0.0, 0.0, 0.0)
+            } else {
+                let inv = 1.0 / h.au;
+                let (va, vb) = ((h.r - h.ax * a) / h.au, (h.r - h.ax * b) / h.au);
+                (va, vb, (h.r.abs() + h.ax.abs() * xm) * inv.abs())
+            }
+        })
+        .collect();
+    // The rows lowest (upper bounds) and highest (lower bounds) at a and b.
+    let (mut up, mut lo) = ([usize::MAX; 2], [usize::MAX; 2]);
+    for (i, h) in rows.iter().enumerate() {
+        if h.au.abs() < 1e-13 {
+            continue;
+        }
+        let (s, ends) = if h.au > 0.0 {
+            (1.0, &mut up)
+        } else {
+            (-1.0, &mut lo)
+        };
+        let v = [vals[i].0, vals[i].1];
+        for e in 0..2 {
+            if ends[e] == usize::MAX || s * v[e] < s * [vals[ends[e]].0, vals[ends[e]].1][e] {
+                ends[e] = i;
+            }
+        }
+    }
+    for (i, h) in rows.iter().enumerate() {
+        let keep = h.au.abs() < 1e-13 || {
+            let (s, ends) = if h.au > 0.0 { (1.0, &up) } else { (-1.0, &lo) };
+            let (va, vb, sc) = vals[i];
+            !ends.iter().any(|&g| {
+                let (ga, gb, gs) = vals[g];
+                let m = 1e-9 * (sc + gs);
+                s * (va - ga) > m && s * (vb - gb) > m
+            })
+        };
+        if keep {
+            out.push(*h);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_beyond_the_binding_ones_on_the_bracket_are_left_out_and_nothing_changes() {
+        // Upper bounds u ≤ 1 − x, u ≤ 2 + x (crossing at x = −0.5), u ≤ 5,
+        // lower bounds u ≥ −1, u ≥ −3, and x ≤ 4 alone.
+        let rows = [
+            HalfPlane::new(1.0, 1.0, 1.0, 0, 0),
+            HalfPlane::new(1.0, -1.0, 2.0, 0, 1),
+            HalfPlane::new(1.0, 0.0, 5.0, 0, 2),
+            HalfPlane::new(-1.0, 0.0, 1.0, 0, 3),
+            HalfPlane::new(-1.0, 0.0, 3.0, 0, 4),
+            HalfPlane::new(0.0, 1.0, 4.0, 0, 5),
+        ];
+        let mut out = Vec::new();
+        rows_on(&rows, 0.0, 1.0, &mut out);
+        let items: Vec<u32> = out.iter().map(|h| h.item).collect();
+        assert_eq!(items, vec![0, 3, 5]);
+        // Across the crossing both upper bounds can bind.
+        out.clear();
+        rows_on(&rows, -2.0, 1.0, &mut out);
+        let items: Vec<u32> = out.iter().map(|h| h.item).collect();
+        assert_eq!(items, vec![0, 1, 3, 5]);
+        for i in 0..=30 {
+            let x = -2.0 + 0.1 * i as f64;
+            assert_eq!(
+                u_interval(&rows, &[], &[], x),
+                u_interval(&out, &[], &[], x)
+            );
+        }
+    }
+}
