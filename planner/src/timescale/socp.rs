@@ -56,19 +56,32 @@
 //!
 //! Rows near binding first (`active`): the program is solved on the rows
 //! whose slack at reachability's profile is within 1 % (0.1 % for the
-//! linear objective where it stands in: its answer is that profile), plus the implied
-//! bounds b_k ≤ max K_k; dropped rows its answer violates are added and it
-//! is solved again (whole program after three rounds). 7-DOF bench path at
-//! N = 1000: 5.7k → 2.8k rows, 16 → 9 ms.
+//! linear objective where it stands in: its answer is that profile), plus
+//! the implied bounds b_k ≤ max K_k; dropped rows its answer violates are
+//! added and it is solved again (whole program after three rounds).
+//! Equilibration is off for the linear objective (its rows are of unit norm
+//! in z already: 21 → 17 iterations at N = 1000; the duration program needs
+//! one more iteration without it, so keeps it).
 //!
-//! Measured before scaling at N = 1000 (7-DOF velocity + acceleration
-//! bench, 2-core machine shared with other builds, best of 5): 11.7k rows,
-//! 2k cones, 27 iterations, 65–100 ms; the KKT factor has only 32k
+//! Measured (timescale_figures bench, 2-core machine shared with other
+//! builds, best of 5; `popup bench` figures in the README): 7-DOF bench path
+//! at N = 1000, linear objective on 2.4k rows (of 5.7k after the rows that
+//! cannot bind in their stage are dropped), 17 iterations, 6.6 ms (66 ms
+//! before: duration program, 11.7k rows, 2k cones, 21 iterations); space arm
+//! with 1000 kg and wrinkling cones at N = 1000, 5.5k rows with 1.5k stage
+//! cones (of 4k), 18 iterations, 23 ms (~110 ms before: 22.3k rows, 6k
+//! cones); durations within 2e-9 of the duration program's. Where the time
+//! goes with cones: Clarabel's LDLᵀ factor and solve (~26 %) and its
+//! second-order-cone step length and scaling (~22 %); reachability, the
+//! bound and the assembly ~2 ms. No gain from looser gap tolerances (one
+//! or two iterations, durations moved by 1e-7), a larger step fraction, or
+//! tangent cuts for the stage cones (outer linearisation, added where
+//! violated: five LP rounds to reach 1e-8, slower than the cones).
+//!
+//! Before scaling, at N = 1000 (7-DOF velocity + acceleration bench): 11.7k
+//! rows, 2k cones, 27 iterations, 65–100 ms; the KKT factor has only 32k
 //! nonzeros, so Clarabel's per-row and per-cone work dominates, not the
-//! factorisation. No gain from equilibration off, presolve off, looser gap
-//! or feasibility tolerances, or a larger step fraction. The linear
-//! objective [`SocpObjective::MaxSpeed`] (no objective cones, 5.7k rows,
-//! 22 iterations) takes 20–27 ms for the same duration (1.8e-8 relative).
+//! factorisation.
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
