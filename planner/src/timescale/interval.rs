@@ -1,6 +1,7 @@
 //! The feasible interval of u at fixed x: linear rows give bounds on u, each
 //! cone ‖ga·u + h‖ ≤ d (h = gb·x + gc) gives u ∈ u0 ± w with
 //! u0 = −ga·h/‖ga‖², w = √(d² − ‖h_⊥‖²)/‖ga‖, h_⊥ the part of h normal to ga.
+//! [`rows_on`] keeps the rows that can set an end of it on a range of x.
 use super::stage::{HalfPlane, StageCone};
 
 /// Interval [lo, hi] and the (source, item) of the rows that set each end.

@@ -9,9 +9,10 @@
 //! - [`settings`], [`outcome`], [`error`]: settings, results, errors.
 //! - `emit`: the path and the constraints' rows at grid points ([`emit_rows`]).
 //! - [`prepared`]: stages shared by both solvers; [`time_scale`].
-//! - `stage`, `stages`, `prune`, `lp2`, `interval`, `inscribed`: stage form,
-//!   stage storage, rows that cannot bind, 2-D LP, 1-D intervals, polygonal
-//!   cones (internal).
+//! - `stage`, `stages`, `prune`, `lp2`, `interval`, `inscribed`, `active`:
+//!   stage form, stage storage, rows that cannot bind, 2-D LP, 1-D intervals
+//!   (and the rows that can bound one on an x-range), polygonal cones, the
+//!   rows near binding that the convex program holds first (internal).
 //! - `ra`: reachability analysis; `socp`: the convex program; `greatest`:
 //!   a lower bound on every feasible duration (where it meets reachability's,
 //!   the convex program may use its linear objective).
