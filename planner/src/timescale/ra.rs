@@ -7,7 +7,7 @@
 //! x, which is exact for cones), or by an inscribed polygon (conservative).
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
 use super::inscribed::inscribed_polygon;
-use super::interval::u_interval;
+use super::interval::{rows_on, u_interval};
 use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
@@ -78,22 +78,34 @@ fn boundary(
 }
 
 /// Exact x-interval of a stage with cones, inside the LP bracket [xmin, xmax].
+///
+/// Every evaluation is in [xmin, xmax], so only the rows that can bound u
+/// there are read ([`rows_on`]; 56 → ~10 per stage on the space arm with
+/// wrinkling cones, where ~14 evaluations per stage are made).
 fn cone_interval(
     rows: &[HalfPlane],
     cones: &[StageCone],
     xmin: f64,
     xmax: f64,
+    near: &mut Vec<HalfPlane>,
 ) -> Result<(f64, f64), (u32, u32)> {
+    let measure_all = |x: f64| {
+        let it = u_interval(rows, &[], cones, x);
+        (it.feasible(FEAS_TOL), it.feasibility(FEAS_TOL))
+    };
+    let ((fmax, vmax), (fmin, vmin)) = (measure_all(xmax), measure_all(xmin));
+    if fmax && fmin {
+        return Ok((xmin, xmax));
+    }
+    near.clear();
+    rows_on(rows, xmin, xmax, near);
+    let rows = near.as_slice();
     let at = |x: f64| u_interval(rows, &[], cones, x);
     let feasible = |x: f64| at(x).feasible(FEAS_TOL);
     let measure = |x: f64| {
         let it = at(x);
         (it.feasible(FEAS_TOL), it.feasibility(FEAS_TOL))
     };
-    let ((fmax, vmax), (fmin, vmin)) = (measure(xmax), measure(xmin));
-    if fmax && fmin {
-        return Ok((xmin, xmax));
-    }
     let xf = if fmax {
         xmax
     } else if fmin {
@@ -174,7 +186,7 @@ fn infeasible(
 }
 
 /// Rows of stage k as the solver sees them (cones linearised if asked).
-fn stage_rows<'a>(
+pub(crate) fn stage_rows<'a>(
     p: &PreparedProblem,
     stages: &'a Stages,
     k: usize,
@@ -227,6 +239,32 @@ pub(crate) fn check_last(
 /// Solve by reachability analysis on `stages` (the problem's, with or
 /// without the rows that cannot bind within their stage).
 pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutcome {
+    solve_ra_into(p, stages, &mut Vec::new())
+}
+
+/// Reachability's answer with what the convex program uses of it.
+pub(crate) struct Reach {
+    pub outcome: TimeScalingOutcome,
+    /// The controllable sets K_k = [lo, hi] of ṡ² (empty unless optimal):
+    /// every feasible profile has b_k ∈ K_k.
+    pub kset: Vec<(f64, f64)>,
+}
+
+/// [`solve_ra`] with the controllable sets.
+pub(crate) fn solve_ra_sets(p: &PreparedProblem, stages: &Stages) -> Reach {
+    let mut kset = Vec::new();
+    let outcome = solve_ra_into(p, stages, &mut kset);
+    if !outcome.is_optimal() {
+        kset.clear();
+    }
+    Reach { outcome, kset }
+}
+
+fn solve_ra_into(
+    p: &PreparedProblem,
+    stages: &Stages,
+    kset: &mut Vec<(f64, f64)>,
+) -> TimeScalingOutcome {
     let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let mut warnings = p.warnings.clone();
@@ -235,10 +273,12 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutco
     }
     let mut poly = Vec::new();
     let mut buf: Vec<HalfPlane> = Vec::with_capacity(64);
+    let mut near: Vec<HalfPlane> = Vec::with_capacity(64);
     if let Some(out) = check_last(p, stages, &mut poly) {
         return out;
     }
-    let mut kset = vec![(0.0, 0.0); n + 1];
+    kset.clear();
+    kset.resize(n + 1, (0.0, 0.0));
     kset[n] = (bn, bn);
     for k in (0..n).rev() {
         let st = &stages[k];
@@ -269,7 +309,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutco
         let (lo, hi) = if cones.is_empty() {
             (xmin, xmax)
         } else {
-            match cone_interval(&buf, cones, xmin, xmax) {
+            match cone_interval(&buf, cones, xmin, xmax, &mut near) {
                 Ok(v) => v,
                 Err(who) => {
                     return infeasible(
@@ -330,6 +370,7 @@ pub(crate) fn solve_ra(p: &PreparedProblem, stages: &Stages) -> TimeScalingOutco
         } else {
             0.5 * (it.lo + it.hi)
         };
+        // Capped by K_{k+1}, or else the step must not fall as b_k rises.
         let t = 2.0 * st.delta;
         let xn = (b[k] + t * u).clamp(kset[k + 1].0, kset[k + 1].1);
         a[k] = (xn - b[k]) / t;

@@ -1,4 +1,5 @@
-//! The convex program (Verscheure et al. 2009) in one Clarabel solve.
+//! The convex program (Verscheure et al. 2009) in Clarabel: one solve, more
+//! where a first answer does not stand (see the last two sections).
 //!
 //! The only variables are b_1 … b_{N−1}: a_k = (b_{k+1} − b_k)/(2Δ_k) is
 //! substituted, so every stage row touches two neighbouring b's and there is
@@ -35,21 +36,64 @@
 //! The velocity bound b_k ≤ x_hi is left out where the stage's own rows
 //! imply it (−5 % rows, −2 iterations).
 //!
-//! Measured before scaling at N = 1000 (7-DOF velocity + acceleration
-//! bench, 2-core machine shared with other builds, best of 5): 11.7k rows,
-//! 2k cones, 27 iterations, 65–100 ms; the KKT factor has only 32k
+//! Linear objective where it has the same minimiser. Every feasible
+//! duration is at least `greatest::duration_lower_bound` (the duration of
+//! the largest ṡ² each point can have). Where reachability's duration is
+//! within `GAP` = 1e-6 relative of that bound, its profile is (to that
+//! accuracy) the greatest feasible one, which minimises the duration and
+//! maximises Σ w_k b_k alike; the program is then solved with
+//! [`SocpObjective::MaxSpeed`] (no objective cones: 2N − 1 fewer variables,
+//! 2N fewer cones, 6N fewer rows), and its answer is taken if Clarabel
+//! solved it and its duration is within `GAP` of the bound — else the
+//! duration program is solved as before. Pseudo-jerk keeps the duration
+//! program. 1e-6 is the accuracy the duration program itself reaches (5e-7
+//! slower than reachability on the space arm with wrinkling cones). The
+//! bound lies 2.9e-4, 4.3e-7, 5.3e-8 and 6.5e-9 below reachability's
+//! duration at N = 100, 500, 1000, 2000 on the criterion benches' 7-DOF
+//! path (vmax 1.7–2.6, amax 5–8; at N = 100 the convex optimum is 9e-5
+//! faster than reachability), 1.5e-4, 4.6e-7, 5.0e-8, 6.7e-9 on `popup
+//! bench`'s, and 1.5e-7 on its space arm with and without wrinkling cones.
+//!
+//! Rows near binding first (`active`): the program is solved on the rows
+//! whose slack at reachability's profile is within 1 % (0.1 % for the
+//! linear objective where it stands in: its answer is that profile), plus
+//! the implied bounds b_k ≤ max K_k; dropped rows its answer violates are
+//! added and it is solved again (whole program after three rounds).
+//! Equilibration is off for the linear objective (its rows are of unit norm
+//! in z already: 21 → 17 iterations at N = 1000; the duration program needs
+//! one more iteration without it, so keeps it).
+//!
+//! Measured (timescale_figures bench, 2-core machine shared with other
+//! builds, best of 5; `popup bench` figures in the README): 7-DOF bench path
+//! at N = 1000, linear objective on 2.4k rows (of 5.7k after the rows that
+//! cannot bind in their stage are dropped), 17 iterations, 6.6 ms (66 ms
+//! before: duration program, 11.7k rows, 2k cones, 21 iterations); space arm
+//! with 1000 kg and wrinkling cones at N = 1000, 5.5k rows with 1.5k stage
+//! cones (of 4k), 18 iterations, 23 ms (~110 ms before: 22.3k rows, 6k
+//! cones); durations within 2e-9 of the duration program's. Where the time
+//! goes with cones: Clarabel's LDLᵀ factor and solve (~26 %) and its
+//! second-order-cone step length and scaling (~22 %); reachability, the
+//! bound and the assembly ~2 ms. No gain from looser gap tolerances (one
+//! or two iterations, durations moved by 1e-7), a larger step fraction, or
+//! tangent cuts for the stage cones (outer linearisation, added where
+//! violated: five LP rounds to reach 1e-8, slower than the cones).
+//!
+//! Before scaling, at N = 1000 (7-DOF velocity + acceleration bench): 11.7k
+//! rows, 2k cones, 27 iterations, 65–100 ms; the KKT factor has only 32k
 //! nonzeros, so Clarabel's per-row and per-cone work dominates, not the
-//! factorisation. No gain from equilibration off, presolve off, looser gap
-//! or feasibility tolerances, or a larger step fraction. The linear
-//! objective [`SocpObjective::MaxSpeed`] (no objective cones, 5.7k rows,
-//! 22 iterations) takes 20–27 ms for the same duration (1.8e-8 relative).
+//! factorisation.
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
-use super::outcome::{Status, TimeScalingOutcome};
+use std::time::Instant;
+
+use super::active::{Selection, NEAR, NEAR_GREATEST};
+use super::greatest::duration_lower_bound;
+use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
-use super::ra::{check_last, finish, solve_ra};
+use super::ra::{check_last, finish, solve_ra_sets, Reach};
 use super::settings::SocpObjective;
+use super::stages::Stages;
 
 /// Clarabel form `A z + s = rhs`, s in the cones, assembled row by row in
 /// the scaled variables z (see [`Scales`]).
@@ -171,18 +215,27 @@ impl Scales {
 /// Size and timing of one convex solve.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SocpStats {
-    /// Variables and constraint rows of the Clarabel problem.
+    /// Variables and constraint rows of the (last) Clarabel problem.
     pub variables: usize,
     pub rows: usize,
     /// Second-order cones.
     pub cones: usize,
+    /// Interior-point iterations over all Clarabel runs.
     pub iterations: u32,
     /// Nonzeros of the KKT matrix and of its LDLᵀ factor.
     pub kkt_nnz: usize,
     pub factor_nnz: usize,
-    /// Wall times (s): assembly of A, b, cones (with the reachability solve
-    /// whose profile scales the variables); `DefaultSolver::new`; `solve`
-    /// (both Clarabel runs when the first one is repeated with refinement).
+    /// The objective of the answer: the settings', or
+    /// [`SocpObjective::MaxSpeed`] in place of the duration where the
+    /// feasible set is shown to have a greatest element (`lattice`).
+    pub objective: SocpObjective,
+    /// Programs assembled and solved (a second when the linear objective's
+    /// answer is not reachability's duration and the duration is solved).
+    pub programs: u32,
+    /// Wall times (s), summed over the programs: assembly of A, b, cones
+    /// (with the reachability solve whose profile scales the variables);
+    /// `DefaultSolver::new`; `solve` (both Clarabel runs when the first one
+    /// is repeated with refinement).
     pub assembly: f64,
     pub setup: f64,
     pub solve: f64,
@@ -196,20 +249,144 @@ pub(crate) fn solve_socp(p: &PreparedProblem) -> TimeScalingOutcome {
 /// Solve by the convex program, with size and timing.
 pub(crate) fn solve_socp_stats(p: &PreparedProblem) -> (TimeScalingOutcome, SocpStats) {
     let mut stats = SocpStats::default();
-    let t0 = std::time::Instant::now();
-    let out = solve_inner(p, &mut stats, t0);
+    let t0 = Instant::now();
+    let out = solve_inner(p, &mut stats, t0, true);
     (out, stats)
 }
 
+/// One program solved by Clarabel: its status and the profile b = ṡ² at
+/// the grid points (the fixed ends included).
+struct Run {
+    status: SolverStatus,
+    b: Vec<f64>,
+}
+
+/// `linear_where_greatest`: solve the linear objective in place of the
+/// duration where reachability's profile is shown to be the greatest
+/// feasible one (always, but in the tests that compare the two).
 fn solve_inner(
     p: &PreparedProblem,
     stats: &mut SocpStats,
-    t0: std::time::Instant,
+    t0: Instant,
+    linear_where_greatest: bool,
 ) -> TimeScalingOutcome {
     let stages = &p.pruned().stages;
     if let Some(out) = check_last(p, stages, &mut Vec::new()) {
         return out;
     }
+    let n = stages.len() - 1;
+    // Reachability's profile (≈1 ms at N = 1000) scales the variables, and
+    // answers if the convex solver cannot; its controllable sets bound ṡ².
+    let Reach { outcome: ra, kset } = solve_ra_sets(p, stages);
+    let sc = Scales::of(p, &ra, n);
+    let asked = p.settings.socp_objective;
+    // Where no feasible profile can be faster than reachability's by more
+    // than GAP, the linear objective's answer is the duration's minimiser
+    // to within GAP (see the module docs).
+    let bound = if linear_where_greatest
+        && asked == SocpObjective::Duration
+        && p.pseudo_jerk.is_none()
+        && ra.is_optimal()
+    {
+        duration_lower_bound(p, stages, &kset)
+    } else {
+        f64::NEG_INFINITY
+    };
+    let lattice = ra.duration - bound <= GAP * ra.duration;
+    let first = if lattice {
+        SocpObjective::MaxSpeed
+    } else {
+        asked
+    };
+    let near = if lattice { NEAR_GREATEST } else { NEAR };
+    let mut run = match solve_active(p, stages, &sc, first, (&ra, &kset, near), stats, t0) {
+        Ok(r) => r,
+        Err(out) => return out,
+    };
+    stats.objective = first;
+    if lattice && !within_gap(p, &run, bound) {
+        // The greatest element is the duration's minimiser; an answer that
+        // is not reachability's duration means a numerical failure of one
+        // of them: the duration program decides, as without the shortcut.
+        run = match solve_active(
+            p,
+            stages,
+            &sc,
+            SocpObjective::Duration,
+            (&ra, &kset, NEAR),
+            stats,
+            Instant::now(),
+        ) {
+            Ok(r) => r,
+            Err(out) => return out,
+        };
+        stats.objective = SocpObjective::Duration;
+    }
+    answer(p, stages, run, ra)
+}
+
+/// Largest relative excess over the lower bound of every feasible duration
+/// with which the linear objective's answer stands for the duration's
+/// minimiser: the accuracy the duration program itself reaches (it answered
+/// 5e-7 slower than reachability on the space arm with wrinkling cones).
+const GAP: f64 = 1e-6;
+
+/// Whether `run` solved and its duration is within [`GAP`] of `bound`
+/// (above it, or below by no more than GAP: a profile faster than every
+/// feasible one is not an answer).
+fn within_gap(p: &PreparedProblem, run: &Run, bound: f64) -> bool {
+    let t = duration_of(&p.grid, &run.b);
+    run.status == SolverStatus::Solved && (t - bound).abs() <= GAP * t
+}
+
+/// Solve the program with `objective` on the rows near binding at
+/// reachability's profile `ra` (relative slack up to `near`, with the
+/// bounds of its controllable sets `kset`), adding
+/// the dropped rows its answer violates ([`super::active`]); the whole
+/// program where that does not settle in three rounds or Clarabel does not
+/// solve it, and where reachability has no profile or pseudo-jerk couples
+/// the stages (reachability's profile is no guide to its binding rows).
+fn solve_active(
+    p: &PreparedProblem,
+    stages: &Stages,
+    sc: &Scales,
+    objective: SocpObjective,
+    (ra, kset, near): (&TimeScalingOutcome, &[(f64, f64)], f64),
+    stats: &mut SocpStats,
+    t0: Instant,
+) -> Result<Run, TimeScalingOutcome> {
+    if !ra.is_optimal() || p.pseudo_jerk.is_some() || kset.len() != stages.len() {
+        return solve_program(p, stages, sc, objective, None, stats, t0);
+    }
+    let b: Vec<f64> = ra.sd.iter().map(|v| v * v).collect();
+    let mut sel = Selection::near(stages, &b, near);
+    let mut t = t0;
+    for _ in 0..3 {
+        let run = solve_program(p, stages, sc, objective, Some((&sel, kset)), stats, t)?;
+        if run.status != SolverStatus::Solved {
+            break;
+        }
+        if sel.add_violated(stages, &run.b) == 0 {
+            return Ok(run);
+        }
+        t = Instant::now();
+    }
+    solve_program(p, stages, sc, objective, None, stats, Instant::now())
+}
+
+/// Assemble the program with `objective` in the scaled variables — with
+/// the rows of `active` and the bounds b_k ≤ max K_k of its controllable
+/// sets, or all rows — and solve it (once more with iterative refinement if
+/// Clarabel does not finish).
+fn solve_program(
+    p: &PreparedProblem,
+    stages: &Stages,
+    sc: &Scales,
+    objective: SocpObjective,
+    active: Option<(&Selection, &[(f64, f64)])>,
+    stats: &mut SocpStats,
+    t0: Instant,
+) -> Result<Run, TimeScalingOutcome> {
     let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let nb = n - 1;
@@ -231,13 +408,9 @@ fn solve_inner(
             Var::Col(nb + k - 1)
         }
     };
-    let exact = p.settings.socp_objective == SocpObjective::Duration;
+    let exact = objective == SocpObjective::Duration;
     let dcol = |k: usize| 2 * nb + k;
     let nvar = if exact { 2 * nb + n } else { nb };
-    // Reachability's profile (≈1 ms at N = 1000) scales the variables, and
-    // answers if the convex solver cannot.
-    let ra = solve_ra(p, stages);
-    let sc = Scales::of(p, &ra, n);
     // S_k = √β_k + √β_{k+1}: the scale of c_k + c_{k+1}.
     let ssum = |k: usize| sc.gamma(k) + sc.gamma(k + 1);
     let mut col = vec![1.0; nvar];
@@ -259,15 +432,27 @@ fn solve_inner(
         col,
     };
     // Linear rows (one nonnegative cone), each of unit norm in z.
+    let keep_half = |j: usize| active.is_none_or(|(s, _)| s.half[j]);
+    let keep_cone = |j: usize| active.is_none_or(|(s, _)| s.cones[j]);
     for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
-        for h in stages.half(k) {
+        for (i, h) in stages.half(k).iter().enumerate() {
+            if !keep_half(st.half.start + i) {
+                continue;
+            }
             // au·(b_{k+1} − b_k)/(2Δ) + ax·b_k ≤ r
             f.le(&[(bvar(k), h.ax - h.au * t), (bvar(k + 1), h.au * t)], h.r);
         }
         if k > 0 {
-            if st.x_hi.is_finite() && st.x_hi_binds {
-                f.le(&[(bvar(k), 1.0)], st.x_hi);
+            match active {
+                // max K_k ≤ x_hi: implied by the whole program.
+                Some((_, kset)) if kset[k].1.is_finite() => {
+                    f.le(&[(bvar(k), 1.0)], kset[k].1);
+                }
+                _ if st.x_hi.is_finite() && st.x_hi_binds => {
+                    f.le(&[(bvar(k), 1.0)], st.x_hi);
+                }
+                _ => {}
             }
             if st.x_lo > 0.0 {
                 f.le(&[(bvar(k), -1.0)], -st.x_lo);
@@ -296,7 +481,10 @@ fn solve_inner(
     // z, the norm of its constant and its bound.
     for (k, st) in stages[..n].iter().enumerate() {
         let t = 1.0 / (2.0 * st.delta);
-        for c in stages.cones(k).iter().filter(|c| c.dim > 0) {
+        let first = st.cones.start;
+        for (_, c) in
+            (stages.cones(k).iter().enumerate()).filter(|&(i, c)| c.dim > 0 && keep_cone(first + i))
+        {
             let terms = |i: usize| [(bvar(k), c.gb[i] - c.ga[i] * t), (bvar(k + 1), c.ga[i] * t)];
             let n2: f64 = (0..c.dim).map(|i| f.norm2(&terms(i))).sum();
             let g2: f64 = (0..c.dim)
@@ -350,28 +538,34 @@ fn solve_inner(
     stats.variables = nvar;
     stats.rows = m;
     stats.cones = cones.len() - usize::from(nlin > 0);
-    stats.assembly = t0.elapsed().as_secs_f64();
-    let t1 = std::time::Instant::now();
+    stats.programs += 1;
+    stats.assembly += t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
     let mut settings = DefaultSettings::<f64>::default();
     settings.verbose = false;
     settings.iterative_refinement_enable = false;
     settings.max_iter = p.settings.max_iter;
+    // The linear program's rows are already of unit norm in z and its
+    // objective of unit sum: equilibration only costs (7-DOF bench path at
+    // N = 1000: 21 -> 17 iterations, 9 -> 7.5 ms; the duration program
+    // needs one more iteration without it).
+    settings.equilibrate_enable = exact;
     let mut solver = match DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings.clone()) {
         Ok(s) => s,
         Err(e) => {
-            return TimeScalingOutcome::failed(
+            return Err(TimeScalingOutcome::failed(
                 Status::SolverFailure {
                     clarabel_status: format!("setup failed: {e}"),
                 },
                 p.grid.clone(),
                 p.warnings.clone(),
-            )
+            ))
         }
     };
-    stats.setup = t1.elapsed().as_secs_f64();
-    let t2 = std::time::Instant::now();
+    stats.setup += t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
     solver.solve();
-    stats.iterations = solver.solution.iterations;
+    stats.iterations += solver.solution.iterations;
     let mut status = solver.solution.status;
     if !matches!(
         status,
@@ -394,9 +588,29 @@ fn solve_inner(
             }
         }
     }
-    stats.solve = t2.elapsed().as_secs_f64();
+    stats.solve += t2.elapsed().as_secs_f64();
     stats.kkt_nnz = solver.info.linsolver.nnzA;
     stats.factor_nnz = solver.info.linsolver.nnzL;
+    let z = &solver.solution.x;
+    let mut b = vec![0.0; n + 1];
+    b[0] = b0;
+    b[n] = bn;
+    for k in 1..n {
+        b[k] = (sc.beta[k] * z[k - 1]).max(0.0);
+    }
+    Ok(Run { status, b })
+}
+
+/// The outcome of a solved program (reachability's where Clarabel fails and
+/// reachability can stand in for it).
+fn answer(
+    p: &PreparedProblem,
+    stages: &Stages,
+    run: Run,
+    ra: TimeScalingOutcome,
+) -> TimeScalingOutcome {
+    let n = stages.len() - 1;
+    let status = run.status;
     let mut warnings = p.warnings.clone();
     match status {
         SolverStatus::Solved => {}
@@ -444,17 +658,72 @@ fn solve_inner(
             );
         }
     }
-    let z = &solver.solution.x;
-    let mut b = vec![0.0; n + 1];
-    b[0] = b0;
-    b[n] = bn;
-    for k in 1..n {
-        b[k] = (sc.beta[k] * z[k - 1]).max(0.0);
-    }
+    let b = run.b;
     let a: Vec<f64> = (0..n)
         .map(|k| (b[k + 1] - b[k]) / (2.0 * stages[k].delta))
         .collect();
     let mut out = finish(p, b, a, warnings);
     out.reduced_accuracy = status == SolverStatus::AlmostSolved;
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spline::CubicSpline;
+    use crate::timescale::greatest::duration_lower_bound;
+    use crate::timescale::prepared::uniform_grid;
+    use crate::timescale::ra::solve_ra_sets;
+    use crate::timescale::{Constraint, JointAcceleration, JointVelocity, TimeScalingSettings};
+    use nalgebra::DVector;
+
+    fn problem(n: usize) -> PreparedProblem {
+        let w = [
+            [0.0, -0.4, 0.2, -1.2, 0.0, 0.8, 0.0],
+            [0.6, -0.1, 0.5, -0.9, 0.4, 1.1, -0.3],
+            [1.1, 0.3, 0.1, -1.5, 0.9, 0.7, 0.5],
+            [0.7, 0.6, -0.4, -1.0, 0.5, 0.2, 1.0],
+            [0.2, 0.2, -0.1, -0.6, -0.2, 0.5, 0.4],
+        ];
+        let pts: Vec<DVector<f64>> = w.iter().map(|p| DVector::from_row_slice(p)).collect();
+        let path = CubicSpline::not_a_knot_uniform(&pts).unwrap();
+        let cons: Vec<Box<dyn Constraint>> = vec![
+            Box::new(JointVelocity::new(vec![1.7, 1.7, 1.7, 1.7, 2.6, 2.6, 2.6])),
+            Box::new(JointAcceleration::new(vec![
+                5.0, 5.0, 5.0, 5.0, 8.0, 8.0, 8.0,
+            ])),
+        ];
+        let grid = uniform_grid(0.0, 1.0, n);
+        PreparedProblem::new(&path, None, &cons, &grid, &TimeScalingSettings::default()).unwrap()
+    }
+
+    #[test]
+    fn the_linear_objective_answers_only_where_reachability_is_shown_optimal_and_agrees() {
+        for (n, linear) in [(100, false), (500, true), (1000, true), (2000, true)] {
+            let p = problem(n);
+            let (fast, st) = solve_socp_stats(&p);
+            let mut st2 = SocpStats::default();
+            let exact = solve_inner(&p, &mut st2, Instant::now(), false);
+            assert_eq!(st.objective == SocpObjective::MaxSpeed, linear, "N = {n}");
+            assert_eq!(st2.objective, SocpObjective::Duration);
+            // The bound holds against the duration program's optimum
+            // (an independent formulation) ...
+            let stages = &p.pruned().stages;
+            let bound = duration_lower_bound(&p, stages, &solve_ra_sets(&p, stages).kset);
+            assert!(
+                bound <= exact.duration * (1.0 + 1e-9),
+                "N = {n}: {bound} > {}",
+                exact.duration
+            );
+            // ... and where it lets the linear objective answer, that answer
+            // is the duration program's within the gap.
+            let rel = (fast.duration - exact.duration).abs() / exact.duration;
+            assert!(
+                rel < GAP,
+                "N = {n}: {} vs {}: {rel:e}",
+                fast.duration,
+                exact.duration
+            );
+        }
+    }
 }
