@@ -346,6 +346,8 @@ fn within_gap(p: &PreparedProblem, run: &Run, bound: f64) -> bool {
 /// program where that does not settle in three rounds or Clarabel does not
 /// solve it, and where reachability has no profile or pseudo-jerk couples
 /// the stages (reachability's profile is no guide to its binding rows).
+// The Err is the final outcome (a failed solve), built once per time scaling.
+#[allow(clippy::result_large_err)]
 fn solve_active(
     p: &PreparedProblem,
     stages: &Stages,
@@ -378,6 +380,7 @@ fn solve_active(
 /// the rows of `active` and the bounds b_k ≤ max K_k of its controllable
 /// sets, or all rows — and solve it (once more with iterative refinement if
 /// Clarabel does not finish).
+#[allow(clippy::result_large_err)]
 fn solve_program(
     p: &PreparedProblem,
     stages: &Stages,
