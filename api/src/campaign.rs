@@ -94,6 +94,7 @@ pub fn handover(plan_dir: &Path, full: &PlanFile, from: CampaignStart) -> (PathB
 
 /// A request checked against its scene before any planning: the spec read
 /// and its names found on the scene's robot.
+#[derive(Debug, Clone)]
 pub struct CheckedRequest {
     pub spec_path: PathBuf,
     pub spec: CampaignSpec,

@@ -10,6 +10,7 @@
 //! | [`retime`] | waypoints CSV → spline → time-optimal trajectory (→ plan file) |
 //! | [`verify`] | replay plan files with defect sets, under the changed-input policy |
 //! | [`size`] | a tube's moments, allowed loads, stiffness and gas budget |
+//! | [`robust`] | plan–campaign rounds until the pass rate reaches a target |
 //! | [`campaign`] | plan once, verify N defect samples; the default spec and handover plan |
 //! | [`flex_check`] | the plan-and-verify rounds' rules (next scale, shaper, futility) |
 //! | [`fallback`] | the convex program's fallback to reachability |
@@ -27,6 +28,7 @@ pub mod flex_check;
 pub mod observer;
 pub mod plan;
 pub mod retime;
+pub mod robust;
 pub mod size;
 pub mod verify;
 

@@ -106,12 +106,17 @@ pub fn plan_checked(
             obs.warn(w);
         }
         if let Some(message) = infeasible(&plan) {
-            let tightened = if settings.dynamic_scale < 1.0 {
+            let tightened = if settings.dynamic_scale < 1.0 && !rounds.is_empty() {
                 format!(
                     " (after {} flexible-check round(s) that scaled the dynamic limits to {:.3}: {})",
                     rounds.len(),
                     settings.dynamic_scale,
                     rounds.join("; ")
+                )
+            } else if settings.dynamic_scale < 1.0 {
+                format!(
+                    " (with the dynamic limits, and the allowed wrinkling moment, scaled to {:.3})",
+                    settings.dynamic_scale
                 )
             } else {
                 String::new()

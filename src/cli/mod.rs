@@ -9,6 +9,7 @@
 //! | `popup bench` | [`bench`] — timing figures on this machine |
 //! | `popup verify` | [`verify`] — replay plans in the flexible model with defects |
 //! | `popup campaign` | [`campaign`] — Monte-Carlo defect campaigns, shards, merge, JUnit |
+//! | `popup robust` | [`robust`] — a plan robust to the defects: plan–campaign rounds to a target pass rate |
 //! | `popup tradeoff` | [`tradeoff`] — pressure against duration, moment ratios and gas |
 //! | `popup view` | [`view`] — a self-contained 3-D replay of a plan and its verify runs (HTML) |
 //!
@@ -31,6 +32,7 @@ pub mod export_mcap;
 pub mod plan;
 pub mod plan_plots;
 pub mod retime;
+pub mod robust;
 pub mod sidecar;
 pub mod size;
 pub mod tradeoff;
@@ -67,6 +69,8 @@ pub enum Command {
     Verify(verify::VerifyArgs),
     /// Monte-Carlo campaign: plan once, verify N defect samples in parallel (or `merge` shards).
     Campaign(campaign::CampaignArgs),
+    /// A plan robust to a campaign's defects: plan-campaign rounds until the pass rate reaches a target.
+    Robust(robust::RobustArgs),
     /// Trade study: for each pressure the plan's duration, moment ratios and gas; the lowest feasible pressure.
     Tradeoff(tradeoff::TradeoffArgs),
     /// A 3-D replay of a plan (and its verify runs) in one self-contained HTML file.
@@ -85,6 +89,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Bench(args) => bench::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Campaign(args) => campaign::run(&args),
+        Command::Robust(args) => robust::run(&args),
         Command::Tradeoff(args) => tradeoff::run(&args),
         Command::View(args) => view::run(&args),
     }
