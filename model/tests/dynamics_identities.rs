@@ -664,3 +664,41 @@ fn composite_inertia_matches_rnea_root_and_crba_first_entry() {
         );
     }
 }
+
+#[test]
+fn affine_loads_in_zero_gravity_match_direct_rnea_and_have_no_constant() {
+    let m = arm7();
+    let mut d = Data::new(&m);
+    let mut rng = ChaCha8Rng::seed_from_u64(2025);
+    let g0 = Vector3::zeros();
+    for _ in 0..20 {
+        let q = random_q(&m, &mut rng);
+        let q1 = random_vec(7, &mut rng, 1.5);
+        let q2 = random_vec(7, &mut rng, 3.0);
+        let a = rng.gen_range(-4.0..4.0);
+        let b: f64 = rng.gen_range(0.0..3.0);
+        let al = affine_loads(&m, &mut d, &q, &q1, &q2, &g0);
+        assert!(al.tau[2].iter().all(|v| *v == 0.0));
+        assert!(al.root[2].iter().all(|v| *v == 0.0));
+        assert!(al.sections.iter().all(|s| s[2].iter().all(|v| *v == 0.0)));
+        let qd = &q1 * b.sqrt();
+        let qdd = &q1 * a + &q2 * b;
+        let direct = rnea(&m, &mut d, &q, &qd, &qdd, &g0).clone();
+        let tau = al.tau_at(a, b);
+        for i in 0..7 {
+            assert!(close(tau[i], direct.tau[i], 1e-10), "tau {i}");
+        }
+        let root = al.root[0] * a + al.root[1] * b + al.root[2];
+        for c in 0..6 {
+            assert!(close(root[c], direct.root[c], 1e-10), "root {c}");
+        }
+        assert_eq!(al.sections.len(), 3);
+        for (k, s) in direct.sections.iter().enumerate() {
+            let w = al.section_at(k, a, b);
+            let dv = s.to_vector();
+            for c in 0..6 {
+                assert!(close(w[c], dv[c], 1e-10), "section {k} component {c}");
+            }
+        }
+    }
+}

@@ -43,6 +43,11 @@ impl AffineLoads {
 /// Along `q(s)`: `q̇ = q′√b`, `q̈ = q′a + q″b`; RNEA is linear in `q̈` and
 /// quadratic in `q̇`, so `W_c = RNEA(q, 0, 0)`, `W_a = RNEA(q, 0, q′) − W_c`,
 /// `W_b = RNEA(q, q′, q″) − W_c` (the three at one forward kinematics).
+///
+/// `W_c` is the gravity load: with `gravity` zero (in orbit) every body is
+/// at rest and unaccelerated in it, so `W_c = 0` and its pass is skipped
+/// (two passes instead of three; `W_a`, `W_b` are then the other two passes
+/// as they are, equal to the three-pass values up to the sign of zeros).
 pub fn affine_loads(
     model: &Model,
     data: &mut Data,
@@ -53,6 +58,25 @@ pub fn affine_loads(
 ) -> AffineLoads {
     let zero = DVector::zeros(model.nq());
     forward_kinematics(model, data, q);
+    if *gravity == Vector3::zeros() {
+        let a = rnea_at_last_q(model, data, &zero, dq_ds, gravity);
+        let tau_a = a.tau.clone();
+        let root_a = a.root;
+        let mut sections: Vec<[Vector6<f64>; 3]> = a
+            .sections
+            .iter()
+            .map(|w| [w.to_vector(), Vector6::zeros(), Vector6::zeros()])
+            .collect();
+        let b = rnea_at_last_q(model, data, dq_ds, ddq_ds, gravity);
+        for (s, w) in sections.iter_mut().zip(&b.sections) {
+            s[1] = w.to_vector();
+        }
+        return AffineLoads {
+            tau: [tau_a, b.tau.clone(), zero],
+            sections,
+            root: [root_a, b.root, Vector6::zeros()],
+        };
+    }
     let c = rnea_at_last_q(model, data, &zero, &zero, gravity);
     let tau_c = c.tau.clone();
     let root_c = c.root;
