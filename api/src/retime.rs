@@ -98,7 +98,7 @@ impl RetimeRequest {
     /// The time-scaling and sampling settings, checked.
     pub fn settings(&self) -> Result<(TimeScalingSettings, SamplingSettings), ApiError> {
         let ts = TimeScalingSettings {
-            solver: self.solver.unwrap_or(Solver::Socp),
+            solver: self.solver.unwrap_or(Solver::Auto),
             sd_start: self.start_speed,
             sd_end: self.end_speed,
             ..Default::default()
@@ -628,7 +628,7 @@ fn retime_robot(
         let Some(plan_path) = &req.plan_path else {
             return Ok(done(r, None, None, notes));
         };
-        let settings = match &fallback {
+        let mut settings = match &fallback {
             Some(why) => json!({
                 "grid": req.grid,
                 "time_scaling": used,
@@ -640,6 +640,11 @@ fn retime_robot(
                 json!({ "grid": req.grid, "time_scaling": used, "sampling": sampling, "shaper": shaper })
             }
         };
+        // Which solver answered where `auto` chose (ra, or socp where
+        // reachability's duration is above the lower bound).
+        if let Some(s) = r.checked.outcome.solver_used {
+            settings["time_scaling_solver"] = json!(s);
+        }
         let mut plan = plan_file(&context, plan_path, &r, settings)?;
         if !check {
             return Ok(done(r, Some(plan), None, notes));

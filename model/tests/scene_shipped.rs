@@ -79,7 +79,7 @@ fn lab_scenes_match_sec_4_2() {
         assert_eq!(s.limits.ee.v0, Some(0.1));
         assert_eq!(s.limits.ee.a0, Some(0.05));
         assert_eq!(s.wrinkling.formulation, FormulationName::Wielgosz);
-        assert_eq!(s.planner.solver, SolverName::Socp);
+        assert_eq!(s.planner.solver, SolverName::Auto);
     }
 }
 

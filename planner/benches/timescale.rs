@@ -26,6 +26,9 @@ fn benches(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("socp", n), &n, |b, _| {
             b.iter(|| prob.solve_with(Solver::Socp))
         });
+        g.bench_with_input(BenchmarkId::new("auto", n), &n, |b, _| {
+            b.iter(|| prob.solve_with(Solver::Auto))
+        });
     }
     g.finish();
 }

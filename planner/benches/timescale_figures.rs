@@ -35,6 +35,7 @@ fn main() {
         space_arm(
             args.iter().any(|a| a == "profile"),
             args.iter().any(|a| a == "profile-ra"),
+            args.iter().any(|a| a == "profile-auto"),
         );
         return;
     }
@@ -119,13 +120,14 @@ fn main() {
     }
 }
 
-/// `space [profile|profile-ra]`: the space arm of `popup bench` (1000 kg payload, joint
+/// `space [profile|profile-ra|profile-auto]`: the space arm of `popup bench` (1000 kg payload, joint
 /// velocity, acceleration and torque limits, with and without the nominal
 /// wrinkling cones) on its 7-DOF bench path at N = 1000: preparation,
 /// reachability and the convex program's size and split (with `profile`,
 /// only the convex program with cones, repeated, for perf; with
-/// `profile-ra`, preparation and reachability with cones).
-fn space_arm(profile: bool, profile_ra: bool) {
+/// `profile-ra`, preparation and reachability with cones; with
+/// `profile-auto`, the `auto` solver with cones on a prepared problem).
+fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
     use nalgebra::{DVector, Vector3};
     use popup_model::beam::Formulation;
     use popup_model::robot::{load_robot, Payload};
@@ -171,6 +173,18 @@ fn space_arm(profile: bool, profile_ra: bool) {
         println!(
             "ra space arm + wrinkling N=1000 (prep + solve) best of 200: {:.3} ms",
             t * 1e3
+        );
+        return;
+    }
+    if profile_auto {
+        let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+        let (t, out) = best_of(200, || prob.solve_with(Solver::Auto));
+        let (tr, _) = best_of(200, || prob.solve_with(Solver::Ra));
+        println!(
+            "space arm + wrinkling N=1000 best of 200: auto {:.3} ms ({:?}), ra {:.3} ms",
+            t * 1e3,
+            out.solver_used,
+            tr * 1e3
         );
         return;
     }

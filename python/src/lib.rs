@@ -149,7 +149,12 @@ fn solver(name: Option<&str>) -> Result<Option<Solver>, ApiError> {
         None => Ok(None),
         Some("socp") => Ok(Some(Solver::Socp)),
         Some("ra") => Ok(Some(Solver::Ra)),
-        Some(other) => Err(ApiError::argument("solver", other, "\"socp\" or \"ra\"")),
+        Some("auto") => Ok(Some(Solver::Auto)),
+        Some(other) => Err(ApiError::argument(
+            "solver",
+            other,
+            "\"auto\", \"socp\" or \"ra\"",
+        )),
     }
 }
 

@@ -41,12 +41,14 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Median wall times (ms) of one time scaling: preparing the problem (path
 /// and dynamics at the grid points, the stages' rows), solving it, and both
-/// together, with the duration (s; NaN unless optimal).
+/// together, with the duration (s; NaN unless optimal) and, for `auto`, the
+/// solver that answered.
 struct Timing {
     prepare: f64,
     solve: f64,
     total: f64,
     duration: f64,
+    used: Option<Solver>,
 }
 
 /// [`Timing`] of `repeat` time scalings of `path` on `grid` with `solver`.
@@ -63,13 +65,14 @@ fn time_scaling(
         ..Default::default()
     };
     let (mut prepare, mut solve, mut total) = (Vec::new(), Vec::new(), Vec::new());
-    let mut duration = f64::NAN;
+    let (mut duration, mut used) = (f64::NAN, None);
     for _ in 0..repeat.max(1) {
         let t0 = Instant::now();
         let problem = PreparedProblem::new(path, dynamics, constraints, grid, &settings);
         let t1 = Instant::now();
-        duration = problem.map(|p| p.solve().duration).unwrap_or(f64::NAN);
+        let out = problem.map(|p| p.solve());
         let t2 = Instant::now();
+        (duration, used) = out.map_or((f64::NAN, None), |o| (o.duration, o.solver_used));
         prepare.push((t1 - t0).as_secs_f64() * 1e3);
         solve.push((t2 - t1).as_secs_f64() * 1e3);
         total.push((t2 - t0).as_secs_f64() * 1e3);
@@ -79,6 +82,7 @@ fn time_scaling(
         solve: median(solve),
         total: median(total),
         duration,
+        used,
     }
 }
 
@@ -86,21 +90,30 @@ fn time_scaling(
 /// `width`.
 fn header(first: &str, width: usize) {
     outln!(
-        "  {first:<width$}  {:>26}  {:>26}  {:>16}  {:>16}",
+        "  {first:<width$}  {:>26}  {:>26}  {:>26}  {:>16}  {:>16}  {:>9}",
         "ra [ms] = prep + solve",
         "socp [ms] = prep + solve",
+        "auto [ms] = prep + solve",
         "ra duration [s]",
-        "socp duration [s]"
+        "socp duration [s]",
+        "auto used"
     );
 }
 
-/// A row of the time-scaling tables.
-fn row(first: &str, width: usize, ra: &Timing, socp: &Timing) {
+/// A row of the time-scaling tables (auto's duration is the one of the
+/// solver it used).
+fn row(first: &str, width: usize, ra: &Timing, socp: &Timing, auto: &Timing) {
     let cell = |t: &Timing| format!("{:.3} = {:.3} + {:.3}", t.total, t.prepare, t.solve);
+    let used = match auto.used {
+        Some(Solver::Socp) => "socp",
+        Some(Solver::Ra) => "ra",
+        _ => "-",
+    };
     outln!(
-        "  {first:<width$}  {:>26}  {:>26}  {:>16.12}  {:>16.12}",
+        "  {first:<width$}  {:>26}  {:>26}  {:>26}  {:>16.12}  {:>16.12}  {used:>9}",
         cell(ra),
         cell(socp),
+        cell(auto),
         ra.duration,
         socp.duration
     );
@@ -144,7 +157,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
         let grid = uniform_grid(0.0, 1.0, n);
         let ra = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Ra);
         let socp = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Socp);
-        row(&n.to_string(), 6, &ra, &socp);
+        let auto = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Auto);
+        row(&n.to_string(), 6, &ra, &socp, &auto);
     }
 
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/popup_space7.urdf");
@@ -173,7 +187,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     ] {
         let ra = time_scaling(args.repeat, &path, Some(dyn_ref), cons, &grid, Solver::Ra);
         let socp = time_scaling(args.repeat, &path, Some(dyn_ref), cons, &grid, Solver::Socp);
-        row(label, 30, &ra, &socp);
+        let auto = time_scaling(args.repeat, &path, Some(dyn_ref), cons, &grid, Solver::Auto);
+        row(label, 30, &ra, &socp, &auto);
     }
     if args.verify {
         super::bench_verify::verify_figures(&args.scene)?;

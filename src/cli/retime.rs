@@ -56,9 +56,12 @@ pub struct RetimeArgs {
     /// Number of uniform grid intervals on s ∈ [0, 1].
     #[arg(long, default_value_t = 1000)]
     pub grid: usize,
-    /// Time-scaling solver: the convex program or reachability analysis
-    /// [default: socp, falling back to ra (with a warning) where the convex
-    /// program fails, stops at reduced accuracy or fails the post-check].
+    /// Time-scaling solver: auto (reachability analysis, and the convex
+    /// program only where reachability's duration is more than 1e-6 relative
+    /// above the lower bound on every feasible duration, or with
+    /// pseudo-jerk), the convex program, or reachability analysis [default:
+    /// auto, falling back to ra (with a warning) where the convex program
+    /// fails, stops at reduced accuracy or fails the post-check].
     #[arg(long, value_enum)]
     pub solver: Option<SolverArg>,
     /// Sample rate of the output trajectory, Hz.
@@ -87,6 +90,7 @@ pub struct RetimeArgs {
 /// The solvers as a command-line value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SolverArg {
+    Auto,
     Socp,
     Ra,
 }
@@ -96,6 +100,7 @@ impl From<SolverArg> for Solver {
         match s {
             SolverArg::Socp => Solver::Socp,
             SolverArg::Ra => Solver::Ra,
+            SolverArg::Auto => Solver::Auto,
         }
     }
 }

@@ -15,10 +15,15 @@ pub const MAX_RRT_ITERATIONS: usize = 1_000_000;
 #[serde(rename_all = "snake_case")]
 pub enum SolverName {
     /// Convex second-order-cone program (Verscheure et al. 2009), Clarabel.
-    #[default]
     Socp,
     /// Reachability analysis (TOPP-RA, Pham & Pham 2018).
     Ra,
+    /// Reachability analysis, and the convex program only where its
+    /// duration is more than 1e-6 relative above the lower bound on every
+    /// feasible duration, or with pseudo-jerk (popup-planner's
+    /// `Solver::Auto`); the default.
+    #[default]
+    Auto,
 }
 
 /// `[planner]`. Every field has a default.

@@ -108,6 +108,8 @@ pub fn plan_file(
             "grid_points": r.checked.outcome.grid.len(),
             "grid_refinements": r.checked.refinements,
             "warnings": r.checked.outcome.warnings,
+            // The solver that answered where `auto` chose (null otherwise).
+            "time_scaling_solver": r.checked.outcome.solver_used,
         }),
         status: status_text(&r.checked),
         duration: r.checked.outcome.duration,

@@ -60,6 +60,7 @@ impl PlanSettings {
                 solver: match p.solver {
                     SolverName::Socp => Solver::Socp,
                     SolverName::Ra => Solver::Ra,
+                    SolverName::Auto => Solver::Auto,
                 },
                 ..TimeScalingSettings::default()
             },

@@ -1,6 +1,8 @@
 //! Result of a time scaling: an outcome, never a crash.
 use serde::{Deserialize, Serialize};
 
+use super::settings::Solver;
+
 /// How the time scaling ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "status")]
@@ -37,6 +39,10 @@ pub struct TimeScalingOutcome {
     /// `AlmostSolved`): the scaling is usable but not certified optimal.
     #[serde(default)]
     pub reduced_accuracy: bool,
+    /// The solver whose answer this is, where [`Solver::Auto`] chose it
+    /// (`ra` or `socp`); None for the other solvers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver_used: Option<Solver>,
 }
 
 impl TimeScalingOutcome {
@@ -54,6 +60,7 @@ impl TimeScalingOutcome {
             duration: f64::NAN,
             warnings,
             reduced_accuracy: false,
+            solver_used: None,
         }
     }
 }

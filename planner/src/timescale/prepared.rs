@@ -7,12 +7,13 @@ use super::dynamics::PathDynamics;
 use super::emit::Emitter;
 use super::error::TimeScalingError;
 use super::form::PointRows;
+use super::greatest::duration_lower_bound;
 use super::outcome::TimeScalingOutcome;
 use super::path::JointPath;
 use super::prune::{prune, Pruned};
-use super::ra::solve_ra;
+use super::ra::{solve_ra, solve_ra_sets, Reach};
 use super::settings::{Discretisation, Solver, TimeScalingSettings, MAX_GRID_POINTS};
-use super::socp::{solve_socp, solve_socp_stats, SocpStats};
+use super::socp::{solve_socp, solve_socp_stats, SocpStats, GAP};
 use super::stage::SRC_NEXT;
 use super::stages::Stages;
 
@@ -201,7 +202,60 @@ impl PreparedProblem {
                     .unwrap_or_else(|| solve_ra(self, &self.pruned().stages))
             }
             Solver::Socp => self.own_infeasibility().unwrap_or_else(|| solve_socp(self)),
+            Solver::Auto => self.solve_auto(),
         }
+    }
+
+    /// [`Solver::Auto`]: reachability on all rows; its answer where it is
+    /// within [`GAP`] (1e-6 relative) of the lower bound T_lb on every
+    /// feasible duration (`greatest::duration_lower_bound`, on the same
+    /// stages and controllable sets) or where it finds no scaling (the same
+    /// outcome as [`Solver::Ra`]: the convex program has the same stage
+    /// constraints); else, and with pseudo-jerk, the convex program's
+    /// (the same outcome as [`Solver::Socp`]), or reachability's where the
+    /// convex program does not solve cleanly and pseudo-jerk is not set.
+    fn solve_auto(&self) -> TimeScalingOutcome {
+        let chosen = |out: TimeScalingOutcome, solver: Solver| TimeScalingOutcome {
+            solver_used: Some(solver),
+            ..out
+        };
+        if self.pseudo_jerk.is_some() {
+            return chosen(self.solve_with(Solver::Socp), Solver::Socp);
+        }
+        let Reach { outcome: ra, kset } = solve_ra_sets(self, &self.stages);
+        if !ra.is_optimal() {
+            let out = self
+                .own_infeasibility()
+                .unwrap_or_else(|| solve_ra(self, &self.pruned().stages));
+            return chosen(out, Solver::Ra);
+        }
+        let bound = duration_lower_bound(self, &self.stages, &kset);
+        if ra.duration - bound <= GAP * ra.duration {
+            return chosen(ra, Solver::Ra);
+        }
+        let socp = self.solve_with(Solver::Socp);
+        if socp.is_optimal() && !socp.reduced_accuracy {
+            return chosen(socp, Solver::Socp);
+        }
+        let mut warnings = ra.warnings.clone();
+        warnings.extend(
+            socp.warnings
+                .iter()
+                .filter(|w| !ra.warnings.contains(w))
+                .cloned(),
+        );
+        warnings.push(format!(
+            "auto: the convex program (run because reachability's duration {:.9} s is {:.2e} relative above the lower bound {:.9} s) did not solve cleanly ({}); reachability's profile is the answer",
+            ra.duration,
+            (ra.duration - bound) / ra.duration,
+            bound,
+            match &socp.status {
+                super::outcome::Status::SolverFailure { clarabel_status } => clarabel_status.clone(),
+                super::outcome::Status::Infeasible { .. } => "infeasible".into(),
+                super::outcome::Status::Optimal => "reduced accuracy".into(),
+            }
+        ));
+        chosen(TimeScalingOutcome { warnings, ..ra }, Solver::Ra)
     }
 
     /// The outcome of a problem with a stage infeasible on its own.

@@ -413,5 +413,6 @@ pub(crate) fn finish(
         duration,
         warnings,
         reduced_accuracy: false,
+        solver_used: None,
     }
 }

@@ -31,9 +31,22 @@ pub enum Solver {
     /// objective where it has the same minimiser, on the rows near binding
     /// first: `timescale::socp`).
     Socp,
-    /// Reachability analysis (Pham & Pham 2018, TOPP-RA); the default.
+    /// Reachability analysis (Pham & Pham 2018, TOPP-RA); the default of
+    /// [`TimeScalingSettings`].
     #[default]
     Ra,
+    /// Reachability analysis, and the convex program only where it can be
+    /// faster: where reachability's duration T_ra exceeds the lower bound
+    /// T_lb on every feasible duration (`greatest`: the duration of the
+    /// largest ṡ² each point can have) by more than 1e-6·T_ra, or where
+    /// pseudo-jerk is set (reachability ignores it). Else reachability's
+    /// profile is the greatest feasible one, which minimises the duration
+    /// Σ 2Δ_k/(√b_k + √b_{k+1}): the convex program would return it. Where
+    /// the convex program runs and does not solve cleanly, reachability's
+    /// profile answers (with a warning; not with pseudo-jerk). The outcome
+    /// names the solver that answered ([`super::TimeScalingOutcome::solver_used`]).
+    /// The default of scenes and `popup retime`.
+    Auto,
 }
 
 /// How constraints are attached to the stages.

@@ -329,7 +329,7 @@ fn solve_inner(
 /// with which the linear objective's answer stands for the duration's
 /// minimiser: the accuracy the duration program itself reaches (it answered
 /// 5e-7 slower than reachability on the space arm with wrinkling cones).
-const GAP: f64 = 1e-6;
+pub(crate) const GAP: f64 = 1e-6;
 
 /// Whether `run` solved and its duration is within [`GAP`] of `bound`
 /// (above it, or below by no more than GAP: a profile faster than every
