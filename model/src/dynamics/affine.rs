@@ -7,7 +7,7 @@ use crate::robot::{Data, Model};
 
 use crate::kinematics::forward::forward_kinematics;
 
-use super::rnea::rnea_at_last_q;
+use super::rnea::{rnea_at_last_q, rnea_at_last_q_at_rest};
 
 /// Joint torques and section wrenches as `W_a·a + W_b·b + W_c` with
 /// `a = s̈`, `b = ṡ²`.
@@ -42,7 +42,8 @@ impl AffineLoads {
 
 /// Along `q(s)`: `q̇ = q′√b`, `q̈ = q′a + q″b`; RNEA is linear in `q̈` and
 /// quadratic in `q̇`, so `W_c = RNEA(q, 0, 0)`, `W_a = RNEA(q, 0, q′) − W_c`,
-/// `W_b = RNEA(q, q′, q″) − W_c` (the three at one forward kinematics).
+/// `W_b = RNEA(q, q′, q″) − W_c` (the three at one forward kinematics; the
+/// first two at q̇ = 0, without the velocity terms).
 ///
 /// `W_c` is the gravity load: with `gravity` zero (in orbit) every body is
 /// at rest and unaccelerated in it, so `W_c = 0` and its pass is skipped
@@ -59,7 +60,7 @@ pub fn affine_loads(
     let zero = DVector::zeros(model.nq());
     forward_kinematics(model, data, q);
     if *gravity == Vector3::zeros() {
-        let a = rnea_at_last_q(model, data, &zero, dq_ds, gravity);
+        let a = rnea_at_last_q_at_rest(model, data, dq_ds, gravity);
         let tau_a = a.tau.clone();
         let root_a = a.root;
         let mut sections: Vec<[Vector6<f64>; 3]> = a
@@ -77,7 +78,7 @@ pub fn affine_loads(
             root: [root_a, b.root, Vector6::zeros()],
         };
     }
-    let c = rnea_at_last_q(model, data, &zero, &zero, gravity);
+    let c = rnea_at_last_q_at_rest(model, data, &zero, gravity);
     let tau_c = c.tau.clone();
     let root_c = c.root;
     let mut sections: Vec<[Vector6<f64>; 3]> = c
@@ -85,7 +86,7 @@ pub fn affine_loads(
         .iter()
         .map(|w| [Vector6::zeros(), Vector6::zeros(), w.to_vector()])
         .collect();
-    let a = rnea_at_last_q(model, data, &zero, dq_ds, gravity);
+    let a = rnea_at_last_q_at_rest(model, data, dq_ds, gravity);
     let tau_a = &a.tau - &tau_c;
     let root_a = a.root - root_c;
     for (s, w) in sections.iter_mut().zip(&a.sections) {

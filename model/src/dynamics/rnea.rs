@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Vector3, Vector6};
 
-use crate::kinematics::motion::{motion_subspace, propagate, propagate_motion};
+use crate::kinematics::motion::{motion_subspace, propagate, propagate_at_rest, propagate_motion};
 use crate::robot::{Data, FrameId, Model};
 use crate::spatial::{angular, cross_force, linear, spatial, SpatialTransform};
 
@@ -13,10 +13,21 @@ use super::section::{Loads, SectionWrench};
 /// wrenches. `τ = Gᵀ τ_full`: every movable joint contributes
 /// `m · Sᵀ f` to the coordinate that drives it (m = 1 unless mimic).
 pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrench]) {
+    backward_with(model, data, external, true);
+}
+
+/// [`backward`]; `moving` = false where every body is at rest (`data.v` =
+/// 0, [`propagate_at_rest`]): the velocity products v ×* I v are zero
+/// and not computed.
+fn backward_with(model: &Model, data: &mut Data, external: &[ExternalWrench], moving: bool) {
     for (b, body) in model.bodies().iter().enumerate() {
-        let v = data.v[b];
-        let h = body.inertia.apply(&v);
-        data.f[b] = body.inertia.apply(&data.a[b]) + cross_force(&v, &h);
+        data.f[b] = if moving {
+            let v = data.v[b];
+            let h = body.inertia.apply(&v);
+            body.inertia.apply(&data.a[b]) + cross_force(&v, &h)
+        } else {
+            body.inertia.apply(&data.a[b])
+        };
     }
     for e in external {
         let fr = model.frame(e.frame);
@@ -51,9 +62,13 @@ pub(crate) fn backward(model: &Model, data: &mut Data, external: &[ExternalWrenc
         let mut f = data.f[b];
         if sec.proximal.mass > 0.0 {
             // The wall between root and cut is proximal: remove its share.
-            let v = data.v[b];
-            let h = sec.proximal.apply(&v);
-            f -= sec.proximal.apply(&data.a[b]) + cross_force(&v, &h);
+            if moving {
+                let v = data.v[b];
+                let h = sec.proximal.apply(&v);
+                f -= sec.proximal.apply(&data.a[b]) + cross_force(&v, &h);
+            } else {
+                f -= sec.proximal.apply(&data.a[b]);
+            }
         }
         let x = SpatialTransform::from_pose(&sec.placement);
         data.loads.sections[k] = SectionWrench::from_vector(&x.apply_force(&f));
@@ -97,6 +112,21 @@ pub(crate) fn rnea_at_last_q<'d>(
     let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
     propagate_motion(model, data, qd, qdd, &a0);
     backward(model, data, &[]);
+    &data.loads
+}
+
+/// [`rnea_at_last_q`] with q̇ = 0 (`τ = M(q) q̈ + g(q)`): the velocity
+/// terms of both passes are left out (the same loads up to the sign of
+/// zeros).
+pub(crate) fn rnea_at_last_q_at_rest<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    qdd: &DVector<f64>,
+    gravity: &Vector3<f64>,
+) -> &'d Loads {
+    let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
+    propagate_at_rest(model, data, qdd, &a0);
+    backward_with(model, data, &[], false);
     &data.loads
 }
 

@@ -66,6 +66,29 @@ pub(crate) fn propagate_motion(
     }
 }
 
+/// [`propagate_motion`] at q̇ = 0: `data.v` = 0 and `data.a` = ⁱX_p a_p +
+/// S q̈ᵢ (the velocity terms vanish and are not computed; the accelerations
+/// equal [`propagate_motion`]'s with a zero q̇ up to the sign of zeros).
+pub(crate) fn propagate_at_rest(
+    model: &Model,
+    data: &mut Data,
+    qdd: &DVector<f64>,
+    a_base: &Vector6<f64>,
+) {
+    check_len("q̈", qdd, model.nq());
+    for (b, body) in model.bodies().iter().enumerate() {
+        let mut a = match body.parent {
+            Some(p) => data.x_parent[b].apply_motion(&data.a[p]),
+            None => *a_base,
+        };
+        if let (Some(s), Some(i)) = (motion_subspace(&body.joint), body.joint.q_index) {
+            a += s * body.joint.multiplier() * qdd[i];
+        }
+        data.v[b] = Vector6::zeros();
+        data.a[b] = a;
+    }
+}
+
 /// Body spatial velocities (`data.v`) and accelerations (`data.a`), body
 /// coordinates, for a fixed base and no gravity; includes FK.
 pub fn forward_motion(

@@ -1,7 +1,7 @@
 //! The feasible interval of u at fixed x: linear rows give bounds on u, each
 //! cone ‖ga·u + h‖ ≤ d (h = gb·x + gc) gives u ∈ u0 ± w with
 //! u0 = −ga·h/‖ga‖², w = √(d² − ‖h_⊥‖²)/‖ga‖, h_⊥ the part of h normal to ga.
-//! [`rows_on`] keeps the rows that can set an end of it on a range of x.
+//! [`rows_on_with`] keeps the rows that can set an end of it on a range of x.
 use super::stage::{HalfPlane, StageCone};
 
 /// Interval [lo, hi] and the (source, item) of the rows that set each end.
@@ -122,23 +122,30 @@ pub(crate) fn u_interval(
 /// lowest (highest) one at a, or the one at b, at both a and b by a margin
 /// far beyond rounding — linear in x, such a row is above (below) it on all
 /// of [a, b]. [`u_interval`] at any x in [a, b] is then the same on `out`
-/// as on `rows`, bit for bit (the bound is set by the same row).
-pub(crate) fn rows_on(rows: &[HalfPlane], a: f64, b: f64, out: &mut Vec<HalfPlane>) {
+/// as on `rows`, bit for bit (the bound is set by the same row). `vals` is
+/// scratch space (its contents are replaced; reused, it spares an
+/// allocation per call).
+pub(crate) fn rows_on_with(
+    rows: &[HalfPlane],
+    a: f64,
+    b: f64,
+    out: &mut Vec<HalfPlane>,
+    vals: &mut Vec<(f64, f64, f64)>,
+) {
     let xm = a.abs().max(b.abs());
     // Each row's bound on u at a and b and its rounding scale (0 for rows
     // on x alone), computed once.
-    let vals: Vec<(f64, f64, f64)> = rows
-        .iter()
-        .map(|h| {
-            if h.au.abs() < 1e-13 {
-                (0.0, 0.0, 0.0)
-            } else {
-                let inv = 1.0 / h.au;
-                let (va, vb) = ((h.r - h.ax * a) / h.au, (h.r - h.ax * b) / h.au);
-                (va, vb, (h.r.abs() + h.ax.abs() * xm) * inv.abs())
-            }
-        })
-        .collect();
+    vals.clear();
+    vals.extend(rows.iter().map(|h| {
+        if h.au.abs() < 1e-13 {
+            (0.0, 0.0, 0.0)
+        } else {
+            let inv = 1.0 / h.au;
+            let (va, vb) = ((h.r - h.ax * a) / h.au, (h.r - h.ax * b) / h.au);
+            (va, vb, (h.r.abs() + h.ax.abs() * xm) * inv.abs())
+        }
+    }));
+    let vals = vals.as_slice();
     // The rows lowest (upper bounds) and highest (lower bounds) at a and b.
     let (mut up, mut lo) = ([usize::MAX; 2], [usize::MAX; 2]);
     for (i, h) in rows.iter().enumerate() {
@@ -176,6 +183,10 @@ pub(crate) fn rows_on(rows: &[HalfPlane], a: f64, b: f64, out: &mut Vec<HalfPlan
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn rows_on(rows: &[HalfPlane], a: f64, b: f64, out: &mut Vec<HalfPlane>) {
+        rows_on_with(rows, a, b, out, &mut Vec::new());
+    }
 
     #[test]
     fn rows_beyond_the_binding_ones_on_the_bracket_are_left_out_and_nothing_changes() {

@@ -7,7 +7,7 @@
 //! x, which is exact for cones), or by an inscribed polygon (conservative).
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
 use super::inscribed::inscribed_polygon;
-use super::interval::{rows_on, u_interval};
+use super::interval::{rows_on_with, u_interval};
 use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
@@ -80,14 +80,15 @@ fn boundary(
 /// Exact x-interval of a stage with cones, inside the LP bracket [xmin, xmax].
 ///
 /// Every evaluation is in [xmin, xmax], so only the rows that can bound u
-/// there are read ([`rows_on`]; 56 → ~10 per stage on the space arm with
-/// wrinkling cones, where ~14 evaluations per stage are made).
+/// there are read ([`super::interval::rows_on_with`]; 56 → ~10 per stage on the
+/// space arm with wrinkling cones, where ~14 evaluations per stage are
+/// made); `vals` is its scratch space.
 fn cone_interval(
     rows: &[HalfPlane],
     cones: &[StageCone],
     xmin: f64,
     xmax: f64,
-    near: &mut Vec<HalfPlane>,
+    (near, vals): (&mut Vec<HalfPlane>, &mut Vec<(f64, f64, f64)>),
 ) -> Result<(f64, f64), (u32, u32)> {
     let measure_all = |x: f64| {
         let it = u_interval(rows, &[], cones, x);
@@ -98,7 +99,7 @@ fn cone_interval(
         return Ok((xmin, xmax));
     }
     near.clear();
-    rows_on(rows, xmin, xmax, near);
+    rows_on_with(rows, xmin, xmax, near, vals);
     let rows = near.as_slice();
     let at = |x: f64| u_interval(rows, &[], cones, x);
     let feasible = |x: f64| at(x).feasible(FEAS_TOL);
@@ -274,6 +275,7 @@ fn solve_ra_into(
     let mut poly = Vec::new();
     let mut buf: Vec<HalfPlane> = Vec::with_capacity(64);
     let mut near: Vec<HalfPlane> = Vec::with_capacity(64);
+    let mut vals: Vec<(f64, f64, f64)> = Vec::with_capacity(64);
     if let Some(out) = check_last(p, stages, &mut poly) {
         return out;
     }
@@ -309,7 +311,7 @@ fn solve_ra_into(
         let (lo, hi) = if cones.is_empty() {
             (xmin, xmax)
         } else {
-            match cone_interval(&buf, cones, xmin, xmax, &mut near) {
+            match cone_interval(&buf, cones, xmin, xmax, (&mut near, &mut vals)) {
                 Ok(v) => v,
                 Err(who) => {
                     return infeasible(
