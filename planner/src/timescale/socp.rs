@@ -301,7 +301,7 @@ fn solve_inner(
     let near = if lattice { NEAR_GREATEST } else { NEAR };
     let mut run = match solve_active(p, stages, &sc, first, (&ra, &kset, near), stats, t0) {
         Ok(r) => r,
-        Err(out) => return out,
+        Err(out) => return *out,
     };
     stats.objective = first;
     if lattice && !within_gap(p, &run, bound) {
@@ -318,7 +318,7 @@ fn solve_inner(
             Instant::now(),
         ) {
             Ok(r) => r,
-            Err(out) => return out,
+            Err(out) => return *out,
         };
         stats.objective = SocpObjective::Duration;
     }
@@ -354,7 +354,7 @@ fn solve_active(
     (ra, kset, near): (&TimeScalingOutcome, &[(f64, f64)], f64),
     stats: &mut SocpStats,
     t0: Instant,
-) -> Result<Run, TimeScalingOutcome> {
+) -> Result<Run, Box<TimeScalingOutcome>> {
     if !ra.is_optimal() || p.pseudo_jerk.is_some() || kset.len() != stages.len() {
         return solve_program(p, stages, sc, objective, None, stats, t0);
     }
@@ -386,7 +386,7 @@ fn solve_program(
     active: Option<(&Selection, &[(f64, f64)])>,
     stats: &mut SocpStats,
     t0: Instant,
-) -> Result<Run, TimeScalingOutcome> {
+) -> Result<Run, Box<TimeScalingOutcome>> {
     let n = stages.len() - 1;
     let (b0, bn) = (p.settings.sd_start.powi(2), p.settings.sd_end.powi(2));
     let nb = n - 1;
@@ -553,13 +553,13 @@ fn solve_program(
     let mut solver = match DefaultSolver::new(&pm, &q, &a, &f.rhs, &cones, settings.clone()) {
         Ok(s) => s,
         Err(e) => {
-            return Err(TimeScalingOutcome::failed(
+            return Err(Box::new(TimeScalingOutcome::failed(
                 Status::SolverFailure {
                     clarabel_status: format!("setup failed: {e}"),
                 },
                 p.grid.clone(),
                 p.warnings.clone(),
-            ))
+            )))
         }
     };
     stats.setup += t1.elapsed().as_secs_f64();
