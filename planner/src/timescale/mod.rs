@@ -8,7 +8,9 @@
 //! - [`constraint`], [`constraints`]: the constraint trait and its types.
 //! - [`settings`], [`outcome`], [`error`]: settings, results, errors.
 //! - `emit`: the path and the constraints' rows at grid points ([`emit_rows`]).
-//! - [`prepared`]: stages shared by both solvers; [`time_scale`].
+//! - [`prepared`]: stages shared by both solvers; [`time_scale`];
+//!   [`Solver::Auto`] (reachability, and the convex program only where the
+//!   lower bound of `greatest` shows a gap or pseudo-jerk is set).
 //! - `stage`, `stages`, `prune`, `lp2`, `interval`, `inscribed`, `active`:
 //!   stage form, stage storage, rows that cannot bind, 2-D LP, 1-D intervals
 //!   (and the rows that can bound one on an x-range), polygonal cones, the
