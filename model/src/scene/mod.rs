@@ -18,10 +18,13 @@
 //! - [`task`]: section `task` and goals
 //! - [`settings`]: section `planner`
 //! - [`verification`]: section `verification` (what `popup export` requires)
+//! - [`deployment`](mod@deployment): section `deployment` (deployment and withdrawal on the
+//!   pneumatic line, planned around the task)
 
 pub mod body;
 pub mod bus;
 pub mod check;
+pub mod deployment;
 pub mod error;
 pub mod limits;
 pub mod payload;
@@ -40,6 +43,7 @@ use serde::{Deserialize, Serialize};
 pub use body::{Body, BodyRole, ShapeSpec};
 pub use bus::{Bus, StationKeeping};
 pub use check::Checker;
+pub use deployment::DeploymentSpec;
 pub use error::{Issue, Issues, SceneError};
 pub use limits::{EeLimits, JointLimits, JointOverride, Limits, TorqueLimits, TorqueRating};
 pub use payload::{Payload, PayloadPhase};
@@ -88,6 +92,10 @@ pub struct Scene {
     /// `[verification]`: the defect sets `popup export` requires PASS reports for.
     #[serde(default)]
     pub verification: Verification,
+    /// `[deployment]`: when present the plan deploys the inflatable links before the task
+    /// and withdraws them after it (plan.json `deployment`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deployment: Option<DeploymentSpec>,
     /// The file this scene was loaded from (empty when parsed from a string).
     #[serde(skip)]
     pub source: PathBuf,
@@ -206,6 +214,9 @@ impl Scene {
         self.task.validate(&self.bodies, c);
         self.planner.validate(c);
         self.verification.validate(self.base_dir(), c);
+        if let Some(d) = &self.deployment {
+            d.validate(self.inflation.as_ref(), c);
+        }
     }
 
     /// The spacecraft bus the robot is mounted on (`robot.mounted_on` naming a
