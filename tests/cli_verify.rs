@@ -107,6 +107,7 @@ fn setup(tag: &str) -> PathBuf {
         rate: 10.0,
         ee_frame: None,
         compensation: None,
+        deployment: None,
         samples,
     };
     std::fs::write(

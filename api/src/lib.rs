@@ -7,6 +7,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`plan`] | plan a scene, verify it in the flexible model, slow down until it passes |
+//! | [`deployment`] | `[deployment]` scenes: the valve timeline, gas budget and motion checks around the plan |
 //! | [`retime`] | waypoints CSV → spline → time-optimal trajectory (→ plan file) |
 //! | [`verify`] | replay plan files with defect sets, under the changed-input policy |
 //! | [`size`] | a tube's moments, allowed loads, stiffness and gas budget |
@@ -21,6 +22,7 @@
 //! [`popup_model::planfile::resample::resample`] (export at a fixed rate).
 
 pub mod campaign;
+pub mod deployment;
 pub mod error;
 pub mod fallback;
 pub mod flex_check;

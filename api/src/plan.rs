@@ -72,6 +72,7 @@ pub fn plan_checked(
     obs: &dyn Observer,
 ) -> Result<Planned, ApiError> {
     options.validate()?;
+    let deployment = crate::deployment::prepare(scene_path, scene, obs)?;
     let failed = |e: popup_planner::plan::PlanError| {
         ApiError::planner(format!("{}: planning failed", scene_path.display()), e)
     };
@@ -127,6 +128,7 @@ pub fn plan_checked(
                 e,
             )
         })?;
+        file.deployment = deployment.as_ref().map(|d| d.record(file.duration));
         if scene.task.compensation == Compensation::Elastostatic {
             obs.stage("elastostatic compensation");
             compensate(

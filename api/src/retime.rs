@@ -490,6 +490,7 @@ fn plan_file(
         rate: c.req.rate,
         ee_frame: Some(c.ee_name.clone()),
         compensation: None,
+        deployment: None,
         samples: r.samples.clone(),
     })
 }

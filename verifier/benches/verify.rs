@@ -95,6 +95,7 @@ fn plan(model: &Model) -> PlanFile {
         rate: 10.0,
         ee_frame: None,
         compensation: None,
+        deployment: None,
         samples,
     }
 }

@@ -1019,6 +1019,7 @@ mod tests {
             rate: 1.0,
             ee_frame: None,
             compensation: None,
+            deployment: None,
             samples: vec![sample(0.0, 0.0), sample(1.0, 0.5), sample(2.0, 1.0)],
         };
         let h = handover_plan(&plan);

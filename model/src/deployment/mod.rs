@@ -12,7 +12,10 @@
 //! - [`wrinkling`] — [`wrinkling_history`], [`window_wrinkling_moment`],
 //!   [`ramp_wrinkling_moment`], [`motion_bounds`].
 //! - [`error`] — [`DeploymentError`].
+//! - [`arm`] — a robot's links on the line and their joints, both sequences, the budget and
+//!   the wrinkling check of each motion, as `plan.json` records it ([`plan_arm_deployment`]).
 
+pub mod arm;
 pub mod error;
 pub mod mission;
 pub mod rules;
@@ -20,6 +23,7 @@ pub mod sequence;
 pub mod timeline;
 pub mod wrinkling;
 
+pub use arm::{plan_arm_deployment, ArmDeployment, ArmDeploymentError, ArmDeploymentInput};
 pub use error::DeploymentError;
 pub use mission::{
     mission_budget, BudgetStatus, CycleBudget, MissionBudget, MissionSettings, Stage,

@@ -106,6 +106,128 @@ impl Check {
     }
 }
 
+/// The `deployment` object: values finite and in range, the deployment on t ≤ 0, the
+/// withdrawal from t = `duration`, events in time order, every checked motion within M_w.
+fn deployment(c: &mut Check, d: &super::deployment::PlanDeployment, duration: f64) {
+    c.positive(|| "deployment.regulator_pressure".into(), d.regulator_pressure, "Pa");
+    if d.links.is_empty() {
+        c.fail("deployment.links", "[]", "at least one link");
+    }
+    for (k, l) in d.links.iter().enumerate() {
+        c.name(|| format!("deployment.links[{k}].link"), &l.link);
+        c.name(|| format!("deployment.links[{k}].joint"), &l.joint);
+        c.positive(|| format!("deployment.links[{k}].volume"), l.volume, "m^3");
+    }
+    let n = d.links.len();
+    let tol = 1e-9 * (1.0 + duration.abs());
+    for (name, q) in [("deployment", &d.deployment), ("withdrawal", &d.withdrawal)] {
+        let key = |f: &str| format!("deployment.{name}.{f}");
+        c.finite(|| key("start"), q.start, "s");
+        c.finite(|| key("end"), q.end, "s");
+        if !(q.end >= q.start) {
+            c.fail(key("end"), format!("{:?}", q.end), "a time >= start (s)");
+        }
+        let anchored = if name == "deployment" {
+            (q.end.abs() <= tol, "0 (the deployment ends when the task starts)", q.end, "end")
+        } else {
+            (
+                (q.start - duration).abs() <= tol,
+                "`duration` (the withdrawal starts when the task ends)",
+                q.start,
+                "start",
+            )
+        };
+        if !anchored.0 {
+            c.fail(key(anchored.3), format!("{:?}", anchored.2), anchored.1);
+        }
+        c.at_least(|| key("gas_drawn"), q.gas_drawn, 0.0, "kg");
+        c.at_least(|| key("gas_vented"), q.gas_vented, 0.0, "kg");
+        let mut last = f64::NEG_INFINITY;
+        for (i, e) in q.events.iter().enumerate() {
+            let k = || key(&format!("events[{i}].t"));
+            if !(e.t.is_finite() && e.t >= last && e.t >= q.start - tol && e.t <= q.end + tol) {
+                c.fail(k(), format!("{:?}", e.t), "a finite time, in order, within the sequence (s)");
+            }
+            last = e.t;
+            match (e.action.as_str(), &e.valve, &e.end) {
+                ("open" | "close", Some(_), None) => {}
+                ("unroll" | "roll", None, Some(end)) if end.is_finite() && *end >= e.t => {}
+                _ => c.fail(
+                    key(&format!("events[{i}]")),
+                    format!("{:?}", e.action),
+                    "a valve `open`/`close` with its valve, or a motion `unroll`/`roll` with its end",
+                ),
+            }
+        }
+        for (i, p) in q.phases.iter().enumerate() {
+            let k = |f: &str| key(&format!("phases[{i}].{f}"));
+            for (f, v) in [
+                ("valve_open", p.valve_open),
+                ("motion_start", p.motion_start),
+                ("motion_end", p.motion_end),
+                ("valve_close", p.valve_close),
+            ] {
+                c.finite(|| k(f), v, "s");
+            }
+            c.at_least(|| k("pressure_start"), p.pressure_start, 0.0, "Pa");
+            c.at_least(|| k("pressure_end"), p.pressure_end, 0.0, "Pa");
+            c.at_least(|| k("gas_drawn"), p.gas_drawn, -1e-12, "kg");
+            c.at_least(|| k("gas_vented"), p.gas_vented, -1e-12, "kg");
+        }
+        for (i, s) in q.samples.iter().enumerate() {
+            let k = |f: &str| key(&format!("samples[{i}].{f}"));
+            c.finite(|| k("t"), s.t, "s");
+            c.at_least(|| k("tank_pressure"), s.tank_pressure, 0.0, "Pa");
+            if s.link_pressure.len() != n {
+                c.fail(k("link_pressure"), format!("{} values", s.link_pressure.len()), format!("{n} (one per link)"));
+            }
+            for (j, &p) in s.link_pressure.iter().enumerate() {
+                c.at_least(|| k(&format!("link_pressure[{j}]")), p, 0.0, "Pa");
+            }
+            c.finite(|| k("gas_drawn"), s.gas_drawn, "kg");
+        }
+    }
+    let g = &d.gas;
+    for (f, v) in [
+        ("usable", g.usable),
+        ("deployment", g.deployment),
+        ("closed_form", g.closed_form),
+        ("mission_drawn", g.mission_drawn),
+        ("mission_leaked", g.mission_leaked),
+        ("mission_vented", g.mission_vented),
+        ("margin", g.margin),
+    ] {
+        c.at_least(|| format!("deployment.gas.{f}"), v, 0.0, "kg");
+    }
+    if g.mission_drawn > g.usable * (1.0 + 1e-9) {
+        c.fail(
+            "deployment.gas.mission_drawn",
+            format!("{:?}", g.mission_drawn),
+            format!("at most the usable gas {:?} kg", g.usable),
+        );
+    }
+    for (i, m) in d.motions.iter().enumerate() {
+        let k = |f: &str| format!("deployment.motions[{i}].{f}");
+        c.finite(|| k("start"), m.start, "s");
+        c.finite(|| k("end"), m.end, "s");
+        c.positive(|| k("travel"), m.travel, "rad");
+        for (j, l) in m.links.iter().enumerate() {
+            let k = |f: &str| format!("deployment.motions[{i}].links[{j}].{f}");
+            c.at_least(|| k("pressure"), l.pressure, 0.0, "Pa");
+            c.at_least(|| k("moment"), l.moment, 0.0, "N·m");
+            match l.ratio {
+                Some(r) if r.is_finite() && r >= 0.0 && (!l.checked || r <= 1.0) => {}
+                None if !l.checked => {}
+                other => c.fail(
+                    k("ratio"),
+                    format!("{other:?}"),
+                    "a ratio in [0, 1] for a checked link (the motion within M_w), >= 0 or absent otherwise",
+                ),
+            }
+        }
+    }
+}
+
 fn unit_of(unit: &str) -> String {
     if unit.is_empty() {
         String::new()
@@ -333,6 +455,9 @@ pub fn validate(plan: &PlanFile) -> Vec<Issue> {
             &Some(k.max_correction.clone()),
         );
         c.finite(|| "compensation.max_residual".into(), k.max_residual, "m");
+    }
+    if let Some(d) = &plan.deployment {
+        deployment(&mut c, d, plan.duration);
     }
     if plan.samples.is_empty() {
         c.fail("samples", "[]", "at least one sample");

@@ -5,6 +5,8 @@
 //! - [`PlanFile`] — inputs (with their SHA-256), robot conditions, limits,
 //!   status, duration, binding constraints, margins and the samples.
 //! - [`hash`] — SHA-256 of input files, and the check `verify` runs.
+//! - [`deployment`](mod@deployment) — the optional `deployment` object: valve timeline,
+//!   pressures, gas and the motions' wrinkling check around the task.
 //! - [`check`] — the range checks [`PlanFile::load`] runs (every physical
 //!   value finite and in range, the samples consistent), by key path.
 //!
@@ -23,6 +25,7 @@
 //! usable.
 
 pub mod check;
+pub mod deployment;
 pub mod hash;
 pub mod resample;
 
@@ -292,6 +295,12 @@ pub struct PlanFile {
     /// records the rigid plan and the prediction. Absent without compensation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compensation: Option<Compensation>,
+    /// The deployment before the task and the withdrawal after it, the mission's gas and
+    /// the wrinkling check of each motion ([`deployment`](mod@deployment): its times are on
+    /// this plan's clock, the deployment ending at t = 0). Absent for scenes without
+    /// `[deployment]` and in older plans.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deployment: Option<deployment::PlanDeployment>,
     pub samples: Vec<PlanSample>,
 }
 

@@ -157,6 +157,13 @@ impl DeploymentSpec {
         if let Err(e) = self.gas.validate() {
             fail_beam(c, e);
         }
+        if self.sequence.motion_duration <= 0.0 {
+            c.fail(
+                "deployment.sequence.motion_duration",
+                self.sequence.motion_duration,
+                "a finite number in (0, 1e5] (s): an instant unroll cannot be checked for wrinkling",
+            );
+        }
         let a = self.unroll_angle;
         if !(a.is_finite() && a > 0.0 && a <= 100.0) {
             c.fail(

@@ -127,6 +127,7 @@ pub fn plan_file(
         rate: plan.settings.sampling.rate_hz,
         ee_frame: Some(model.frame(setup.ee).name.clone()),
         compensation: None,
+        deployment: None,
         samples: r.samples.clone(),
     })
 }

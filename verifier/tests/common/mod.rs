@@ -117,6 +117,7 @@ pub fn hold_plan(
         rate: 10.0,
         ee_frame: None,
         compensation: None,
+        deployment: None,
         samples,
     }
 }
