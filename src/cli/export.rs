@@ -317,6 +317,13 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
         AngleUnit::Deg => "deg",
     };
     let side = if args.motor { "motor" } else { "joint" };
+    // the deployment's and the withdrawal's steps, in time order (plan.json `deployment`)
+    let events: Vec<_> = plan
+        .deployment
+        .iter()
+        .flat_map(|d| d.deployment.events.iter().chain(&d.withdrawal.events))
+        .cloned()
+        .collect();
     let export = Export {
         plan_name: &plan.name,
         joint_names: &plan.joint_names,
@@ -327,6 +334,7 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
         scale: &scale,
         effort_scale: &effort_scale,
         gate: &gate,
+        events: &events,
     };
     let bytes = match format {
         ExportFormat::Csv => export_format::csv(&export).into_bytes(),

@@ -24,6 +24,31 @@ pub struct Export<'a> {
     /// Factor on efforts (1 / gear ratio at the motor).
     pub effort_scale: &'a [f64],
     pub gate: &'a GateResult,
+    /// The plan's deployment and withdrawal steps on the plan's clock (empty without a
+    /// `deployment` in the plan): valve commands and the unroll / roll motions.
+    pub events: &'a [popup_model::planfile::deployment::PlanEvent],
+}
+
+/// One event as a CSV / YAML comment line:
+/// `# event,<t s>,<action>,<valve or joint>,<link>,<end s or empty>`.
+fn event_line(e: &popup_model::planfile::deployment::PlanEvent) -> String {
+    format!(
+        "# event,{},{},{},{},{}\n",
+        num(e.t, 6),
+        e.action,
+        e.valve.as_deref().or(e.joint.as_deref()).unwrap_or(""),
+        e.link,
+        e.end.map(|t| num(t, 6)).unwrap_or_default()
+    )
+}
+
+/// The event lines of the events at or before `t` (`before`) or after it.
+fn event_lines(e: &Export, t: f64, before: bool) -> String {
+    e.events
+        .iter()
+        .filter(|v| (v.t <= t) == before)
+        .map(event_line)
+        .collect()
 }
 
 /// `v + 0.0` turns -0.0 into 0.0, so no "-0" is written.
@@ -73,6 +98,13 @@ fn scaled(v: &[f64], s: &[f64]) -> Vec<f64> {
 
 pub fn csv(e: &Export) -> String {
     let mut s = comment_header(e);
+    // the deployment's steps (t < the first row) before the columns, the withdrawal's after
+    // the last row
+    let first = e.rows.first().map_or(0.0, |r| r.t);
+    if !e.events.is_empty() {
+        s.push_str("# event,t [s],action,valve or joint,link,end [s]\n");
+        s.push_str(&event_lines(e, first, true));
+    }
     s.push_str("t [s]");
     let u = e.unit;
     let effort = e.rows.iter().all(|r| r.tau.is_some());
@@ -109,13 +141,14 @@ pub fn csv(e: &Export) -> String {
         }
         s.push('\n');
     }
+    s.push_str(&event_lines(e, first, false));
     s
 }
 
 pub fn json(e: &Export) -> serde_json::Result<Vec<u8>> {
     let effort = e.rows.iter().all(|r| r.tau.is_some());
     let g = e.gate;
-    serde_json::to_vec_pretty(&json!({
+    let mut v = json!({
         "plan": e.plan_name,
         "plan_sha256": g.plan_sha256,
         "verification": {
@@ -141,7 +174,11 @@ pub fn json(e: &Export) -> serde_json::Result<Vec<u8>> {
         } else {
             serde_json::Value::Null
         },
-    }))
+    });
+    if !e.events.is_empty() {
+        v["valve_events"] = serde_json::to_value(e.events)?;
+    }
+    serde_json::to_vec_pretty(&v)
 }
 
 /// `time_from_start` as ROS 2's `builtin_interfaces/Duration`: whole seconds
@@ -190,8 +227,19 @@ fn trajectory_yaml(e: &Export, indent: usize) -> String {
 }
 
 /// `trajectory_msgs/msg/JointTrajectory`.
+/// The YAML header: the `#` lines, then every deployment / withdrawal event as a `#` line
+/// (a JointTrajectory has no field for valves; the JSON export has them as data).
+fn yaml_header(e: &Export) -> String {
+    let mut s = comment_header(e);
+    if !e.events.is_empty() {
+        s.push_str("# event,t [s],action,valve or joint,link,end [s] (t on the trajectory's clock: the deployment before 0, the withdrawal after the last point)\n");
+        s.extend(e.events.iter().map(event_line));
+    }
+    s
+}
+
 pub fn ros2_yaml(e: &Export) -> String {
-    format!("{}{}", comment_header(e), trajectory_yaml(e, 0))
+    format!("{}{}", yaml_header(e), trajectory_yaml(e, 0))
 }
 
 /// `control_msgs/action/FollowJointTrajectory` goal: the trajectory under
@@ -199,7 +247,7 @@ pub fn ros2_yaml(e: &Export) -> String {
 pub fn ros2_goal_yaml(e: &Export) -> String {
     format!(
         "{}trajectory:\n{}",
-        comment_header(e),
+        yaml_header(e),
         trajectory_yaml(e, 2)
     )
 }
