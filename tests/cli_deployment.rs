@@ -143,6 +143,29 @@ fn shipped_scene_deploys_within_the_tank_and_withdraws() {
 }
 
 #[test]
+fn plans_are_byte_identical_and_the_hash_covers_the_deployment() {
+    let (a, b) = (tmp("deploy", "det-a"), tmp("deploy", "det-b"));
+    let (pa, pb) = (plan("deployment_lab", &a), plan("deployment_lab", &b));
+    let text_a = std::fs::read_to_string(&pa).unwrap();
+    assert_eq!(text_a, std::fs::read_to_string(&pb).unwrap());
+    // an edit inside `deployment` is an edit of the plan
+    let first = text_a.find("\"gas_drawn\": ").unwrap();
+    let mut edited = text_a.clone();
+    edited.insert_str(first + "\"gas_drawn\": ".len(), "1");
+    std::fs::write(&pa, edited).unwrap();
+    let out = popup(&["verify", pa.to_str().unwrap()]);
+    assert!(!out.status.success() && text(&out).contains("edited"), "{}", text(&out));
+    // a plan without the object (an older plan) still loads: verify replays it
+    let mut v: Value = serde_json::from_str(&text_a).unwrap();
+    let m = v.as_object_mut().unwrap();
+    m.remove("deployment");
+    m.remove("content_sha256");
+    std::fs::write(&pb, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let out = popup(&["verify", pb.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out));
+}
+
+#[test]
 fn a_tank_too_small_fails_naming_the_link_and_the_gas() {
     let dir = tmp("deploy", "tiny");
     let scene = edited_scene(&dir, "deployment_lab", "popup_prototype", |t| {

@@ -313,6 +313,23 @@ fn summary(plan: &ScenePlan, file: &PlanFile, dir: &Path) -> String {
             c.max_range
         );
     }
+    if let Some(d) = &file.deployment {
+        let max = d.motions.iter().map(|m| m.max_ratio).fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "  deployment:   {:.1} s before t = 0 ({} valve/motion steps), withdrawal {:.1} s after the task; \
+             gas {:.4e} kg per deployment, mission {:.4e} of {:.4e} kg usable (margin {:.4e} kg); \
+             unroll/roll max M/M_allowed = {:.4} (plan.json `deployment`; popup verify does not replay it)",
+            -d.deployment.start,
+            d.deployment.events.len() + d.withdrawal.events.len(),
+            d.withdrawal.end - d.withdrawal.start,
+            d.gas.deployment,
+            d.gas.mission_drawn,
+            d.gas.usable,
+            d.gas.margin,
+            max
+        );
+    }
     if file.binding.is_empty() {
         let _ = writeln!(s, "  binding:      none");
     } else {
