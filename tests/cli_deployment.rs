@@ -28,7 +28,8 @@ fn at(seq: &Value, action: &str, what: &str) -> f64 {
         .unwrap()
         .iter()
         .find(|e| {
-            e["action"] == action && (e["valve"] == what || (e["valve"].is_null() && e["link"] == what))
+            e["action"] == action
+                && (e["valve"] == what || (e["valve"].is_null() && e["link"] == what))
         })
         .map(|e| f(&e["t"]))
         .unwrap_or_else(|| panic!("no {action} {what} in {seq}"))
@@ -56,14 +57,21 @@ fn shipped_scene_deploys_within_the_tank_and_withdraws() {
     let volumes: Vec<f64> = LINKS.iter().map(|(_, r, l)| PI * r * r * l).collect();
     for (k, ((name, _, _), joint)) in LINKS.iter().zip(["joint2", "joint3"]).enumerate() {
         let l = &d["links"][k];
-        assert_eq!((l["link"].as_str(), l["joint"].as_str()), (Some(*name), Some(joint)));
+        assert_eq!(
+            (l["link"].as_str(), l["joint"].as_str()),
+            (Some(*name), Some(joint))
+        );
         assert_eq!(l["valve_in"], format!("V{}in", k + 1));
         assert!((f(&l["volume"]) - volumes[k]).abs() < 1e-12, "{l}");
     }
 
     // Deployment, distal first, ending when the task starts (t = 0).
     let dep = &d["deployment"];
-    assert!(f(&dep["start"]) < 0.0 && f(&dep["end"]) == 0.0, "{}", dep["end"]);
+    assert!(
+        f(&dep["start"]) < 0.0 && f(&dep["end"]) == 0.0,
+        "{}",
+        dep["end"]
+    );
     let (v2in, v1in) = (at(dep, "open", "V2in"), at(dep, "open", "V1in"));
     assert!(v2in < v1in, "V2in {v2in} before V1in {v1in}");
     assert!(at(dep, "close", "V2in") <= v1in);
@@ -73,7 +81,10 @@ fn shipped_scene_deploys_within_the_tank_and_withdraws() {
         let open = at(dep, "open", &format!("V{}in", k + 1));
         assert!(t > open, "{link}: unroll at {t} after its valve at {open}");
         let p_start = pressure_at(dep, k, t);
-        assert!((p_start - 0.5 * P_R).abs() < 1.0, "{link} at the unroll: {p_start} Pa");
+        assert!(
+            (p_start - 0.5 * P_R).abs() < 1.0,
+            "{link} at the unroll: {p_start} Pa"
+        );
         // and its valve closes at close_fraction p_R
         let close = at(dep, "close", &format!("V{}in", k + 1));
         assert!((pressure_at(dep, k, close) - CLOSE * P_R).abs() < 1.0);
@@ -108,7 +119,10 @@ fn shipped_scene_deploys_within_the_tank_and_withdraws() {
     let (v2out, v1out) = (at(wd, "open", "V2out"), at(wd, "open", "V1out"));
     assert!(v2out < v1out && at(wd, "close", "V2out") <= v1out);
     assert!(at(wd, "close", "V1out") <= f(&wd["end"]));
-    assert!(rel(f(&wd["gas_vented"]), total) < 1e-6, "all the gas leaves");
+    assert!(
+        rel(f(&wd["gas_vented"]), total) < 1e-6,
+        "all the gas leaves"
+    );
 
     // Motions: the quintic's peaks, every checked link within M_w, M_w ∝ p (Wielgosz).
     let motions = d["motions"].as_array().unwrap();
@@ -116,16 +130,32 @@ fn shipped_scene_deploys_within_the_tank_and_withdraws() {
     let (travel, t_m) = (PI / 2.0, 10.0);
     for m in motions {
         assert!(rel(f(&m["peak_velocity"]), 1.875 * travel / t_m) < 1e-12);
-        assert!(rel(f(&m["peak_acceleration"]), 10.0 / 3f64.sqrt() * travel / (t_m * t_m)) < 1e-12);
+        assert!(
+            rel(
+                f(&m["peak_acceleration"]),
+                10.0 / 3f64.sqrt() * travel / (t_m * t_m)
+            ) < 1e-12
+        );
         for l in m["links"].as_array().unwrap() {
             if l["checked"] == true {
                 let r = f(&l["ratio"]);
-                assert!(r <= 1.0 && rel(r, f(&l["moment"]) / f(&l["allowed_moment"])) < 1e-12, "{l}");
+                assert!(
+                    r <= 1.0 && rel(r, f(&l["moment"]) / f(&l["allowed_moment"])) < 1e-12,
+                    "{l}"
+                );
             }
         }
         if m["kind"] == "unroll" {
-            let own = m["links"].as_array().unwrap().iter().find(|l| l["link"] == m["link"]).unwrap();
-            assert_eq!(own["checked"], true, "an unrolling link is held to M_w: {m}");
+            let own = m["links"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|l| l["link"] == m["link"])
+                .unwrap();
+            assert_eq!(
+                own["checked"], true,
+                "an unrolling link is held to M_w: {m}"
+            );
             assert!((f(&own["pressure"]) - 0.5 * P_R).abs() < 1.0);
         }
     }
@@ -133,13 +163,23 @@ fn shipped_scene_deploys_within_the_tank_and_withdraws() {
         motions
             .iter()
             .find(|m| m["sequence"] == seq && m["link"] == moving)
-            .and_then(|m| m["links"].as_array().unwrap().iter().find(|l| l["link"] == "link1").cloned())
+            .and_then(|m| {
+                m["links"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .find(|l| l["link"] == "link1")
+                    .cloned()
+            })
             .map(|l| (f(&l["pressure"]), f(&l["allowed_moment"])))
             .unwrap()
     };
     let (p_half, m_half) = allowed("deployment", "link1");
     let (p_full, m_full) = allowed("withdrawal", "link2");
-    assert!(rel(m_full / m_half, p_full / p_half) < 1e-9, "M_w of link1 linear in p");
+    assert!(
+        rel(m_full / m_half, p_full / p_half) < 1e-9,
+        "M_w of link1 linear in p"
+    );
 }
 
 #[test]
@@ -151,10 +191,14 @@ fn plans_are_byte_identical_and_the_hash_covers_the_deployment() {
     // an edit inside `deployment` is an edit of the plan
     let first = text_a.find("\"gas_drawn\": ").unwrap();
     let mut edited = text_a.clone();
-    edited.insert_str(first + "\"gas_drawn\": ".len(), "1");
+    edited.insert(first + "\"gas_drawn\": ".len(), '1');
     std::fs::write(&pa, edited).unwrap();
     let out = popup(&["verify", pa.to_str().unwrap()]);
-    assert!(!out.status.success() && text(&out).contains("edited"), "{}", text(&out));
+    assert!(
+        !out.status.success() && text(&out).contains("edited"),
+        "{}",
+        text(&out)
+    );
     // a plan without the object (an older plan) still loads: verify replays it
     let mut v: Value = serde_json::from_str(&text_a).unwrap();
     let m = v.as_object_mut().unwrap();
@@ -177,7 +221,13 @@ fn a_tank_too_small_fails_naming_the_link_and_the_gas() {
     assert_eq!(out.status.code(), Some(2), "{msg}");
     assert!(!out_dir.join("plan.json").exists(), "nothing written");
     // link 2 (5.7 L) fills from the 1e-4 m^3 tank, link 1 (13.6 L) cannot
-    for s in ["link `link1`", "V1in", "kg of gas", "usable", "`deployment.gas.tank_volume` >="] {
+    for s in [
+        "link `link1`",
+        "V1in",
+        "kg of gas",
+        "usable",
+        "`deployment.gas.tank_volume` >=",
+    ] {
         assert!(msg.contains(s), "{s:?} in {msg}");
     }
     // the volume it suggests: the mission's 10 inflations over the usable pressure drop
@@ -218,8 +268,14 @@ fn export_interleaves_the_events_and_verify_passes_the_task() {
     let dir = tmp("deploy", "export");
     let plan_path = plan("deployment_lab", &dir);
     let p = json(&plan_path);
-    let n_events = p["deployment"]["deployment"]["events"].as_array().unwrap().len()
-        + p["deployment"]["withdrawal"]["events"].as_array().unwrap().len();
+    let n_events = p["deployment"]["deployment"]["events"]
+        .as_array()
+        .unwrap()
+        .len()
+        + p["deployment"]["withdrawal"]["events"]
+            .as_array()
+            .unwrap()
+            .len();
     let ok = |args: &[&str]| {
         let out = popup(args);
         assert!(out.status.success(), "{}", text(&out));
@@ -227,7 +283,13 @@ fn export_interleaves_the_events_and_verify_passes_the_task() {
     let csv = dir.join("t.csv");
     let js = dir.join("t.json");
     for o in [&csv, &js] {
-        ok(&["export", plan_path.to_str().unwrap(), "--unverified", "-o", o.to_str().unwrap()]);
+        ok(&[
+            "export",
+            plan_path.to_str().unwrap(),
+            "--unverified",
+            "-o",
+            o.to_str().unwrap(),
+        ]);
     }
     let text_csv = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text_csv.lines().collect();
@@ -241,7 +303,13 @@ fn export_interleaves_the_events_and_verify_passes_the_task() {
     assert_eq!(events.len(), n_events);
     // the deployment's events before the columns, the withdrawal's after the last row
     let before = events.iter().filter(|(i, _)| *i < header).count();
-    assert_eq!(before, p["deployment"]["deployment"]["events"].as_array().unwrap().len());
+    assert_eq!(
+        before,
+        p["deployment"]["deployment"]["events"]
+            .as_array()
+            .unwrap()
+            .len()
+    );
     assert!(events[0].1.contains(",open,V2in,link2,"), "{}", events[0].1);
     assert!(lines.last().unwrap().contains(",close,V1out,link1,"));
     let j = json(&js);
@@ -250,5 +318,9 @@ fn export_interleaves_the_events_and_verify_passes_the_task() {
     assert!(ve.windows(2).all(|w| f(&w[0]["t"]) <= f(&w[1]["t"])));
     // popup verify replays the task (not the deployment) at its defaults
     let out = popup(&["verify", plan_path.to_str().unwrap()]);
-    assert!(out.status.success() && text(&out).contains("PASS"), "{}", text(&out));
+    assert!(
+        out.status.success() && text(&out).contains("PASS"),
+        "{}",
+        text(&out)
+    );
 }

@@ -8,7 +8,9 @@
 use std::path::Path;
 
 use popup_model::beam::collapse::CollapseSettings;
-use popup_model::deployment::{plan_arm_deployment, ArmDeployment, ArmDeploymentError, ArmDeploymentInput};
+use popup_model::deployment::{
+    plan_arm_deployment, ArmDeployment, ArmDeploymentError, ArmDeploymentInput,
+};
 use popup_model::scene::Scene;
 use popup_planner::plan::{formulation, RobotSetup};
 

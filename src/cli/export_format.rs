@@ -245,11 +245,7 @@ pub fn ros2_yaml(e: &Export) -> String {
 /// `control_msgs/action/FollowJointTrajectory` goal: the trajectory under
 /// `trajectory:` (the tolerances left at the controller's defaults).
 pub fn ros2_goal_yaml(e: &Export) -> String {
-    format!(
-        "{}trajectory:\n{}",
-        yaml_header(e),
-        trajectory_yaml(e, 2)
-    )
+    format!("{}trajectory:\n{}", yaml_header(e), trajectory_yaml(e, 2))
 }
 
 #[cfg(test)]

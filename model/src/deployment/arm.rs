@@ -179,6 +179,8 @@ pub struct ArmDeployment {
 }
 
 /// The line's links of `model`, proximal first: (URDF link, joint, q index, tube).
+// The Err is the final outcome of the deployment (built once, reported to the user).
+#[allow(clippy::result_large_err)]
 pub fn line_links(model: &Model) -> Result<Vec<(String, String, usize, Tube)>, ArmDeploymentError> {
     let mut infl: Vec<_> = model.inflatables().iter().collect();
     if infl.is_empty() {
@@ -214,6 +216,8 @@ fn seq_err(source: DeploymentError) -> ArmDeploymentError {
 
 /// Deploys and withdraws the inflatable links of `model` (q0, gravity in the base frame),
 /// budgets the mission and checks every motion (module doc).
+// The Err is the final outcome of the deployment (built once, reported to the user).
+#[allow(clippy::result_large_err)]
 pub fn plan_arm_deployment(
     model: &Model,
     q0: &DVector<f64>,
@@ -221,11 +225,10 @@ pub fn plan_arm_deployment(
     input: &ArmDeploymentInput,
 ) -> Result<ArmDeployment, ArmDeploymentError> {
     let links = line_links(model)?;
-    let tubes: Vec<Tube> = links.iter().map(|l| l.3.clone()).collect();
+    let tubes: Vec<Tube> = links.iter().map(|l| l.3).collect();
     let line = Line::new(&input.gas, &input.line, &tubes).map_err(|e| seq_err(e.into()))?;
     let start = line.initial_state();
-    let budget =
-        mission_budget(&line, &start, &input.sequence, &input.mission).map_err(seq_err)?;
+    let budget = mission_budget(&line, &start, &input.sequence, &input.mission).map_err(seq_err)?;
     if let BudgetStatus::Short {
         cycle,
         stage,
@@ -236,14 +239,23 @@ pub fn plan_arm_deployment(
     } = budget.status
     {
         return Err(short(
-            &line, input, &links, cycle, stage, link, gas_needed, gas_available,
+            &line,
+            input,
+            &links,
+            cycle,
+            stage,
+            link,
+            gas_needed,
+            gas_available,
             pressure_reached,
         ));
     }
     let deployment = deploy(&line, &start, &input.sequence).map_err(seq_err)?;
     let withdrawal = withdraw(&line, &deployment.end, &input.sequence).map_err(seq_err)?;
     let p_close = input.sequence.close_fraction * line.settings().regulator.pressure;
-    let closed_form_gas = (0..line.links()).map(|k| line.link_mass_at(k, p_close)).sum();
+    let closed_form_gas = (0..line.links())
+        .map(|k| line.link_mass_at(k, p_close))
+        .sum();
     let mut motions = Vec::new();
     for t in [&deployment, &withdrawal] {
         for e in &t.events {
@@ -289,14 +301,20 @@ fn short(
         Stage::TopUp => input.mission.top_up_fraction * p_r,
     };
     let p_close = input.sequence.close_fraction * p_r;
-    let one: f64 = (0..line.links()).map(|k| line.link_mass_at(k, p_close)).sum();
+    let one: f64 = (0..line.links())
+        .map(|k| line.link_mass_at(k, p_close))
+        .sum();
     let rt = input.gas.gas_constant * input.gas.temperature;
-    let leak = input.mission.leak_rate * input.mission.work_duration * line.volumes().iter().sum::<f64>()
-        / rt;
+    let leak =
+        input.mission.leak_rate * input.mission.work_duration * line.volumes().iter().sum::<f64>()
+            / rt;
     let mission_gas = f64::from(input.mission.deployments) * (one + leak);
     let sufficient = |gas: &GasSupply| -> bool {
-        let Ok(l) = Line::new(gas, &input.line, &links.iter().map(|l| l.3.clone()).collect::<Vec<_>>())
-        else {
+        let Ok(l) = Line::new(
+            gas,
+            &input.line,
+            &links.iter().map(|l| l.3).collect::<Vec<_>>(),
+        ) else {
             return false;
         };
         matches!(
@@ -366,6 +384,8 @@ fn least(x0: f64, ok: impl Fn(f64) -> bool) -> f64 {
 }
 
 #[allow(clippy::too_many_arguments)]
+// The Err is the final outcome of the deployment (built once, reported to the user).
+#[allow(clippy::result_large_err)]
 fn check_motion(
     model: &Model,
     q0: &DVector<f64>,

@@ -109,7 +109,11 @@ impl Check {
 /// The `deployment` object: values finite and in range, the deployment on t ≤ 0, the
 /// withdrawal from t = `duration`, events in time order, every checked motion within M_w.
 fn deployment(c: &mut Check, d: &super::deployment::PlanDeployment, duration: f64) {
-    c.positive(|| "deployment.regulator_pressure".into(), d.regulator_pressure, "Pa");
+    c.positive(
+        || "deployment.regulator_pressure".into(),
+        d.regulator_pressure,
+        "Pa",
+    );
     if d.links.is_empty() {
         c.fail("deployment.links", "[]", "at least one link");
     }
@@ -124,11 +128,16 @@ fn deployment(c: &mut Check, d: &super::deployment::PlanDeployment, duration: f6
         let key = |f: &str| format!("deployment.{name}.{f}");
         c.finite(|| key("start"), q.start, "s");
         c.finite(|| key("end"), q.end, "s");
-        if !(q.end >= q.start) {
+        if q.end.is_nan() || q.start.is_nan() || q.end < q.start {
             c.fail(key("end"), format!("{:?}", q.end), "a time >= start (s)");
         }
         let anchored = if name == "deployment" {
-            (q.end.abs() <= tol, "0 (the deployment ends when the task starts)", q.end, "end")
+            (
+                q.end.abs() <= tol,
+                "0 (the deployment ends when the task starts)",
+                q.end,
+                "end",
+            )
         } else {
             (
                 (q.start - duration).abs() <= tol,
@@ -146,7 +155,11 @@ fn deployment(c: &mut Check, d: &super::deployment::PlanDeployment, duration: f6
         for (i, e) in q.events.iter().enumerate() {
             let k = || key(&format!("events[{i}].t"));
             if !(e.t.is_finite() && e.t >= last && e.t >= q.start - tol && e.t <= q.end + tol) {
-                c.fail(k(), format!("{:?}", e.t), "a finite time, in order, within the sequence (s)");
+                c.fail(
+                    k(),
+                    format!("{:?}", e.t),
+                    "a finite time, in order, within the sequence (s)",
+                );
             }
             last = e.t;
             match (e.action.as_str(), &e.valve, &e.end) {
@@ -179,7 +192,11 @@ fn deployment(c: &mut Check, d: &super::deployment::PlanDeployment, duration: f6
             c.finite(|| k("t"), s.t, "s");
             c.at_least(|| k("tank_pressure"), s.tank_pressure, 0.0, "Pa");
             if s.link_pressure.len() != n {
-                c.fail(k("link_pressure"), format!("{} values", s.link_pressure.len()), format!("{n} (one per link)"));
+                c.fail(
+                    k("link_pressure"),
+                    format!("{} values", s.link_pressure.len()),
+                    format!("{n} (one per link)"),
+                );
             }
             for (j, &p) in s.link_pressure.iter().enumerate() {
                 c.at_least(|| k(&format!("link_pressure[{j}]")), p, 0.0, "Pa");
