@@ -234,3 +234,27 @@ fn debris_scenes_state_their_bus_explicitly() {
     // the lab scenes are fixed-base
     assert!(load("lab_target_a.toml").bus().is_none());
 }
+
+/// The `[deployment]` lines of the README's reference block (commented out there: the block
+/// has per-link pressures) parse with strict keys and are the defaults they claim.
+#[test]
+fn the_readme_deployment_reference_is_the_defaults() {
+    use popup_model::scene::DeploymentSpec;
+    let readme = std::fs::read_to_string(scene_path("README.md")).unwrap();
+    let start = readme.find("# [deployment]").expect("deployment block");
+    let len = readme[start..].find("```").unwrap();
+    let text: String = readme[start..start + len]
+        .lines()
+        .map(|l| l.strip_prefix("# ").unwrap_or(l))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let table: toml::Table = toml::from_str(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let spec: DeploymentSpec = table["deployment"].clone().try_into().unwrap();
+    let mut expected = DeploymentSpec::default();
+    expected.pneumatic.regulator.pressure = Some(60000.0);
+    assert_eq!(spec.sequence, expected.sequence);
+    assert_eq!(spec.gas, expected.gas);
+    assert_eq!(spec.mission, expected.mission);
+    assert_eq!(spec.pneumatic, expected.pneumatic);
+    assert!((spec.unroll_angle - expected.unroll_angle).abs() < 1e-4);
+}
