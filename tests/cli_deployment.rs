@@ -324,3 +324,32 @@ fn export_interleaves_the_events_and_verify_passes_the_task() {
         text(&out)
     );
 }
+
+#[test]
+fn an_unroll_too_fast_for_the_ramping_link_fails_naming_it() {
+    let dir = tmp("deploy", "fast");
+    // a quarter turn in 0.2 s: peak q̈ = 10/√3 · (π/2) / 0.04 ≈ 227 rad/s²
+    let scene = edited_scene(&dir, "deployment_lab", "popup_prototype", |t| {
+        t.replace("motion_duration = 10.0 ", "motion_duration = 0.2 ")
+    });
+    let out_dir = dir.join("out");
+    let out = popup_plan(&scene, &out_dir);
+    let msg = text(&out);
+    assert_eq!(out.status.code(), Some(2), "{msg}");
+    assert!(!out_dir.join("plan.json").exists());
+    for s in [
+        "the unroll of link `link2` by `joint3`",
+        "bends link `link2`",
+        "30000 Pa",
+        "x the",
+    ] {
+        assert!(msg.contains(s), "{s:?} in {msg}");
+    }
+    let ratio: f64 = msg
+        .split(" N·m, ")
+        .nth(1)
+        .and_then(|s| s.split(" x the").next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no ratio in {msg}"));
+    assert!(ratio > 1.0, "{ratio}");
+}
