@@ -90,7 +90,7 @@ pub fn plan_checked(
             settings.dynamic_scale
         ));
         let mut plan = plan_scene_with(scene, settings.clone()).map_err(failed)?;
-        if settings.time_scaling.solver == Solver::Socp && needs_fallback(&plan.retimed.checked) {
+        if settings.time_scaling.solver != Solver::Ra && needs_fallback(&plan.retimed.checked) {
             let mut ra = settings.clone();
             ra.time_scaling.solver = Solver::Ra;
             let alt = plan_scene_with(scene, ra).map_err(failed)?;
