@@ -186,6 +186,8 @@ fn sweep_solves_with_socp(extra: &[&str], name: &str) {
         "--grid",
         "2000",
         "--no-flex-check",
+        "--solver",
+        "socp",
         "-o",
         plan.to_str().unwrap(),
     ];
@@ -260,7 +262,12 @@ fn vmax_1e_5_is_solved_by_socp_to_the_reachability_duration() {
     // 0.5236 rad of joint 1 at 1e-5 rad/s: ~52 500 s, plus the ramps.
     assert!(socp > 52_000.0 && socp < 53_000.0, "{socp}");
     assert!(((socp - ra) / ra).abs() < 1e-6, "socp {socp} vs ra {ra}");
-    assert_eq!(t["duration"].as_f64().unwrap(), socp);
+    // The default (auto) answers by reachability here: its duration is ra's.
+    let default = t["duration"].as_f64().unwrap();
+    assert!(
+        ((default - socp) / socp).abs() < 1e-6,
+        "default {default} vs socp {socp}"
+    );
 }
 
 #[test]
