@@ -55,16 +55,10 @@ fn spec(d: &Path, text: &str) -> String {
     p.to_string_lossy().into_owned()
 }
 
-/// From the handover at 50–60 % of the pressure the links wrinkle under
-/// gravity at rest, in every sample: the slower round has the same moment
-/// ratio (a static load), and the search stops without a robust plan
-/// (exit 1) once slowing further leaves no feasible plan or cuts no failure.
-#[test]
-fn a_static_low_pressure_is_not_cured_by_slowing_down() {
-    let d = common::tmp("cli-robust", "static-pressure");
-    let spec = spec(&d, "pressure_scale = { uniform = [0.5, 0.6] }\n");
-    let out_dir = d.join("out");
-    let (code, out, err) = run(&[
+/// `popup robust` of lab A from the handover: 4 samples of `spec`, seed 2,
+/// target 0.5, screening settings, into `out_dir`.
+fn robust_from_handover(spec: &str, out_dir: &Path) -> (i32, String, String) {
+    run(&[
         "robust",
         "scenes/lab_target_a.toml",
         "--samples",
@@ -76,12 +70,24 @@ fn a_static_low_pressure_is_not_cured_by_slowing_down() {
         "--from",
         "handover",
         "--defects-spec",
-        &spec,
+        spec,
         "--settings",
         "scenes/campaigns/verify_fast.toml",
         "-o",
-        s(&out_dir),
-    ]);
+        s(out_dir),
+    ])
+}
+
+/// From the handover at 50–60 % of the pressure the links wrinkle under
+/// gravity at rest, in every sample: the slower round has the same moment
+/// ratio (a static load), and the search stops without a robust plan
+/// (exit 1) once slowing further leaves no feasible plan or cuts no failure.
+#[test]
+fn a_static_low_pressure_is_not_cured_by_slowing_down() {
+    let d = common::tmp("cli-robust", "static-pressure");
+    let spec = spec(&d, "pressure_scale = { uniform = [0.5, 0.6] }\n");
+    let out_dir = d.join("out");
+    let (code, out, err) = robust_from_handover(&spec, &out_dir);
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("NOT reached"), "{out}");
     let o = json(&out_dir.join("robust.json"));
@@ -107,24 +113,7 @@ fn a_static_overload_stops_with_the_slower_rounds_infeasibility() {
     let d = common::tmp("cli-robust", "static");
     let spec = spec(&d, "[payload]\nmass_scale = { uniform = [4.0, 5.0] }\n");
     let out_dir = d.join("out");
-    let (code, out, err) = run(&[
-        "robust",
-        "scenes/lab_target_a.toml",
-        "--samples",
-        "4",
-        "--seed",
-        "2",
-        "--target",
-        "0.5",
-        "--from",
-        "handover",
-        "--defects-spec",
-        &spec,
-        "--settings",
-        "scenes/campaigns/verify_fast.toml",
-        "-o",
-        s(&out_dir),
-    ]);
+    let (code, out, err) = robust_from_handover(&spec, &out_dir);
     assert_eq!(code, 1, "{out}{err}");
     assert!(
         out.contains("NOT reached: slowing to dynamic scale"),
