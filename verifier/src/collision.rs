@@ -12,6 +12,7 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use popup_model::robot::{pose_from_urdf, Model};
 use popup_model::scene::{Scene, ShapeSpec};
 use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::parry::bounding_volume::BoundingSphere;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
 
@@ -24,6 +25,8 @@ struct RobotShape {
     body: usize,
     in_link: Pose,
     shape: SharedShape,
+    /// The shape's bounding sphere in its own frame.
+    sphere: BoundingSphere,
 }
 
 /// A static scene body.
@@ -32,6 +35,8 @@ struct SceneShape {
     pose: Pose,
     shape: SharedShape,
     mounted: bool,
+    /// The shape's bounding sphere in the world frame.
+    sphere: BoundingSphere,
 }
 
 /// The closest robot–scene pair at one instant.
@@ -125,6 +130,7 @@ impl CollisionModel {
                     robot.push(RobotShape {
                         body: b,
                         in_link: o * local,
+                        sphere: shape.compute_local_bounding_sphere(),
                         shape,
                     });
                 }
@@ -136,12 +142,16 @@ impl CollisionModel {
             for b in sc.static_bodies() {
                 check_sizes(&format!("scene body `{}`", b.name), &scene_sizes(&b.shape))?;
                 match scene_shape(&b.shape) {
-                    Some((shape, local)) => scene_shapes.push(SceneShape {
-                        name: b.name.clone(),
-                        pose: to_pose(&b.pose.to_isometry()) * local,
-                        shape,
-                        mounted: sc.robot.mounted_on.as_deref() == Some(b.name.as_str()),
-                    }),
+                    Some((shape, local)) => {
+                        let pose = to_pose(&b.pose.to_isometry()) * local;
+                        scene_shapes.push(SceneShape {
+                            name: b.name.clone(),
+                            sphere: shape.compute_bounding_sphere(&pose),
+                            pose,
+                            shape,
+                            mounted: sc.robot.mounted_on.as_deref() == Some(b.name.as_str()),
+                        })
+                    }
                     None => skipped.push(b.name.clone()),
                 }
             }
@@ -171,29 +181,29 @@ impl CollisionModel {
         if self.scene.is_empty() {
             return Ok(None);
         }
-        let mut best: Option<Clearance> = None;
-        let mut consider = |d: f64, a: &str, b: &str| {
-            if best.as_ref().is_none_or(|c| d < c.distance) {
-                best = Some(Clearance {
-                    distance: d,
-                    pair: format!("{a} <-> {b}"),
-                });
-            }
-        };
-        for rs in &self.robot {
+        // Every pair in a fixed order; GJK only where the pair's bounding
+        // spheres could be closer than the best pair so far (or than the
+        // nearest centres: each shape's centre is inside it, so the centres'
+        // distance bounds the pair's from above). A pair skipped so has a
+        // distance above the minimum, so the result is the one a full scan gives.
+        let mut pairs: Vec<Candidate> = Vec::new();
+        for (ri, rs) in self.robot.iter().enumerate() {
             let on_base = sim.body_of[rs.body].0 == sim.base;
             let pose = sim.link_pose(rs.body) * rs.in_link;
-            for s in &self.scene {
+            let sphere = rs.sphere.transform_by(&pose);
+            for (si, s) in self.scene.iter().enumerate() {
                 if (s.mounted && on_base) || skip == Some(s.name.as_str()) {
                     continue;
                 }
-                let a = &model.bodies()[rs.body].name;
-                let d = signed_distance(&pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref())
-                    .ok_or_else(|| unmeasurable(a, &s.name))?;
-                consider(d, a, &s.name);
+                pairs.push(Candidate::new(
+                    Part::Rigid(ri, pose),
+                    &sphere,
+                    si,
+                    &s.sphere,
+                ));
             }
         }
-        for l in &sim.links {
+        for (li, l) in sim.links.iter().enumerate() {
             let bodies = &sim.world.bodies;
             let root = *bodies[l.flex.parent].position() * l.root_in_parent;
             let mut pts = vec![root.translation];
@@ -209,19 +219,87 @@ impl CollisionModel {
             let r = sim_radius(model, l.body);
             for w in pts.windows(2) {
                 let cap = Capsule::new(w[0], w[1], r);
-                for s in self.scene.iter().filter(|s| skip != Some(s.name.as_str())) {
-                    let d = signed_distance(&Pose::IDENTITY, &cap, &s.pose, s.shape.as_ref())
-                        .ok_or_else(|| unmeasurable(&l.name, &s.name))?;
-                    consider(d, &l.name, &s.name);
+                let sphere =
+                    BoundingSphere::new(0.5 * (w[0] + w[1]), 0.5 * (w[1] - w[0]).length() + r);
+                for (si, s) in self.scene.iter().enumerate() {
+                    if skip == Some(s.name.as_str()) {
+                        continue;
+                    }
+                    pairs.push(Candidate::new(Part::Cell(li, cap), &sphere, si, &s.sphere));
                 }
             }
         }
-        Ok(best)
+        let ceiling = pairs.iter().map(|c| c.upper).fold(f64::INFINITY, f64::min);
+        let mut best: Option<(f64, usize)> = None;
+        for (k, c) in pairs.iter().enumerate() {
+            let bound = best.map_or(ceiling, |(d, _)| d.min(ceiling));
+            if c.lower > bound {
+                continue;
+            }
+            let s = &self.scene[c.scene];
+            let (name, d) = match &c.part {
+                Part::Rigid(ri, pose) => {
+                    let rs = &self.robot[*ri];
+                    let a = model.bodies()[rs.body].name.as_str();
+                    let d = signed_distance(pose, rs.shape.as_ref(), &s.pose, s.shape.as_ref());
+                    (a, d)
+                }
+                Part::Cell(li, cap) => {
+                    let a = sim.links[*li].name.as_str();
+                    (
+                        a,
+                        signed_distance(&Pose::IDENTITY, cap, &s.pose, s.shape.as_ref()),
+                    )
+                }
+            };
+            let d = d.ok_or_else(|| unmeasurable(name, &s.name))?;
+            if best.is_none_or(|(b, _)| d < b) {
+                best = Some((d, k));
+            }
+        }
+        Ok(best.map(|(distance, k)| {
+            let c = &pairs[k];
+            let a = match &c.part {
+                Part::Rigid(ri, _) => model.bodies()[self.robot[*ri].body].name.as_str(),
+                Part::Cell(li, _) => sim.links[*li].name.as_str(),
+            };
+            Clearance {
+                distance,
+                pair: format!("{a} <-> {}", self.scene[c.scene].name),
+            }
+        }))
     }
 }
 
-/// The error for a pair parry cannot measure (never skipped: a skipped pair
-/// is a clearance nobody checked).
+/// The robot side of a pair: a rigid link's shape at its pose, or a cell of
+/// an inflatable link as a capsule between its joints.
+enum Part {
+    Rigid(usize, Pose),
+    Cell(usize, Capsule),
+}
+
+/// A robot–scene pair with bounds of its distance from bounding spheres.
+struct Candidate {
+    part: Part,
+    scene: usize,
+    /// Gap of the bounding spheres (≤ the distance).
+    lower: f64,
+    /// Distance of the centres (≥ the distance: each centre is inside its shape).
+    upper: f64,
+}
+
+impl Candidate {
+    fn new(part: Part, a: &BoundingSphere, scene: usize, b: &BoundingSphere) -> Self {
+        let centres = (a.center() - b.center()).length();
+        Self {
+            part,
+            scene,
+            lower: centres - a.radius() - b.radius(),
+            upper: centres,
+        }
+    }
+}
+
 fn unmeasurable(a: &str, b: &str) -> VerifyError {
     VerifyError::Geometry {
         part: format!("{a} <-> {b}"),
@@ -330,5 +408,50 @@ mod signed_distance_tests {
         assert!((d - 0.5).abs() < 1e-9, "{d}");
         let d = signed_distance(&Pose::IDENTITY, &a, &inside, &b).expect("supported");
         assert!((d + 0.2).abs() < 1e-6, "{d}");
+    }
+
+    /// The pruning of [`CollisionModel::clearance`] relies on the bounding-sphere
+    /// gap never exceeding a pair's signed distance and the centres' distance
+    /// never falling below it: checked on the shipped shape kinds, apart and
+    /// overlapping, turned.
+    #[test]
+    fn sphere_bounds_bracket_the_signed_distance() {
+        let shapes: Vec<SharedShape> = vec![
+            SharedShape::new(Cuboid::new(Vector::new(0.4, 0.1, 0.7))),
+            SharedShape::new(Cylinder::new(0.6, 0.2)),
+            SharedShape::new(Capsule::new_z(0.5, 0.1)),
+            SharedShape::new(Ball::new(0.3)),
+        ];
+        let turn = |k: f64| {
+            to_pose(&Isometry3::new(
+                Vector3::new(0.37 * k, -0.2 * k, 0.11 * k),
+                Vector3::new(0.3 * k, 0.7, -0.4 * k),
+            ))
+        };
+        let mut checked = 0;
+        for (i, a) in shapes.iter().enumerate() {
+            for (j, b) in shapes.iter().enumerate() {
+                for k in 0..8 {
+                    let pa = turn(i as f64 + 0.5);
+                    let pb = turn(j as f64 - 1.5)
+                        * Pose::from_translation(Vector::new(0.25 * k as f64, 0.0, 0.0));
+                    let c = Candidate::new(
+                        Part::Cell(0, Capsule::new_z(0.0, 0.0)),
+                        &a.compute_bounding_sphere(&pa),
+                        0,
+                        &b.compute_bounding_sphere(&pb),
+                    );
+                    let d = signed_distance(&pa, a.as_ref(), &pb, b.as_ref()).expect("supported");
+                    assert!(c.lower <= d + 1e-12, "{i}-{j} k {k}: gap {} > {d}", c.lower);
+                    assert!(
+                        d <= c.upper + 1e-12,
+                        "{i}-{j} k {k}: {d} > centres {}",
+                        c.upper
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 128);
     }
 }
