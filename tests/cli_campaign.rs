@@ -441,6 +441,7 @@ fn hand_built_shards(w: &Path) -> Vec<PathBuf> {
         n_samples: 6,
         spec: Default::default(),
         settings: Default::default(),
+        model: Default::default(),
     };
     (1..=3)
         .map(|i| {

@@ -11,11 +11,12 @@ use popup_model::scene::Scene;
 use popup_verifier::campaign::sample::draw;
 use popup_verifier::campaign::summary::SampleRecord;
 use popup_verifier::campaign::{
-    plan_sha256, CampaignContext, CampaignHeader, CampaignSpec, CampaignStart, CampaignSummary,
-    Shard,
+    plan_sha256, CampaignContext, CampaignHeader, CampaignModel, CampaignSpec, CampaignStart,
+    CampaignSummary, Fidelity, Shard,
 };
 use popup_verifier::capture::CaptureMode;
 use popup_verifier::replay::{handover_plan, load_inputs};
+use popup_verifier::robot::build::resolve_flex_model;
 use popup_verifier::robot::check_defect_names;
 use popup_verifier::settings::VerifySettings;
 use std::path::{Path, PathBuf};
@@ -54,6 +55,8 @@ pub struct CampaignRequest {
     pub settings: VerifySettings,
     pub mode: CaptureMode,
     pub from: CampaignStart,
+    /// The flexible model of the samples (default: reduced, validated).
+    pub fidelity: Fidelity,
 }
 
 impl CampaignRequest {
@@ -67,6 +70,7 @@ impl CampaignRequest {
             settings: VerifySettings::default(),
             mode: CaptureMode::VisualServo,
             from: CampaignStart::Handover,
+            fidelity: Fidelity::default(),
         }
     }
 }
@@ -150,6 +154,11 @@ pub fn prepare_with_plan(
     let (plan_path, plan) = handover(plan_dir, &full, req.from);
     let (model, urdf, scene_loaded) =
         load_inputs(&plan_path, &plan).map_err(|e| ApiError::verifier("plan inputs", e))?;
+    let flex_model = CampaignModel::choose(
+        req.fidelity,
+        &req.settings,
+        resolve_flex_model(&model, &req.settings),
+    );
     let header = CampaignHeader {
         scene: scene.name.clone(),
         scene_sha256: full.inputs.scene.as_ref().map(|h| h.sha256.clone()),
@@ -161,6 +170,7 @@ pub fn prepare_with_plan(
         n_samples: req.samples,
         spec: spec.clone(),
         settings: req.settings.clone(),
+        model: flex_model,
     };
     let context = CampaignContext {
         plan_path: plan_path.clone(),
@@ -169,6 +179,7 @@ pub fn prepare_with_plan(
         urdf: Some(urdf),
         scene: scene_loaded,
         settings: req.settings.clone(),
+        flex_model,
         mode: req.mode,
         spec,
         spec_file: spec_path.clone(),

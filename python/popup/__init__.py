@@ -297,6 +297,8 @@ class Summary:
     failures_by_kind = property(lambda self: self.data["failures_by_kind"])
     worst = property(lambda self: self.data["worst"])
     samples = property(lambda self: self.data["samples"])
+    model = property(lambda self: self.data["campaign"]["model"])
+    model_validation = property(lambda self: self.data.get("model_validation"))
 
     def __repr__(self) -> str:
         return (f"<popup.Summary {self.passed}/{self.evaluated} passed, 95 % interval "
@@ -306,15 +308,17 @@ class Summary:
 def campaign(scene: PathLike, samples: int, seed: int, *, spec: Optional[PathLike] = None,
              shard: Optional[str] = None, settings: Optional[PathLike] = None,
              segments: Optional[int] = None, start: str = "handover",
-             capture: str = "visual_servo", output: Optional[PathLike] = None) -> Summary:
+             capture: str = "visual_servo", output: Optional[PathLike] = None,
+             fidelity: str = "reduced") -> Summary:
     """A Monte-Carlo campaign, as ``popup campaign SCENE --samples N --seed S`` does: plan
     the scene once, draw ``samples`` defect samples from ``spec`` (default
     ``campaigns/<scene name>.toml`` beside the scene), verify each in parallel. Nothing is
-    written; ``shard`` is "i/n"."""
+    written; ``shard`` is "i/n". ``fidelity``: "reduced" (3 cells per link, every 100th
+    sample validated on the full model: ``Summary.model_validation``) or "full"."""
     text, plan_text, messages = _popup.campaign(
         str(scene), int(samples), int(seed), None if spec is None else str(spec), shard,
         None if settings is None else str(settings), segments, start, capture,
-        None if output is None else str(output))
+        None if output is None else str(output), fidelity)
     _emit(messages)
     dir = Path(output) if output is not None else Path("outputs") / f"campaign_{json.loads(plan_text)['name']}"
     return Summary(json.loads(text), Plan(plan_text, dir=dir / "plan"))

@@ -15,7 +15,7 @@ use popup_api::{ApiError, Observer};
 use popup_model::beam::Formulation;
 use popup_model::scene::Scene;
 use popup_planner::timescale::Solver;
-use popup_verifier::campaign::{CampaignStart, Shard};
+use popup_verifier::campaign::{CampaignStart, Fidelity, Shard};
 use popup_verifier::capture::CaptureMode;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -246,6 +246,18 @@ fn start(name: &str) -> Result<CampaignStart, ApiError> {
     }
 }
 
+fn fidelity(name: &str) -> Result<Fidelity, ApiError> {
+    match name {
+        "reduced" => Ok(Fidelity::Reduced),
+        "full" => Ok(Fidelity::Full),
+        other => Err(ApiError::argument(
+            "fidelity",
+            other,
+            "\"reduced\" or \"full\"",
+        )),
+    }
+}
+
 fn capture(name: &str) -> Result<CaptureMode, ApiError> {
     match name {
         "visual_servo" => Ok(CaptureMode::VisualServo),
@@ -308,7 +320,7 @@ fn verify(
 
 /// Runs a campaign: (campaign.json text, plan.json text, messages).
 #[pyfunction]
-#[pyo3(signature = (scene, samples, seed, spec=None, shard=None, settings=None, segments=None, start="handover", capture="visual_servo", output=None))]
+#[pyo3(signature = (scene, samples, seed, spec=None, shard=None, settings=None, segments=None, start="handover", capture="visual_servo", output=None, fidelity="reduced"))]
 #[allow(clippy::too_many_arguments)]
 fn campaign(
     py: Python<'_>,
@@ -322,8 +334,10 @@ fn campaign(
     start: &str,
     capture: &str,
     output: Option<PathBuf>,
+    fidelity: &str,
 ) -> PyResult<(String, String, Messages)> {
     let (capture, start) = (capture.to_string(), start.to_string());
+    let fidelity = fidelity.to_string();
     py.detach(move || {
         let sc = scene_of(&scene, Vec::new())?;
         let shard = shard
@@ -339,6 +353,7 @@ fn campaign(
             settings: popup_api::verify::load_settings(settings.as_deref(), segments)?,
             mode: self::capture(&capture)?,
             from: self::start(&start)?,
+            fidelity: self::fidelity(&fidelity)?,
             ..CampaignRequest::new(samples, seed)
         };
         let dir =

@@ -29,7 +29,11 @@ pub struct BenchArgs {
     /// Also plan the debris capture and time one `popup verify` of it (about a minute).
     #[arg(long)]
     pub verify: bool,
-    /// Scene for `--verify`.
+    /// Also run N samples of the scene's default campaign (`popup campaign`'s
+    /// defaults, seed 1) and print samples per minute (N = 100: about a minute).
+    #[arg(long, value_name = "N")]
+    pub campaign: Option<usize>,
+    /// Scene for `--verify` and `--campaign`.
     #[arg(long, default_value = "scenes/debris_capture.toml")]
     pub scene: std::path::PathBuf,
 }
@@ -192,6 +196,9 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     }
     if args.verify {
         super::bench_verify::verify_figures(&args.scene)?;
+    }
+    if let Some(n) = args.campaign {
+        super::bench_campaign::campaign_figures(&args.scene, n)?;
     }
     Ok(ExitCode::SUCCESS)
 }

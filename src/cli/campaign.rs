@@ -25,7 +25,7 @@ use popup_model::scene::Scene;
 use popup_verifier::campaign::junit::campaign_xml;
 use popup_verifier::campaign::sample::draw;
 use popup_verifier::campaign::summary::{SampleVerdict, METRICS};
-use popup_verifier::campaign::{merge, CampaignStart, CampaignSummary, Shard};
+use popup_verifier::campaign::{merge, CampaignStart, CampaignSummary, Fidelity, Shard};
 use popup_verifier::capture::CaptureMode;
 use popup_verifier::settings::VerifySettings;
 use std::fmt::Write as _;
@@ -65,6 +65,16 @@ pub enum FromArg {
     Handover,
 }
 
+/// The flexible model of the samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FidelityArg {
+    /// 3 cells per inflatable link; every 100th sample (0, 100, ...) also runs the full
+    /// model, and the campaign is validated when their figures agree within 1 %.
+    Reduced,
+    /// The settings' model for every sample (default 10 cells per link).
+    Full,
+}
+
 /// `popup campaign SCENE ...`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -95,9 +105,13 @@ pub struct RunArgs {
     /// Where each sample starts.
     #[arg(long, value_enum, default_value = "handover")]
     pub from: FromArg,
-    /// Cells per inflatable link of the distributed model [default: 10].
+    /// Cells per inflatable link of the full distributed model [default: 10].
     #[arg(long)]
     pub segments: Option<usize>,
+    /// Flexible model of the samples (`reduced` changes nothing where the full model
+    /// has 3 cells or fewer, or is the PRBM).
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub fidelity: FidelityArg,
     /// Verifier settings (TOML; keys of `VerifySettings`, missing keys take defaults).
     #[arg(long, value_name = "FILE")]
     pub settings: Option<PathBuf>,
@@ -131,10 +145,80 @@ pub fn run(args: &CampaignArgs) -> Result<ExitCode> {
     }
 }
 
+/// The model line (and the validation's) of the summary.
+fn model_text(s: &CampaignSummary) -> String {
+    let m = &s.campaign.model;
+    let cells =
+        |n: Option<usize>| n.map_or("PRBM links".to_string(), |n| format!("{n} cells/link"));
+    let mut t = match m.fidelity {
+        Fidelity::Full => format!("  model: full, {}\n", cells(m.cells)),
+        Fidelity::Reduced => format!(
+            "  model: reduced-order, {} (the full model: {}), every {}th sample also on the full model\n",
+            cells(m.cells),
+            cells(m.full_cells),
+            m.validate_every
+        ),
+    };
+    if let Some(v) = &s.model_validation {
+        let worst: Vec<String> = v
+            .worst
+            .iter()
+            .map(|(k, d)| {
+                format!(
+                    "{k} {:.2} % (sample {}: {} vs {})",
+                    100.0 * d.deviation,
+                    d.index,
+                    number(d.reduced),
+                    number(d.full)
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            t,
+            "  validation on {} sample(s): {}",
+            v.samples.len(),
+            if worst.is_empty() {
+                "no figures".into()
+            } else {
+                worst.join(", ")
+            }
+        );
+        if v.passed {
+            let _ = writeln!(
+                t,
+                "    VALIDATED: every figure within {:.0} % of the full model's, the same verdicts",
+                100.0 * v.tolerance
+            );
+        } else {
+            let mut why = Vec::new();
+            if !v.verdicts_differ.is_empty() {
+                why.push(format!(
+                    "verdicts differ on sample(s) {:?}",
+                    v.verdicts_differ
+                ));
+            }
+            if !v.missing.is_empty() {
+                why.push(format!("figures missing: {}", v.missing.join(", ")));
+            }
+            if v.worst.values().any(|d| d.deviation > v.tolerance) {
+                why.push(format!("a figure beyond {:.0} %", 100.0 * v.tolerance));
+            }
+            let _ = writeln!(
+                t,
+                "    NOT VALIDATED ({}): the reduced model does not stand for the full one here; rerun with --fidelity full",
+                why.join("; ")
+            );
+        }
+    }
+    t
+}
+
+/// 2: a sample refused; 1: a sample failed, or the reduced model is not validated; 0.
 fn exit_code(s: &CampaignSummary) -> ExitCode {
+    let unvalidated = s.model_validation.as_ref().is_some_and(|v| !v.passed);
     ExitCode::from(if s.errors > 0 {
         2
-    } else if s.failed > 0 {
+    } else if s.failed > 0 || unvalidated {
         1
     } else {
         0
@@ -168,6 +252,10 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         settings,
         mode,
         from,
+        fidelity: match args.fidelity {
+            FidelityArg::Reduced => Fidelity::Reduced,
+            FidelityArg::Full => Fidelity::Full,
+        },
     };
     let dir = args.out.clone().unwrap_or_else(|| {
         let d = Path::new("outputs").join(format!("campaign_{}", scene.name));
@@ -548,12 +636,12 @@ fn summary_text(
     );
     let _ = writeln!(
         t,
-        "  plan {} (sha256 {}), {} cells/link, dt {} s",
+        "  plan {} (sha256 {}), dt {} s",
         c.plan_name,
         c.plan_sha256.chars().take(12).collect::<String>(),
-        c.settings.n_segments,
         c.settings.dt
     );
+    t.push_str(&model_text(s));
     let _ = writeln!(
         t,
         "  pass rate {} ({}/{}), 95 % CI [{:.3}, {:.3}] (Wilson){}",

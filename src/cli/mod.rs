@@ -21,6 +21,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 pub mod bench;
+pub mod bench_campaign;
 pub mod bench_verify;
 pub mod campaign;
 pub mod cpu_steal;

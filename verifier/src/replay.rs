@@ -192,7 +192,31 @@ pub fn run(job: Job) -> Result<Outcome, VerifyError> {
 }
 
 /// One replay at `step_scale` × the step [`choose_step`] picks.
-fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
+///
+/// A step whose loop torques would exceed a drive's peak is taken again from
+/// a snapshot of the state before it, with those joints saturated. Most
+/// replays never saturate, and the snapshot (a copy of the whole multibody
+/// with its workspaces) was ~8 % of a step, so the replay first runs without
+/// snapshots; at the first step that needs one it starts over with a
+/// snapshot before every step. The two runs take the same steps until then,
+/// so the outcome is the one a replay with snapshots throughout gives.
+fn simulate(job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
+    let again = job.duplicate();
+    match simulate_with(job, step_scale, false)? {
+        Some(out) => Ok(out),
+        None => simulate_with(again, step_scale, true)?.ok_or_else(|| VerifyError::Multibody {
+            what: "a replay with snapshots asked for one (internal error)".into(),
+        }),
+    }
+}
+
+/// [`simulate`]'s replay; `snapshots`: before every step (else `None` at the
+/// first step that would need one).
+fn simulate_with(
+    mut job: Job,
+    step_scale: f64,
+    snapshots: bool,
+) -> Result<Option<Outcome>, VerifyError> {
     let wall = Instant::now();
     let s = job.settings.clone();
     s.validate()?;
@@ -367,12 +391,15 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
         });
         // The step, taken again from its snapshot with the joints whose
         // torque would exceed the peak saturated (at most once per joint).
-        let snapshot = sim.snapshot();
+        let snapshot = snapshots.then(|| sim.snapshot());
         let mut force: Vec<Option<f64>> = vec![None; nq];
         let mut attempt = 0;
         let (q, qd) = loop {
             if attempt > 0 {
-                sim.restore(&snapshot);
+                match &snapshot {
+                    Some(s) => sim.restore(s),
+                    None => return Ok(None),
+                }
             }
             for (_, b) in sim.world.bodies.iter_mut() {
                 b.reset_forces(false);
@@ -708,11 +735,11 @@ fn simulate(mut job: Job, step_scale: f64) -> Result<Outcome, VerifyError> {
             None
         },
     };
-    Ok(Outcome {
+    Ok(Some(Outcome {
         report,
         series,
         final_ee,
-    })
+    }))
 }
 
 /// The time step: `settings.dt`, reduced until every dynamic of the

@@ -4,6 +4,7 @@
 //! - [`spec`] — the defects spec (`scenes/campaigns/*.toml`): defect keys with distributions.
 //! - [`distribution`] — fixed / uniform / (truncated) normal values and their draws.
 //! - [`sample`] — deterministic sampling: sample seeds (SplitMix64), one ChaCha8 stream per key.
+//! - [`fidelity`] — the model the samples run: the full one, or a reduced one validated on every 100th sample.
 //! - [`run`] — [`run::CampaignContext`]: the job of a sample ([`run::sample_job`]), rayon runs.
 //! - [`summary`] — `campaign.json`: records, pass rate with the Wilson interval, worst margins.
 //! - [`shard`] — `--shard i/n` slices and [`shard::merge`].
@@ -12,6 +13,7 @@
 
 pub mod distribution;
 pub mod error;
+pub mod fidelity;
 pub mod junit;
 pub mod run;
 pub mod sample;
@@ -20,6 +22,7 @@ pub mod spec;
 pub mod summary;
 
 pub use error::CampaignError;
+pub use fidelity::{CampaignModel, Fidelity};
 pub use run::{sample_job, CampaignContext, CampaignStart};
 pub use shard::{merge, Shard};
 pub use spec::CampaignSpec;

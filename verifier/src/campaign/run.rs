@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::error::CampaignError;
+use super::fidelity::{CampaignModel, FullModelCheck};
 use super::sample::{draw, Sample};
 use super::spec::CampaignSpec;
 use super::summary::SampleRecord;
@@ -41,7 +42,10 @@ pub struct CampaignContext {
     pub model: Model,
     pub urdf: Option<urdf_rs::Robot>,
     pub scene: Option<Scene>,
+    /// The full model's settings.
     pub settings: VerifySettings,
+    /// The flexible model the samples run (reduced: validated on some against `settings`).
+    pub flex_model: CampaignModel,
     pub mode: CaptureMode,
     pub spec: CampaignSpec,
     /// The spec file (recorded as the defects' source; errors name it).
@@ -51,13 +55,27 @@ pub struct CampaignContext {
 
 /// The verification job of one drawn sample: the one function that decides
 /// what a campaign sample runs (plan, robot, scene, settings, terminal
-/// controller).
+/// controller). The settings are [`CampaignModel::sample_settings`]'s.
 pub fn sample_job(ctx: &CampaignContext, defects: Defects) -> Result<Job, VerifyError> {
+    job_with(ctx, defects, ctx.flex_model.sample_settings(&ctx.settings))
+}
+
+/// The same sample on the full model (the campaign's settings as given): the
+/// validation run of a reduced-model campaign.
+pub fn full_model_job(ctx: &CampaignContext, defects: Defects) -> Result<Job, VerifyError> {
+    job_with(ctx, defects, ctx.settings.clone())
+}
+
+fn job_with(
+    ctx: &CampaignContext,
+    defects: Defects,
+    settings: VerifySettings,
+) -> Result<Job, VerifyError> {
     let terminal = terminal_for(
         &ctx.plan,
         &ctx.model,
         ctx.scene.as_ref(),
-        &ctx.settings,
+        &settings,
         ctx.mode,
     )?;
     Ok(Job {
@@ -67,7 +85,7 @@ pub fn sample_job(ctx: &CampaignContext, defects: Defects) -> Result<Job, Verify
         urdf: ctx.urdf.clone(),
         scene: ctx.scene.clone(),
         defects,
-        settings: ctx.settings.clone(),
+        settings,
         changed_inputs: Vec::new(),
         forced: false,
         terminal,
@@ -97,17 +115,33 @@ impl CampaignContext {
         Ok(())
     }
 
-    /// Runs one sample; a verifier error is recorded in the sample.
+    /// Runs one sample; a verifier error is recorded in the sample. A sample
+    /// the model validates ([`CampaignModel::validates`]) runs on the full
+    /// model too (the two runs in parallel), recorded in `full_model`.
     pub fn run_sample(&self, index: usize) -> SampleRecord {
         let sample = match self.draw(index) {
             Ok(s) => s,
             Err(e) => return SampleRecord::error(index, self.seed, e.to_string()),
         };
-        let outcome = sample_job(self, sample.defects(&self.spec_file)).and_then(run);
-        match outcome {
-            Ok(out) => SampleRecord::from_report(&sample, &out.report),
-            Err(e) => SampleRecord::error_of(&sample, e.to_string()),
+        let defects = || sample.defects(&self.spec_file);
+        let record = |outcome: Result<crate::replay::Outcome, VerifyError>| match outcome {
+            Ok(out) => (
+                SampleRecord::from_report(&sample, &out.report),
+                Some(out.report),
+            ),
+            Err(e) => (SampleRecord::error_of(&sample, e.to_string()), None),
+        };
+        let reduced = || record(sample_job(self, defects()).and_then(run));
+        if !self.flex_model.validates(index) {
+            return reduced().0;
         }
+        let full = || record(full_model_job(self, defects()).and_then(run));
+        let ((mut r, _), (f, report)) = rayon::join(reduced, full);
+        r.full_model = Some(match report {
+            Some(rep) => FullModelCheck::new(&f, &rep),
+            None => FullModelCheck::refused(&f),
+        });
+        r
     }
 
     /// Runs the samples `indices` in parallel (rayon); `progress` is called

@@ -296,6 +296,7 @@ mod tests {
             n_samples: 6,
             spec: Default::default(),
             settings: Default::default(),
+            model: Default::default(),
         };
         let records = indices
             .iter()

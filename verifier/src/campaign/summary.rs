@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::fidelity::{validation, CampaignModel, FullModelCheck, ModelValidation};
 use super::run::CampaignStart;
 use super::sample::{sample_seed, Sample};
 use super::shard::Shard;
@@ -148,6 +149,10 @@ pub struct SampleRecord {
     pub simulated_time: Option<f64>,
     /// The verifier's error (verdict `error`).
     pub error: Option<String>,
+    /// A validated sample of a reduced-model campaign: its figures on the
+    /// full model ([`super::fidelity`]). Absent on every other sample.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub full_model: Option<FullModelCheck>,
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -194,6 +199,7 @@ impl SampleRecord {
             ee_tolerance: finite(r.ee_tolerance),
             simulated_time: finite(r.simulated_time),
             error: None,
+            full_model: None,
         }
     }
 
@@ -218,6 +224,7 @@ impl SampleRecord {
             ee_tolerance: None,
             simulated_time: None,
             error: Some(message),
+            full_model: None,
         }
     }
 
@@ -249,7 +256,13 @@ pub struct CampaignHeader {
     pub seed: u64,
     pub n_samples: usize,
     pub spec: CampaignSpec,
+    /// The verifier settings: the full model's (the samples' own differ by
+    /// `model`'s cells when it is reduced).
     pub settings: VerifySettings,
+    /// The flexible model the samples ran ([`super::fidelity`]; files from
+    /// before the reduced model: `full`).
+    #[serde(default)]
+    pub model: CampaignModel,
 }
 
 /// The worst value of a margin over the samples, and the sample that produced it.
@@ -289,6 +302,10 @@ pub struct CampaignSummary {
     pub worst: BTreeMap<String, WorstSample>,
     /// Every sample, by index.
     pub samples: Vec<SampleRecord>,
+    /// The reduced model against the full one on the validated samples
+    /// (absent when the samples ran the full model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_validation: Option<ModelValidation>,
     /// SHA-256 of this file's JSON without this key ([`CampaignSummary::content_hash`]):
     /// `popup campaign merge` refuses a shard whose content does not hash to it
     /// (an edited shard index or verdict). Absent in older files.
@@ -361,6 +378,7 @@ impl CampaignSummary {
             failures_by_kind,
             grasped,
             worst,
+            model_validation: validation(&samples),
             samples,
             content_sha256: None,
         };
@@ -428,6 +446,7 @@ mod tests {
             n_samples: 3,
             spec: CampaignSpec::default(),
             settings: VerifySettings::default(),
+            model: CampaignModel::default(),
         }
     }
 
