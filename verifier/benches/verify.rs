@@ -7,7 +7,9 @@
 //!
 //! Bench ids: `n<n>/dt<dt µs>/sub<substeps>`; `modal` is the default step rule
 //! (the largest step ≤ 20 ms that shifts the arm's first bending mode by ≤ 1 %),
-//! the others force a fixed step. Figures in the verifier README ("Speed").
+//! the others force a fixed step; `n3/modal/sub1` is the reduced-order model
+//! `popup campaign` runs by default (`campaign::fidelity`). Figures in the
+//! verifier README ("Speed").
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use popup_model::planfile::{
@@ -108,6 +110,8 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for (n, dt, sub) in [
         (10, None, 1),
+        // The reduced-order model of `popup campaign` (campaign::fidelity).
+        (3, None, 1),
         (10, Some(1.5e-3), 1),
         (10, Some(1e-3), 1),
         (5, Some(2e-3), 1),
