@@ -554,3 +554,91 @@ fn merge_refuses_an_edited_shard_index_or_verdict() {
     );
     let _ = std::fs::remove_dir_all(&w);
 }
+
+/// Regression (the reduced model's own check): on the lab arm under gravity
+/// with the distributed model (a 2 kg payload, M/M_w ≈ 0.9 at the handover),
+/// 3 cells are off by more than the campaign's 1 % (measured: moment ratio
+/// 0.894 against 0.918, capture error 3.9 against 10.4 mm), so the default
+/// `--fidelity reduced` campaign must say NOT VALIDATED and exit 1 instead of
+/// passing off the 3-cell figures; the full-model figures it records for
+/// sample 0 are exactly those a `--fidelity full` campaign gives for it (the
+/// same run), and `--fidelity full` records no validation.
+#[test]
+fn reduced_model_that_is_off_is_not_validated() {
+    let dir = tmp("fidelity");
+    let settings = dir.join("settings.toml");
+    std::fs::write(
+        &settings,
+        "flex_model = \"distributed\"\nsettle_time = 0.3\npreroll_time = 0.5\n",
+    )
+    .unwrap();
+    let spec = dir.join("spec.toml");
+    std::fs::write(
+        &spec,
+        "description = \"test: encoder offset\"\n[[encoder_offset]]\njoint = \"joint2\"\noffset = { uniform = [-0.002, 0.002] }\n",
+    )
+    .unwrap();
+    let (red, full) = (dir.join("reduced"), dir.join("full"));
+    let (code, out, err) = campaign_n(&red, s(&settings), s(&spec), 2, &[]);
+    assert_eq!(code, 1, "{out}\n{err}");
+    assert!(
+        out.contains("model: reduced-order, 3 cells/link (the full model: 10 cells/link)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("NOT VALIDATED") && out.contains("--fidelity full"),
+        "{out}"
+    );
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(red.join("campaign.json")).unwrap()).unwrap();
+    assert_eq!(r["campaign"]["model"]["fidelity"], "reduced");
+    assert_eq!(r["campaign"]["model"]["cells"], 3);
+    let v = &r["model_validation"];
+    assert_eq!(v["samples"], serde_json::json!([0]));
+    assert_eq!(v["passed"], false);
+    let w = &v["worst"]["max_moment_ratio"];
+    assert!(w["deviation"].as_f64().unwrap() > 0.01, "{w}");
+    assert!(r["samples"][1].get("full_model").is_none());
+
+    let (_, out, err) = campaign_n(&full, s(&settings), s(&spec), 1, &["--fidelity", "full"]);
+    assert!(out.contains("model: full, 10 cells/link"), "{out}\n{err}");
+    let f: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(full.join("campaign.json")).unwrap())
+            .unwrap();
+    assert_eq!(f["campaign"]["model"]["fidelity"], "full");
+    assert!(f.get("model_validation").is_none());
+    let full_ratio = f["samples"][0]["margins"]["max_moment_ratio"]
+        .as_f64()
+        .unwrap();
+    assert_eq!(w["full"].as_f64().unwrap(), full_ratio);
+    assert_eq!(
+        f["samples"][0]["verdict"],
+        r["samples"][0]["full_model"]["verdict"]
+    );
+}
+
+fn campaign_n(
+    dir: &Path,
+    settings: &str,
+    spec: &str,
+    samples: usize,
+    extra: &[&str],
+) -> (i32, String, String) {
+    let n = samples.to_string();
+    let mut args = vec![
+        "campaign",
+        "scenes/lab_target_a.toml",
+        "--samples",
+        &n,
+        "--seed",
+        "1",
+        "--defects-spec",
+        spec,
+        "--settings",
+        settings,
+        "-o",
+        s(dir),
+    ];
+    args.extend_from_slice(extra);
+    run(&args)
+}

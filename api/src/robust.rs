@@ -107,6 +107,10 @@ pub enum RobustStatus {
     Futile { why: String },
     /// The rounds ran out.
     RoundsExhausted,
+    /// A round's campaign ran the reduced-order model and its validation
+    /// against the full model failed (`why`: the figures): its pass rate does
+    /// not stand for the full model's. Rerun with the full model.
+    Unvalidated { why: String },
     /// The next, slower round has no feasible plan (`why`: the planner's
     /// reason: the dynamic scale also scales the allowed wrinkling moment,
     /// which a static load may not leave room for).
@@ -249,6 +253,27 @@ fn futility(rounds: &[RobustRound], round: &RobustRound) -> Option<String> {
     ))
 }
 
+/// Why a round's reduced-order campaign does not stand for the full model, if so.
+fn unvalidated(summary: &CampaignSummary) -> Option<String> {
+    let v = summary.model_validation.as_ref().filter(|v| !v.passed)?;
+    let worst: Vec<String> = v
+        .worst
+        .iter()
+        .map(|(k, d)| format!("{k} {:.2} % (sample {})", 100.0 * d.deviation, d.index))
+        .collect();
+    Some(format!(
+        "the reduced-order model's validation failed on {} sample(s) (tolerance {:.0} %: {}{}); rerun with --fidelity full",
+        v.samples.len(),
+        100.0 * v.tolerance,
+        worst.join(", "),
+        if v.verdicts_differ.is_empty() {
+            String::new()
+        } else {
+            format!("; verdicts differ on {:?}", v.verdicts_differ)
+        }
+    ))
+}
+
 fn next_scale(round: &RobustRound) -> f64 {
     let all_dynamic = round.failures_by_kind.iter().all(|(k, _)| dynamic_kind(*k));
     let f = match (all_dynamic, round.moment_ratio_quantile) {
@@ -326,8 +351,11 @@ pub fn robust_plan(
         let reached = round.pass_rate_ci95[0] >= req.target;
         let futile = futility(&rounds, &round);
         let next = next_scale(&round);
+        let unvalidated = unvalidated(&round.summary);
         rounds.push(round);
-        let status = if reached {
+        let status = if let Some(why) = unvalidated {
+            Some(RobustStatus::Unvalidated { why })
+        } else if reached {
             Some(RobustStatus::Reached)
         } else if let Some(why) = futile {
             Some(RobustStatus::Futile { why })

@@ -75,6 +75,15 @@ pub enum FidelityArg {
     Full,
 }
 
+impl From<FidelityArg> for Fidelity {
+    fn from(f: FidelityArg) -> Self {
+        match f {
+            FidelityArg::Reduced => Fidelity::Reduced,
+            FidelityArg::Full => Fidelity::Full,
+        }
+    }
+}
+
 /// `popup campaign SCENE ...`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -252,10 +261,7 @@ fn run_campaign(args: &RunArgs) -> Result<ExitCode> {
         settings,
         mode,
         from,
-        fidelity: match args.fidelity {
-            FidelityArg::Reduced => Fidelity::Reduced,
-            FidelityArg::Full => Fidelity::Full,
-        },
+        fidelity: args.fidelity.into(),
     };
     let dir = args.out.clone().unwrap_or_else(|| {
         let d = Path::new("outputs").join(format!("campaign_{}", scene.name));

@@ -47,6 +47,9 @@ pub struct RobustArgs {
     /// Cells per inflatable link of the distributed model [default: 10].
     #[arg(long)]
     pub segments: Option<usize>,
+    /// Flexible model of the campaigns' samples (as `popup campaign --fidelity`).
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub fidelity: super::campaign::FidelityArg,
     /// Where each sample starts (default: the whole plan, where the defects act).
     #[arg(long, value_enum, default_value = "start")]
     pub from: FromArg,
@@ -73,6 +76,7 @@ pub fn run(args: &RobustArgs) -> Result<ExitCode> {
                 FromArg::Start => CampaignStart::Start,
                 FromArg::Handover => CampaignStart::Handover,
             },
+            fidelity: args.fidelity.into(),
             ..CampaignRequest::new(args.samples, args.seed)
         },
         target: args.target,
@@ -179,6 +183,7 @@ fn table(o: &popup_api::robust::RobustOutcome, scene: &Path, dir: &Path) -> Stri
             o.nominal().duration
         ),
         RobustStatus::Futile { why } => writeln!(s, "  NOT reached: {why}"),
+        RobustStatus::Unvalidated { why } => writeln!(s, "  NOT decided: {why}"),
         RobustStatus::Infeasible { dynamic_scale, why } => writeln!(
             s,
             "  NOT reached: slowing to dynamic scale {dynamic_scale:.3} has no feasible plan: {why}"
