@@ -379,6 +379,50 @@ pub fn robust_plan(
 mod tests {
     use super::*;
 
+    /// A round whose reduced-order campaign failed its validation has no
+    /// verdict; a validated one, or one on the full model, has.
+    #[test]
+    fn an_unvalidated_reduced_campaign_stops_the_rounds() {
+        use popup_verifier::campaign::fidelity::{FullModelCheck, VALIDATION_TOLERANCE};
+        use popup_verifier::campaign::summary::{CampaignHeader, SampleMargins, SampleRecord};
+        let header = CampaignHeader {
+            scene: "s".into(),
+            scene_sha256: None,
+            plan_name: "p".into(),
+            plan_sha256: "00".into(),
+            from: popup_verifier::campaign::CampaignStart::Start,
+            capture_mode: popup_verifier::capture::CaptureMode::VisualServo,
+            seed: 1,
+            n_samples: 1,
+            spec: Default::default(),
+            settings: Default::default(),
+            model: Default::default(),
+        };
+        let summary = |reduced: f64, full: Option<f64>| {
+            let mut r = SampleRecord::error(0, 1, String::new());
+            r.error = None;
+            r.verdict = SampleVerdict::Pass;
+            r.margins = SampleMargins {
+                max_moment_ratio: Some(reduced),
+                ..SampleMargins::default()
+            };
+            r.full_model = full.map(|f| FullModelCheck {
+                verdict: SampleVerdict::Pass,
+                figures: [("max_moment_ratio".to_string(), f)].into(),
+                floors: [("max_moment_ratio".to_string(), 0.01)].into(),
+            });
+            CampaignSummary::build(header.clone(), None, vec![r])
+        };
+        let off = 0.5 * (1.0 + 2.0 * VALIDATION_TOLERANCE);
+        let why = unvalidated(&summary(off, Some(0.5))).expect("2 % off: not validated");
+        assert!(
+            why.contains("max_moment_ratio 2.00 % (sample 0)") && why.contains("--fidelity full"),
+            "{why}"
+        );
+        assert_eq!(unvalidated(&summary(0.5005, Some(0.5))), None);
+        assert_eq!(unvalidated(&summary(0.5, None)), None);
+    }
+
     #[test]
     fn quantile_is_the_nearest_rank() {
         let v = vec![0.5, 0.1, 0.9, 0.3];
