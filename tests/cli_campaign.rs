@@ -45,20 +45,7 @@ fn s(p: &Path) -> &str {
 }
 
 fn campaign(dir: &Path, settings: &str, spec: &str, extra: &[&str]) -> (i32, String, String) {
-    let mut args = vec![
-        "campaign",
-        "scenes/lab_target_a.toml",
-        "--samples",
-        "6",
-        "--defects-spec",
-        spec,
-        "--settings",
-        settings,
-        "-o",
-        s(dir),
-    ];
-    args.extend_from_slice(extra);
-    run(&args)
+    campaign_n(dir, settings, spec, 6, extra)
 }
 
 #[test]
@@ -579,7 +566,7 @@ fn reduced_model_that_is_off_is_not_validated() {
     )
     .unwrap();
     let (red, full) = (dir.join("reduced"), dir.join("full"));
-    let (code, out, err) = campaign_n(&red, s(&settings), s(&spec), 2, &[]);
+    let (code, out, err) = campaign_n(&red, s(&settings), s(&spec), 2, &["--seed", "1"]);
     assert_eq!(code, 1, "{out}\n{err}");
     assert!(
         out.contains("model: reduced-order, 3 cells/link (the full model: 10 cells/link)"),
@@ -600,7 +587,13 @@ fn reduced_model_that_is_off_is_not_validated() {
     assert!(w["deviation"].as_f64().unwrap() > 0.01, "{w}");
     assert!(r["samples"][1].get("full_model").is_none());
 
-    let (_, out, err) = campaign_n(&full, s(&settings), s(&spec), 1, &["--fidelity", "full"]);
+    let (_, out, err) = campaign_n(
+        &full,
+        s(&settings),
+        s(&spec),
+        1,
+        &["--seed", "1", "--fidelity", "full"],
+    );
     assert!(out.contains("model: full, 10 cells/link"), "{out}\n{err}");
     let f: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(full.join("campaign.json")).unwrap())
@@ -630,8 +623,6 @@ fn campaign_n(
         "scenes/lab_target_a.toml",
         "--samples",
         &n,
-        "--seed",
-        "1",
         "--defects-spec",
         spec,
         "--settings",

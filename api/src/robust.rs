@@ -255,22 +255,11 @@ fn futility(rounds: &[RobustRound], round: &RobustRound) -> Option<String> {
 
 /// Why a round's reduced-order campaign does not stand for the full model, if so.
 fn unvalidated(summary: &CampaignSummary) -> Option<String> {
-    let v = summary.model_validation.as_ref().filter(|v| !v.passed)?;
-    let worst: Vec<String> = v
-        .worst
-        .iter()
-        .map(|(k, d)| format!("{k} {:.2} % (sample {})", 100.0 * d.deviation, d.index))
-        .collect();
+    let v = summary.model_validation.as_ref()?;
     Some(format!(
-        "the reduced-order model's validation failed on {} sample(s) (tolerance {:.0} %: {}{}); rerun with --fidelity full",
+        "the reduced-order model's validation failed on {} sample(s) ({}); rerun with --fidelity full",
         v.samples.len(),
-        100.0 * v.tolerance,
-        worst.join(", "),
-        if v.verdicts_differ.is_empty() {
-            String::new()
-        } else {
-            format!("; verdicts differ on {:?}", v.verdicts_differ)
-        }
+        v.why_not()?
     ))
 }
 

@@ -8,7 +8,6 @@
 use anyhow::Result;
 use popup_api::campaign::{check, prepare_with_plan, CampaignRequest};
 use popup_model::scene::Scene;
-use popup_verifier::campaign::Fidelity;
 use std::path::Path;
 use std::time::Instant;
 
@@ -26,22 +25,14 @@ pub fn campaign_figures(scene_path: &Path, samples: usize) -> Result<()> {
     let summary = campaign.run(&req, &|_| {});
     let wall = wall.elapsed().as_secs_f64();
     let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
-    let m = &summary.campaign.model;
-    let model = match (m.fidelity, m.cells) {
-        (Fidelity::Reduced, Some(n)) => format!(
-            "reduced-order, {n} cells/link, every {}th sample also on the full model",
-            m.validate_every
-        ),
-        (_, Some(n)) => format!("full, {n} cells/link"),
-        (_, None) => "full, PRBM links".to_string(),
-    };
     let n = summary.evaluated.max(1) as f64;
     outln!();
     outln!(
-        "popup campaign, {} ({model}), {} samples, seed 1, {threads} thread(s):",
+        "popup campaign, {}, {} samples, seed 1, {threads} thread(s):",
         scene_path.display(),
         summary.evaluated
     );
+    out!("{}", super::campaign::model_text(&summary));
     outln!(
         "  {:.1} s wall: {:.1} samples/min ({:.2} s per sample); 1000 samples in {:.1} min at this rate",
         wall,
@@ -49,19 +40,5 @@ pub fn campaign_figures(scene_path: &Path, samples: usize) -> Result<()> {
         wall / n,
         1000.0 * wall / n / 60.0
     );
-    if let Some(v) = &summary.model_validation {
-        let worst = v.worst.values().map(|d| d.deviation).fold(0.0, f64::max);
-        outln!(
-            "  validation on {} sample(s): largest deviation {:.2} % (tolerance {:.0} %): {}",
-            v.samples.len(),
-            100.0 * worst,
-            100.0 * v.tolerance,
-            if v.passed {
-                "validated"
-            } else {
-                "NOT validated"
-            }
-        );
-    }
     Ok(())
 }

@@ -155,7 +155,7 @@ pub fn run(args: &CampaignArgs) -> Result<ExitCode> {
 }
 
 /// The model line (and the validation's) of the summary.
-fn model_text(s: &CampaignSummary) -> String {
+pub(crate) fn model_text(s: &CampaignSummary) -> String {
     let m = &s.campaign.model;
     let cells =
         |n: Option<usize>| n.map_or("PRBM links".to_string(), |n| format!("{n} cells/link"));
@@ -198,24 +198,10 @@ fn model_text(s: &CampaignSummary) -> String {
                 "    VALIDATED: every figure within {:.0} % of the full model's, the same verdicts",
                 100.0 * v.tolerance
             );
-        } else {
-            let mut why = Vec::new();
-            if !v.verdicts_differ.is_empty() {
-                why.push(format!(
-                    "verdicts differ on sample(s) {:?}",
-                    v.verdicts_differ
-                ));
-            }
-            if !v.missing.is_empty() {
-                why.push(format!("figures missing: {}", v.missing.join(", ")));
-            }
-            if v.worst.values().any(|d| d.deviation > v.tolerance) {
-                why.push(format!("a figure beyond {:.0} %", 100.0 * v.tolerance));
-            }
+        } else if let Some(why) = v.why_not() {
             let _ = writeln!(
                 t,
-                "    NOT VALIDATED ({}): the reduced model does not stand for the full one here; rerun with --fidelity full",
-                why.join("; ")
+                "    NOT VALIDATED ({why}): the reduced model does not stand for the full one here; rerun with --fidelity full"
             );
         }
     }

@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::summary::{SampleRecord, SampleVerdict};
+use super::summary::{SampleRecord, SampleVerdict, METRICS};
 use crate::report::Report;
 use crate::settings::{FlexModel, VerifySettings};
 
@@ -130,14 +130,12 @@ pub struct FullModelCheck {
 /// The figures compared, by their `SampleMargins` names.
 pub const FIGURES: [&str; 3] = ["max_moment_ratio", "max_ee_error", "capture_position_error"];
 
+/// The record's value of figure `name` (the getter of [`METRICS`]).
 fn figure(r: &SampleRecord, name: &str) -> Option<f64> {
-    let m = &r.margins;
-    match name {
-        "max_moment_ratio" => m.max_moment_ratio,
-        "max_ee_error" => m.max_ee_error,
-        "capture_position_error" => m.capture_position_error,
-        _ => None,
-    }
+    METRICS
+        .iter()
+        .find(|(n, _, _)| *n == name)
+        .and_then(|(_, get, _)| get(&r.margins))
 }
 
 impl FullModelCheck {
@@ -204,6 +202,39 @@ pub struct ModelValidation {
     pub missing: Vec<String>,
     /// Every deviation within `tolerance`, every verdict the same, nothing missing.
     pub passed: bool,
+}
+
+impl ModelValidation {
+    /// Why the validation failed (`None`: it passed): the verdicts that differ,
+    /// the figures missing, and each figure beyond the tolerance with its sample.
+    pub fn why_not(&self) -> Option<String> {
+        if self.passed {
+            return None;
+        }
+        let mut why = Vec::new();
+        if !self.verdicts_differ.is_empty() {
+            why.push(format!(
+                "verdicts differ on sample(s) {:?}",
+                self.verdicts_differ
+            ));
+        }
+        if !self.missing.is_empty() {
+            why.push(format!("figures missing: {}", self.missing.join(", ")));
+        }
+        for (k, d) in self
+            .worst
+            .iter()
+            .filter(|(_, d)| d.deviation > self.tolerance)
+        {
+            why.push(format!(
+                "{k} {:.2} % (sample {}) beyond {:.0} %",
+                100.0 * d.deviation,
+                d.index,
+                100.0 * self.tolerance
+            ));
+        }
+        Some(why.join("; "))
+    }
 }
 
 /// The validation of the records that carry a full-model run (`None`: none do).
