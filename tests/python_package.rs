@@ -5,9 +5,10 @@
 //! PyPI (maturin, numpy, pytest); without `python3` the test says so and
 //! passes nothing off as checked (it fails unless POPUP_SKIP_PYTHON=1).
 //!
-//! The package is built with the dev profile here (`MATURIN_PEP517_ARGS`),
-//! sharing the dependency builds of `cargo test`; the README's plain `pip
-//! install ./python` builds it in release.
+//! The package is built with the profile this test was built with
+//! (`MATURIN_PEP517_ARGS`), so it shares the dependency builds of the
+//! `cargo test` that runs it: release for the README's `cargo test
+//! --release`, dev for a plain `cargo test`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -27,6 +28,15 @@ fn run(cmd: &mut Command, what: &str) {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// The cargo profile this test binary was built with (`dev` or `release`).
+fn cargo_profile() -> &'static str {
+    if cfg!(debug_assertions) {
+        "dev"
+    } else {
+        "release"
+    }
 }
 
 #[test]
@@ -58,7 +68,10 @@ fn pytest_suite_of_the_python_package() {
                 "--disable-pip-version-check",
             ])
             .arg(format!("{}[test]", root().join("python").display()))
-            .env("MATURIN_PEP517_ARGS", "--profile dev")
+            .env(
+                "MATURIN_PEP517_ARGS",
+                format!("--profile {}", cargo_profile()),
+            )
             .current_dir(root()),
         "pip install ./python[test]",
     );
