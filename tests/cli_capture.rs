@@ -276,3 +276,46 @@ fn debris_capture_plan_and_capture_pass_with_the_default_model() {
     let ratio = r["margins"]["max_moment_ratio"]["value"].as_f64().unwrap();
     assert!(ratio < 0.1, "{ratio}");
 }
+
+/// debris_transport (issue 17): a 4° misalignment leaves a static offset no
+/// timing removes, the EE up to ~380 mm off the plan against the 294.6 mm EE
+/// tolerance. The terminal servo of `[task.servo]` closes on the actual EE
+/// and places the 1000 kg at the berth within 5 mm (exit 0; the path's EE
+/// error is then a margin). Without the scene's cap, at capture.gain's 1 /s
+/// (sized for the unloaded arms), the same servo, non-collocated on the
+/// loaded arm's 0.083 Hz mode, drives an oscillation until the links wrinkle
+/// (exit 1). The default model: the stability bound moves with the cells.
+#[test]
+fn misaligned_transport_is_placed_by_the_servo_and_wrinkles_without_its_gain_cap() {
+    let work = tmp("capture", "transport");
+    let p = plan("debris_transport", &work.join("plan"));
+    let (code, r, out) = verify(&p, &work.join("placed"), &["--defects", MISALIGN]);
+    assert_eq!(code, Some(0), "{out}");
+    assert_eq!(r["terminal_controller"], "visual_servo", "{out}");
+    let c = &r["capture"];
+    assert_eq!(c["grasped"], true, "{out}");
+    assert!(c["position_error"].as_f64().unwrap() <= 0.005, "{out}");
+    assert!(c["orientation_error"].as_f64().unwrap() <= 2f64.to_radians());
+    let ee = r["margins"]["max_ee_error"]["value"].as_f64().unwrap();
+    let tol = r["ee_tolerance"].as_f64().unwrap();
+    assert!(
+        ee > tol,
+        "the offset is over the EE tolerance: {ee} vs {tol}"
+    );
+    assert_eq!(r["ee_error_checked"], false);
+
+    let fast = edited_scene(&work, "debris_transport", "popup_space7", |t| {
+        t.replace("\ngain = 0.02 ", "\n# gain = 0.02 ")
+    });
+    let p = plan_scene(&fast, &work.join("fast_plan"));
+    let (code, r, out) = verify(&p, &work.join("fast"), &["--defects", MISALIGN]);
+    assert_eq!(code, Some(1), "{out}");
+    assert_eq!(r["capture"]["grasped"], false, "{out}");
+    let wrinkles = r["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v["kind"] == "wrinkling")
+        .count();
+    assert!(wrinkles > 0, "{out}");
+}

@@ -1,7 +1,8 @@
 //! Plans robust to the defects: iterated plan–campaign rounds (issue 17).
 //!
 //! Round k plans the scene with its dynamic limits scaled by σ_k (the
-//! flexible check on, as `popup plan`), runs the campaign of the defects
+//! flexible check on, as `popup plan`; σ_k of a round is the scale its
+//! flexible check accepted, which may be below the one asked for), runs the campaign of the defects
 //! spec on that plan, and stops when the pass rate's lower 95 % Wilson bound
 //! reaches the target. Otherwise the next scale comes from the campaign:
 //!
@@ -19,7 +20,7 @@
 //! down further cannot remove them. Then the outcome says so, with the drawn
 //! values that separate the failing samples from the passing ones.
 
-use popup_model::planfile::PlanFile;
+use popup_model::planfile::{FlexibleMargin, PlanFile};
 use popup_model::scene::Scene;
 use popup_verifier::campaign::summary::{wilson_interval, SampleVerdict, Z95};
 use popup_verifier::campaign::CampaignSummary;
@@ -263,6 +264,15 @@ fn unvalidated(summary: &CampaignSummary) -> Option<String> {
     ))
 }
 
+/// The dynamic scale a round's plan was made at: the one its flexible check
+/// accepted (it slows a plan the flexible model refuses below the scale
+/// asked for), else the one asked for. The next round scales this one: from
+/// the one asked for, the check would slow the next round back to the same
+/// plan and the rounds would not tighten.
+fn accepted_scale(flexible: Option<&FlexibleMargin>, asked: f64) -> f64 {
+    flexible.map_or(asked, |m| m.dynamic_scale)
+}
+
 fn next_scale(round: &RobustRound) -> f64 {
     let all_dynamic = round.failures_by_kind.iter().all(|(k, _)| dynamic_kind(*k));
     let f = match (all_dynamic, round.moment_ratio_quantile) {
@@ -323,10 +333,11 @@ pub fn robust_plan(
             k + 1,
             req.campaign.samples
         ));
+        let accepted = accepted_scale(planned.file.margins.flexible.as_ref(), scale);
         let campaign =
             prepare_with_plan(checked.clone(), scene, &req.campaign, &dir, planned.file)?;
         let summary = campaign.run(&req.campaign, &|_| {});
-        let round = round_of(scale, campaign.plan, summary, req.target);
+        let round = round_of(accepted, campaign.plan, summary, req.target);
         obs.note(&format!(
             "robust round {}: dynamic scale {:.3}, {:.2} s, {}/{} passed, 95 % interval [{:.3}, {:.3}]",
             k + 1,
@@ -410,6 +421,25 @@ mod tests {
         );
         assert_eq!(unvalidated(&summary(0.5005, Some(0.5))), None);
         assert_eq!(unvalidated(&summary(0.5, None)), None);
+    }
+
+    /// Regression (debris_transport at 10 kPa): round 2 asked for 0.858 of
+    /// the nominal's scale 1, the flexible check slowed it to 0.358, the
+    /// nominal's own accepted scale, and the round repeated the nominal plan.
+    #[test]
+    fn the_next_round_scales_the_scale_the_flexible_check_accepted() {
+        let flexible = FlexibleMargin {
+            verdict: "pass".into(),
+            max_moment_ratio: 0.843,
+            at: "link1".into(),
+            numerical_error: None,
+            dynamic_scale: 0.359,
+            rounds: 2,
+            residual: None,
+            shaper: None,
+        };
+        assert_eq!(accepted_scale(Some(&flexible), 1.0), 0.359);
+        assert_eq!(accepted_scale(None, 0.7), 0.7);
     }
 
     #[test]

@@ -395,6 +395,27 @@ fn mesh_obj_resolves_relative_to_the_scene_and_must_exist() {
 }
 
 #[test]
+fn task_servo_laws_must_be_positive_and_finite() {
+    for (line, key) in [
+        ("v0 = -0.1\na0 = 0.001", "task.servo.v0"),
+        ("v0 = 0.01\na0 = nan", "task.servo.a0"),
+        ("v0 = 0.01\na0 = 0.001\nomega0 = inf", "task.servo.omega0"),
+        ("v0 = 0.01\na0 = 0.001\nalpha0 = 0.0", "task.servo.alpha0"),
+        ("v0 = 0.01\na0 = 0.001\ngain = -1.0", "task.servo.gain"),
+    ] {
+        let text = format!("{MINIMAL}[task.servo]\n{line}\n");
+        let (k, expected, _) = single_issue(&text);
+        assert_eq!(k, key);
+        assert!(expected.contains("finite number > 0"), "{expected}");
+    }
+    // v0 and a0 are required: the laws need both.
+    let err = parse(&format!("{MINIMAL}[task.servo]\nv0 = 0.01\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("a0"), "{err}");
+}
+
+#[test]
 fn error_messages_read_well() {
     let text = format!("{MINIMAL}[limits.ee]\nv0 = -0.1\n[planner]\ngrid = 1\n");
     let msg = parse(&text).unwrap_err().to_string();

@@ -1,5 +1,5 @@
 //! `popup robust SCENE --samples N --seed S [--target P] [--defects-spec FILE]
-//! [--settings FILE] [--max-rounds K] [-o DIR] [--json]`: a plan robust to
+//! [--settings FILE] [--pressure PA] [--max-rounds K] [-o DIR] [--json]`: a plan robust to
 //! the defects of the scene's campaign spec — iterated plan–campaign rounds
 //! ([`popup_api::robust`]) until the pass rate's lower 95 % bound reaches the
 //! target. Prints the nominal and the robust plan side by side (duration,
@@ -53,6 +53,11 @@ pub struct RobustArgs {
     /// Where each sample starts (default: the whole plan, where the defects act).
     #[arg(long, value_enum, default_value = "start")]
     pub from: FromArg,
+    /// Inflation pressure of every inflatable link, Pa [default: the
+    /// scene's]: a design point of `popup tradeoff` (the campaign's
+    /// `pressure_scale` draws around it).
+    #[arg(long, value_name = "PA")]
+    pub pressure: Option<f64>,
     /// Plan–campaign rounds at most (the nominal one included).
     #[arg(long, default_value_t = 4)]
     pub max_rounds: usize,
@@ -66,7 +71,13 @@ pub struct RobustArgs {
 
 /// Run `popup robust`.
 pub fn run(args: &RobustArgs) -> Result<ExitCode> {
-    let scene = Scene::load(&args.scene)?;
+    let mut scene = Scene::load(&args.scene)?;
+    if let Some(p) = args.pressure {
+        if !(p.is_finite() && p > 0.0) {
+            anyhow::bail!("--pressure {p}: expected a finite pressure > 0 Pa");
+        }
+        scene = scene.at_pressure(p);
+    }
     let req = RobustRequest {
         campaign: CampaignRequest {
             spec: args.defects_spec.clone(),

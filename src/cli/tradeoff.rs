@@ -150,16 +150,6 @@ pub fn pressures(spec: &str) -> Result<Vec<f64>> {
         .collect())
 }
 
-/// The scene with every inflatable link at `p`.
-fn at_pressure(scene: &Scene, p: f64) -> Scene {
-    let mut s = scene.clone();
-    s.inflation = Some(popup_model::scene::Inflation {
-        pressure: p,
-        pressure_by_link: Default::default(),
-    });
-    s
-}
-
 pub fn run(args: &TradeoffArgs) -> Result<ExitCode> {
     let list = pressures(&args.pressure)?;
     for (flag, v) in [
@@ -246,7 +236,7 @@ fn point(
     staging: &Path,
     flex: bool,
 ) -> Result<Point> {
-    let s = at_pressure(scene, p);
+    let s = scene.at_pressure(p);
     let gas_per_inflation = inflation_gas_mass(tubes, p, supply)?;
     let inflations = inflations_per_tank(tubes, p, supply)?;
     let plan = plan_scene_with(&s, PlanSettings::of_scene(&s))
@@ -300,7 +290,7 @@ fn meets(
     p: f64,
     budget: Option<f64>,
 ) -> Result<Result<f64, String>> {
-    let s = at_pressure(scene, p);
+    let s = scene.at_pressure(p);
     let plan = plan_scene_with(&s, PlanSettings::of_scene(&s))
         .with_context(|| format!("{}: planning at {p} Pa failed", scene_path.display()))?;
     if let Some(why) = popup_api::plan::infeasible(&plan) {

@@ -311,7 +311,7 @@ fn ee_error_svg(r: &Report, out: &Outcome, title: &dyn Fn(&str) -> String) -> Re
     } else {
         (
             "tolerance (a margin)",
-            "EE error vs plan (the EE camera corrects the approach: a margin, not a violation)",
+            "EE error vs plan (the terminal servo on the actual EE corrects it: a margin, not a violation)",
         )
     };
     chart_svg(
@@ -472,7 +472,7 @@ fn summary(r: &Report, set: &str, dir: &Path) -> String {
     let m = &r.margins;
     if let Some(e) = &m.max_ee_error {
         let why = if e.value > r.ee_tolerance && !r.ee_error_checked {
-            "; above it, but a margin only: the EE camera corrects the approach"
+            "; above it, but a margin only: the terminal servo on the actual EE corrects it"
         } else {
             ""
         };

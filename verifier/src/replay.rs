@@ -119,6 +119,20 @@ pub fn reach(model: &Model, ee_body: usize, ee_placement: &nalgebra::Isometry3<f
     pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
 }
 
+/// The EE error the replay tolerates, m: `tolerances.ee_error`, else
+/// [`DEFAULT_EE_TOLERANCE_FRACTION`] of the robot's [`reach`].
+pub fn ee_tolerance(
+    model: &Model,
+    ee_body: usize,
+    ee_placement: &nalgebra::Isometry3<f64>,
+    settings: &VerifySettings,
+) -> f64 {
+    settings
+        .tolerances
+        .ee_error
+        .unwrap_or_else(|| DEFAULT_EE_TOLERANCE_FRACTION * reach(model, ee_body, ee_placement))
+}
+
 impl Job {
     /// The same job again, with the terminal controller in its current
     /// (unstarted) state.
@@ -228,9 +242,7 @@ fn simulate_with(
     let given = job.terminal.take();
     let holds = given.is_none();
     let collisions = CollisionModel::new(model, job.urdf.as_ref(), job.scene.as_ref())?;
-    let ee_tol = s.tolerances.ee_error.unwrap_or_else(|| {
-        DEFAULT_EE_TOLERANCE_FRACTION * reach(model, sim.ee_body, &sim.ee_placement)
-    });
+    let ee_tol = ee_tolerance(model, sim.ee_body, &sim.ee_placement, &s);
     let is_capture = given.as_ref().is_some_and(|t| t.report().is_some());
     let t0 = reference.start();
     let t_plan_end = reference.end();

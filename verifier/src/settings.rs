@@ -96,8 +96,11 @@ pub struct CaptureSettings {
     /// joint velocities move from the base-camera law to the EE-camera law
     /// over this time (smoothstep weight). 0 = the thesis' hard switch.
     pub blend_time: f64,
-    /// Longest capture, s (`None`: 1.5 × the trapezoidal-law time over the
-    /// initial distance and angle, + 20 s).
+    /// Longest capture, s (`None`: 1.5 × the time to cover the initial
+    /// distance plus the EE-error tolerance (the offset the plan's end may
+    /// leave) — the trapezoidal law's, or the capped gain's exponential
+    /// approach to the position tolerance when longer — and the initial
+    /// angle, + 20 s).
     pub timeout: Option<f64>,
     /// Camera measurement latency, s.
     pub latency: f64,

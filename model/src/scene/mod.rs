@@ -51,7 +51,8 @@ pub use pose::Pose;
 pub use robot::{Environment, FormulationName, Inflation, RobotSpec, Wrinkling};
 pub use settings::{PlannerSettings, SolverName};
 pub use task::{
-    CameraView, CaptureTolerance, CartesianWaypoint, Goal, GoalFrame, Task, DEFAULT_CAMERA_MARGIN,
+    CameraView, CaptureTolerance, CartesianWaypoint, Goal, GoalFrame, ServoLaws, Task,
+    DEFAULT_CAMERA_MARGIN,
 };
 pub use verification::Verification;
 
@@ -142,6 +143,17 @@ impl Scene {
                 issues: Issues(c.issues),
             })
         }
+    }
+
+    /// The scene with every inflatable link at `pressure` Pa (gauge): a
+    /// design study's override of `[inflation]`, per-link overrides dropped.
+    pub fn at_pressure(&self, pressure: f64) -> Scene {
+        let mut s = self.clone();
+        s.inflation = Some(Inflation {
+            pressure,
+            pressure_by_link: Default::default(),
+        });
+        s
     }
 
     /// Directory that relative paths are resolved against.

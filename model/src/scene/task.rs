@@ -42,6 +42,35 @@ pub struct Task {
     /// loads only. Default [`DEFAULT_COMPENSATION_WINDOW`].
     #[serde(default = "default_compensation_window")]
     pub compensation_window: f64,
+    /// The EE laws of the verifier's terminal servo, when they are not the
+    /// plan's `[limits.ee]` (a plan left free of EE limits, such as a
+    /// transport, still ends with a servo to its goal).
+    #[serde(default)]
+    pub servo: Option<ServoLaws>,
+}
+
+/// `[task.servo]`: the trapezoidal EE laws (thesis Eqs. 4.13, 4.15) of the
+/// verifier's terminal servo to the goal; `omega0`, `alpha0` default to
+/// v₀ / 1 m and a₀ / 1 m as in `[limits.ee]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoLaws {
+    /// m/s, > 0: largest EE speed v₀.
+    pub v0: f64,
+    /// m/s², > 0: largest EE acceleration a₀.
+    pub a0: f64,
+    /// rad/s, > 0: largest EE angular speed ω₀.
+    #[serde(default)]
+    pub omega0: Option<f64>,
+    /// rad/s², > 0: largest EE angular acceleration α₀.
+    #[serde(default)]
+    pub alpha0: Option<f64>,
+    /// 1/s, > 0: largest proportional gain of the servo on this scene, below
+    /// the verifier's `capture.gain` (the smaller one holds). The camera sees
+    /// the EE at the tip of the flexible links: a payload that lowers the
+    /// first bending mode lowers the gain the loop stands.
+    #[serde(default)]
+    pub gain: Option<f64>,
 }
 
 /// s, the default `task.compensation_window`.
@@ -270,6 +299,19 @@ impl Task {
         );
         c.positive("task.tolerance.speed", self.tolerance.speed, "m/s");
         c.non_negative("task.tolerance.hold", self.tolerance.hold, "s");
+        if let Some(l) = &self.servo {
+            c.positive("task.servo.v0", l.v0, "m/s");
+            c.positive("task.servo.a0", l.a0, "m/s^2");
+            if let Some(w) = l.omega0 {
+                c.positive("task.servo.omega0", w, "rad/s");
+            }
+            if let Some(a) = l.alpha0 {
+                c.positive("task.servo.alpha0", a, "rad/s^2");
+            }
+            if let Some(g) = l.gain {
+                c.positive("task.servo.gain", g, "1/s");
+            }
+        }
         c.within(
             "task.compensation_window",
             self.compensation_window,

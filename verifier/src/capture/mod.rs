@@ -103,8 +103,18 @@ pub fn terminal_for(
                         e.quaternion[2],
                     )),
                 );
-            let d = (ee_end.translation.vector - target.pose.translation.vector).norm();
-            let mut t = trapezoid::duration(d, target.v0, target.a0).0;
+            // The servo corrects what the plan's end leaves: the planned
+            // distance to the target and up to the EE error the replay
+            // tolerates (a misalignment's static offset, the links' sag).
+            let f = model.frame(ee);
+            let offset = crate::replay::ee_tolerance(model, f.body, &f.placement, settings);
+            let d = (ee_end.translation.vector - target.pose.translation.vector).norm() + offset;
+            // The law's time, or the capped gain's exponential approach from
+            // d to the position tolerance, whichever is longer.
+            let gain = target.gain(&settings.capture);
+            let mut t = trapezoid::duration(d, target.v0, target.a0)
+                .0
+                .max((d / target.tol_position).max(1.0).ln() / gain);
             if target.orientation {
                 let a = ee_end.rotation.angle_to(&target.pose.rotation);
                 t = t.max(trapezoid::duration(a, target.omega0, target.alpha0).0);

@@ -219,10 +219,11 @@ impl CaptureController {
     ) -> DVector<f64> {
         let tg = &self.target;
         // The law's gain is unbounded at zero error (√(2 a₀ ‖e‖)): cap it at
-        // `capture.gain`, below the first bending mode, and at half the
-        // remaining error per control period (sampled-data limit, rate/2), so
-        // the held command neither drives the links nor overshoots.
-        let gain = self.settings.gain.min(0.5 * self.settings.rate_hz);
+        // `capture.gain` (or the scene's lower one), below the first bending
+        // mode, and at half the remaining error per control period
+        // (sampled-data limit, rate/2), so the held command neither drives
+        // the links nor overshoots.
+        let gain = tg.gain(&self.settings);
         let cap = |v: Vector3<f64>, e: &Vector3<f64>| {
             let lim = gain * e.norm();
             if v.norm() > lim {
