@@ -11,8 +11,16 @@ use common::{json, popup, root, text};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The extracted descriptions: the `example-robot-data` package folder.
+/// The extracted descriptions: the `example-robot-data` package folder,
+/// fetched once for all the tests of this binary. Regression: on a cold
+/// target the tests, running in parallel, each extracted the wheel into the
+/// same folder and failed on one another's directories.
 fn package() -> PathBuf {
+    static PACKAGE: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    PACKAGE.get_or_init(fetch).clone()
+}
+
+fn fetch() -> PathBuf {
     let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
     let dest = tmp.join("example-robot-data-6.0.0");
     let pkg = dest.join("cmeel.prefix/share/example-robot-data");

@@ -7,8 +7,10 @@ usage: python3 fetch.py CACHE_DIR DEST
 """
 import hashlib
 import pathlib
+import shutil
 import subprocess
 import sys
+import tempfile
 import zipfile
 
 WHEEL = "example_robot_data-6.0.0-0-py3-none-any.whl"
@@ -29,19 +31,39 @@ def main():
     wheel = cache / WHEEL
     if not wheel.exists():
         cache.mkdir(parents=True, exist_ok=True)
-        subprocess.run(
-            [sys.executable, "-m", "pip", "download", "--quiet", "--no-deps",
-             "example-robot-data==6.0.0", "-d", str(cache)],
-            check=True,
-        )
+        part = pathlib.Path(tempfile.mkdtemp(prefix="download.", dir=cache))
+        try:
+            subprocess.run(
+                [sys.executable, "-m", "pip", "download", "--quiet", "--no-deps",
+                 "example-robot-data==6.0.0", "-d", str(part)],
+                check=True,
+            )
+            (part / WHEEL).replace(wheel)
+        finally:
+            shutil.rmtree(part, ignore_errors=True)
     digest = hashlib.sha256(wheel.read_bytes()).hexdigest()
     if digest != SHA256:
         sys.exit(f"{wheel}: SHA-256 {digest}, expected {SHA256}")
-    with zipfile.ZipFile(wheel) as z:
-        names = [n for n in z.namelist()
-                 if any(n.startswith(PREFIX + w) for w in WANTED)]
-        for n in names:
-            z.extract(n, dest)
+    # Extract beside DEST and rename: DEST is whole or absent, also when
+    # another process fetches at the same time (the first rename wins).
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    staged = pathlib.Path(tempfile.mkdtemp(prefix=dest.name + ".", dir=dest.parent))
+    try:
+        with zipfile.ZipFile(wheel) as z:
+            names = [n for n in z.namelist()
+                     if any(n.startswith(PREFIX + w) for w in WANTED)]
+            for n in names:
+                z.extract(n, staged)
+        marker = pathlib.Path(PREFIX) / WANTED[4]
+        if dest.exists() and not (dest / marker).is_file():
+            shutil.rmtree(dest)  # a partial extraction of an older version of this script
+        try:
+            staged.rename(dest)
+        except OSError:
+            if not (dest / marker).is_file():
+                raise
+    finally:
+        shutil.rmtree(staged, ignore_errors=True)
     print(len(names))
 
 
