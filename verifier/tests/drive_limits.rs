@@ -2,7 +2,7 @@
 //! exceeds its peak, whatever the plan asks; and the servo gains come from
 //! the drive's own (motor-side) inertia, not from a payload.
 
-mod common;
+use crate::common;
 
 use common::{motion_plan, robot, verify};
 use popup_verifier::defects::Defects;

@@ -3,7 +3,7 @@
 //! the 50 ms thruster lag holds it, the clearance to the scene is monitored,
 //! and the momentum bookkeeping (P − P₀ − ∫F_thrusters) stays small.
 
-mod common;
+use crate::common;
 
 use common::*;
 use popup_model::scene::Scene;

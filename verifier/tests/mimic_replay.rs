@@ -3,7 +3,7 @@
 //! of its own servoed on `m · q_ref + o` of its master
 //! (`popup_verifier::coupling`), and the EE follows the plan's rigid FK.
 
-mod common;
+use crate::common;
 
 use common::{ee_of, hold_plan, verify};
 use nalgebra::DVector;

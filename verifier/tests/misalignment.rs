@@ -5,7 +5,7 @@
 //! from the misaligned interface (link 1 root) to the EE perpendicular to
 //! the rotation axis (the arm lies in the x–z plane, the axis is y).
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::{Isometry3, Vector3};

@@ -5,7 +5,7 @@
 //! that is not booked as impulse is caught by the monitor at the default
 //! `momentum_drift` tolerance.
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::Vector3;

@@ -19,7 +19,7 @@
 //! ratio are printed beside it. Stiffness: Table 3.2 at 60 kPa (k1 = 1432,
 //! k2 = 388 N·m/rad, hinge 30 mm from the root), Table 3.4 kinematics.
 
-mod common;
+use crate::common;
 
 use common::*;
 use popup_model::robot::Model;

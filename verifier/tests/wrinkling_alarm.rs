@@ -4,7 +4,7 @@
 //! link 1 raised 30°, link 2 hanging straight down, so link 2 carries almost
 //! no bending and link 1 carries the payload's and link 2's weight.
 
-mod common;
+use crate::common;
 
 use common::*;
 use popup_verifier::defects::Defects;

@@ -1,0 +1,41 @@
+//! The integration tests of popup-model as one test binary: each module is
+//! one file of this folder. Apart, 9 binaries each compiled and linked
+//! the crate's inlined dependencies again, the larger part of a cold
+//! `cargo test --release` (issue 16). One file's tests:
+//! `cargo test --release -p popup-model --test integration <file>::`.
+//! A file left out of the list below would not run:
+//! `every_test_file_is_a_module` fails then.
+
+#[path = "beam_validation.rs"]
+mod beam_validation;
+#[path = "deployment_sequence.rs"]
+mod deployment_sequence;
+#[path = "dynamics_identities.rs"]
+mod dynamics_identities;
+#[path = "elastostatic.rs"]
+mod elastostatic;
+#[path = "mimic_identities.rs"]
+mod mimic_identities;
+#[path = "pneumatic_closed_forms.rs"]
+mod pneumatic_closed_forms;
+#[path = "scene_errors.rs"]
+mod scene_errors;
+#[path = "scene_shipped.rs"]
+mod scene_shipped;
+#[path = "urdf_errors.rs"]
+mod urdf_errors;
+
+#[test]
+fn every_test_file_is_a_module() {
+    let here = include_str!("integration.rs");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        if name.ends_with(".rs") && name != "integration.rs" {
+            assert!(
+                here.contains(&format!("#[path = \"{name}\"]")),
+                "tests/{name} is not a module of tests/integration.rs: its tests would not run"
+            );
+        }
+    }
+}
