@@ -3,8 +3,8 @@
 //! the crate's inlined dependencies again, the larger part of a cold
 //! `cargo test --release` (issue 16). One file's tests:
 //! `cargo test --release -p popup-model --test integration <file>::`.
-//! A file left out of the list below would not run:
-//! `every_test_file_is_a_module` fails then.
+//! A file left out of the list below would not run: the workspace's
+//! `tests/integration_modules.rs` fails then.
 
 #[path = "beam_validation.rs"]
 mod beam_validation;
@@ -24,18 +24,3 @@ mod scene_errors;
 mod scene_shipped;
 #[path = "urdf_errors.rs"]
 mod urdf_errors;
-
-#[test]
-fn every_test_file_is_a_module() {
-    let here = include_str!("integration.rs");
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let name = entry.unwrap().file_name().into_string().unwrap();
-        if name.ends_with(".rs") && name != "integration.rs" {
-            assert!(
-                here.contains(&format!("#[path = \"{name}\"]")),
-                "tests/{name} is not a module of tests/integration.rs: its tests would not run"
-            );
-        }
-    }
-}

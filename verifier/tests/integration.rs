@@ -3,8 +3,8 @@
 //! the crate's inlined dependencies again, the larger part of a cold
 //! `cargo test --release` (issue 16). One file's tests:
 //! `cargo test --release -p popup-verifier --test integration <file>::`.
-//! A file left out of the list below would not run:
-//! `every_test_file_is_a_module` fails then.
+//! A file left out of the list below would not run: the workspace's
+//! `tests/integration_modules.rs` fails then.
 
 #[path = "arm_fixture.rs"]
 mod arm_fixture;
@@ -35,18 +35,3 @@ mod prbm_prototype;
 mod rapier_mass_matrix;
 #[path = "wrinkling_alarm.rs"]
 mod wrinkling_alarm;
-
-#[test]
-fn every_test_file_is_a_module() {
-    let here = include_str!("integration.rs");
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let name = entry.unwrap().file_name().into_string().unwrap();
-        if name.ends_with(".rs") && name != "integration.rs" {
-            assert!(
-                here.contains(&format!("#[path = \"{name}\"]")),
-                "tests/{name} is not a module of tests/integration.rs: its tests would not run"
-            );
-        }
-    }
-}
