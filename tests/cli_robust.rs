@@ -3,7 +3,7 @@
 //! static failures (low pressure or a heavy payload at rest) are not cured by
 //! a slower round, and the search stops without a robust plan (exit 1); a
 //! target the sample count cannot reach is refused naming the count it
-//! needs (exit 2). The futility rule is unit-tested in `api/src/robust.rs`.
+//! needs (exit 2), as is a pressure that is not positive. The futility rule is unit-tested in `api/src/robust.rs`.
 
 mod common;
 
@@ -144,4 +144,31 @@ fn a_target_the_samples_cannot_reach_names_the_count_needed() {
     assert_eq!(code, 2, "{out}{err}");
     assert!(err.contains("at least 73 samples"), "{err}");
     assert!(!d.join("out").exists(), "nothing written");
+}
+
+#[test]
+fn a_pressure_that_is_not_positive_is_refused_before_any_plan() {
+    let d = common::tmp("cli-robust", "pressure");
+    for p in ["-5000", "nan", "0"] {
+        let (code, out, err) = run(&[
+            "robust",
+            "scenes/lab_target_a.toml",
+            "--samples",
+            "4",
+            "--seed",
+            "1",
+            "--target",
+            "0.5",
+            &format!("--pressure={p}"),
+            "-o",
+            s(&d.join("out")),
+        ]);
+        assert_eq!(code, 2, "{p}: {out}{err}");
+        assert!(
+            err.contains(&format!("--pressure {}", p.parse::<f64>().unwrap()))
+                && err.contains("expected a finite pressure > 0 Pa"),
+            "{err}"
+        );
+        assert!(!d.join("out").exists(), "nothing written");
+    }
 }
