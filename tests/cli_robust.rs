@@ -14,23 +14,37 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-#[test]
-fn a_spec_the_nominal_plan_meets_is_reached_in_round_one() {
-    let d = common::tmp("cli-robust", "reached");
-    let (code, out, err) = run(&[
+/// `popup robust scenes/lab_target_a.toml --samples N --seed S --target T`
+/// and then `extra`.
+fn robust_lab_a(samples: &str, seed: &str, target: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
         "robust",
         "scenes/lab_target_a.toml",
         "--samples",
-        "4",
+        samples,
         "--seed",
-        "1",
+        seed,
         "--target",
+        target,
+    ];
+    args.extend_from_slice(extra);
+    run(&args)
+}
+
+#[test]
+fn a_spec_the_nominal_plan_meets_is_reached_in_round_one() {
+    let d = common::tmp("cli-robust", "reached");
+    let (code, out, err) = robust_lab_a(
+        "4",
+        "1",
         "0.5",
-        "--settings",
-        "scenes/campaigns/verify_fast.toml",
-        "-o",
-        s(&d),
-    ]);
+        &[
+            "--settings",
+            "scenes/campaigns/verify_fast.toml",
+            "-o",
+            s(&d),
+        ],
+    );
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("reached: round 1"), "{out}");
     let o = json(&d.join("robust.json"));
@@ -58,24 +72,21 @@ fn spec(d: &Path, text: &str) -> String {
 /// `popup robust` of lab A from the handover: 4 samples of `spec`, seed 2,
 /// target 0.5, screening settings, into `out_dir`.
 fn robust_from_handover(spec: &str, out_dir: &Path) -> (i32, String, String) {
-    run(&[
-        "robust",
-        "scenes/lab_target_a.toml",
-        "--samples",
+    robust_lab_a(
         "4",
-        "--seed",
         "2",
-        "--target",
         "0.5",
-        "--from",
-        "handover",
-        "--defects-spec",
-        spec,
-        "--settings",
-        "scenes/campaigns/verify_fast.toml",
-        "-o",
-        s(out_dir),
-    ])
+        &[
+            "--from",
+            "handover",
+            "--defects-spec",
+            spec,
+            "--settings",
+            "scenes/campaigns/verify_fast.toml",
+            "-o",
+            s(out_dir),
+        ],
+    )
 }
 
 /// From the handover at 50–60 % of the pressure the links wrinkle under
@@ -129,18 +140,7 @@ fn a_static_overload_stops_with_the_slower_rounds_infeasibility() {
 #[test]
 fn a_target_the_samples_cannot_reach_names_the_count_needed() {
     let d = common::tmp("cli-robust", "few");
-    let (code, out, err) = run(&[
-        "robust",
-        "scenes/lab_target_a.toml",
-        "--samples",
-        "10",
-        "--seed",
-        "1",
-        "--target",
-        "0.95",
-        "-o",
-        s(&d.join("out")),
-    ]);
+    let (code, out, err) = robust_lab_a("10", "1", "0.95", &["-o", s(&d.join("out"))]);
     assert_eq!(code, 2, "{out}{err}");
     assert!(err.contains("at least 73 samples"), "{err}");
     assert!(!d.join("out").exists(), "nothing written");
@@ -150,19 +150,8 @@ fn a_target_the_samples_cannot_reach_names_the_count_needed() {
 fn a_pressure_that_is_not_positive_is_refused_before_any_plan() {
     let d = common::tmp("cli-robust", "pressure");
     for p in ["-5000", "nan", "0"] {
-        let (code, out, err) = run(&[
-            "robust",
-            "scenes/lab_target_a.toml",
-            "--samples",
-            "4",
-            "--seed",
-            "1",
-            "--target",
-            "0.5",
-            &format!("--pressure={p}"),
-            "-o",
-            s(&d.join("out")),
-        ]);
+        let pressure = format!("--pressure={p}");
+        let (code, out, err) = robust_lab_a("4", "1", "0.5", &[&pressure, "-o", s(&d.join("out"))]);
         assert_eq!(code, 2, "{p}: {out}{err}");
         assert!(
             err.contains(&format!("--pressure {}", p.parse::<f64>().unwrap()))
