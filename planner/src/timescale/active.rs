@@ -16,9 +16,12 @@ use super::stages::Stages;
 /// Rows with a relative slack up to this at the profile are kept.
 pub(crate) const NEAR: f64 = 0.01;
 /// The same where the answer is the profile itself (reachability's profile
-/// shown the greatest, the linear objective): 1958 -> 1514 cones on the
-/// space arm with wrinkling cones.
-pub(crate) const NEAR_GREATEST: f64 = 0.001;
+/// shown the greatest, the linear objective). On the space arm with
+/// wrinkling cones (N = 1000): 1958 stage cones at 0.01, 1514 at 1e-3, 1081
+/// at 1e-4, one program each (the solve ~20 % faster than at 1e-3, paired
+/// runs); at 1e-5 the answer violates a dropped row and a second program
+/// runs (1026 cones), slower than one at 1e-4.
+pub(crate) const NEAR_GREATEST: f64 = 0.0001;
 /// A dropped row violated by more than this (relative) at the answer is added.
 pub(crate) const TOL: f64 = 1e-8;
 

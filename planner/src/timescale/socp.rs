@@ -68,9 +68,10 @@
 //! at N = 1000, linear objective on 2.4k rows (of 5.7k after the rows that
 //! cannot bind in their stage are dropped), 17 iterations, 6.6 ms (66 ms
 //! before: duration program, 11.7k rows, 2k cones, 21 iterations); space arm
-//! with 1000 kg and wrinkling cones at N = 1000, 5.5k rows with 1.5k stage
-//! cones (of 4k), 18 iterations, 23 ms (~110 ms before: 22.3k rows, 6k
-//! cones); durations within 2e-9 of the duration program's. Where the time
+//! with 1000 kg and wrinkling cones at N = 1000, 4.2k rows with 1.1k stage
+//! cones (of 4k; 5.5k rows and 1.5k cones at [`NEAR_GREATEST`] = 1e-3), 18
+//! iterations, 20–23 ms (~110 ms before: 22.3k rows, 6k cones); durations
+//! within 2e-9 of the duration program's. Where the time
 //! goes with cones: Clarabel's LDLᵀ factor and solve (~26 %) and its
 //! second-order-cone step length and scaling (~22 %); reachability, the
 //! bound and the assembly ~2 ms. No gain from looser gap tolerances (one
