@@ -1,8 +1,9 @@
 //! Plans that hold on the flexible arm (issue 11): the README's retime sweep
 //! with 1000 kg passes `popup verify` at its defaults with a quiet end (residual
 //! EE oscillation within 5 mm), and the verifier's default figures are converged
-//! — within 2 % of a fixed 0.5 ms-step reference on every link's largest moment
-//! ratio.
+//! — within 2 % of a fixed 1 ms-step reference on every link's largest moment
+//! ratio (the default step is 11.2 ms; the 1 ms reference is within 1e-4
+//! relative of a 0.5 ms one on this plan, README "Convergence").
 
 mod common;
 
@@ -26,9 +27,31 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
     let file = json(&plan);
     let flex = &file["margins"]["flexible"];
     assert_eq!(flex["verdict"], "pass", "{flex}");
-    // The defaults pass (exit 0) and carry their own error estimate.
+    // The defaults pass (exit 0) and carry their own error estimate; the
+    // reference (a fixed 1 ms step, no self-check) runs beside them.
     let out = dir.join("v");
-    let (code, stdout, stderr) = run(&["verify", p, "-o", out.to_str().unwrap()]);
+    let settings = dir.join("ref.toml");
+    std::fs::write(
+        &settings,
+        // (no long hold: the figures compared are the motion's)
+        "dt = 0.001\nmax_bending_frequency_error = 0.0\nresidual_periods = 0.0\n[convergence]\ncheck = false\n",
+    )
+    .unwrap();
+    let ref_out = dir.join("ref");
+    let ((code, stdout, stderr), (ref_code, ref_stdout, ref_stderr)) = std::thread::scope(|s| {
+        let reference = s.spawn(|| {
+            run(&[
+                "verify",
+                p,
+                "-o",
+                ref_out.to_str().unwrap(),
+                "--settings",
+                settings.to_str().unwrap(),
+            ])
+        });
+        let default = run(&["verify", p, "-o", out.to_str().unwrap()]);
+        (default, reference.join().expect("reference run"))
+    });
     assert_eq!(code, 0, "{stdout}{stderr}");
     let r = json(&out.join("report.json"));
     let est = r["numerical"]["max_moment_ratio_error"].as_f64().unwrap();
@@ -47,26 +70,9 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
         (flex["residual"][0].as_f64().unwrap() - amp).abs() < 1e-12,
         "{flex} vs {res}"
     );
-    // The reference: a fixed 0.5 ms step, no self-check.
-    let settings = dir.join("ref.toml");
-    std::fs::write(
-        &settings,
-        // (no long hold: the figures compared are the motion's)
-        "dt = 0.0005\nmax_bending_frequency_error = 0.0\nresidual_periods = 0.0\n[convergence]\ncheck = false\n",
-    )
-    .unwrap();
-    let ref_out = dir.join("ref");
-    let (code, stdout, stderr) = run(&[
-        "verify",
-        p,
-        "-o",
-        ref_out.to_str().unwrap(),
-        "--settings",
-        settings.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert_eq!(ref_code, 0, "{ref_stdout}{ref_stderr}");
     let rr = json(&ref_out.join("report.json"));
-    assert!(rr["modal"]["step"].as_f64().unwrap() <= 0.0005 + 1e-12);
+    assert!(rr["modal"]["step"].as_f64().unwrap() <= 0.001 + 1e-12);
     let links = r["links"].as_array().unwrap();
     let ref_links = rr["links"].as_array().unwrap();
     assert_eq!(links.len(), 2);
@@ -77,7 +83,7 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
         let (x, y) = (ratio(a), ratio(b));
         assert!(
             (x - y).abs() <= 0.02 * y,
-            "{}: default {x:.4} vs 0.5 ms reference {y:.4}",
+            "{}: default {x:.4} vs 1 ms reference {y:.4}",
             a["link"]
         );
     }
