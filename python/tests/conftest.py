@@ -32,4 +32,16 @@ def cli():
             raise AssertionError(f"popup {' '.join(map(str, args))}: exit {p.returncode}\n{p.stderr}")
         return p
 
+    def start(*args):
+        """Starts `popup ARGS` and returns the process (for `finish`)."""
+        return subprocess.Popen([binary, *map(str, args)], cwd=ROOT, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+
+    def finish(proc):
+        """Waits for a process from `start`; fails on a nonzero exit."""
+        _, err = proc.communicate()
+        if proc.returncode != 0:
+            raise AssertionError(f"popup {' '.join(proc.args[1:])}: exit {proc.returncode}\n{err}")
+
+    run.start, run.finish = start, finish
     return run

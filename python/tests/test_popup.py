@@ -33,11 +33,15 @@ def test_plan_is_the_cli_plan_byte_for_byte(cli, tmp_path):
 def test_debris_capture_matches_the_cli(cli, tmp_path):
     """The README's scene, flexible check included: popup.plan returns the CLI's
     duration and samples (the same plan.json bytes)."""
-    out = tmp_path / "dc"
-    cli("plan", "scenes/debris_capture.toml", "-o", out)
-    cli_text = (out / "plan.json").read_text()
+    # The CLI runs beside the library call (two processes: a plan's flexible check
+    # is ~7 s); the plan file does not depend on the output folder.
+    cli_out, out = tmp_path / "cli", tmp_path / "py"
+    proc = cli.start("plan", "scenes/debris_capture.toml", "-o", cli_out)
     p = popup.plan("scenes/debris_capture.toml", output=out)
+    cli.finish(proc)
+    cli_text = (cli_out / "plan.json").read_text()
     assert p.text == cli_text
+    assert (out / "plan.json").read_text() == cli_text
     data = json.loads(cli_text)
     assert p.duration == data["duration"]
     assert np.array_equal(p.t, np.array([s["t"] for s in data["samples"]]))
