@@ -286,7 +286,7 @@ fn debris_capture_plan_and_capture_pass_with_the_default_model() {
 /// loaded arm's 0.083 Hz mode, drives an oscillation until the links wrinkle
 /// (exit 1). The default model: the stability bound moves with the cells.
 #[test]
-fn misaligned_transport_is_placed_by_the_servo_and_wrinkles_without_its_gain_cap() {
+fn misaligned_transport_is_placed_by_the_servo() {
     let work = tmp("capture", "transport");
     let p = plan("debris_transport", &work.join("plan"));
     let (code, r, out) = verify(&p, &work.join("placed"), &["--defects", MISALIGN]);
@@ -303,7 +303,14 @@ fn misaligned_transport_is_placed_by_the_servo_and_wrinkles_without_its_gain_cap
         "the offset is over the EE tolerance: {ee} vs {tol}"
     );
     assert_eq!(r["ee_error_checked"], false);
+}
 
+/// The other half of the transport's servo check (a test of its own, so that the
+/// two replays run side by side): without the scene's gain cap the servo drives
+/// the loaded mode until the links wrinkle.
+#[test]
+fn misaligned_transport_wrinkles_without_its_servo_gain_cap() {
+    let work = tmp("capture", "transport_uncapped");
     let fast = edited_scene(&work, "debris_transport", "popup_space7", |t| {
         t.replace("\ngain = 0.02 ", "\n# gain = 0.02 ")
     });
