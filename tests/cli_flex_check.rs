@@ -1,9 +1,10 @@
 //! Plans that hold on the flexible arm (issue 11): the README's retime sweep
 //! with 1000 kg passes `popup verify` at its defaults with a quiet end (residual
 //! EE oscillation within 5 mm), and the verifier's default figures are converged
-//! — within 2 % of a fixed 1 ms-step reference on every link's largest moment
-//! ratio (the default step is 11.2 ms; the 1 ms reference is within 1e-4
-//! relative of a 0.5 ms one on this plan, README "Convergence").
+//! — within 2 % of a fixed 2 ms-step reference on every link's largest moment
+//! ratio (the default step is 11.2 ms; the 2 ms reference is within 2.3e-4
+//! relative of a 0.5 ms one on this plan, the default within 1.6e-3: README
+//! "Convergence").
 
 mod common;
 
@@ -28,13 +29,13 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
     let flex = &file["margins"]["flexible"];
     assert_eq!(flex["verdict"], "pass", "{flex}");
     // The defaults pass (exit 0) and carry their own error estimate; the
-    // reference (a fixed 1 ms step, no self-check) runs beside them.
+    // reference (a fixed 2 ms step, no self-check) runs beside them.
     let out = dir.join("v");
     let settings = dir.join("ref.toml");
     std::fs::write(
         &settings,
         // (no long hold: the figures compared are the motion's)
-        "dt = 0.001\nmax_bending_frequency_error = 0.0\nresidual_periods = 0.0\n[convergence]\ncheck = false\n",
+        "dt = 0.002\nmax_bending_frequency_error = 0.0\nresidual_periods = 0.0\n[convergence]\ncheck = false\n",
     )
     .unwrap();
     let ref_out = dir.join("ref");
@@ -72,7 +73,7 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
     );
     assert_eq!(ref_code, 0, "{ref_stdout}{ref_stderr}");
     let rr = json(&ref_out.join("report.json"));
-    assert!(rr["modal"]["step"].as_f64().unwrap() <= 0.001 + 1e-12);
+    assert!(rr["modal"]["step"].as_f64().unwrap() <= 0.002 + 1e-12);
     let links = r["links"].as_array().unwrap();
     let ref_links = rr["links"].as_array().unwrap();
     assert_eq!(links.len(), 2);
@@ -83,7 +84,7 @@ fn readme_sweep_with_1000_kg_verifies_and_its_default_figures_are_converged() {
         let (x, y) = (ratio(a), ratio(b));
         assert!(
             (x - y).abs() <= 0.02 * y,
-            "{}: default {x:.4} vs 1 ms reference {y:.4}",
+            "{}: default {x:.4} vs 2 ms reference {y:.4}",
             a["link"]
         );
     }
