@@ -281,10 +281,8 @@ fn debris_capture_plan_and_capture_pass_with_the_default_model() {
 /// timing removes, the EE up to ~380 mm off the plan against the 294.6 mm EE
 /// tolerance. The terminal servo of `[task.servo]` closes on the actual EE
 /// and places the 1000 kg at the berth within 5 mm (exit 0; the path's EE
-/// error is then a margin). Without the scene's cap, at capture.gain's 1 /s
-/// (sized for the unloaded arms), the same servo, non-collocated on the
-/// loaded arm's 0.083 Hz mode, drives an oscillation until the links wrinkle
-/// (exit 1). The default model: the stability bound moves with the cells.
+/// error is then a margin). The default model: the stability bound moves
+/// with the cells.
 #[test]
 fn misaligned_transport_is_placed_by_the_servo() {
     let work = tmp("capture", "transport");
@@ -306,8 +304,10 @@ fn misaligned_transport_is_placed_by_the_servo() {
 }
 
 /// The other half of the transport's servo check (a test of its own, so that the
-/// two replays run side by side): without the scene's gain cap the servo drives
-/// the loaded mode until the links wrinkle.
+/// two replays run side by side): without the scene's cap, at capture.gain's
+/// 1 /s (sized for the unloaded arms), the same servo, non-collocated on the
+/// loaded arm's 0.083 Hz mode, drives an oscillation until the links wrinkle
+/// (exit 1).
 #[test]
 fn misaligned_transport_wrinkles_without_its_servo_gain_cap() {
     let work = tmp("capture", "transport_uncapped");
