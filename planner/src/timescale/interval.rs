@@ -59,6 +59,38 @@ pub(crate) fn u_interval(
     cones: &[StageCone],
     x: f64,
 ) -> UInterval {
+    scan(rows, extra, cones, x).0
+}
+
+/// What sets an end of a [`UInterval`] (or empties it whatever u is), by
+/// position: rows of `rows` then `extra` counted together, cones apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum By {
+    Nothing,
+    Row(usize),
+    Cone(usize),
+}
+
+/// The positions behind a [`UInterval`]: the rows or cones that set `hi`
+/// and `lo`, the x-only row or cone with the least slack (`x_slack`), and
+/// a cone whose u-range is empty at this x (‖h_⊥‖ > d by more than
+/// rounding: the cone holds for no u), if any.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Setters {
+    pub hi: By,
+    pub lo: By,
+    pub x_only: By,
+    pub out_of_range: By,
+}
+
+/// [`u_interval`] with the positions of the rows and cones behind it.
+#[inline(always)]
+pub(crate) fn scan(
+    rows: &[HalfPlane],
+    extra: &[HalfPlane],
+    cones: &[StageCone],
+    x: f64,
+) -> (UInterval, Setters) {
     let mut it = UInterval {
         lo: f64::NEG_INFINITY,
         hi: f64::INFINITY,
@@ -66,28 +98,37 @@ pub(crate) fn u_interval(
         hi_src: NONE,
         x_slack: f64::INFINITY,
     };
-    for h in rows.iter().chain(extra) {
+    let mut by = Setters {
+        hi: By::Nothing,
+        lo: By::Nothing,
+        x_only: By::Nothing,
+        out_of_range: By::Nothing,
+    };
+    for (i, h) in rows.iter().chain(extra).enumerate() {
         let rhs = h.r - h.ax * x;
         if h.au.abs() < 1e-13 {
             if rhs < it.x_slack {
                 it.x_slack = rhs;
                 it.lo_src = (h.source, h.item);
+                by.x_only = By::Row(i);
             }
         } else if h.au > 0.0 {
             let b = rhs / h.au;
             if b < it.hi {
                 it.hi = b;
                 it.hi_src = (h.source, h.item);
+                by.hi = By::Row(i);
             }
         } else {
             let b = rhs / h.au;
             if b > it.lo {
                 it.lo = b;
                 it.lo_src = (h.source, h.item);
+                by.lo = By::Row(i);
             }
         }
     }
-    for c in cones {
+    for (i, c) in cones.iter().enumerate() {
         let h = c.gb * x + c.gc;
         let ga2 = c.ga.norm_squared();
         let d = c.bound;
@@ -96,6 +137,7 @@ pub(crate) fn u_interval(
             if s < it.x_slack {
                 it.x_slack = s;
                 it.lo_src = (c.source, c.item);
+                by.x_only = By::Cone(i);
             }
             continue;
         }
@@ -103,18 +145,27 @@ pub(crate) fn u_interval(
         let u0 = -gh / ga2;
         let hperp2 = (h.norm_squared() - gh * gh / ga2).max(0.0);
         let disc = d * d - hperp2;
+        if disc < -OUT_OF_RANGE * d * d {
+            by.out_of_range = By::Cone(i);
+        }
         let w = disc.signum() * disc.abs().sqrt() / ga2.sqrt();
         if u0 + w < it.hi {
             it.hi = u0 + w;
             it.hi_src = (c.source, c.item);
+            by.hi = By::Cone(i);
         }
         if u0 - w > it.lo {
             it.lo = u0 - w;
             it.lo_src = (c.source, c.item);
+            by.lo = By::Cone(i);
         }
     }
-    it
+    (it, by)
 }
+
+/// Relative shortfall d² − ‖h_⊥‖² below which a cone's u-range counts as
+/// empty in [`Setters::out_of_range`] (rounding of the squares is ~1e-16).
+pub(crate) const OUT_OF_RANGE: f64 = 1e-12;
 
 /// The rows of `rows` that can set an end of the u-interval somewhere on
 /// x ∈ [a, b], appended to `out` in their order: the rows on x alone, and

@@ -23,6 +23,7 @@
 mod active;
 pub mod check;
 pub mod closed_form;
+mod cone_edge;
 pub mod constraint;
 pub mod constraints;
 pub mod dynamics;

@@ -6,8 +6,9 @@
 //! x-interval, then bisection on the sign of the feasible u-interval at fixed
 //! x, which is exact for cones), or by an inscribed polygon (conservative).
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
+use super::cone_edge::{edge_from, Edge};
 use super::inscribed::inscribed_polygon;
-use super::interval::{rows_on_with, u_interval};
+use super::interval::{rows_on_with, scan, u_interval};
 use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
@@ -77,13 +78,51 @@ fn boundary(
     good
 }
 
-/// Exact x-interval of a stage with cones, inside the LP bracket [xmin, xmax].
-///
-/// Every evaluation is in [xmin, xmax], so only the rows that can bound u
-/// there are read ([`super::interval::rows_on_with`]; 56 → ~10 per stage on the
-/// space arm with wrinkling cones, where ~14 evaluations per stage are
-/// made); `vals` is its scratch space.
+/// Exact x-interval of a stage with cones, inside the LP bracket [xmin, xmax]:
+/// each end that the cones cut off is searched from outside, by the roots of
+/// the pairs of bounds that empty the u-interval
+/// ([`super::cone_edge::edge_from`]; one or two scans of the stage's rows
+/// per end on the space arm with wrinkling cones), or, where rounding stops
+/// that search, by [`bracketed`] (`scratch` is its).
 fn cone_interval(
+    rows: &[HalfPlane],
+    cones: &[StageCone],
+    xmin: f64,
+    xmax: f64,
+    scratch: (&mut Vec<HalfPlane>, &mut Vec<(f64, f64, f64)>),
+) -> Result<(f64, f64), (u32, u32)> {
+    let (at_max, at_min) = (scan(rows, &[], cones, xmax), scan(rows, &[], cones, xmin));
+    let (fmax, fmin) = (at_max.0.feasible(FEAS_TOL), at_min.0.feasible(FEAS_TOL));
+    if fmax && fmin {
+        return Ok((xmin, xmax));
+    }
+    let hi = if fmax {
+        xmax
+    } else {
+        match edge_from(rows, cones, (xmax, at_max), -1.0, (xmin, fmin), FEAS_TOL) {
+            Edge::At(x) => x,
+            Edge::Empty(who) => return Err(who),
+            Edge::Undecided => return bracketed(rows, cones, xmin, xmax, scratch),
+        }
+    };
+    let lo = if fmin {
+        xmin
+    } else {
+        match edge_from(rows, cones, (xmin, at_min), 1.0, (hi, true), FEAS_TOL) {
+            Edge::At(x) => x,
+            Edge::Empty(who) => return Err(who),
+            Edge::Undecided => return bracketed(rows, cones, xmin, xmax, scratch),
+        }
+    };
+    Ok((lo, hi))
+}
+
+/// [`cone_interval`] by bracketing: a golden-section search for a feasible
+/// x (the margin is concave), then [`boundary`] on each side (~14
+/// evaluations per stage). Every evaluation is in [xmin, xmax], so only the
+/// rows that can bound u there are read ([`super::interval::rows_on_with`];
+/// `vals` is its scratch space).
+fn bracketed(
     rows: &[HalfPlane],
     cones: &[StageCone],
     xmin: f64,

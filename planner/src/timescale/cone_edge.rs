@@ -1,0 +1,399 @@
+//! An end of a stage's ṡ² interval with cones, found from outside it.
+//!
+//! At fixed x the u-interval is [max_j lo_j(x), min_i hi_i(x)]. A linear
+//! row bounds u by a line in x; a cone ‖ga·u + gb·x + gc‖ ≤ d by u0(x) ± w(x)
+//! with u0 linear and w = √(d² − ‖h_⊥(x)‖²)/‖ga‖ concave (the root of a
+//! concave quadratic) on the x-range where the cone can hold at all. So for
+//! an upper bound U and a lower bound L, p = U − L is concave, and the
+//! interval's width min hi − max lo is at most p.
+//!
+//! From an x where the u-interval is empty, set by the pair (U, L): p < 0
+//! there, so (p concave) p < 0 from there up to its root nearest towards the
+//! stage's set, and so is the width: the set ends at or before that root.
+//! Newton's method on p from the empty side finds the root (the tangent of
+//! a concave function lies above it, so each step stays on the empty side:
+//! monotone, quadratic near a simple root). Where the u-interval at the root
+//! is non-empty, that is the end; else another pair empties it, and the
+//! search goes on from there. An x-only row, or a cone whose u-range is
+//! empty, moves x to where it holds (a line's or a quadratic's root).
+//!
+//! One scan of the stage's rows per pair (usually one or two), where a
+//! bracketing search on the sign of the width took ~14.
+use super::interval::{scan, By, Setters, UInterval};
+use super::stage::{HalfPlane, StageCone};
+
+/// The outcome of [`edge_from`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Edge {
+    /// The end of the set: the u-interval is non-empty here (within the
+    /// tolerance) and empty just beyond.
+    At(f64),
+    /// No x between the start and the limit has a non-empty u-interval; the
+    /// (source, item) of the row or cone that empties it.
+    Empty((u32, u32)),
+    /// Rounding stopped the search (a step that does not move x): the
+    /// caller's bracketing search decides.
+    Undecided,
+}
+
+/// One bound on u as a function of x.
+#[derive(Debug, Clone, Copy)]
+enum Bound<'a> {
+    Row(&'a HalfPlane),
+    /// A cone's upper (side +1) or lower (side −1) bound u0 ± w.
+    Cone(&'a StageCone, f64),
+}
+
+impl Bound<'_> {
+    /// (value, d/dx) at x; None where a cone's u-range is empty.
+    fn at(&self, x: f64) -> Option<(f64, f64)> {
+        match *self {
+            Bound::Row(h) => Some(((h.r - h.ax * x) / h.au, -h.ax / h.au)),
+            Bound::Cone(c, side) => {
+                let h = c.gb * x + c.gc;
+                let ga2 = c.ga.norm_squared();
+                let (gh, ggb) = (c.ga.dot(&h), c.ga.dot(&c.gb));
+                let hperp2 = h.norm_squared() - gh * gh / ga2;
+                let dhperp2 = 2.0 * (h.dot(&c.gb) - gh * ggb / ga2);
+                let disc = c.bound * c.bound - hperp2;
+                if disc <= 0.0 {
+                    return None;
+                }
+                let w = (disc / ga2).sqrt();
+                let dw = -dhperp2 / (2.0 * ga2 * w);
+                Some((-gh / ga2 + side * w, -ggb / ga2 + side * dw))
+            }
+        }
+    }
+}
+
+/// A step of the search from x towards `dir`.
+enum Step {
+    To(f64),
+    /// Nothing towards `dir` holds the constraint(s).
+    Never,
+    Stuck,
+}
+
+/// The root of p = up − lo nearest x towards `dir`, by Newton's method from x
+/// (where p < 0; p is concave).
+fn pair_root(up: Bound, lo: Bound, x0: f64, dir: f64) -> Step {
+    let mut x = x0;
+    for i in 0..100 {
+        let (Some((u, du)), Some((l, dl))) = (up.at(x), lo.at(x)) else {
+            // Out of a cone's range: at the start rounding (the scan saw it in
+            // range), later no root (Newton's steps stay short of it).
+            return if i == 0 { Step::Stuck } else { Step::Never };
+        };
+        let (p, dp) = (u - l, du - dl);
+        if p >= 0.0 {
+            return Step::To(x);
+        }
+        if dp * dir <= 0.0 {
+            // p concave and falling towards dir: negative all the way.
+            return Step::Never;
+        }
+        let next = x - p / dp;
+        if (next - x).abs() <= 1e-15 * (1.0 + x.abs()) {
+            return Step::To(next);
+        }
+        x = next;
+    }
+    Step::To(x)
+}
+
+/// Where cone `c` can hold for some u nearest x towards `dir`: the root of
+/// d² − ‖P(gb·x + gc)‖² (P the projection normal to ga; the identity if ga
+/// is 0), a concave quadratic, negative at x.
+fn range_edge(c: &StageCone, x: f64, dir: f64) -> Step {
+    let ga2 = c.ga.norm_squared();
+    let proj = |v: nalgebra::Vector3<f64>| {
+        if ga2 < 1e-24 {
+            v
+        } else {
+            v - c.ga * (c.ga.dot(&v) / ga2)
+        }
+    };
+    let (a, b) = (proj(c.gb), proj(c.gc));
+    // ‖a·x + b‖² − d² = qa·x² + qb·x + qc ≤ 0 where the cone can hold.
+    let (qa, qb, qc) = (
+        a.norm_squared(),
+        2.0 * a.dot(&b),
+        b.norm_squared() - c.bound * c.bound,
+    );
+    let root = if qa <= 1e-300 * (qb.abs() + qc.abs()) {
+        if qb == 0.0 {
+            return Step::Never;
+        }
+        -qc / qb
+    } else {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc < 0.0 {
+            return Step::Never;
+        }
+        // The two roots without cancellation.
+        let t = -0.5 * (qb + qb.signum() * disc.sqrt());
+        let (r1, r2) = (t / qa, if t != 0.0 { qc / t } else { 0.0 });
+        let (lo, hi) = (r1.min(r2), r1.max(r2));
+        if dir < 0.0 {
+            hi
+        } else {
+            lo
+        }
+    };
+    if (root - x) * dir <= 0.0 {
+        return Step::Never;
+    }
+    // Just inside, where the rounded u-range is not empty (w ~ √ of the
+    // distance: Newton's steps from there grow geometrically).
+    let inside = |x: f64| Bound::Cone(c, 1.0).at(x).is_some() || ga2 < 1e-24;
+    let mut step = 1e-15 * (1.0 + root.abs());
+    let mut at = root;
+    for _ in 0..60 {
+        if inside(at) {
+            return Step::To(at);
+        }
+        at = root + dir * step;
+        step *= 4.0;
+    }
+    Step::Stuck
+}
+
+/// The end of the set of x with a non-empty u-interval (within `tol`, as
+/// [`super::interval::UInterval::feasible`]) reached from `x` towards `dir`
+/// (−1: its upper end, from above; +1: its lower end), where the interval is
+/// empty (`at_x`, the [`scan`] there), going no further than `limit`;
+/// `limit_holds` if the interval is non-empty at `limit` (then the end is
+/// reached by then).
+pub(crate) fn edge_from(
+    rows: &[HalfPlane],
+    cones: &[StageCone],
+    (x, at_x): (f64, (UInterval, Setters)),
+    dir: f64,
+    (limit, limit_holds): (f64, bool),
+    tol: f64,
+) -> Edge {
+    let (mut x, mut stalls) = (x, 0);
+    let mut at = Some(at_x);
+    for _ in 0..64 {
+        let (it, by) = at.take().unwrap_or_else(|| scan(rows, &[], cones, x));
+        if it.feasible(tol) {
+            return Edge::At(x);
+        }
+        let bound = |b: By, side: f64| match b {
+            By::Row(i) => Some(Bound::Row(&rows[i])),
+            By::Cone(i) => Some(Bound::Cone(&cones[i], side)),
+            By::Nothing => None,
+        };
+        let step = match (by.out_of_range, by.x_only) {
+            (By::Cone(i), _) => range_edge(&cones[i], x, dir),
+            (_, By::Row(i)) if it.x_slack < -tol => {
+                // ax·x ≤ r: only a row that gets slack towards dir lets go.
+                let h = &rows[i];
+                if h.ax * dir < 0.0 {
+                    Step::To(h.r / h.ax)
+                } else {
+                    Step::Never
+                }
+            }
+            (_, By::Cone(i)) if it.x_slack < -tol => range_edge(&cones[i], x, dir),
+            _ => match (bound(by.hi, 1.0), bound(by.lo, -1.0), by.hi == by.lo) {
+                (_, _, true) => match by.hi {
+                    By::Cone(i) => range_edge(&cones[i], x, dir),
+                    _ => Step::Stuck,
+                },
+                (Some(up), Some(lo), false) => pair_root(up, lo, x, dir),
+                _ => Step::Stuck,
+            },
+        };
+        match step {
+            Step::Never => return Edge::Empty(it.blame()),
+            Step::Stuck => return Edge::Undecided,
+            Step::To(next) => {
+                if (next - limit) * dir >= 0.0 {
+                    return if limit_holds {
+                        Edge::At(limit)
+                    } else {
+                        Edge::Empty(it.blame())
+                    };
+                }
+                // A step rounding does not let move goes a little further
+                // (towards the set: the end found is then inside it).
+                x = if (next - x) * dir > 0.0 {
+                    stalls = 0;
+                    next
+                } else if stalls < 8 {
+                    stalls += 1;
+                    x + dir * 1e-15 * (1.0 + x.abs()) * 4f64.powi(stalls)
+                } else {
+                    return Edge::Undecided;
+                };
+            }
+        }
+    }
+    Edge::Undecided
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn cone(ga: [f64; 3], gb: [f64; 3], gc: [f64; 3], bound: f64, item: u32) -> StageCone {
+        StageCone {
+            ga: Vector3::from(ga),
+            gb: Vector3::from(gb),
+            gc: Vector3::from(gc),
+            dim: 3,
+            bound,
+            source: 7,
+            item,
+        }
+    }
+
+    /// Whether the u-interval at x is non-empty, exactly (no tolerance).
+    fn holds(rows: &[HalfPlane], cones: &[StageCone], x: f64) -> bool {
+        let it = super::super::interval::u_interval(rows, &[], cones, x);
+        it.x_slack >= 0.0 && it.hi >= it.lo
+    }
+
+    /// The end of the set between a feasible `good` and an infeasible `bad`,
+    /// by bisection on the exact predicate.
+    fn bisect(rows: &[HalfPlane], cones: &[StageCone], mut good: f64, mut bad: f64) -> f64 {
+        for _ in 0..200 {
+            let mid = 0.5 * (good + bad);
+            if holds(rows, cones, mid) {
+                good = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        good
+    }
+
+    #[test]
+    fn random_stages_end_where_bisection_on_the_exact_width_ends() {
+        let mut rng = ChaCha8Rng::seed_from_u64(16);
+        let (mut found, mut empty) = (0, 0);
+        let (xmin, xmax) = (0.0, 3.0);
+        for _ in 0..3000 {
+            // u ≤ 1 + x·s (upper), u ≥ −1 − x·t (lower), maybe x ≤ c, then
+            // 1–3 cones.
+            let mut rows = vec![
+                HalfPlane::new(1.0, -rng.gen_range(-0.5..0.5), 1.0, 0, 0),
+                HalfPlane::new(-1.0, -rng.gen_range(-0.5..0.5), 1.0, 0, 1),
+            ];
+            if rng.gen_bool(0.3) {
+                rows.push(HalfPlane::new(0.0, 1.0, rng.gen_range(0.5..3.0), 0, 2));
+            }
+            let ncones = rng.gen_range(1..4);
+            let bound = rng.gen_range(0.1..1.0);
+            let mut r3 = |s: f64| [0, 1, 2].map(|_| rng.gen_range(-s..s));
+            let cones: Vec<StageCone> = (0..ncones)
+                .map(|i| cone(r3(1.0), r3(1.0), r3(1.0), bound, i))
+                .collect();
+            let grid: Vec<f64> = (0..=3000).map(|i| i as f64 * 1e-3).collect();
+            let good: Vec<f64> = grid
+                .iter()
+                .copied()
+                .filter(|&x| holds(&rows, &cones, x))
+                .collect();
+            let (at_min, at_max) = (holds(&rows, &cones, xmin), holds(&rows, &cones, xmax));
+            for (start, dir, limit) in [(xmax, -1.0, (xmin, at_min)), (xmin, 1.0, (xmax, at_max))] {
+                if holds(&rows, &cones, start) {
+                    continue;
+                }
+                let near = if dir < 0.0 { good.last() } else { good.first() };
+                match (
+                    edge_from(
+                        &rows,
+                        &cones,
+                        (start, scan(&rows, &[], &cones, start)),
+                        dir,
+                        limit,
+                        1e-12,
+                    ),
+                    near,
+                ) {
+                    (Edge::At(x), Some(&g)) => {
+                        let truth = bisect(&rows, &cones, g, start);
+                        assert!(
+                            (x - truth).abs() <= 1e-9 * (1.0 + truth.abs()),
+                            "edge {x} against {truth} (rows {rows:?}, cones {cones:?})"
+                        );
+                        found += 1;
+                    }
+                    (Edge::Empty(_), None) => empty += 1,
+                    (Edge::Empty(_), Some(g)) => {
+                        panic!("empty, but x = {g} holds (rows {rows:?}, cones {cones:?})")
+                    }
+                    (Edge::At(x), None) => {
+                        // A sliver between grid points: it must hold (within
+                        // the tolerance).
+                        let it = super::super::interval::u_interval(&rows, &[], &cones, x);
+                        assert!(it.feasible(1e-12), "edge {x} does not hold: {it:?}");
+                        found += 1;
+                    }
+                    (Edge::Undecided, _) => {
+                        panic!("undecided (rows {rows:?}, cones {cones:?})")
+                    }
+                }
+            }
+        }
+        assert!(found > 500 && empty > 500, "found {found}, empty {empty}");
+    }
+
+    #[test]
+    fn a_set_that_ends_where_a_cone_alone_ends_is_found() {
+        // ‖(u, x)‖ ≤ 1 with u free otherwise: x ≤ 1, reached at u = 0 where
+        // the cone's u-range shrinks to a point (the tangent case).
+        let rows = [
+            HalfPlane::new(1.0, 0.0, 10.0, 0, 0),
+            HalfPlane::new(-1.0, 0.0, 10.0, 0, 1),
+        ];
+        let cones = [cone([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0; 3], 1.0, 0)];
+        match edge_from(
+            &rows,
+            &cones,
+            (2.0, scan(&rows, &[], &cones, 2.0)),
+            -1.0,
+            (0.0, true),
+            0.0,
+        ) {
+            Edge::At(x) => assert!((x - 1.0).abs() < 1e-12 && x <= 1.0, "{x}"),
+            e => panic!("{e:?}"),
+        }
+        // From below: the set [−1, 1] of x ≥ −2 starts at −1.
+        match edge_from(
+            &rows,
+            &cones,
+            (-2.0, scan(&rows, &[], &cones, -2.0)),
+            1.0,
+            (1.0, true),
+            0.0,
+        ) {
+            Edge::At(x) => assert!((x + 1.0).abs() < 1e-12 && x >= -1.0, "{x}"),
+            e => panic!("{e:?}"),
+        }
+    }
+
+    #[test]
+    fn a_cone_beyond_the_rows_reports_the_set_empty() {
+        // u ≤ −2 and ‖(u, x)‖ ≤ 1: nothing holds.
+        let rows = [HalfPlane::new(1.0, 0.0, -2.0, 0, 0)];
+        let cones = [cone([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0; 3], 1.0, 3)];
+        assert!(matches!(
+            edge_from(
+                &rows,
+                &cones,
+                (2.0, scan(&rows, &[], &cones, 2.0)),
+                -1.0,
+                (-2.0, false),
+                1e-9
+            ),
+            Edge::Empty(_)
+        ));
+    }
+}
