@@ -1,7 +1,7 @@
 //! [`PathDynamics`] of a popup-model robot: joint torques and section wrenches
 //! affine in (s̈, ṡ²) from popup-model's RNEA, and the EE path derivatives.
 
-use std::sync::Mutex;
+use std::sync::{Mutex, TryLockError};
 
 use nalgebra::{DVector, Vector3};
 use popup_model::dynamics::affine_loads;
@@ -12,26 +12,43 @@ use crate::timescale::{FrameDerivs, PathDynamics, StageLoads};
 
 /// A robot model (with its payloads attached), a gravity vector in the base
 /// frame and the EE frame whose speed and acceleration are limited.
+///
+/// Holds one workspace per thread that may call it at once (the time
+/// scaling evaluates grid points on the threads of rayon's pool), so that
+/// callers on different threads do not wait for each other.
 pub struct RobotDynamics<'m> {
     model: &'m Model,
     ee: FrameId,
     gravity: Vector3<f64>,
-    data: Mutex<Data>,
+    data: Vec<Mutex<Data>>,
 }
 
 impl<'m> RobotDynamics<'m> {
     pub fn new(model: &'m Model, ee: FrameId, gravity: Vector3<f64>) -> Self {
+        let workspaces = rayon::current_num_threads().max(1) + 1;
         Self {
             model,
             ee,
             gravity,
-            data: Mutex::new(Data::new(model)),
+            data: (0..workspaces)
+                .map(|_| Mutex::new(Data::new(model)))
+                .collect(),
         }
     }
 
     fn with_data<T>(&self, f: impl FnOnce(&mut Data) -> T) -> T {
-        // Every algorithm rewrites the workspace, so a poisoned lock is harmless.
-        let mut guard = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        // A free workspace, else wait for the first. Every algorithm rewrites
+        // the workspace, so a poisoned lock is harmless (and which one is
+        // used does not change a result).
+        let mut guard = self
+            .data
+            .iter()
+            .find_map(|m| match m.try_lock() {
+                Ok(g) => Some(g),
+                Err(TryLockError::Poisoned(e)) => Some(e.into_inner()),
+                Err(TryLockError::WouldBlock) => None,
+            })
+            .unwrap_or_else(|| self.data[0].lock().unwrap_or_else(|e| e.into_inner()));
         f(&mut guard)
     }
 }

@@ -66,7 +66,8 @@ pub(crate) fn validate_constraints(
 }
 
 /// Emits the constraints' rows at points of a path, reusing one
-/// [`PathPoint`] for all of them.
+/// [`PathPoint`] for all of them (a clone has its own).
+#[derive(Clone)]
 pub(crate) struct Emitter<'a> {
     path: &'a dyn JointPath,
     dynamics: Option<&'a dyn PathDynamics>,
@@ -94,6 +95,11 @@ impl<'a> Emitter<'a> {
             needs,
             pt,
         })
+    }
+
+    /// Whether the constraints read the dynamics (loads or EE derivatives).
+    pub fn needs_dynamics(&self) -> bool {
+        self.dynamics.is_some() && (self.needs.loads || self.needs.ee)
     }
 
     /// Replace `rows` by the rows at path parameter `s`.

@@ -2,6 +2,8 @@
 //! in canonical form (shared by both solvers), plus the top-level entry point.
 use std::sync::OnceLock;
 
+use rayon::prelude::*;
+
 use super::constraint::Constraint;
 use super::dynamics::PathDynamics;
 use super::emit::Emitter;
@@ -78,26 +80,29 @@ impl PreparedProblem {
     ) -> Result<Self, TimeScalingError> {
         settings.validate()?;
         check_grid(grid)?;
-        let mut emitter = Emitter::new(path, dynamics, constraints, grid[0])?;
-        // Stage k needs the rows of points k and k + 1: two buffers, swapped.
-        let (mut own, mut next) = (PointRows::default(), PointRows::default());
-        emitter.emit(grid[0], &mut own);
+        let emitter = Emitter::new(path, dynamics, constraints, grid[0])?;
         let n = grid.len() - 1;
-        let mut stages = Stages::with_capacity(n + 1, 4 * own.linear.len(), 2 * own.cones.len());
-        for k in 0..=n {
-            if k < n {
-                emitter.emit(grid[k + 1], &mut next);
+        let stages = if emitter.needs_dynamics() && n + 1 > STAGES_PER_CHUNK {
+            // Chunks of stages, each from its own copy of the emitter, on
+            // rayon's threads; joined in order (the same stages, bit for
+            // bit, as one pass: every point is evaluated on its own).
+            let chunks: Vec<std::ops::Range<usize>> = (0..=n)
+                .step_by(STAGES_PER_CHUNK)
+                .map(|k| k..(k + STAGES_PER_CHUNK).min(n + 1))
+                .collect();
+            let parts: Vec<Stages> = chunks
+                .into_par_iter()
+                .map(|range| stages_of(emitter.clone(), grid, range, settings))
+                .collect();
+            let mut parts = parts.into_iter();
+            let mut stages = parts.next().unwrap_or_default();
+            for part in parts {
+                stages.append(part);
             }
-            push_stage(
-                &mut stages,
-                grid,
-                k,
-                &own,
-                (k < n).then_some(&next),
-                settings,
-            );
-            std::mem::swap(&mut own, &mut next);
-        }
+            stages
+        } else {
+            stages_of(emitter, grid, 0..n + 1, settings)
+        };
         let (names, pseudo_jerk) = names_and_jerk(constraints);
         Ok(Self::of_stages(grid, stages, names, pseudo_jerk, settings))
     }
@@ -295,6 +300,43 @@ fn push_stage(
         Discretisation::Collocation => None,
     };
     stages.push(grid[k], delta, own, next);
+}
+
+/// Stages per chunk of [`PreparedProblem::new`] where the constraints need
+/// the dynamics (inverse dynamics at every point, ~2 µs on the space arm):
+/// 1000 stages in 8 chunks (each evaluates one point more than its stages),
+/// enough that the threads' shares stay even when one is busy elsewhere.
+/// Without the dynamics a point costs ~0.2 µs and one pass on the calling
+/// thread is faster than waking another.
+const STAGES_PER_CHUNK: usize = 128;
+
+/// Stages `range` of `grid` (stage k needs the rows of points k and k + 1:
+/// two buffers, swapped).
+fn stages_of(
+    mut emitter: Emitter,
+    grid: &[f64],
+    range: std::ops::Range<usize>,
+    settings: &TimeScalingSettings,
+) -> Stages {
+    let n = grid.len() - 1;
+    let (mut own, mut next) = (PointRows::default(), PointRows::default());
+    emitter.emit(grid[range.start], &mut own);
+    let mut stages = Stages::with_capacity(range.len(), 4 * own.linear.len(), 2 * own.cones.len());
+    for k in range {
+        if k < n {
+            emitter.emit(grid[k + 1], &mut next);
+        }
+        push_stage(
+            &mut stages,
+            grid,
+            k,
+            &own,
+            (k < n).then_some(&next),
+            settings,
+        );
+        std::mem::swap(&mut own, &mut next);
+    }
+    stages
 }
 
 /// Name of the constraint with index `source` in `names`.

@@ -63,6 +63,20 @@ impl Stages {
         });
     }
 
+    /// Append the stages of `other` after these (one copy of their rows:
+    /// fewer, larger allocations than keeping them apart, which glibc's
+    /// malloc serves faster).
+    pub fn append(&mut self, other: Stages) {
+        let (h0, c0) = (self.half.len(), self.cones.len());
+        self.half.extend_from_slice(&other.half);
+        self.cones.extend_from_slice(&other.cones);
+        self.list.extend(other.list.into_iter().map(|st| Stage {
+            half: st.half.start + h0..st.half.end + h0,
+            cones: st.cones.start + c0..st.cones.end + c0,
+            ..st
+        }));
+    }
+
     /// The half-planes of stage k.
     pub fn half(&self, k: usize) -> &[HalfPlane] {
         &self.half[self.list[k].half.clone()]
@@ -71,5 +85,57 @@ impl Stages {
     /// The cones of stage k.
     pub fn cones(&self, k: usize) -> &[StageCone] {
         &self.cones[self.list[k].cones.clone()]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::timescale::form::{ConeRow, LinearRow};
+    use nalgebra::Vector3;
+
+    fn point(v: f64) -> PointRows {
+        let mut rows = PointRows::default();
+        rows.linear.push(LinearRow {
+            ca: 1.0,
+            cb: v,
+            c: 0.0,
+            lo: -1.0,
+            hi: 1.0,
+            source: 0,
+            item: 0,
+        });
+        rows.cones.push(ConeRow {
+            ga: Vector3::new(1.0, 0.0, 0.0),
+            gb: Vector3::new(v, 0.0, 0.0),
+            gc: Vector3::zeros(),
+            dim: 1,
+            bound: 1.0,
+            source: 1,
+            item: 0,
+        });
+        rows
+    }
+
+    #[test]
+    fn appended_stages_read_as_one_with_rows_counted_across_them() {
+        let pts: Vec<PointRows> = (0..6).map(|i| point(i as f64)).collect();
+        let build = |ks: std::ops::Range<usize>| {
+            let mut st = Stages::default();
+            for k in ks {
+                st.push(k as f64, 1.0, &pts[k], pts.get(k + 1));
+            }
+            st
+        };
+        let whole = build(0..6);
+        let mut joined = build(0..2);
+        joined.append(build(2..5));
+        joined.append(build(5..6));
+        assert_eq!(joined.len(), whole.len());
+        for k in 0..whole.len() {
+            assert_eq!(joined[k], whole[k], "stage {k}");
+            assert_eq!(joined.half(k), whole.half(k), "stage {k}");
+            assert_eq!(joined.cones(k), whole.cones(k), "stage {k}");
+        }
     }
 }
