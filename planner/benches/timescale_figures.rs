@@ -120,12 +120,13 @@ fn main() {
     }
 }
 
-/// `space [profile|profile-ra|profile-auto]`: the space arm of `popup bench` (1000 kg payload, joint
+/// `space [profile|profile-ra|profile-ra-solve|profile-auto]`: the space arm of `popup bench` (1000 kg payload, joint
 /// velocity, acceleration and torque limits, with and without the nominal
 /// wrinkling cones) on its 7-DOF bench path at N = 1000: preparation,
 /// reachability and the convex program's size and split (with `profile`,
 /// only the convex program with cones, repeated, for perf; with
-/// `profile-ra`, preparation and reachability with cones; with
+/// `profile-ra`, preparation and reachability with cones (with
+/// `profile-ra-solve`, reachability alone on a prepared problem); with
 /// `profile-auto`, the `auto` solver with cones on a prepared problem).
 fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
     use nalgebra::{DVector, Vector3};
@@ -172,6 +173,15 @@ fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
         });
         println!(
             "ra space arm + wrinkling N=1000 (prep + solve) best of 200: {:.3} ms",
+            t * 1e3
+        );
+        return;
+    }
+    if std::env::args().any(|a| a == "profile-ra-solve") {
+        let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+        let (t, _) = best_of(2000, || prob.solve_with(Solver::Ra));
+        println!(
+            "ra space arm + wrinkling N=1000 solve best of 2000: {:.3} ms",
             t * 1e3
         );
         return;

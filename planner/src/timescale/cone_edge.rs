@@ -36,6 +36,61 @@ pub(crate) enum Edge {
     Undecided,
 }
 
+/// The x-interval [lo, hi] ⊂ [x_lo, x_hi] of a stage where the u-interval of
+/// `rows`, `extra` and `cones` is non-empty (within `tol`), each end cut
+/// off by the rows or cones searched by [`edge_from`]: the upper end from
+/// `guess` where the u-interval is empty there (the set is an interval, so
+/// all of it lies on one side: below, if the search finds it), else from
+/// x_hi; the lower end from x_lo. A guess a little above the end saves the
+/// steps from x_hi (reachability passes the next stage's end plus its last
+/// change and 1 %: ~1.2 scans per stage instead of ~2.5 on the space arm);
+/// one inside the set, or below it, costs a scan. None where the search
+/// finds the stage empty or stops on rounding (the caller's linear program
+/// and bracketing search then decide, and name the constraint).
+pub(crate) fn stage_interval(
+    (rows, extra): (&[HalfPlane], &[HalfPlane]),
+    cones: &[StageCone],
+    (x_lo, x_hi): (f64, f64),
+    guess: f64,
+    tol: f64,
+) -> Option<(f64, f64)> {
+    let rx = (rows, extra);
+    let at_lo = scan(rows, extra, cones, x_lo);
+    let f_lo = at_lo.0.feasible(tol);
+    let from_top = |limit: (f64, bool)| {
+        let at_hi = scan(rows, extra, cones, x_hi);
+        if at_hi.0.feasible(tol) {
+            return Some(x_hi);
+        }
+        match edge_from(rx, cones, (x_hi, at_hi), -1.0, limit, tol) {
+            Edge::At(x) => Some(x),
+            _ => None,
+        }
+    };
+    let hi = if guess > x_lo && guess < x_hi {
+        let at_g = scan(rows, extra, cones, guess);
+        if at_g.0.feasible(tol) {
+            from_top((guess, true))?
+        } else {
+            match edge_from(rx, cones, (guess, at_g), -1.0, (x_lo, f_lo), tol) {
+                Edge::At(x) => x,
+                _ => from_top((x_lo, f_lo))?,
+            }
+        }
+    } else {
+        from_top((x_lo, f_lo))?
+    };
+    let lo = if f_lo {
+        x_lo
+    } else {
+        match edge_from(rx, cones, (x_lo, at_lo), 1.0, (hi, true), tol) {
+            Edge::At(x) => x,
+            _ => return None,
+        }
+    };
+    Some((lo, hi))
+}
+
 /// One bound on u as a function of x.
 #[derive(Debug, Clone, Copy)]
 enum Bound<'a> {
@@ -51,7 +106,7 @@ impl Bound<'_> {
             Bound::Row(h) => Some(((h.r - h.ax * x) / h.au, -h.ax / h.au)),
             Bound::Cone(c, side) => {
                 let h = c.gb * x + c.gc;
-                let ga2 = c.ga.norm_squared();
+                let ga2 = c.ga2;
                 let (gh, ggb) = (c.ga.dot(&h), c.ga.dot(&c.gb));
                 let hperp2 = h.norm_squared() - gh * gh / ga2;
                 let dhperp2 = 2.0 * (h.dot(&c.gb) - gh * ggb / ga2);
@@ -75,38 +130,89 @@ enum Step {
     Stuck,
 }
 
+/// Where a cone's bound meets a line, nearest x towards `dir`: with the
+/// cone's u0 ± w and the line ℓ, w = g := ±(ℓ − u0) (linear in x), so
+/// ‖ga‖²·g² = d² − ‖P(gb·x + gc)‖², a quadratic; of its roots, those with
+/// g ≥ 0 (w ≥ 0). None where no root lies that way (rounding at a root
+/// next to x included: Newton decides then).
+fn cone_meets_line(c: &StageCone, side: f64, line: &HalfPlane, x: f64, dir: f64) -> Option<f64> {
+    let ga2 = c.ga2;
+    let (gagb, gagc) = (c.ga.dot(&c.gb), c.ga.dot(&c.gc));
+    // u0 = e0 + e1·x; ℓ = l0 + l1·x; g = side·(ℓ − u0).
+    let (e0, e1) = (-gagc / ga2, -gagb / ga2);
+    let (l0, l1) = (line.r / line.au, -line.ax / line.au);
+    let (g0, g1) = (side * (l0 - e0), side * (l1 - e1));
+    let alpha = c.gb - c.ga * (gagb / ga2);
+    let beta = c.gc - c.ga * (gagc / ga2);
+    let qa = -(alpha.norm_squared() + ga2 * g1 * g1);
+    let qb = -2.0 * (alpha.dot(&beta) + ga2 * g0 * g1);
+    let qc = c.bound * c.bound - beta.norm_squared() - ga2 * g0 * g0;
+    let disc = qb * qb - 4.0 * qa * qc;
+    if qa == 0.0 || disc < 0.0 {
+        return None;
+    }
+    let t = -0.5 * (qb + qb.signum() * disc.sqrt());
+    let roots = [t / qa, if t != 0.0 { qc / t } else { f64::NAN }];
+    roots
+        .into_iter()
+        .filter(|&r| (r - x) * dir > 0.0 && g0 + g1 * r >= 0.0)
+        .min_by(|a, b| ((a - x) * dir).total_cmp(&((b - x) * dir)))
+}
+
 /// The root of p = up − lo nearest x towards `dir`, by Newton's method from x
-/// (where p < 0; p is concave).
+/// (where p < 0; p is concave) — started, for a cone and a line, from the
+/// root of [`cone_meets_line`] if that is on the same side (p < 0 there: a
+/// step or none polishes it).
 fn pair_root(up: Bound, lo: Bound, x0: f64, dir: f64) -> Step {
+    let closed = match (up, lo) {
+        (Bound::Cone(c, s), Bound::Row(h)) | (Bound::Row(h), Bound::Cone(c, s)) => {
+            cone_meets_line(c, s, h, x0, dir)
+        }
+        _ => None,
+    };
+    if let Some(r) = closed {
+        if let (Some((u, _)), Some((l, _))) = (up.at(r), lo.at(r)) {
+            if u - l >= 0.0 {
+                return Step::To(r);
+            }
+            return newton(up, lo, r, dir).unwrap_or(Step::To(r));
+        }
+    }
+    newton(up, lo, x0, dir).unwrap_or(Step::Stuck)
+}
+
+/// Newton's method of [`pair_root`] from x0; None if a cone's u-range is
+/// empty at x0 (rounding: the scan saw it non-empty).
+fn newton(up: Bound, lo: Bound, x0: f64, dir: f64) -> Option<Step> {
     let mut x = x0;
     for i in 0..100 {
         let (Some((u, du)), Some((l, dl))) = (up.at(x), lo.at(x)) else {
-            // Out of a cone's range: at the start rounding (the scan saw it in
-            // range), later no root (Newton's steps stay short of it).
-            return if i == 0 { Step::Stuck } else { Step::Never };
+            // Out of a cone's range: at the start rounding, later no root
+            // (Newton's steps stay short of it).
+            return (i > 0).then_some(Step::Never);
         };
         let (p, dp) = (u - l, du - dl);
         if p >= 0.0 {
-            return Step::To(x);
+            return Some(Step::To(x));
         }
         if dp * dir <= 0.0 {
             // p concave and falling towards dir: negative all the way.
-            return Step::Never;
+            return Some(Step::Never);
         }
         let next = x - p / dp;
         if (next - x).abs() <= 1e-15 * (1.0 + x.abs()) {
-            return Step::To(next);
+            return Some(Step::To(next));
         }
         x = next;
     }
-    Step::To(x)
+    Some(Step::To(x))
 }
 
 /// Where cone `c` can hold for some u nearest x towards `dir`: the root of
 /// d² − ‖P(gb·x + gc)‖² (P the projection normal to ga; the identity if ga
 /// is 0), a concave quadratic, negative at x.
 fn range_edge(c: &StageCone, x: f64, dir: f64) -> Step {
-    let ga2 = c.ga.norm_squared();
+    let ga2 = c.ga2;
     let proj = |v: nalgebra::Vector3<f64>| {
         if ga2 < 1e-24 {
             v
@@ -162,26 +268,28 @@ fn range_edge(c: &StageCone, x: f64, dir: f64) -> Step {
 /// The end of the set of x with a non-empty u-interval (within `tol`, as
 /// [`super::interval::UInterval::feasible`]) reached from `x` towards `dir`
 /// (−1: its upper end, from above; +1: its lower end), where the interval is
-/// empty (`at_x`, the [`scan`] there), going no further than `limit`;
+/// empty (`at_x`, the [`scan`] there, of `rows` then `extra`), going no
+/// further than `limit`;
 /// `limit_holds` if the interval is non-empty at `limit` (then the end is
 /// reached by then).
 pub(crate) fn edge_from(
-    rows: &[HalfPlane],
+    (rows, extra): (&[HalfPlane], &[HalfPlane]),
     cones: &[StageCone],
     (x, at_x): (f64, (UInterval, Setters)),
     dir: f64,
     (limit, limit_holds): (f64, bool),
     tol: f64,
 ) -> Edge {
+    let row = |i: usize| rows.get(i).unwrap_or_else(|| &extra[i - rows.len()]);
     let (mut x, mut stalls) = (x, 0);
     let mut at = Some(at_x);
     for _ in 0..64 {
-        let (it, by) = at.take().unwrap_or_else(|| scan(rows, &[], cones, x));
+        let (it, by) = at.take().unwrap_or_else(|| scan(rows, extra, cones, x));
         if it.feasible(tol) {
             return Edge::At(x);
         }
         let bound = |b: By, side: f64| match b {
-            By::Row(i) => Some(Bound::Row(&rows[i])),
+            By::Row(i) => Some(Bound::Row(row(i))),
             By::Cone(i) => Some(Bound::Cone(&cones[i], side)),
             By::Nothing => None,
         };
@@ -189,7 +297,7 @@ pub(crate) fn edge_from(
             (By::Cone(i), _) => range_edge(&cones[i], x, dir),
             (_, By::Row(i)) if it.x_slack < -tol => {
                 // ax·x ≤ r: only a row that gets slack towards dir lets go.
-                let h = &rows[i];
+                let h = row(i);
                 if h.ax * dir < 0.0 {
                     Step::To(h.r / h.ax)
                 } else {
@@ -242,15 +350,8 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     fn cone(ga: [f64; 3], gb: [f64; 3], gc: [f64; 3], bound: f64, item: u32) -> StageCone {
-        StageCone {
-            ga: Vector3::from(ga),
-            gb: Vector3::from(gb),
-            gc: Vector3::from(gc),
-            dim: 3,
-            bound,
-            source: 7,
-            item,
-        }
+        let v = Vector3::from;
+        StageCone::new((v(ga), v(gb), v(gc)), 3, bound, 7, item)
     }
 
     /// Whether the u-interval at x is non-empty, exactly (no tolerance).
@@ -273,33 +374,84 @@ mod tests {
         good
     }
 
+    /// u ≤ 1 + x·s (upper), u ≥ −1 − x·t (lower), maybe x ≤ c, then 1–3
+    /// cones.
+    fn random_stage(rng: &mut ChaCha8Rng) -> (Vec<HalfPlane>, Vec<StageCone>) {
+        let mut rows = vec![
+            HalfPlane::new(1.0, -rng.gen_range(-0.5..0.5), 1.0, 0, 0),
+            HalfPlane::new(-1.0, -rng.gen_range(-0.5..0.5), 1.0, 0, 1),
+        ];
+        if rng.gen_bool(0.3) {
+            rows.push(HalfPlane::new(0.0, 1.0, rng.gen_range(0.5..3.0), 0, 2));
+        }
+        let ncones = rng.gen_range(1..4);
+        let bound = rng.gen_range(0.1..1.0);
+        let mut r3 = |s: f64| [0, 1, 2].map(|_| rng.gen_range(-s..s));
+        let cones = (0..ncones)
+            .map(|i| cone(r3(1.0), r3(1.0), r3(1.0), bound, i))
+            .collect();
+        (rows, cones)
+    }
+
+    /// The points of [0, 3] in steps of 1e-3 where the u-interval is non-empty.
+    fn feasible_on_grid(rows: &[HalfPlane], cones: &[StageCone]) -> Vec<f64> {
+        (0..=3000)
+            .map(|i| i as f64 * 1e-3)
+            .filter(|&x| holds(rows, cones, x))
+            .collect()
+    }
+
+    #[test]
+    fn a_stage_interval_is_the_same_from_any_guess() {
+        // Guesses inside the set, above it and below it: the ends found
+        // agree with bisection on the exact width within 1e-9.
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let mut checked = 0;
+        for _ in 0..2000 {
+            let (rows, cones) = random_stage(&mut rng);
+            let good = feasible_on_grid(&rows, &cones);
+            let (Some(&first), Some(&last)) = (good.first(), good.last()) else {
+                continue;
+            };
+            let hi = if holds(&rows, &cones, 3.0) {
+                3.0
+            } else {
+                bisect(&rows, &cones, last, 3.0)
+            };
+            let lo = if holds(&rows, &cones, 0.0) {
+                0.0
+            } else {
+                bisect(&rows, &cones, first, 0.0)
+            };
+            for guess in [
+                -1.0,
+                0.5 * (lo + hi),
+                hi * 1.01 + 1e-3,
+                0.5 * (hi + 3.0),
+                5.0,
+            ] {
+                let Some((l, h)) = stage_interval((&rows, &[]), &cones, (0.0, 3.0), guess, 1e-12)
+                else {
+                    panic!("no interval with guess {guess}: [{lo}, {hi}] holds");
+                };
+                assert!(
+                    (l - lo).abs() <= 1e-9 && (h - hi).abs() <= 1e-9 * (1.0 + hi),
+                    "guess {guess}: [{l}, {h}] against [{lo}, {hi}]"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 2000, "{checked}");
+    }
+
     #[test]
     fn random_stages_end_where_bisection_on_the_exact_width_ends() {
         let mut rng = ChaCha8Rng::seed_from_u64(16);
         let (mut found, mut empty) = (0, 0);
         let (xmin, xmax) = (0.0, 3.0);
         for _ in 0..3000 {
-            // u ≤ 1 + x·s (upper), u ≥ −1 − x·t (lower), maybe x ≤ c, then
-            // 1–3 cones.
-            let mut rows = vec![
-                HalfPlane::new(1.0, -rng.gen_range(-0.5..0.5), 1.0, 0, 0),
-                HalfPlane::new(-1.0, -rng.gen_range(-0.5..0.5), 1.0, 0, 1),
-            ];
-            if rng.gen_bool(0.3) {
-                rows.push(HalfPlane::new(0.0, 1.0, rng.gen_range(0.5..3.0), 0, 2));
-            }
-            let ncones = rng.gen_range(1..4);
-            let bound = rng.gen_range(0.1..1.0);
-            let mut r3 = |s: f64| [0, 1, 2].map(|_| rng.gen_range(-s..s));
-            let cones: Vec<StageCone> = (0..ncones)
-                .map(|i| cone(r3(1.0), r3(1.0), r3(1.0), bound, i))
-                .collect();
-            let grid: Vec<f64> = (0..=3000).map(|i| i as f64 * 1e-3).collect();
-            let good: Vec<f64> = grid
-                .iter()
-                .copied()
-                .filter(|&x| holds(&rows, &cones, x))
-                .collect();
+            let (rows, cones) = random_stage(&mut rng);
+            let good = feasible_on_grid(&rows, &cones);
             let (at_min, at_max) = (holds(&rows, &cones, xmin), holds(&rows, &cones, xmax));
             for (start, dir, limit) in [(xmax, -1.0, (xmin, at_min)), (xmin, 1.0, (xmax, at_max))] {
                 if holds(&rows, &cones, start) {
@@ -308,7 +460,7 @@ mod tests {
                 let near = if dir < 0.0 { good.last() } else { good.first() };
                 match (
                     edge_from(
-                        &rows,
+                        (&rows, &[]),
                         &cones,
                         (start, scan(&rows, &[], &cones, start)),
                         dir,
@@ -355,7 +507,7 @@ mod tests {
         ];
         let cones = [cone([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0; 3], 1.0, 0)];
         match edge_from(
-            &rows,
+            (&rows, &[]),
             &cones,
             (2.0, scan(&rows, &[], &cones, 2.0)),
             -1.0,
@@ -367,7 +519,7 @@ mod tests {
         }
         // From below: the set [−1, 1] of x ≥ −2 starts at −1.
         match edge_from(
-            &rows,
+            (&rows, &[]),
             &cones,
             (-2.0, scan(&rows, &[], &cones, -2.0)),
             1.0,
@@ -386,7 +538,7 @@ mod tests {
         let cones = [cone([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0; 3], 1.0, 3)];
         assert!(matches!(
             edge_from(
-                &rows,
+                (&rows, &[]),
                 &cones,
                 (2.0, scan(&rows, &[], &cones, 2.0)),
                 -1.0,

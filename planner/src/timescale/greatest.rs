@@ -68,7 +68,7 @@ pub(crate) fn u_hi_left_slope(
         }
     }
     for c in cones {
-        let ga2 = c.ga.norm_squared();
+        let ga2 = c.ga2;
         if ga2 < 1e-24 {
             continue;
         }
@@ -81,7 +81,7 @@ pub(crate) fn u_hi_left_slope(
         if disc <= 0.0 {
             return None;
         }
-        let w = disc.sqrt() / ga2.sqrt();
+        let w = disc.sqrt() / c.ga_norm;
         let du0 = -c.ga.dot(&c.gb) / ga2;
         let dw = -hperp.dot(&c.gb) / (ga2 * w);
         take(-gh / ga2 + w, du0 + dw);
@@ -188,15 +188,17 @@ mod tests {
     #[test]
     fn a_cone_slope_matches_a_finite_difference() {
         // ‖(u + 0.3x, 2x − 1)‖ ≤ 1 around x = 0.4.
-        let c = StageCone {
-            ga: Vector3::new(1.0, 0.0, 0.0),
-            gb: Vector3::new(0.3, 2.0, 0.0),
-            gc: Vector3::new(0.0, -1.0, 0.0),
-            dim: 2,
-            bound: 1.0,
-            source: 0,
-            item: 0,
-        };
+        let c = StageCone::new(
+            (
+                Vector3::new(1.0, 0.0, 0.0),
+                Vector3::new(0.3, 2.0, 0.0),
+                Vector3::new(0.0, -1.0, 0.0),
+            ),
+            2,
+            1.0,
+            0,
+            0,
+        );
         let (x, h) = (0.4, 1e-6);
         let (u, s) = u_hi_left_slope(&[], &[c], x).unwrap();
         let (u2, _) = u_hi_left_slope(&[], &[c], x + h).unwrap();

@@ -130,7 +130,7 @@ pub(crate) fn scan(
     }
     for (i, c) in cones.iter().enumerate() {
         let h = c.gb * x + c.gc;
-        let ga2 = c.ga.norm_squared();
+        let ga2 = c.ga2;
         let d = c.bound;
         if ga2 < 1e-24 {
             let s = (d - h.norm()) / d.abs().max(1e-12);
@@ -148,7 +148,7 @@ pub(crate) fn scan(
         if disc < -OUT_OF_RANGE * d * d {
             by.out_of_range = By::Cone(i);
         }
-        let w = disc.signum() * disc.abs().sqrt() / ga2.sqrt();
+        let w = disc.signum() * disc.abs().sqrt() / c.ga_norm;
         if u0 + w < it.hi {
             it.hi = u0 + w;
             it.hi_src = (c.source, c.item);

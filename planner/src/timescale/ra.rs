@@ -6,17 +6,22 @@
 //! x-interval, then bisection on the sign of the feasible u-interval at fixed
 //! x, which is exact for cones), or by an inscribed polygon (conservative).
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
-use super::cone_edge::{edge_from, Edge};
+use super::cone_edge::{edge_from, stage_interval, Edge};
 use super::inscribed::inscribed_polygon;
 use super::interval::{rows_on_with, scan, u_interval};
 use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
 use super::settings::ConeHandling;
-use super::stage::{HalfPlane, StageCone, SRC_NEXT};
+use super::stage::{HalfPlane, StageCone, SRC_NEXT, X_BIG};
 use super::stages::Stages;
 
 const FEAS_TOL: f64 = 1e-9;
+/// The upper end of K_k is searched for from the end of K_{k+1} plus its
+/// last change plus this share of it ([`stage_interval`]): 1e-2 took the
+/// fewest scans on the space arm (1e-4: 1.08 ms a solve, 1e-3: 0.90,
+/// 1e-2: 0.88, 1e-1: 0.94).
+const GUESS_REL: f64 = 1e-2;
 
 fn next_rows(delta: f64, k: (f64, f64), out: &mut Vec<HalfPlane>) {
     let t = 2.0 * delta;
@@ -99,7 +104,14 @@ fn cone_interval(
     let hi = if fmax {
         xmax
     } else {
-        match edge_from(rows, cones, (xmax, at_max), -1.0, (xmin, fmin), FEAS_TOL) {
+        match edge_from(
+            (rows, &[]),
+            cones,
+            (xmax, at_max),
+            -1.0,
+            (xmin, fmin),
+            FEAS_TOL,
+        ) {
             Edge::At(x) => x,
             Edge::Empty(who) => return Err(who),
             Edge::Undecided => return bracketed(rows, cones, xmin, xmax, scratch),
@@ -108,7 +120,14 @@ fn cone_interval(
     let lo = if fmin {
         xmin
     } else {
-        match edge_from(rows, cones, (xmin, at_min), 1.0, (hi, true), FEAS_TOL) {
+        match edge_from(
+            (rows, &[]),
+            cones,
+            (xmin, at_min),
+            1.0,
+            (hi, true),
+            FEAS_TOL,
+        ) {
             Edge::At(x) => x,
             Edge::Empty(who) => return Err(who),
             Edge::Undecided => return bracketed(rows, cones, xmin, xmax, scratch),
@@ -326,6 +345,23 @@ fn solve_ra_into(
         let (rows, cones) = stage_rows(p, stages, k, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
+        if !cones.is_empty() {
+            // The rows and cones together, searched from the ends of the
+            // stage's box (the program below only where this does not
+            // decide: it names what empties the stage).
+            let (x_lo, x_hi) = (st.x_lo, st.x_hi.min(X_BIG));
+            if x_lo <= x_hi {
+                let h1 = kset[k + 1].1;
+                let h2 = kset.get(k + 2).map_or(h1, |v| v.1);
+                let guess = h1 + (h1 - h2).abs() + GUESS_REL * h1;
+                if let Some((lo, hi)) =
+                    stage_interval((&buf, rows), cones, (x_lo, x_hi), guess, FEAS_TOL)
+                {
+                    kset[k] = (lo.max(0.0), hi.max(0.0));
+                    continue;
+                }
+            }
+        }
         buf.extend_from_slice(rows);
         let lpx = |cx: f64| maximise(&buf, 0.0, cx, st.x_lo, st.x_hi);
         let (xmax, xmin) = match (lpx(1.0), lpx(-1.0)) {

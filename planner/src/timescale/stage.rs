@@ -71,6 +71,34 @@ pub struct StageCone {
     pub bound: f64,
     pub source: u32,
     pub item: u32,
+    /// ‖ga‖² and ‖ga‖, computed once ([`StageCone::new`]): the u-interval
+    /// at fixed x divides by both.
+    pub ga2: f64,
+    pub ga_norm: f64,
+}
+
+impl StageCone {
+    /// The cone with ‖ga‖², ‖ga‖ computed.
+    pub fn new(
+        (ga, gb, gc): (Vector3<f64>, Vector3<f64>, Vector3<f64>),
+        dim: usize,
+        bound: f64,
+        source: u32,
+        item: u32,
+    ) -> Self {
+        let ga2 = ga.norm_squared();
+        Self {
+            ga,
+            gb,
+            gc,
+            dim,
+            bound,
+            source,
+            item,
+            ga2,
+            ga_norm: ga2.sqrt(),
+        }
+    }
 }
 
 /// One stage of the discretised problem.
@@ -120,15 +148,13 @@ fn push_linear(half: &mut Vec<HalfPlane>, row: &LinearRow, au: f64, ax: f64) {
 }
 
 fn push_cone(cones: &mut Vec<StageCone>, c: &ConeRow, ga: Vector3<f64>, gb: Vector3<f64>) {
-    cones.push(StageCone {
-        ga,
-        gb,
-        gc: c.gc,
-        dim: c.dim,
-        bound: c.bound,
-        source: c.source,
-        item: c.item,
-    });
+    cones.push(StageCone::new(
+        (ga, gb, c.gc),
+        c.dim,
+        c.bound,
+        c.source,
+        c.item,
+    ));
 }
 
 /// Append the rows of stage k — those of point k and (interpolation) of
