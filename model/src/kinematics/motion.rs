@@ -10,6 +10,7 @@ use super::forward::{check_len, forward_kinematics};
 
 /// Motion subspace `S` of a joint in body coordinates (`None` for fixed):
 /// `[axis; 0]` for revolute/continuous, `[0; axis]` for prismatic.
+#[inline]
 pub fn motion_subspace(joint: &BodyJoint) -> Option<Vector6<f64>> {
     let a = joint.axis.into_inner();
     match joint.kind {

@@ -54,6 +54,7 @@ pub struct BodyJoint {
 
 impl BodyJoint {
     /// `dθ/dq[q_index]`: the mimic multiplier, 1 for an independent joint.
+    #[inline]
     pub fn multiplier(&self) -> f64 {
         self.mimic.as_ref().map_or(1.0, |m| m.multiplier)
     }
@@ -61,6 +62,7 @@ impl BodyJoint {
     /// The joint position (rad or m) at `q`: `q[i]`, or
     /// `multiplier · q[i] + offset` for a mimic joint (`i = q_index`).
     /// `None` for a fixed joint, or if `q` is too short.
+    #[inline]
     pub fn position(&self, q: &[f64]) -> Option<f64> {
         let qi = *q.get(self.q_index?)?;
         Some(match &self.mimic {
@@ -284,11 +286,13 @@ impl Model {
     }
 
     /// Number of coordinates (= actuated joints).
+    #[inline]
     pub fn nq(&self) -> usize {
         self.joints.len()
     }
 
     /// Number of bodies.
+    #[inline]
     pub fn nbodies(&self) -> usize {
         self.bodies.len()
     }
@@ -304,6 +308,7 @@ impl Model {
     }
 
     /// Bodies in topological order.
+    #[inline]
     pub fn bodies(&self) -> &[Body] {
         &self.bodies
     }
@@ -322,6 +327,7 @@ impl Model {
 
     /// All sections: per inflatable in sidecar order, sections in sidecar
     /// order. The index is the one used by section wrench outputs.
+    #[inline]
     pub fn sections(&self) -> &[Section] {
         &self.sections
     }

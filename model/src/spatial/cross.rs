@@ -3,21 +3,25 @@
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Skew-symmetric matrix `[v]×` with `[v]× w = v × w`.
+#[inline]
 pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
 /// Angular (first) part of a spatial vector.
+#[inline]
 pub fn angular(s: &Vector6<f64>) -> Vector3<f64> {
     Vector3::new(s[0], s[1], s[2])
 }
 
 /// Linear (second) part of a spatial vector.
+#[inline]
 pub fn linear(s: &Vector6<f64>) -> Vector3<f64> {
     Vector3::new(s[3], s[4], s[5])
 }
 
 /// Spatial vector `[angular; linear]`.
+#[inline]
 pub fn spatial(angular: &Vector3<f64>, linear: &Vector3<f64>) -> Vector6<f64> {
     Vector6::new(
         angular.x, angular.y, angular.z, linear.x, linear.y, linear.z,
@@ -26,6 +30,7 @@ pub fn spatial(angular: &Vector3<f64>, linear: &Vector3<f64>) -> Vector6<f64> {
 
 /// Motion cross product `v ×m m` (Featherstone Eq. 2.31):
 /// `[ω × mω ; ω × mv + v × mω]`.
+#[inline]
 pub fn cross_motion(v: &Vector6<f64>, m: &Vector6<f64>) -> Vector6<f64> {
     let (w, vl) = (angular(v), linear(v));
     let (mw, mv) = (angular(m), linear(m));
@@ -34,6 +39,7 @@ pub fn cross_motion(v: &Vector6<f64>, m: &Vector6<f64>) -> Vector6<f64> {
 
 /// Force cross product `v ×* f = -(v ×m)ᵀ f` (Featherstone Eq. 2.32):
 /// `[ω × n + v × f ; ω × f]`.
+#[inline]
 pub fn cross_force(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
     let (w, vl) = (angular(v), linear(v));
     let (n, fl) = (angular(f), linear(f));

@@ -48,6 +48,7 @@ impl SpatialInertia {
 
     /// Momentum `I v` of the body moving with spatial velocity `v`
     /// (a force-type vector): `[I_c ω + c × f ; m (v − c × ω)]`.
+    #[inline]
     pub fn apply(&self, v: &Vector6<f64>) -> Vector6<f64> {
         let w = angular(v);
         let f = self.mass * (linear(v) - self.com.cross(&w));

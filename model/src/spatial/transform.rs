@@ -34,6 +34,7 @@ impl SpatialTransform {
 
     /// `ᴮX_A` from the pose of B in A (`pose` maps B coordinates to A
     /// coordinates, as URDF origins and nalgebra isometries do).
+    #[inline]
     pub fn from_pose(pose: &Isometry3<f64>) -> Self {
         Self {
             rot: pose.rotation.to_rotation_matrix().into_inner().transpose(),
@@ -42,6 +43,7 @@ impl SpatialTransform {
     }
 
     /// Motion vector from A to B coordinates: `[E ω; E (v − r × ω)]`.
+    #[inline]
     pub fn apply_motion(&self, m: &Vector6<f64>) -> Vector6<f64> {
         let w = angular(m);
         let v = linear(m);
@@ -49,6 +51,7 @@ impl SpatialTransform {
     }
 
     /// Motion vector from B back to A coordinates: `X⁻¹ m`.
+    #[inline]
     pub fn inverse_apply_motion(&self, m: &Vector6<f64>) -> Vector6<f64> {
         let w = self.rot.transpose() * angular(m);
         let v = self.rot.transpose() * linear(m);
@@ -56,6 +59,7 @@ impl SpatialTransform {
     }
 
     /// Force vector from A to B coordinates: `X* f = [E (n − r × f); E f]`.
+    #[inline]
     pub fn apply_force(&self, f: &Vector6<f64>) -> Vector6<f64> {
         let n = angular(f);
         let fl = linear(f);
@@ -63,6 +67,7 @@ impl SpatialTransform {
     }
 
     /// Force vector from B back to A coordinates: `Xᵀ f`.
+    #[inline]
     pub fn transpose_apply_force(&self, f: &Vector6<f64>) -> Vector6<f64> {
         let n = self.rot.transpose() * angular(f);
         let fl = self.rot.transpose() * linear(f);
@@ -70,6 +75,7 @@ impl SpatialTransform {
     }
 
     /// Composition `ᶜX_A = self · other` where `self = ᶜX_B`, `other = ᴮX_A`.
+    #[inline]
     pub fn compose(&self, other: &SpatialTransform) -> SpatialTransform {
         SpatialTransform {
             rot: self.rot * other.rot,
