@@ -702,3 +702,56 @@ fn affine_loads_in_zero_gravity_match_direct_rnea_and_have_no_constant() {
         }
     }
 }
+
+/// The two passes of `affine_loads` run in one traversal (`pair.rs`): each
+/// coefficient is exactly what the RNEA gives on its own, at rest with
+/// q̈ = q′ and moving with q̇ = q′, q̈ = q″ (less the gravity pass), with
+/// and without gravity — not merely close.
+#[test]
+fn affine_loads_are_the_rnea_passes_bit_for_bit() {
+    let m = arm7();
+    let mut d = Data::new(&m);
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    let zero = DVector::zeros(7);
+    for g in [Vector3::zeros(), gravity()] {
+        for _ in 0..10 {
+            let q = random_q(&m, &mut rng);
+            let q1 = random_vec(7, &mut rng, 1.5);
+            let q2 = random_vec(7, &mut rng, 3.0);
+            let al = affine_loads(&m, &mut d, &q, &q1, &q2, &g);
+            let c = rnea(&m, &mut d, &q, &zero, &zero, &g).clone();
+            let a = rnea(&m, &mut d, &q, &zero, &q1, &g).clone();
+            let b = rnea(&m, &mut d, &q, &q1, &q2, &g).clone();
+            let less = |x: &DVector<f64>| {
+                if g == Vector3::zeros() {
+                    x.clone()
+                } else {
+                    x - &c.tau
+                }
+            };
+            assert_eq!(al.tau[0], less(&a.tau));
+            assert_eq!(al.tau[1], less(&b.tau));
+            for (k, s) in al.sections.iter().enumerate() {
+                let (wa, wb, wc) = (
+                    a.sections[k].to_vector(),
+                    b.sections[k].to_vector(),
+                    c.sections[k].to_vector(),
+                );
+                let wc = if g == Vector3::zeros() {
+                    Vector6::zeros()
+                } else {
+                    wc
+                };
+                assert_eq!(s[0], wa - wc, "section {k}");
+                assert_eq!(s[1], wb - wc, "section {k}");
+                assert_eq!(s[2], wc, "section {k}");
+            }
+            let rc = if g == Vector3::zeros() {
+                Vector6::zeros()
+            } else {
+                c.root
+            };
+            assert_eq!(al.root, [a.root - rc, b.root - rc, rc]);
+        }
+    }
+}

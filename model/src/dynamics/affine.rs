@@ -7,7 +7,8 @@ use crate::robot::{Data, Model};
 
 use crate::kinematics::forward::forward_kinematics;
 
-use super::rnea::{rnea_at_last_q, rnea_at_last_q_at_rest};
+use super::pair::rnea_pair_at_last_q;
+use super::rnea::rnea_at_last_q_at_rest;
 
 /// Joint torques and section wrenches as `W_a·a + W_b·b + W_c` with
 /// `a = s̈`, `b = ṡ²`.
@@ -28,6 +29,16 @@ pub struct AffineLoads {
 }
 
 impl AffineLoads {
+    /// Zero loads sized for `model`.
+    pub fn zeros(model: &Model) -> Self {
+        let nq = model.nq();
+        Self {
+            tau: [DVector::zeros(nq), DVector::zeros(nq), DVector::zeros(nq)],
+            sections: vec![[Vector6::zeros(); 3]; model.sections().len()],
+            root: [Vector6::zeros(); 3],
+        }
+    }
+
     /// Torques at `(a, b)`.
     pub fn tau_at(&self, a: f64, b: f64) -> DVector<f64> {
         &self.tau[0] * a + &self.tau[1] * b + &self.tau[2]
@@ -57,50 +68,80 @@ pub fn affine_loads(
     ddq_ds: &DVector<f64>,
     gravity: &Vector3<f64>,
 ) -> AffineLoads {
-    let zero = DVector::zeros(model.nq());
-    forward_kinematics(model, data, q);
-    if *gravity == Vector3::zeros() {
-        let a = rnea_at_last_q_at_rest(model, data, dq_ds, gravity);
-        let tau_a = a.tau.clone();
-        let root_a = a.root;
-        let mut sections: Vec<[Vector6<f64>; 3]> = a
-            .sections
-            .iter()
-            .map(|w| [w.to_vector(), Vector6::zeros(), Vector6::zeros()])
-            .collect();
-        let b = rnea_at_last_q(model, data, dq_ds, ddq_ds, gravity);
-        for (s, w) in sections.iter_mut().zip(&b.sections) {
-            s[1] = w.to_vector();
+    let mut out = AffineLoads::zeros(model);
+    affine_loads_into(
+        model,
+        data,
+        (q, dq_ds, ddq_ds),
+        gravity,
+        (&mut out.tau, &mut out.sections, &mut out.root),
+    );
+    out
+}
+
+/// [`affine_loads`] into the parts of an [`AffineLoads`] (resized to the
+/// model if they are not): no allocation once they are. The at-rest pass
+/// (`W_a + W_c`) and the moving pass (`W_b + W_c`) run in one traversal
+/// (`pair.rs`), after the gravity pass where gravity is not zero.
+///
+/// # Panics
+/// If a vector's length is not `model.nq()`.
+#[allow(clippy::type_complexity)]
+pub fn affine_loads_into(
+    model: &Model,
+    data: &mut Data,
+    (q, dq_ds, ddq_ds): (&DVector<f64>, &DVector<f64>, &DVector<f64>),
+    gravity: &Vector3<f64>,
+    (tau, sections, root): (
+        &mut [DVector<f64>; 3],
+        &mut Vec<[Vector6<f64>; 3]>,
+        &mut [Vector6<f64>; 3],
+    ),
+) {
+    let (nq, ns) = (model.nq(), model.sections().len());
+    for t in tau.iter_mut() {
+        if t.len() != nq {
+            *t = DVector::zeros(nq);
         }
-        return AffineLoads {
-            tau: [tau_a, b.tau.clone(), zero],
-            sections,
-            root: [root_a, b.root, Vector6::zeros()],
-        };
     }
-    let c = rnea_at_last_q_at_rest(model, data, &zero, gravity);
-    let tau_c = c.tau.clone();
-    let root_c = c.root;
-    let mut sections: Vec<[Vector6<f64>; 3]> = c
-        .sections
-        .iter()
-        .map(|w| [Vector6::zeros(), Vector6::zeros(), w.to_vector()])
-        .collect();
-    let a = rnea_at_last_q_at_rest(model, data, dq_ds, gravity);
-    let tau_a = &a.tau - &tau_c;
-    let root_a = a.root - root_c;
-    for (s, w) in sections.iter_mut().zip(&a.sections) {
-        s[0] = w.to_vector() - s[2];
+    sections.resize(ns, [Vector6::zeros(); 3]);
+    forward_kinematics(model, data, q);
+    let orbit = *gravity == Vector3::zeros();
+    if orbit {
+        tau[2].fill(0.0);
+        root[2] = Vector6::zeros();
+        for s in sections.iter_mut() {
+            s[2] = Vector6::zeros();
+        }
+    } else {
+        let zero = std::mem::take(&mut data.rest.zero);
+        let c = rnea_at_last_q_at_rest(model, data, &zero, gravity);
+        tau[2].copy_from(&c.tau);
+        root[2] = c.root;
+        for (s, w) in sections.iter_mut().zip(&c.sections) {
+            s[2] = w.to_vector();
+        }
+        data.rest.zero = zero;
     }
-    let b = rnea_at_last_q(model, data, dq_ds, ddq_ds, gravity);
-    let tau_b = &b.tau - &tau_c;
-    let root_b = b.root - root_c;
-    for (s, w) in sections.iter_mut().zip(&b.sections) {
-        s[1] = w.to_vector() - s[2];
-    }
-    AffineLoads {
-        tau: [tau_a, tau_b, tau_c],
-        sections,
-        root: [root_a, root_b, root_c],
+    rnea_pair_at_last_q(model, data, dq_ds, ddq_ds, gravity);
+    let (a, b) = (&data.rest.loads, &data.loads);
+    if orbit {
+        tau[0].copy_from(&a.tau);
+        tau[1].copy_from(&b.tau);
+        root[0] = a.root;
+        root[1] = b.root;
+        for ((s, wa), wb) in sections.iter_mut().zip(&a.sections).zip(&b.sections) {
+            s[0] = wa.to_vector();
+            s[1] = wb.to_vector();
+        }
+    } else {
+        tau[0].copy_from(&(&a.tau - &tau[2]));
+        tau[1].copy_from(&(&b.tau - &tau[2]));
+        root[0] = a.root - root[2];
+        root[1] = b.root - root[2];
+        for ((s, wa), wb) in sections.iter_mut().zip(&a.sections).zip(&b.sections) {
+            s[0] = wa.to_vector() - s[2];
+            s[1] = wb.to_vector() - s[2];
+        }
     }
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Vector3, Vector6};
 
-use crate::kinematics::motion::{motion_subspace, propagate, propagate_at_rest, propagate_motion};
+use crate::kinematics::motion::{motion_subspace, propagate, propagate_at_rest};
 use crate::robot::{Data, FrameId, Model};
 use crate::spatial::{angular, cross_force, linear, spatial, SpatialTransform};
 
@@ -101,21 +101,7 @@ pub fn rnea<'d>(
 }
 
 /// [`rnea`] at the q of the last forward kinematics (`data.x_parent`,
-/// `data.body_pose`): several inverse dynamics at one q cost one FK.
-pub(crate) fn rnea_at_last_q<'d>(
-    model: &Model,
-    data: &'d mut Data,
-    qd: &DVector<f64>,
-    qdd: &DVector<f64>,
-    gravity: &Vector3<f64>,
-) -> &'d Loads {
-    let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
-    propagate_motion(model, data, qd, qdd, &a0);
-    backward(model, data, &[]);
-    &data.loads
-}
-
-/// [`rnea_at_last_q`] with q̇ = 0 (`τ = M(q) q̈ + g(q)`): the velocity
+/// `data.body_pose`) with q̇ = 0 (`τ = M(q) q̈ + g(q)`): the velocity
 /// terms of both passes are left out (the same loads up to the sign of
 /// zeros).
 pub(crate) fn rnea_at_last_q_at_rest<'d>(

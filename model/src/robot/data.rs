@@ -2,6 +2,7 @@
 
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Vector6};
 
+use crate::dynamics::pair::RestPass;
 use crate::dynamics::{Loads, SectionWrench};
 use crate::spatial::SpatialTransform;
 
@@ -29,6 +30,8 @@ pub struct Data {
     /// Output of the last [`crba`](crate::dynamics::crba()) (joint-space mass matrix).
     pub mass_matrix: DMatrix<f64>,
     pub(crate) composite: Vec<Matrix6<f64>>,
+    /// The at-rest pass of [`affine_loads`](crate::dynamics::affine_loads).
+    pub(crate) rest: RestPass,
 }
 
 impl Data {
@@ -50,6 +53,7 @@ impl Data {
             },
             mass_matrix: DMatrix::zeros(nq, nq),
             composite: vec![Matrix6::zeros(); nb],
+            rest: RestPass::new(model),
         }
     }
 }

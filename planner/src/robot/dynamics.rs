@@ -4,7 +4,7 @@
 use std::sync::{Mutex, TryLockError};
 
 use nalgebra::{DVector, Vector3};
-use popup_model::dynamics::affine_loads;
+use popup_model::dynamics::{affine_loads, affine_loads_into};
 use popup_model::kinematics::frame_path_derivatives;
 use popup_model::robot::{Data, FrameId, Model};
 
@@ -65,6 +65,24 @@ impl PathDynamics for RobotDynamics<'_> {
             sections: l.sections,
             root: l.root,
         }
+    }
+
+    fn loads_into(
+        &self,
+        q: &DVector<f64>,
+        dq: &DVector<f64>,
+        ddq: &DVector<f64>,
+        out: &mut StageLoads,
+    ) {
+        self.with_data(|data| {
+            affine_loads_into(
+                self.model,
+                data,
+                (q, dq, ddq),
+                &self.gravity,
+                (&mut out.tau, &mut out.sections, &mut out.root),
+            )
+        })
     }
 
     fn ee(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> FrameDerivs {

@@ -53,6 +53,17 @@ pub trait PathDynamics: Sync {
     fn ndof(&self) -> usize;
     /// Loads at q with dq = q′, ddq = q″.
     fn loads(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> StageLoads;
+    /// [`PathDynamics::loads`] into `out` (an implementation may reuse its
+    /// vectors: the time scaling calls this at every grid point).
+    fn loads_into(
+        &self,
+        q: &DVector<f64>,
+        dq: &DVector<f64>,
+        ddq: &DVector<f64>,
+        out: &mut StageLoads,
+    ) {
+        *out = self.loads(q, dq, ddq);
+    }
     /// End-effector derivatives at q with dq = q′, ddq = q″.
     fn ee(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> FrameDerivs;
 }

@@ -98,10 +98,11 @@ impl PathPoint {
         self.s = s;
         path.eval_into(s, &mut self.q, &mut self.dq, &mut self.ddq);
         let (q, dq, ddq) = (&self.q, &self.dq, &self.ddq);
-        self.loads = match (needs.loads, dynamics) {
-            (true, Some(d)) => Some(d.loads(q, dq, ddq)),
-            _ => None,
-        };
+        match (needs.loads, dynamics, &mut self.loads) {
+            (true, Some(d), Some(loads)) => d.loads_into(q, dq, ddq, loads),
+            (true, Some(d), None) => self.loads = Some(d.loads(q, dq, ddq)),
+            _ => self.loads = None,
+        }
         self.ee = match (needs.ee, dynamics) {
             (true, Some(d)) => Some(d.ee(q, dq, ddq)),
             _ => None,
