@@ -5,7 +5,7 @@ use nalgebra::{DVector, Vector3, Vector6};
 
 use crate::robot::{Data, Model};
 
-use crate::kinematics::forward::forward_kinematics;
+use crate::kinematics::forward::parent_transforms;
 
 use super::pair::rnea_pair_at_last_q;
 use super::rnea::rnea_at_last_q_at_rest;
@@ -60,6 +60,7 @@ impl AffineLoads {
 /// at rest and unaccelerated in it, so `W_c = 0` and its pass is skipped
 /// (two passes instead of three; `W_a`, `W_b` are then the other two passes
 /// as they are, equal to the three-pass values up to the sign of zeros).
+/// As [`affine_loads_into`], it leaves `data`'s world poses as they were.
 pub fn affine_loads(
     model: &Model,
     data: &mut Data,
@@ -82,7 +83,9 @@ pub fn affine_loads(
 /// [`affine_loads`] into the parts of an [`AffineLoads`] (resized to the
 /// model if they are not): no allocation once they are. The at-rest pass
 /// (`W_a + W_c`) and the moving pass (`W_b + W_c`) run in one traversal
-/// (`pair.rs`), after the gravity pass where gravity is not zero.
+/// (`pair.rs`), after the gravity pass where gravity is not zero. Of the
+/// kinematics only the joint transforms are computed: `data`'s world poses
+/// of the bodies (but the root) and of the sections are not updated.
 ///
 /// # Panics
 /// If a vector's length is not `model.nq()`.
@@ -105,7 +108,7 @@ pub fn affine_loads_into(
         }
     }
     sections.resize(ns, [Vector6::zeros(); 3]);
-    forward_kinematics(model, data, q);
+    parent_transforms(model, data, q);
     let orbit = *gravity == Vector3::zeros();
     if orbit {
         tau[2].fill(0.0);

@@ -53,6 +53,27 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
     }
 }
 
+/// The part of [`forward_kinematics`] that inverse dynamics reads: the
+/// parent-to-body transforms `data.x_parent` and the root's pose
+/// `data.body_pose[0]` (the identity), the same values; the other world
+/// poses (bodies, sections) are left as they were.
+///
+/// # Panics
+/// If `q.len() != model.nq()`.
+pub(crate) fn parent_transforms(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    check_len("q", q, model.nq());
+    for (b, body) in model.bodies().iter().enumerate() {
+        let local = match body.parent {
+            Some(_) => joint_local_pose(body, q),
+            None => Isometry3::identity(),
+        };
+        data.x_parent[b] = SpatialTransform::from_pose(&local);
+        if body.parent.is_none() {
+            data.body_pose[b] = local;
+        }
+    }
+}
+
 /// World pose of a frame (after [`forward_kinematics`]).
 pub fn frame_pose_by_id(model: &Model, data: &Data, frame: FrameId) -> Isometry3<f64> {
     let f = model.frame(frame);
