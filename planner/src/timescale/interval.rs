@@ -104,30 +104,37 @@ pub(crate) fn scan(
         x_only: By::Nothing,
         out_of_range: By::Nothing,
     };
-    for (i, h) in rows.iter().chain(extra).enumerate() {
-        let rhs = h.r - h.ax * x;
-        if h.au.abs() < 1e-13 {
-            if rhs < it.x_slack {
-                it.x_slack = rhs;
-                it.lo_src = (h.source, h.item);
-                by.x_only = By::Row(i);
-            }
-        } else if h.au > 0.0 {
-            let b = rhs / h.au;
-            if b < it.hi {
-                it.hi = b;
-                it.hi_src = (h.source, h.item);
-                by.hi = By::Row(i);
-            }
-        } else {
-            let b = rhs / h.au;
-            if b > it.lo {
-                it.lo = b;
-                it.lo_src = (h.source, h.item);
-                by.lo = By::Row(i);
+    // Two loops over slices (a chained iterator tests which half it is in
+    // at every row).
+    let mut pass = |part: &[HalfPlane], base: usize| {
+        for (j, h) in part.iter().enumerate() {
+            let i = base + j;
+            let rhs = h.r - h.ax * x;
+            if h.au.abs() < 1e-13 {
+                if rhs < it.x_slack {
+                    it.x_slack = rhs;
+                    it.lo_src = (h.source, h.item);
+                    by.x_only = By::Row(i);
+                }
+            } else if h.au > 0.0 {
+                let b = rhs / h.au;
+                if b < it.hi {
+                    it.hi = b;
+                    it.hi_src = (h.source, h.item);
+                    by.hi = By::Row(i);
+                }
+            } else {
+                let b = rhs / h.au;
+                if b > it.lo {
+                    it.lo = b;
+                    it.lo_src = (h.source, h.item);
+                    by.lo = By::Row(i);
+                }
             }
         }
-    }
+    };
+    pass(rows, 0);
+    pass(extra, rows.len());
     for (i, c) in cones.iter().enumerate() {
         let h = c.gb * x + c.gc;
         let ga2 = c.ga2;
