@@ -177,6 +177,30 @@ fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
         );
         return;
     }
+    if std::env::args().any(|a| a == "cold-ra") {
+        // As one plan call sees it: each run after 10 ms idle (rayon's
+        // workers asleep); the median of 41.
+        let mut ts: Vec<(f64, f64)> = (0..41)
+            .map(|_| {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+                let t0 = Instant::now();
+                let prob =
+                    PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+                let t1 = Instant::now();
+                std::hint::black_box(prob.solve_with(Solver::Ra));
+                (t0.elapsed().as_secs_f64(), (t1 - t0).as_secs_f64())
+            })
+            .collect();
+        ts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut preps: Vec<f64> = ts.iter().map(|t| t.1).collect();
+        preps.sort_by(f64::total_cmp);
+        println!(
+            "ra space arm + wrinkling N=1000 after 10 ms idle, median of 41: {:.3} ms (prep {:.3})",
+            ts[20].0 * 1e3,
+            preps[20] * 1e3
+        );
+        return;
+    }
     if std::env::args().any(|a| a == "profile-ra-solve") {
         let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
         let (t, _) = best_of(2000, || prob.solve_with(Solver::Ra));

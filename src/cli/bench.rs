@@ -55,7 +55,11 @@ struct Timing {
     used: Option<Solver>,
 }
 
-/// [`Timing`] of `repeat` time scalings of `path` on `grid` with `solver`.
+/// Time scalings run before the `repeat` timed ones of [`time_scaling`].
+const WARMUP: usize = 3;
+
+/// [`Timing`] of `repeat` time scalings of `path` on `grid` with `solver`
+/// (after [`WARMUP`] that are not timed).
 fn time_scaling(
     repeat: usize,
     path: &CubicSpline,
@@ -70,6 +74,13 @@ fn time_scaling(
     };
     let (mut prepare, mut solve, mut total) = (Vec::new(), Vec::new(), Vec::new());
     let (mut duration, mut used) = (f64::NAN, None);
+    // Uncounted warm-up runs: the first runs after other work (or idle) are
+    // slow on their own (caches, threads asleep), whatever the code.
+    for _ in 0..WARMUP {
+        if let Ok(p) = PreparedProblem::new(path, dynamics, constraints, grid, &settings) {
+            std::hint::black_box(p.solve());
+        }
+    }
     for _ in 0..repeat.max(1) {
         let t0 = Instant::now();
         let problem = PreparedProblem::new(path, dynamics, constraints, grid, &settings);
