@@ -41,7 +41,8 @@ pub(crate) enum Edge {
 /// off by the rows or cones searched by [`edge_from`]: the upper end from
 /// `guess` where the u-interval is empty there (the set is an interval, so
 /// all of it lies on one side: below, if the search finds it), else from
-/// x_hi; the lower end from x_lo. A guess a little above the end saves the
+/// x_hi; the lower end from x_lo (no search where u = 0 holds there). A
+/// guess a little above the end saves the
 /// steps from x_hi (reachability passes the next stage's end plus its last
 /// change and 1 %: ~1.2 scans per stage instead of ~2.5 on the space arm);
 /// one inside the set, or below it, costs a scan. None where the search
@@ -55,8 +56,10 @@ pub(crate) fn stage_interval(
     tol: f64,
 ) -> Option<(f64, f64)> {
     let rx = (rows, extra);
-    let at_lo = scan(rows, extra, cones, x_lo);
-    let f_lo = at_lo.0.feasible(tol);
+    // The lower end is usually x_lo itself, where u = 0 holds every row and
+    // cone (at rest): shown without a scan where it does.
+    let at_lo = (!holds_at_rest(rx, cones, x_lo)).then(|| scan(rows, extra, cones, x_lo));
+    let f_lo = at_lo.is_none_or(|at| at.0.feasible(tol));
     let from_top = |limit: (f64, bool)| {
         let at_hi = scan(rows, extra, cones, x_hi);
         if at_hi.0.feasible(tol) {
@@ -80,15 +83,25 @@ pub(crate) fn stage_interval(
     } else {
         from_top((x_lo, f_lo))?
     };
-    let lo = if f_lo {
-        x_lo
-    } else {
-        match edge_from(rx, cones, (x_lo, at_lo), 1.0, (hi, true), tol) {
+    let lo = match at_lo {
+        Some(at_lo) if !f_lo => match edge_from(rx, cones, (x_lo, at_lo), 1.0, (hi, true), tol) {
             Edge::At(x) => x,
             _ => return None,
-        }
+        },
+        _ => x_lo,
     };
     Some((lo, hi))
+}
+
+/// Whether u = 0 holds every row and cone at x: ax·x ≤ r, ‖gb·x + gc‖ ≤ d
+/// (then the u-interval at x holds 0 and is not empty).
+fn holds_at_rest((rows, extra): (&[HalfPlane], &[HalfPlane]), cones: &[StageCone], x: f64) -> bool {
+    let row_ok = |h: &HalfPlane| h.ax * x <= h.r;
+    rows.iter().all(row_ok)
+        && extra.iter().all(row_ok)
+        && cones
+            .iter()
+            .all(|c| (c.gb * x + c.gc).norm_squared() <= c.bound * c.bound)
 }
 
 /// One bound on u as a function of x.
