@@ -1,5 +1,7 @@
 //! Criterion benches of the time scaling on a 7-DOF path (not-a-knot spline
-//! through 5 waypoints, joint velocity and acceleration limits).
+//! through 5 waypoints, joint velocity and acceleration limits), and on the
+//! space arm of `popup bench` (1000 kg, joint limits and torques, with the
+//! nominal wrinkling cones) at N = 1000.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use popup_planner::timescale::{uniform_grid, PreparedProblem, Solver, TimeScalingSettings};
 
@@ -33,5 +35,33 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(timescale, benches);
+fn space_arm(c: &mut Criterion) {
+    common::with_space_arm(|path, dynamics, _, full| {
+        let settings = TimeScalingSettings::default();
+        let grid = uniform_grid(0.0, 1.0, 1000);
+        let mut g = c.benchmark_group("timescale_space_arm_wrinkling");
+        g.sample_size(20);
+        g.measurement_time(std::time::Duration::from_secs(2));
+        g.warm_up_time(std::time::Duration::from_millis(500));
+        let prepare =
+            || PreparedProblem::new(path, Some(dynamics), full, &grid, &settings).expect("valid");
+        g.bench_function("prepare", |b| b.iter(prepare));
+        let prob = prepare();
+        for (name, solver) in [
+            ("ra", Solver::Ra),
+            ("socp", Solver::Socp),
+            ("auto", Solver::Auto),
+        ] {
+            g.bench_function(name, |b| b.iter(|| prob.solve_with(solver)));
+        }
+        // Freeing each problem in the loop lets the next reuse its memory
+        // (kept alive in a batch, fresh pages cost ~2 ms more a run).
+        g.bench_function("ra_prepare_and_solve", |b| {
+            b.iter(|| prepare().solve_with(Solver::Ra))
+        });
+        g.finish();
+    });
+}
+
+criterion_group!(timescale, benches, space_arm);
 criterion_main!(timescale);

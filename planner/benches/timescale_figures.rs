@@ -129,41 +129,22 @@ fn main() {
 /// `profile-ra-solve`, reachability alone on a prepared problem); with
 /// `profile-auto`, the `auto` solver with cones on a prepared problem).
 fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
-    use nalgebra::{DVector, Vector3};
-    use popup_model::beam::Formulation;
-    use popup_model::robot::{load_robot, Payload};
-    use popup_planner::assemble::{constraints, section_limits, RobotLimits};
-    use popup_planner::robot::RobotDynamics;
-    use popup_planner::spline::CubicSpline;
-    use popup_planner::timescale::PathDynamics;
-    let deg = |v: [f64; 7]| DVector::from_iterator(7, v.iter().map(|d| d.to_radians()));
-    let path = CubicSpline::not_a_knot_uniform(&[
-        deg([0.0, 30.0, 0.0, 60.0, 0.0, 30.0, 0.0]),
-        deg([15.0, 40.0, -10.0, 50.0, 20.0, 20.0, 10.0]),
-        deg([30.0, 35.0, 10.0, 70.0, -10.0, 35.0, 20.0]),
-        deg([20.0, 50.0, 20.0, 40.0, 10.0, 25.0, -10.0]),
-        deg([40.0, 45.0, 5.0, 55.0, 30.0, 30.0, 0.0]),
-    ])
-    .expect("bench path");
-    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../urdf/popup_space7.urdf");
-    let mut model = load_robot(std::path::Path::new(urdf)).expect("space arm");
-    model
-        .attach_payload(
-            "gripper_link",
-            &Payload::point(1000.0, Vector3::new(0.0, 0.0, 0.25)),
-        )
-        .expect("payload");
-    let ee = model.require_frame("ee").expect("ee");
-    let dynamics = RobotDynamics::new(&model, ee, Vector3::zeros());
-    let limits =
-        RobotLimits::of_model(&model).with_nominal_wrinkling(&model, Formulation::Wielgosz, 1.0);
-    let sections = section_limits(&model, limits.wrinkling.as_ref()).expect("sections");
-    let full = constraints(&model, &limits, &sections);
-    let mut no_cones = limits.clone();
-    no_cones.wrinkling = None;
-    let plain = constraints(&model, &no_cones, &[]);
+    common::with_space_arm(|path, d, plain, full| {
+        space_arm_on(path, d, (plain, full), (profile, profile_ra, profile_auto))
+    })
+}
+
+fn space_arm_on(
+    path: &popup_planner::spline::CubicSpline,
+    d: &dyn popup_planner::timescale::PathDynamics,
+    (plain, full): (
+        &[Box<dyn popup_planner::timescale::Constraint>],
+        &[Box<dyn popup_planner::timescale::Constraint>],
+    ),
+    (profile, profile_ra, profile_auto): (bool, bool, bool),
+) {
+    let path = path.clone();
     let grid = uniform_grid(0.0, 1.0, 1000);
-    let d: &dyn PathDynamics = &dynamics;
     let settings = TimeScalingSettings::default();
     if profile_ra {
         let (t, _) = best_of(200, || {
@@ -174,6 +155,22 @@ fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
         println!(
             "ra space arm + wrinkling N=1000 (prep + solve) best of 200: {:.3} ms",
             t * 1e3
+        );
+        // The spread of back-to-back runs (prep on two threads).
+        let mut ts: Vec<f64> = (0..400)
+            .map(|_| {
+                let t0 = Instant::now();
+                let prob =
+                    PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
+                std::hint::black_box(prob.solve_with(Solver::Ra));
+                t0.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        let mean = ts.iter().sum::<f64>() / ts.len() as f64;
+        ts.sort_by(f64::total_cmp);
+        println!(
+            "  400 more: median {:.3} ms, mean {mean:.3}, 10 % {:.3}, 90 % {:.3}, max {:.3}",
+            ts[200], ts[40], ts[360], ts[399]
         );
         return;
     }
