@@ -128,6 +128,9 @@ fn main() {
 /// `profile-ra`, preparation and reachability with cones (with
 /// `profile-ra-solve`, reachability alone on a prepared problem); with
 /// `profile-auto`, the `auto` solver with cones on a prepared problem).
+/// A constraint of the bench problems.
+type Cons = Box<dyn popup_planner::timescale::Constraint>;
+
 fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
     common::with_space_arm(|path, d, plain, full| {
         space_arm_on(path, d, (plain, full), (profile, profile_ra, profile_auto))
@@ -137,10 +140,7 @@ fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
 fn space_arm_on(
     path: &popup_planner::spline::CubicSpline,
     d: &dyn popup_planner::timescale::PathDynamics,
-    (plain, full): (
-        &[Box<dyn popup_planner::timescale::Constraint>],
-        &[Box<dyn popup_planner::timescale::Constraint>],
-    ),
+    (plain, full): (&[Cons], &[Cons]),
     (profile, profile_ra, profile_auto): (bool, bool, bool),
 ) {
     let path = path.clone();
@@ -148,8 +148,7 @@ fn space_arm_on(
     let settings = TimeScalingSettings::default();
     if profile_ra {
         let (t, _) = best_of(200, || {
-            let prob =
-                PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+            let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
             prob.solve_with(Solver::Ra)
         });
         println!(
@@ -182,7 +181,7 @@ fn space_arm_on(
                 std::thread::sleep(std::time::Duration::from_millis(10));
                 let t0 = Instant::now();
                 let prob =
-                    PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+                    PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
                 let t1 = Instant::now();
                 std::hint::black_box(prob.solve_with(Solver::Ra));
                 (t0.elapsed().as_secs_f64(), (t1 - t0).as_secs_f64())
@@ -199,7 +198,7 @@ fn space_arm_on(
         return;
     }
     if std::env::args().any(|a| a == "profile-ra-solve") {
-        let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+        let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
         let (t, _) = best_of(2000, || prob.solve_with(Solver::Ra));
         println!(
             "ra space arm + wrinkling N=1000 solve best of 2000: {:.3} ms",
@@ -208,7 +207,7 @@ fn space_arm_on(
         return;
     }
     if profile_auto {
-        let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+        let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
         let (t, out) = best_of(200, || prob.solve_with(Solver::Auto));
         let (tr, _) = best_of(200, || prob.solve_with(Solver::Ra));
         println!(
@@ -220,7 +219,7 @@ fn space_arm_on(
         return;
     }
     if profile {
-        let prob = PreparedProblem::new(&path, Some(d), &full, &grid, &settings).expect("valid");
+        let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
         let (t, _) = best_of(20, || prob.solve_with(Solver::Socp));
         println!(
             "socp space arm + wrinkling N=1000 best of 20: {:.2} ms",
