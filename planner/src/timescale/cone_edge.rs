@@ -42,12 +42,12 @@ pub(crate) enum Edge {
 /// `guess` where the u-interval is empty there (the set is an interval, so
 /// all of it lies on one side: below, if the search finds it), else from
 /// x_hi; the lower end from x_lo (no search where u = 0 holds there). A
-/// guess a little above the end saves the
-/// steps from x_hi (reachability passes the next stage's end plus its last
-/// change and 1 %: ~1.2 scans per stage instead of ~2.5 on the space arm);
-/// one inside the set, or below it, costs a scan. None where the search
-/// finds the stage empty or stops on rounding (the caller's linear program
-/// and bracketing search then decide, and name the constraint).
+/// guess a little above the end saves the steps from x_hi (reachability
+/// passes the next stage's end plus its last change and 1 %: ~1.2 scans
+/// per stage instead of ~2.5 on the space arm); one inside the set, or
+/// below it, costs a scan. None where the search finds the stage empty or
+/// stops on rounding (the caller's linear program and bracketing search
+/// then decide, and name the constraint).
 pub(crate) fn stage_interval(
     (rows, extra): (&[HalfPlane], &[HalfPlane]),
     cones: &[StageCone],

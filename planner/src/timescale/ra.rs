@@ -2,9 +2,13 @@
 //! sets K_k = {x : ∃u, (u, x) ∈ Ω_k, x + 2Δ_k u ∈ K_{k+1}}, one pair of
 //! 2-variable LPs per stage, then the greedy forward pass u_k = max admissible.
 //!
-//! Cones are handled exactly (the LP over the linear rows brackets the
-//! x-interval, then bisection on the sign of the feasible u-interval at fixed
-//! x, which is exact for cones), or by an inscribed polygon (conservative).
+//! Cones are handled exactly, or by an inscribed polygon (conservative). A
+//! stage with cones is searched from the ends of its box
+//! ([`super::cone_edge::stage_interval`]: the roots of the pairs of bounds
+//! that empty the u-interval at fixed x); where that finds no interval or
+//! stops on rounding, the LP over the linear rows brackets the x-interval
+//! and the same search, or a bracketing one, runs inside it (and names the
+//! constraint that empties the stage).
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
 use super::cone_edge::{edge_from, stage_interval, Edge};
 use super::inscribed::inscribed_polygon;
@@ -19,8 +23,8 @@ use super::stages::Stages;
 const FEAS_TOL: f64 = 1e-9;
 /// The upper end of K_k is searched for from the end of K_{k+1} plus its
 /// last change plus this share of it ([`stage_interval`]): 1e-2 took the
-/// fewest scans on the space arm (1e-4: 1.08 ms a solve, 1e-3: 0.90,
-/// 1e-2: 0.88, 1e-1: 0.94).
+/// fewest scans on the space arm (a solve took 1.08 ms at 1e-4, 0.90 at
+/// 1e-3, 0.88 at 1e-2, 0.94 at 1e-1, when it was chosen).
 const GUESS_REL: f64 = 1e-2;
 
 fn next_rows(delta: f64, k: (f64, f64), out: &mut Vec<HalfPlane>) {
