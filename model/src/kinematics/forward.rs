@@ -20,6 +20,15 @@ pub fn joint_local_pose(body: &Body, q: &DVector<f64>) -> Isometry3<f64> {
     }
 }
 
+/// A body's pose in its parent's frame ([`joint_local_pose`]; the identity
+/// for the root).
+fn body_local_pose(body: &Body, q: &DVector<f64>) -> Isometry3<f64> {
+    match body.parent {
+        Some(_) => joint_local_pose(body, q),
+        None => Isometry3::identity(),
+    }
+}
+
 pub(crate) fn check_len(what: &str, v: &DVector<f64>, n: usize) {
     assert_eq!(
         v.len(),
@@ -38,10 +47,7 @@ pub(crate) fn check_len(what: &str, v: &DVector<f64>, n: usize) {
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
     check_len("q", q, model.nq());
     for (b, body) in model.bodies().iter().enumerate() {
-        let local = match body.parent {
-            Some(_) => joint_local_pose(body, q),
-            None => Isometry3::identity(),
-        };
+        let local = body_local_pose(body, q);
         data.x_parent[b] = SpatialTransform::from_pose(&local);
         data.body_pose[b] = match body.parent {
             Some(p) => data.body_pose[p] * local,
@@ -63,10 +69,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
 pub(crate) fn parent_transforms(model: &Model, data: &mut Data, q: &DVector<f64>) {
     check_len("q", q, model.nq());
     for (b, body) in model.bodies().iter().enumerate() {
-        let local = match body.parent {
-            Some(_) => joint_local_pose(body, q),
-            None => Isometry3::identity(),
-        };
+        let local = body_local_pose(body, q);
         data.x_parent[b] = SpatialTransform::from_pose(&local);
         if body.parent.is_none() {
             data.body_pose[b] = local;
