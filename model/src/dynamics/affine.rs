@@ -127,24 +127,18 @@ pub fn affine_loads_into(
         data.rest.zero = zero;
     }
     rnea_pair_at_last_q(model, data, dq_ds, ddq_ds, gravity);
+    // W_a = (at rest) − W_c, W_b = (moving) − W_c; in orbit W_c is +0, and
+    // subtracting +0 changes no value (not even a zero's sign).
     let (a, b) = (&data.rest.loads, &data.loads);
-    if orbit {
-        tau[0].copy_from(&a.tau);
-        tau[1].copy_from(&b.tau);
-        root[0] = a.root;
-        root[1] = b.root;
-        for ((s, wa), wb) in sections.iter_mut().zip(&a.sections).zip(&b.sections) {
-            s[0] = wa.to_vector();
-            s[1] = wb.to_vector();
-        }
-    } else {
-        tau[0].copy_from(&(&a.tau - &tau[2]));
-        tau[1].copy_from(&(&b.tau - &tau[2]));
-        root[0] = a.root - root[2];
-        root[1] = b.root - root[2];
-        for ((s, wa), wb) in sections.iter_mut().zip(&a.sections).zip(&b.sections) {
-            s[0] = wa.to_vector() - s[2];
-            s[1] = wb.to_vector() - s[2];
-        }
+    let [ta, tb, tc] = tau;
+    ta.copy_from(&a.tau);
+    *ta -= &*tc;
+    tb.copy_from(&b.tau);
+    *tb -= &*tc;
+    root[0] = a.root - root[2];
+    root[1] = b.root - root[2];
+    for ((s, wa), wb) in sections.iter_mut().zip(&a.sections).zip(&b.sections) {
+        s[0] = wa.to_vector() - s[2];
+        s[1] = wb.to_vector() - s[2];
     }
 }
