@@ -113,7 +113,11 @@ enum Bound<'a> {
 }
 
 impl Bound<'_> {
-    /// (value, d/dx) at x; None where a cone's u-range is empty.
+    /// (value, d/dx) at x; None where a cone's u-range is empty. A cone's
+    /// ‖h⊥‖² is the scan's (`interval.rs`), ‖h‖² − (ga·h)²/‖ga‖², so that
+    /// both agree on which side of its range edge an x is (`greatest.rs`
+    /// computes the same bound from the vector h⊥, which rounds otherwise
+    /// there).
     fn at(&self, x: f64) -> Option<(f64, f64)> {
         match *self {
             Bound::Row(h) => Some(((h.r - h.ax * x) / h.au, -h.ax / h.au)),
