@@ -172,7 +172,7 @@ pub(crate) fn scan(
 
 /// Relative shortfall d² − ‖h_⊥‖² below which a cone's u-range counts as
 /// empty in [`Setters::out_of_range`] (rounding of the squares is ~1e-16).
-pub(crate) const OUT_OF_RANGE: f64 = 1e-12;
+const OUT_OF_RANGE: f64 = 1e-12;
 
 /// The rows of `rows` that can set an end of the u-interval somewhere on
 /// x ∈ [a, b], appended to `out` in their order: the rows on x alone, and
