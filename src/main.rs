@@ -12,6 +12,9 @@ use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // Freed memory stays in the process for the next problem (a time
+    // scaling's stages are ~3 MB; fresh pages cost as much as building them).
+    popup_model::allocator::retain_freed_memory();
     let args = match cli::Cli::try_parse() {
         Ok(a) => a,
         Err(e) if !e.use_stderr() => {

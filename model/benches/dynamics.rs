@@ -7,6 +7,8 @@ use popup_model::kinematics::{frame_jacobian, frame_path_derivatives, ReferenceF
 use popup_model::robot::{load_robot, Data};
 
 fn bench(c: &mut Criterion) {
+    // As the `popup` binary: freed memory is kept for the next run.
+    popup_model::allocator::retain_freed_memory();
     let path = format!("{}/tests/fixtures/arm7.urdf", env!("CARGO_MANIFEST_DIR"));
     let model = load_robot(path).expect("fixture loads");
     let mut data = Data::new(&model);

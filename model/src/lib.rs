@@ -15,10 +15,11 @@
 //!   torsion about x, bending about y and z). A horizontal cantilever along
 //!   +x under gravity −z has `bending_y = −m g L` at its root.
 //!
-//! Modules: [`spatial`] (6-D algebra), [`robot`] (model + data),
+//! Modules: [`allocator`] (a popup process's malloc policy), [`spatial`] (6-D algebra), [`robot`] (model + data),
 //! [`kinematics`], [`dynamics`], [`beam`] (closed-form inflatable-beam physics),
 //! [`camera`] (pinhole visibility), [`planfile`] (the plan file shared by planner and verifier), [`scene`] (scene files), [`trapezoid`] (the thesis' trapezoidal velocity law), [`bounds`] (the ranges of user-given quantities), [`pneumatic`] (the pneumatic line of Fig. 2.2 as an ODE), [`deployment`] (deployment and withdrawal sequences, the mission's gas account, M_w during inflation).
 
+pub mod allocator;
 pub mod beam;
 pub mod bounds;
 pub mod camera;

@@ -18,6 +18,8 @@ fn scene(name: &str) -> Scene {
 }
 
 fn bench(c: &mut Criterion) {
+    // As the `popup` binary: freed memory is kept for the next run.
+    popup_model::allocator::retain_freed_memory();
     let mut g = c.benchmark_group("plan_scene");
     g.sample_size(10);
     for name in [

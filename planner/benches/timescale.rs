@@ -9,6 +9,8 @@ use popup_planner::timescale::{uniform_grid, PreparedProblem, Solver, TimeScalin
 mod common;
 
 fn benches(c: &mut Criterion) {
+    // As the `popup` binary: freed memory is kept for the next problem.
+    popup_model::allocator::retain_freed_memory();
     let path = common::path7();
     let cons = common::limits7();
     let settings = TimeScalingSettings::default();
@@ -36,6 +38,7 @@ fn benches(c: &mut Criterion) {
 }
 
 fn space_arm(c: &mut Criterion) {
+    popup_model::allocator::retain_freed_memory();
     common::with_space_arm(|path, dynamics, _, full| {
         let settings = TimeScalingSettings::default();
         let grid = uniform_grid(0.0, 1.0, 1000);

@@ -26,6 +26,10 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
+    // As the `popup` binary (`no-retain`: glibc's defaults, for comparison).
+    if !std::env::args().any(|a| a == "no-retain") {
+        popup_model::allocator::retain_freed_memory();
+    }
     let path = common::path7();
     let cons = common::limits7();
     let settings = TimeScalingSettings::default();

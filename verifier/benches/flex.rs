@@ -69,6 +69,8 @@ const fn case(
 }
 
 fn bench(c: &mut Criterion) {
+    // As the `popup` binary: freed memory is kept for the next run.
+    popup_model::allocator::retain_freed_memory();
     use RootStub::{LeaveToCaller as Merged, OwnBody as Own};
     use VirtualJointKind::{BendingPair as Bp, Cardan, Spherical};
     let planar = VirtualJointKind::Planar(BendAxis::Z);

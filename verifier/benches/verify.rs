@@ -103,6 +103,8 @@ fn plan(model: &Model) -> PlanFile {
 }
 
 fn bench(c: &mut Criterion) {
+    // As the `popup` binary: freed memory is kept for the next run.
+    popup_model::allocator::retain_freed_memory();
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let model = load_robot(root.join("urdf/popup_space7.urdf")).expect("robot");
     let p = plan(&model);
