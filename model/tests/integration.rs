@@ -14,6 +14,8 @@ mod deployment_sequence;
 mod dynamics_identities;
 #[path = "elastostatic.rs"]
 mod elastostatic;
+#[path = "lumped_identities.rs"]
+mod lumped_identities;
 #[path = "mimic_identities.rs"]
 mod mimic_identities;
 #[path = "pneumatic_closed_forms.rs"]

@@ -18,6 +18,7 @@ pub mod data;
 pub mod ee;
 pub mod error;
 pub mod load;
+mod lumped;
 pub mod mimic;
 pub mod model;
 pub mod payload;

@@ -13,26 +13,33 @@ use crate::timescale::{FrameDerivs, PathDynamics, StageLoads};
 /// A robot model (with its payloads attached), a gravity vector in the base
 /// frame and the EE frame whose speed and acceleration are limited.
 ///
+/// Runs on the model with its fixed links merged into their carriers
+/// ([`Model::with_fixed_bodies_merged`]: the same torques, section wrenches
+/// and frame motion, up to rounding, from fewer bodies; 14 → 8 on the
+/// space arm).
+///
 /// Holds one workspace per thread that may call it at once (the time
 /// scaling evaluates grid points on the threads of rayon's pool), so that
 /// callers on different threads do not wait for each other.
-pub struct RobotDynamics<'m> {
-    model: &'m Model,
+pub struct RobotDynamics {
+    /// The merged model (the same `q`, sections and frame ids).
+    model: Model,
     ee: FrameId,
     gravity: Vector3<f64>,
     data: Vec<Mutex<Data>>,
 }
 
-impl<'m> RobotDynamics<'m> {
-    pub fn new(model: &'m Model, ee: FrameId, gravity: Vector3<f64>) -> Self {
+impl RobotDynamics {
+    pub fn new(model: &Model, ee: FrameId, gravity: Vector3<f64>) -> Self {
         let workspaces = rayon::current_num_threads().max(1) + 1;
+        let model = model.with_fixed_bodies_merged();
         Self {
-            model,
             ee,
             gravity,
             data: (0..workspaces)
-                .map(|_| Mutex::new(Data::new(model)))
+                .map(|_| Mutex::new(Data::new(&model)))
                 .collect(),
+            model,
         }
     }
 
@@ -53,13 +60,13 @@ impl<'m> RobotDynamics<'m> {
     }
 }
 
-impl PathDynamics for RobotDynamics<'_> {
+impl PathDynamics for RobotDynamics {
     fn ndof(&self) -> usize {
         self.model.nq()
     }
 
     fn loads(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> StageLoads {
-        let l = self.with_data(|data| affine_loads(self.model, data, q, dq, ddq, &self.gravity));
+        let l = self.with_data(|data| affine_loads(&self.model, data, q, dq, ddq, &self.gravity));
         StageLoads {
             tau: l.tau,
             sections: l.sections,
@@ -76,7 +83,7 @@ impl PathDynamics for RobotDynamics<'_> {
     ) {
         self.with_data(|data| {
             affine_loads_into(
-                self.model,
+                &self.model,
                 data,
                 (q, dq, ddq),
                 &self.gravity,
@@ -87,7 +94,7 @@ impl PathDynamics for RobotDynamics<'_> {
 
     fn ee(&self, q: &DVector<f64>, dq: &DVector<f64>, ddq: &DVector<f64>) -> FrameDerivs {
         let (p1, p2, w1, w2) =
-            self.with_data(|data| frame_path_derivatives(self.model, data, self.ee, q, dq, ddq));
+            self.with_data(|data| frame_path_derivatives(&self.model, data, self.ee, q, dq, ddq));
         FrameDerivs { p1, p2, w1, w2 }
     }
 }
