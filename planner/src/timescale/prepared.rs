@@ -84,8 +84,9 @@ impl PreparedProblem {
         let n = grid.len() - 1;
         let stages = if emitter.needs_dynamics() && n + 1 > STAGES_PER_CHUNK {
             // Chunks of stages, each from its own copy of the emitter, on
-            // rayon's threads; joined in order (the same stages, bit for
-            // bit, as one pass: every point is evaluated on its own).
+            // rayon's threads; joined in order, each chunk's rows a part of
+            // the whole, not copied (the same stages, bit for bit, as one
+            // pass: every point is evaluated on its own).
             let chunks: Vec<std::ops::Range<usize>> = (0..=n)
                 .step_by(STAGES_PER_CHUNK)
                 .map(|k| k..(k + STAGES_PER_CHUNK).min(n + 1))

@@ -108,9 +108,12 @@ pub struct Stage {
     pub s: f64,
     /// Δ_k = s_{k+1} − s_k (0 for the last stage).
     pub delta: f64,
-    /// Where its half-planes and cones are in [`super::stages::Stages`].
+    /// Where its half-planes and cones are in [`super::stages::Stages`]
+    /// (indices over all its parts, as if back to back).
     pub half: Range<usize>,
     pub cones: Range<usize>,
+    /// The part of [`super::stages::Stages`] that holds its rows.
+    pub part: u32,
     pub x_lo: f64,
     pub x_hi: f64,
     pub x_lo_src: Option<(u32, u32)>,
@@ -190,6 +193,7 @@ pub(crate) fn build_stage(
         delta,
         half: h0..half.len(),
         cones: c0..cones.len(),
+        part: 0,
         x_lo: own.b_lo,
         x_hi: own.b_hi,
         x_lo_src: own.b_lo_source,
