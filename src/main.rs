@@ -15,6 +15,14 @@ fn main() -> ExitCode {
     // Freed memory stays in the process for the next problem (a time
     // scaling's stages are ~3 MB; fresh pages cost as much as building them).
     popup_model::allocator::retain_freed_memory();
+    // The main thread is one of rayon's threads (worker 0, beside
+    // RAYON_NUM_THREADS − 1 spawned, all cores by default): a parallel
+    // section it starts runs on it at once and ends without waking it, the
+    // other workers joining as they wake (the space arm's time scaling: 90th
+    // percentile of 400 runs 2.3 -> 1.6-1.8 ms). Fails only if a pool exists.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .use_current_thread()
+        .build_global();
     let args = match cli::Cli::try_parse() {
         Ok(a) => a,
         Err(e) if !e.use_stderr() => {

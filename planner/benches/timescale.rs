@@ -39,6 +39,11 @@ fn benches(c: &mut Criterion) {
 
 fn space_arm(c: &mut Criterion) {
     popup_model::allocator::retain_freed_memory();
+    // As the `popup` binary: criterion's thread is one of rayon's (an error
+    // only if the pool exists already).
+    let _ = rayon::ThreadPoolBuilder::new()
+        .use_current_thread()
+        .build_global();
     common::with_space_arm(|path, dynamics, _, full| {
         let settings = TimeScalingSettings::default();
         let grid = uniform_grid(0.0, 1.0, 1000);

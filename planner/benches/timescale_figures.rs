@@ -26,9 +26,17 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    // As the `popup` binary (`no-retain`: glibc's defaults, for comparison).
+    // As the `popup` binary: freed memory kept, the main thread one of
+    // rayon's (for comparison, `no-retain`: glibc's defaults; `outside`:
+    // the main thread outside rayon's pool, waiting for it).
     if !std::env::args().any(|a| a == "no-retain") {
         popup_model::allocator::retain_freed_memory();
+    }
+    if !std::env::args().any(|a| a == "outside") {
+        rayon::ThreadPoolBuilder::new()
+            .use_current_thread()
+            .build_global()
+            .expect("the first pool");
     }
     let path = common::path7();
     let cons = common::limits7();
