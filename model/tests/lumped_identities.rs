@@ -6,7 +6,9 @@
 use nalgebra::{DVector, Isometry3, Vector3, Vector6};
 use popup_model::dynamics::{affine_loads, crba, rnea};
 use popup_model::kinematics::{forward_kinematics, frame_path_derivatives, frame_pose_by_id};
-use popup_model::robot::{load_robot, Data, FrameId, JointKind, Model, Payload};
+use popup_model::robot::{
+    load_robot, Data, FrameId, JointKind, Model, Payload, Sidecar, SourceFiles,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -26,8 +28,79 @@ fn space_arm() -> Model {
     m
 }
 
+/// A tube fixed to its mount, with a section at its root and one along it,
+/// and a second arm on a moving joint of the mount itself (outside the
+/// tube's subtree: not distal of its cuts), a plate fixed to the tube's tip
+/// and a hand on a moving joint of the tube.
+fn branched() -> Model {
+    let inertial = |m: f64, x: f64| {
+        format!(
+            r#"<inertial><origin xyz="{x} 0.01 -0.02"/><mass value="{m}"/><inertia ixx="0.002" ixy="0.0001" ixz="0" iyy="0.01" iyz="0" izz="0.012"/></inertial>"#
+        )
+    };
+    let joint = |name: &str, kind: &str, parent: &str, child: &str, xyz: &str, rpy: &str| {
+        format!(
+            r#"<joint name="{name}" type="{kind}"><origin xyz="{xyz}" rpy="{rpy}"/><parent link="{parent}"/><child link="{child}"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="10" velocity="1"/></joint>"#
+        )
+    };
+    let xml = format!(
+        r#"<robot name="branched"><link name="base"/>
+<link name="mount">{}</link><link name="boom">{}</link><link name="pan_arm">{}</link>
+<link name="plate">{}</link><link name="hand">{}</link>
+{}{}{}{}{}</robot>"#,
+        inertial(1.5, 0.05),
+        inertial(0.8, 0.4),
+        inertial(2.0, 0.2),
+        inertial(0.3, 0.02),
+        inertial(0.6, 0.1),
+        joint("yaw", "revolute", "base", "mount", "0 0 0.1", "0 0 0"),
+        joint(
+            "mount_to_boom",
+            "fixed",
+            "mount",
+            "boom",
+            "0.1 0 0.05",
+            "0.2 -0.1 0.3"
+        ),
+        joint("pan", "revolute", "mount", "pan_arm", "0 0.1 0", "0 0.4 0"),
+        joint("tip", "fixed", "boom", "plate", "0.8 0 0", "0 0 0.5"),
+        joint("wrist", "revolute", "plate", "hand", "0.05 0 0", "0.1 0 0"),
+    );
+    let urdf = urdf_rs::read_from_string(&xml).expect("branched URDF parses");
+    let sidecar = Sidecar::from_toml_str(
+        r#"
+[robot]
+name = "branched"
+damping_beta = 0.05
+[[inflatable]]
+link = "boom"
+radius = 0.05
+thickness = 0.0005
+free_length = 0.8
+axis = [1.0, 0.0, 0.0]
+root = [0.0, 0.0, 0.0]
+e_x = 400e6
+e_theta = 400e6
+nu_xtheta = 0.2
+shear_modulus = 166.7e6
+density = 1400.0
+nominal_pressure = 60000.0
+[[inflatable.section]]
+name = "boom_root"
+offset = 0.0
+[[inflatable.section]]
+name = "boom_mid"
+offset = 0.4
+"#,
+        "branched.toml".as_ref(),
+    )
+    .expect("sidecar parses");
+    Model::from_parts(&urdf, &sidecar, &SourceFiles::in_memory()).expect("branched model")
+}
+
 fn models() -> Vec<(&'static str, Model)> {
     vec![
+        ("branched", branched()),
         ("space arm", space_arm()),
         ("arm7", robot("tests/fixtures/arm7.urdf")),
         ("mimic arm", robot("tests/fixtures/mimic_arm.urdf")),
@@ -92,6 +165,18 @@ fn space_arm_merges_its_six_fixed_links_into_four_carriers() {
             "joint {j}"
         );
     }
+}
+
+#[test]
+fn a_tube_whose_mount_carries_another_moving_branch_stays_a_body() {
+    let m = branched();
+    let l = m.with_fixed_bodies_merged();
+    let names: Vec<&str> = l.bodies().iter().map(|b| b.name.as_str()).collect();
+    // The plate joins the tube; the tube does not join its mount, whose
+    // other branch (pan) is not distal of the tube's cuts.
+    assert_eq!(names, ["base", "mount", "boom", "hand", "pan_arm"]);
+    let s = &l.sections()[l.section_index("boom_mid").unwrap()];
+    assert_eq!(l.bodies()[s.body].name, "boom");
 }
 
 #[test]

@@ -25,7 +25,10 @@ impl Model {
     /// - A section on a merged body keeps its cut: what its carrier's
     ///   wrench counts and is proximal of the cut (the carrier and the
     ///   merged bodies outside the section body's subtree) is added to its
-    ///   [`Section::proximal`](super::Section::proximal).
+    ///   [`Section::proximal`](super::Section::proximal). Where the carrier
+    ///   also carries a moving branch outside that body's subtree (whose
+    ///   wrench the carrier's counts, but which is not distal of the cut),
+    ///   the body with the section stays a body of its own.
     /// - A body that merges nothing is unchanged bit for bit (its
     ///   inertia, joint and sections).
     ///
@@ -36,23 +39,40 @@ impl Model {
     /// [`Model::body_index`].
     pub fn with_fixed_bodies_merged(&self) -> Model {
         let nb = self.bodies.len();
-        // Carrier of each body, and the body's pose in its carrier's frame.
-        let mut carrier = vec![0usize; nb];
-        let mut in_carrier = vec![Isometry3::identity(); nb];
-        let mut new_index = vec![usize::MAX; nb];
-        let mut kept = Vec::new();
-        for (b, body) in self.bodies.iter().enumerate() {
-            match body.parent {
-                Some(p) if body.joint.kind == JointKind::Fixed => {
-                    carrier[b] = carrier[p];
-                    in_carrier[b] = in_carrier[p] * body.joint.origin;
+        let in_subtree = |g: usize, root: usize| {
+            let mut b = Some(g);
+            while let Some(x) = b {
+                if x == root {
+                    return true;
                 }
-                _ => {
-                    carrier[b] = b;
-                    new_index[b] = kept.len();
-                    kept.push(b);
-                }
+                b = self.bodies[x].parent;
             }
+            false
+        };
+        // A body carrying a section stays a carrier where its would-be
+        // carrier also carries a moving branch outside the section body's
+        // subtree: that branch's wrench is in the carrier's, and is not
+        // distal of the cut. Each pass makes one more such body a carrier.
+        let mut own_carrier = vec![false; nb];
+        let (carrier, in_carrier) = loop {
+            let (carrier, in_carrier) = self.carriers(&own_carrier);
+            let stays = self.sections.iter().map(|s| s.body).find(|&b| {
+                let c = carrier[b];
+                b != c
+                    && (0..nb).any(|k| {
+                        let branch_of_c = self.bodies[k].parent.is_some_and(|p| carrier[p] == c);
+                        carrier[k] == k && branch_of_c && !in_subtree(k, b)
+                    })
+            });
+            match stays {
+                Some(b) => own_carrier[b] = true,
+                None => break (carrier, in_carrier),
+            }
+        };
+        let mut new_index = vec![usize::MAX; nb];
+        let kept: Vec<usize> = (0..nb).filter(|&b| carrier[b] == b).collect();
+        for (i, &b) in kept.iter().enumerate() {
+            new_index[b] = i;
         }
         let on_carrier = |b: usize, i: &SpatialInertia| i.transformed(&in_carrier[b]);
         let bodies = kept
@@ -74,16 +94,6 @@ impl Model {
                 body
             })
             .collect();
-        let in_subtree = |g: usize, root: usize| {
-            let mut b = Some(g);
-            while let Some(x) = b {
-                if x == root {
-                    return true;
-                }
-                b = self.bodies[x].parent;
-            }
-            false
-        };
         let sections = self
             .sections
             .iter()
@@ -143,5 +153,24 @@ impl Model {
             *b = new_index[carrier[*b]];
         }
         out
+    }
+
+    /// The carrier of each body (itself where it is the root, on a moving
+    /// joint or `own[b]`; else its parent's) and its pose in the carrier's
+    /// frame.
+    fn carriers(&self, own: &[bool]) -> (Vec<usize>, Vec<Isometry3<f64>>) {
+        let nb = self.bodies.len();
+        let mut carrier = vec![0usize; nb];
+        let mut in_carrier = vec![Isometry3::identity(); nb];
+        for (b, body) in self.bodies.iter().enumerate() {
+            match body.parent {
+                Some(p) if body.joint.kind == JointKind::Fixed && !own[b] => {
+                    carrier[b] = carrier[p];
+                    in_carrier[b] = in_carrier[p] * body.joint.origin;
+                }
+                _ => carrier[b] = b,
+            }
+        }
+        (carrier, in_carrier)
     }
 }
