@@ -26,8 +26,9 @@ use super::stage::{HalfPlane, StageCone};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Edge {
     /// The end of the set: the u-interval is non-empty here (within the
-    /// tolerance) and empty just beyond.
-    At(f64),
+    /// tolerance) and empty just beyond; with the u-interval there where
+    /// the search scanned it (not where it stopped at its limit).
+    At(f64, Option<UInterval>),
     /// No x between the start and the limit has a non-empty u-interval; the
     /// (source, item) of the row or cone that empties it.
     Empty((u32, u32)),
@@ -54,7 +55,7 @@ pub(crate) fn stage_interval(
     (x_lo, x_hi): (f64, f64),
     guess: f64,
     tol: f64,
-) -> Option<(f64, f64)> {
+) -> Option<((f64, f64), Option<UInterval>)> {
     let rx = (rows, extra);
     // The lower end is usually x_lo itself, where u = 0 holds every row and
     // cone (at rest): shown without a scan where it does.
@@ -63,20 +64,20 @@ pub(crate) fn stage_interval(
     let from_top = |limit: (f64, bool)| {
         let at_hi = scan(rows, extra, cones, x_hi);
         if at_hi.0.feasible(tol) {
-            return Some(x_hi);
+            return Some((x_hi, Some(at_hi.0)));
         }
         match edge_from(rx, cones, (x_hi, at_hi), -1.0, limit, tol) {
-            Edge::At(x) => Some(x),
+            Edge::At(x, it) => Some((x, it)),
             _ => None,
         }
     };
-    let hi = if guess > x_lo && guess < x_hi {
+    let (hi, at_hi) = if guess > x_lo && guess < x_hi {
         let at_g = scan(rows, extra, cones, guess);
         if at_g.0.feasible(tol) {
             from_top((guess, true))?
         } else {
             match edge_from(rx, cones, (guess, at_g), -1.0, (x_lo, f_lo), tol) {
-                Edge::At(x) => x,
+                Edge::At(x, it) => (x, it),
                 _ => from_top((x_lo, f_lo))?,
             }
         }
@@ -85,12 +86,12 @@ pub(crate) fn stage_interval(
     };
     let lo = match at_lo {
         Some(at_lo) if !f_lo => match edge_from(rx, cones, (x_lo, at_lo), 1.0, (hi, true), tol) {
-            Edge::At(x) => x,
+            Edge::At(x, _) => x,
             _ => return None,
         },
         _ => x_lo,
     };
-    Some((lo, hi))
+    Some(((lo, hi), at_hi))
 }
 
 /// Whether u = 0 holds every row and cone at x: ax·x ≤ r, ‖gb·x + gc‖ ≤ d
@@ -303,7 +304,7 @@ pub(crate) fn edge_from(
     for _ in 0..64 {
         let (it, by) = at.take().unwrap_or_else(|| scan(rows, extra, cones, x));
         if it.feasible(tol) {
-            return Edge::At(x);
+            return Edge::At(x, Some(it));
         }
         let bound = |b: By, side: f64| match b {
             By::Row(i) => Some(Bound::Row(row(i))),
@@ -337,7 +338,7 @@ pub(crate) fn edge_from(
             Step::To(next) => {
                 if (next - limit) * dir >= 0.0 {
                     return if limit_holds {
-                        Edge::At(limit)
+                        Edge::At(limit, None)
                     } else {
                         Edge::Empty(it.blame())
                     };
@@ -423,7 +424,7 @@ mod tests {
         // Guesses inside the set, above it and below it: the ends found
         // agree with bisection on the exact width within 1e-9.
         let mut rng = ChaCha8Rng::seed_from_u64(17);
-        let mut checked = 0;
+        let (mut checked, mut returned) = (0, 0);
         for _ in 0..2000 {
             let (rows, cones) = random_stage(&mut rng);
             let good = feasible_on_grid(&rows, &cones);
@@ -447,7 +448,8 @@ mod tests {
                 0.5 * (hi + 3.0),
                 5.0,
             ] {
-                let Some((l, h)) = stage_interval((&rows, &[]), &cones, (0.0, 3.0), guess, 1e-12)
+                let Some(((l, h), at_h)) =
+                    stage_interval((&rows, &[]), &cones, (0.0, 3.0), guess, 1e-12)
                 else {
                     panic!("no interval with guess {guess}: [{lo}, {hi}] holds");
                 };
@@ -455,10 +457,17 @@ mod tests {
                     (l - lo).abs() <= 1e-9 && (h - hi).abs() <= 1e-9 * (1.0 + hi),
                     "guess {guess}: [{l}, {h}] against [{lo}, {hi}]"
                 );
+                // The u-interval it returns is the scan's at its upper end,
+                // whichever way the rows are split.
+                if let Some(at_h) = at_h {
+                    assert_eq!(at_h, scan(&[], &rows, &cones, h).0, "guess {guess}");
+                    returned += 1;
+                }
                 checked += 1;
             }
         }
         assert!(checked > 2000, "{checked}");
+        assert!(returned * 2 > checked, "{returned} of {checked}");
     }
 
     #[test]
@@ -486,7 +495,7 @@ mod tests {
                     ),
                     near,
                 ) {
-                    (Edge::At(x), Some(&g)) => {
+                    (Edge::At(x, _), Some(&g)) => {
                         let truth = bisect(&rows, &cones, g, start);
                         assert!(
                             (x - truth).abs() <= 1e-9 * (1.0 + truth.abs()),
@@ -498,7 +507,7 @@ mod tests {
                     (Edge::Empty(_), Some(g)) => {
                         panic!("empty, but x = {g} holds (rows {rows:?}, cones {cones:?})")
                     }
-                    (Edge::At(x), None) => {
+                    (Edge::At(x, _), None) => {
                         // A sliver between grid points: it must hold (within
                         // the tolerance).
                         let it = super::super::interval::u_interval(&rows, &[], &cones, x);
@@ -531,7 +540,7 @@ mod tests {
             (0.0, true),
             0.0,
         ) {
-            Edge::At(x) => assert!((x - 1.0).abs() < 1e-12 && x <= 1.0, "{x}"),
+            Edge::At(x, _) => assert!((x - 1.0).abs() < 1e-12 && x <= 1.0, "{x}"),
             e => panic!("{e:?}"),
         }
         // From below: the set [−1, 1] of x ≥ −2 starts at −1.
@@ -543,7 +552,7 @@ mod tests {
             (1.0, true),
             0.0,
         ) {
-            Edge::At(x) => assert!((x + 1.0).abs() < 1e-12 && x >= -1.0, "{x}"),
+            Edge::At(x, _) => assert!((x + 1.0).abs() < 1e-12 && x >= -1.0, "{x}"),
             e => panic!("{e:?}"),
         }
     }

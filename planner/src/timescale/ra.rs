@@ -12,7 +12,7 @@
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
 use super::cone_edge::{edge_from, stage_interval, Edge};
 use super::inscribed::inscribed_polygon;
-use super::interval::{rows_on_with, scan, u_interval};
+use super::interval::{rows_on_with, scan, u_interval, UInterval};
 use super::lp2::{maximise, Lp};
 use super::outcome::{duration_of, Status, TimeScalingOutcome};
 use super::prepared::PreparedProblem;
@@ -116,7 +116,7 @@ fn cone_interval(
             (xmin, fmin),
             FEAS_TOL,
         ) {
-            Edge::At(x) => x,
+            Edge::At(x, _) => x,
             Edge::Empty(who) => return Err(who),
             Edge::Undecided => return bracketed(rows, cones, xmin, xmax, scratch),
         }
@@ -132,7 +132,7 @@ fn cone_interval(
             (hi, true),
             FEAS_TOL,
         ) {
-            Edge::At(x) => x,
+            Edge::At(x, _) => x,
             Edge::Empty(who) => return Err(who),
             Edge::Undecided => return bracketed(rows, cones, xmin, xmax, scratch),
         }
@@ -344,6 +344,10 @@ fn solve_ra_into(
     kset.clear();
     kset.resize(n + 1, (0.0, 0.0));
     kset[n] = (bn, bn);
+    // The u-interval at the upper end of a cone stage's set, where its
+    // search scanned it there: the forward pass, at that ṡ² and with the
+    // same rows, reads it instead of scanning again (the same values).
+    let mut at_top: Vec<Option<UInterval>> = vec![None; n + 1];
     for k in (0..n).rev() {
         let st = &stages[k];
         let (rows, cones) = stage_rows(p, stages, k, &mut poly);
@@ -358,10 +362,11 @@ fn solve_ra_into(
                 let h1 = kset[k + 1].1;
                 let h2 = kset.get(k + 2).map_or(h1, |v| v.1);
                 let guess = h1 + (h1 - h2).abs() + GUESS_REL * h1;
-                if let Some((lo, hi)) =
+                if let Some(((lo, hi), at_hi)) =
                     stage_interval((&buf, rows), cones, (x_lo, x_hi), guess, FEAS_TOL)
                 {
                     kset[k] = (lo.max(0.0), hi.max(0.0));
+                    at_top[k] = at_hi.filter(|_| kset[k].1 == hi);
                     continue;
                 }
             }
@@ -431,10 +436,15 @@ fn solve_ra_into(
     b[0] = b0;
     for k in 0..n {
         let st = &stages[k];
-        let (rows, cones) = stage_rows(p, stages, k, &mut poly);
-        buf.clear();
-        next_rows(st.delta, kset[k + 1], &mut buf);
-        let it = u_interval(rows, &buf, cones, b[k]);
+        let it = match at_top[k] {
+            Some(it) if b[k] == kset[k].1 => it,
+            _ => {
+                let (rows, cones) = stage_rows(p, stages, k, &mut poly);
+                buf.clear();
+                next_rows(st.delta, kset[k + 1], &mut buf);
+                u_interval(rows, &buf, cones, b[k])
+            }
+        };
         if !it.feasible(1e-7) {
             return infeasible(
                 p,
