@@ -9,10 +9,12 @@
 //!   sampling and post-check.
 //! - [`robot`] — the traits above implemented for a popup-model robot.
 //! - [`assemble`] — limits → constraints → checked time scaling → plan samples.
+//! - [`bench_cases`] — the problems `popup bench` and the criterion benches time.
 //! - [`plan`] — a scene end to end: robot, collision world, route (IK or RRT), retiming,
 //!   the plan file.
 
 pub mod assemble;
+pub mod bench_cases;
 pub mod collision;
 pub mod path;
 pub mod plan;

@@ -4,13 +4,9 @@
 //! The criterion benches in `planner/benches` and `verifier/benches` measure the
 //! same kernels with statistics.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
-use nalgebra::{DVector, Vector3};
-use popup_model::beam::Formulation;
-use popup_model::robot::{load_robot, Payload};
-use popup_planner::assemble::{constraints, section_limits, RobotLimits};
-use popup_planner::robot::RobotDynamics;
+use popup_planner::bench_cases::{self, SpaceArmCase};
 use popup_planner::spline::CubicSpline;
 use popup_planner::timescale::{
     uniform_grid, Constraint, JointAcceleration, JointVelocity, PathDynamics, PreparedProblem,
@@ -134,24 +130,8 @@ fn row(first: &str, width: usize, ra: &Timing, socp: &Timing, auto: &Timing) {
     );
 }
 
-fn deg(v: &[f64]) -> DVector<f64> {
-    DVector::from_iterator(v.len(), v.iter().map(|d| d.to_radians()))
-}
-
-/// The 7-DOF bench path: a not-a-knot spline through 5 fixed waypoints.
-pub fn bench_path() -> Result<CubicSpline> {
-    CubicSpline::not_a_knot_uniform(&[
-        deg(&[0.0, 30.0, 0.0, 60.0, 0.0, 30.0, 0.0]),
-        deg(&[15.0, 40.0, -10.0, 50.0, 20.0, 20.0, 10.0]),
-        deg(&[30.0, 35.0, 10.0, 70.0, -10.0, 35.0, 20.0]),
-        deg(&[20.0, 50.0, 20.0, 40.0, 10.0, 25.0, -10.0]),
-        deg(&[40.0, 45.0, 5.0, 55.0, 30.0, 30.0, 0.0]),
-    ])
-    .context("bench path")
-}
-
 pub fn run(args: &BenchArgs) -> Result<ExitCode> {
-    let path = bench_path()?;
+    let path = bench_cases::bench_path()?;
     outln!(
         "popup bench: median of {} runs (build: {})",
         args.repeat,
@@ -177,20 +157,12 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     }
 
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/popup_space7.urdf");
-    let mut model = load_robot(&urdf).with_context(|| format!("cannot load {}", urdf.display()))?;
-    model.attach_payload(
-        "gripper_link",
-        &Payload::point(1000.0, Vector3::new(0.0, 0.0, 0.25)),
-    )?;
-    let ee = model.require_frame("ee")?;
-    let dynamics = RobotDynamics::new(&model, ee, Vector3::zeros());
-    let limits =
-        RobotLimits::of_model(&model).with_nominal_wrinkling(&model, Formulation::Wielgosz, 1.0);
-    let sections = section_limits(&model, limits.wrinkling.as_ref())?;
-    let full = constraints(&model, &limits, &sections);
-    let mut no_cones = limits.clone();
-    no_cones.wrinkling = None;
-    let plain = constraints(&model, &no_cones, &[]);
+    let SpaceArmCase {
+        dynamics,
+        plain,
+        wrinkling: full,
+        ..
+    } = bench_cases::space_arm(&urdf)?;
     outln!();
     outln!("time scaling, space arm with 1000 kg, N = 1000: cost of the wrinkling cones");
     header("constraints", 30);
