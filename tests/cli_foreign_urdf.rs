@@ -109,6 +109,20 @@ fn ur5_retimes_without_a_sidecar_once_accelerations_are_given() {
     assert_eq!(q0, vec![0.0, -1.57, 1.57, -1.57, -1.57, 0.0]);
     let d1 = file["duration"].as_f64().unwrap();
     assert!(d1 > 0.3 && d1 < 3.0, "{d1} s");
+    // Regression: `popup verify` failed this plan at its defaults on
+    // numerics alone (±2.4 mm, 6.9 % of the EE tolerance, after two
+    // halvings of the step; the stiff servo of a light rigid arm needs a
+    // third). It passes now, converged.
+    let report = d.join("verify");
+    let log = ok(&["verify", p, "-o", report.to_str().unwrap(), "--json"]);
+    let r: serde_json::Value = serde_json::from_str(&log).expect("verify --json");
+    let r = if r.is_array() { r[0].clone() } else { r };
+    assert_eq!(r["verdict"], "pass", "{log}");
+    assert_eq!(r["numerical"]["converged"], true, "{log}");
+    assert!(
+        r["numerical"]["refinements"].as_u64().unwrap() <= 3,
+        "{log}"
+    );
     // --ee-frame names another frame; a payload there changes the torques.
     let plan2 = d.join("tool0.json");
     ok(&[

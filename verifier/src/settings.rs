@@ -214,7 +214,11 @@ pub struct ConvergenceSettings {
     /// Admissible estimated error, as a fraction of each figure's limit
     /// (moment ratio: of 1; EE error: of the EE tolerance), -.
     pub tolerance: f64,
-    /// Halvings of the step while the estimate is above the tolerance.
+    /// Halvings of the step while the estimate is above the tolerance
+    /// (default 3: a stiff joint servo on a light rigid arm, whose first
+    /// step ω·h = 1.5 only bounds, needs the third: the UR5 reads ±2.4 mm,
+    /// 6.9 % of its EE tolerance, at 2.98 / 5.97 ms and ±0.0 at 1.49 /
+    /// 2.98; a run that converges sooner stops sooner).
     pub max_refinements: usize,
 }
 
@@ -223,7 +227,7 @@ impl Default for ConvergenceSettings {
         Self {
             check: true,
             tolerance: 0.01,
-            max_refinements: 2,
+            max_refinements: 3,
         }
     }
 }
