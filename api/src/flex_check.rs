@@ -21,6 +21,8 @@ use popup_verifier::report::{Report, ViolationKind};
 use popup_verifier::settings::VerifySettings;
 use std::path::Path;
 
+use crate::{ApiError, Observer};
+
 /// Plan-and-verify rounds before `popup plan` gives up.
 pub const MAX_ROUNDS: usize = 6;
 
@@ -202,4 +204,109 @@ pub fn shaper_record(s: Option<&Shaper>) -> Option<(String, f64)> {
             s.frequency,
         )
     })
+}
+
+/// What a round of the flexible check decided.
+#[derive(Debug)]
+pub enum Decision {
+    /// The flexible model passes the plan as it is.
+    Accept,
+    /// It passes, but the EE still rings after the plan: plan again with
+    /// this shaper.
+    Reshape(Shaper),
+    /// It fails: plan again with the dynamic limits scaled to this.
+    Rescale(f64),
+}
+
+/// The rounds of plan (or retime) and verify so far: one line each, the
+/// verifications run and the last report.
+#[derive(Debug, Default)]
+pub struct Rounds {
+    pub lines: Vec<String>,
+    pub verifies: usize,
+    previous: Option<Report>,
+}
+
+/// What the rounds are of, for the messages: the input the errors name,
+/// what is planned ("plan", "trajectory") and the loop ("plan and verify").
+pub struct Subject<'a> {
+    pub input: &'a Path,
+    pub noun: &'a str,
+    pub rounds_of: &'a str,
+}
+
+impl Rounds {
+    /// One round: `popup verify`'s default replay of `file` (as if written
+    /// at `plan_path`), its margin into `file.margins.flexible`, its line,
+    /// and what to do next; the plan planned at dynamic scale `sigma` with
+    /// `shaper`, sampled at `rate_hz`. Infeasible where the rounds stop
+    /// helping ([`futile`]) or after [`MAX_ROUNDS`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn check(
+        &mut self,
+        plan_path: &Path,
+        file: &mut PlanFile,
+        (sigma, shaper, rate_hz): (f64, Option<&Shaper>, f64),
+        obs: &dyn Observer,
+        subject: &Subject,
+    ) -> Result<Decision, ApiError> {
+        let slot = obs.replay(&format!(
+            "flexible check, round {}: popup verify's default replay",
+            self.verifies + 1
+        ));
+        let report = verify_default(plan_path, file, slot).map_err(|e| {
+            ApiError::verifier(
+                format!("{}: verifying the plan", subject.input.display()),
+                e,
+            )
+        })?;
+        self.verifies += 1;
+        let verifies = self.verifies;
+        let mut m = margin(&report, sigma, verifies);
+        m.shaper = shaper_record(shaper);
+        self.lines
+            .push(round_line(sigma, file.duration, &m, &report));
+        obs.note(&format!(
+            "flexible check round {verifies}: {} ({:.1} s wall)",
+            self.lines[self.lines.len() - 1],
+            report.wall_time
+        ));
+        file.margins.flexible = Some(m);
+        if report.verdict == "pass" {
+            // A quiet end: shape the motion while the EE still rings beyond the
+            // residual tolerance after the plan (ZV, then ZVD).
+            return Ok(match next_shaper(&report, shaper, rate_hz) {
+                Some((next, why)) if verifies < MAX_ROUNDS => {
+                    obs.note(&why);
+                    Decision::Reshape(next)
+                }
+                _ => Decision::Accept,
+            });
+        }
+        let infeasible = |reason: String| ApiError::Infeasible {
+            input: subject.input.to_path_buf(),
+            reason,
+        };
+        if let Some(why) = futile(self.previous.as_ref(), &report) {
+            return Err(infeasible(format!(
+                "no {} that the flexible model accepts, stopped after {} rounds of {}: {why}; rounds: {}",
+                subject.noun,
+                verifies,
+                subject.rounds_of,
+                self.lines.join("; ")
+            )));
+        }
+        if verifies >= MAX_ROUNDS {
+            return Err(infeasible(format!(
+                "no {} that the flexible model accepts after {} rounds of {}: {}",
+                subject.noun,
+                verifies,
+                subject.rounds_of,
+                self.lines.join("; ")
+            )));
+        }
+        let next = next_scale(sigma, &report);
+        self.previous = Some(report);
+        Ok(Decision::Rescale(next))
+    }
 }

@@ -16,7 +16,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::fallback::{fallback_warning, needs_fallback, take_fallback};
-use crate::{flex_check, ApiError, Observer};
+use crate::flex_check::{self, Decision, Rounds};
+use crate::{ApiError, Observer};
 
 /// How [`plan_checked`] plans.
 #[derive(Debug, Clone, Copy)]
@@ -79,14 +80,12 @@ pub fn plan_checked(
     let generator = format!("popup {}", env!("CARGO_PKG_VERSION"));
     let mut settings = PlanSettings::of_scene(scene);
     settings.dynamic_scale = options.dynamic_scale;
-    let mut rounds = Vec::new();
-    let mut verifies = 0usize;
-    let mut previous: Option<popup_verifier::report::Report> = None;
+    let mut rounds = Rounds::default();
     let plan_path = dir.join("plan.json");
     loop {
         obs.stage(&format!(
             "route and time scaling, round {} (dynamic scale {:.3})",
-            verifies + 1,
+            rounds.verifies + 1,
             settings.dynamic_scale
         ));
         let mut plan = plan_scene_with(scene, settings.clone()).map_err(failed)?;
@@ -96,7 +95,7 @@ pub fn plan_checked(
             let alt = plan_scene_with(scene, ra).map_err(failed)?;
             if take_fallback(&plan.retimed.checked, &alt.retimed.checked) {
                 obs.warn(&fallback_warning(&plan.retimed.checked));
-                rounds.push(format!(
+                rounds.lines.push(format!(
                     "scale {:.3}: the convex solver did not solve cleanly, reachability (ra) used",
                     settings.dynamic_scale
                 ));
@@ -107,12 +106,12 @@ pub fn plan_checked(
             obs.warn(w);
         }
         if let Some(message) = infeasible(&plan) {
-            let tightened = if settings.dynamic_scale < 1.0 && !rounds.is_empty() {
+            let tightened = if settings.dynamic_scale < 1.0 && !rounds.lines.is_empty() {
                 format!(
                     " (after {} flexible-check round(s) that scaled the dynamic limits to {:.3}: {})",
-                    rounds.len(),
+                    rounds.lines.len(),
                     settings.dynamic_scale,
-                    rounds.join("; ")
+                    rounds.lines.join("; ")
                 )
             } else if settings.dynamic_scale < 1.0 {
                 format!(
@@ -154,70 +153,23 @@ pub fn plan_checked(
         // The flexible check is about the inflatable links' bending: a robot
         // without any has nothing to check (`popup verify` still replays it).
         if !options.flex_check || plan.setup.model.inflatables().is_empty() {
-            return finish(plan, file, rounds, dir);
+            return finish(plan, file, rounds.lines, dir);
         }
-        let slot = obs.replay(&format!(
-            "flexible check, round {}: popup verify's default replay",
-            verifies + 1
-        ));
-        let report = flex_check::verify_default(&plan_path, &file, slot).map_err(|e| {
-            ApiError::verifier(format!("{}: verifying the plan", scene_path.display()), e)
-        })?;
-        verifies += 1;
-        let mut m = flex_check::margin(&report, settings.dynamic_scale, verifies);
-        let pass = report.verdict == "pass";
-        rounds.push(flex_check::round_line(
+        let subject = flex_check::Subject {
+            input: scene_path,
+            noun: "plan",
+            rounds_of: "plan and verify",
+        };
+        let scheme = (
             settings.dynamic_scale,
-            file.duration,
-            &m,
-            &report,
-        ));
-        obs.note(&format!(
-            "flexible check round {verifies}: {} ({:.1} s wall)",
-            rounds[rounds.len() - 1],
-            report.wall_time
-        ));
-        m.shaper = flex_check::shaper_record(settings.shaper.as_ref());
-        file.margins.flexible = Some(m);
-        if pass {
-            // A quiet end: shape the motion while the EE still rings beyond the
-            // residual tolerance after the plan (ZV, then ZVD).
-            let next = flex_check::next_shaper(
-                &report,
-                settings.shaper.as_ref(),
-                settings.sampling.rate_hz,
-            );
-            match next {
-                Some((shaper, why)) if verifies < flex_check::MAX_ROUNDS => {
-                    obs.note(&why);
-                    settings.shaper = Some(shaper);
-                    continue;
-                }
-                _ => return finish(plan, file, rounds, dir),
-            }
+            settings.shaper.as_ref(),
+            settings.sampling.rate_hz,
+        );
+        match rounds.check(&plan_path, &mut file, scheme, obs, &subject)? {
+            Decision::Accept => return finish(plan, file, rounds.lines, dir),
+            Decision::Reshape(shaper) => settings.shaper = Some(shaper),
+            Decision::Rescale(scale) => settings.dynamic_scale = scale,
         }
-        if let Some(why) = flex_check::futile(previous.as_ref(), &report) {
-            return Err(ApiError::Infeasible {
-                input: scene_path.to_path_buf(),
-                reason: format!(
-                    "no plan that the flexible model accepts, stopped after {} rounds of plan and verify: {why}; rounds: {}",
-                    verifies,
-                    rounds.join("; ")
-                ),
-            });
-        }
-        if verifies >= flex_check::MAX_ROUNDS {
-            return Err(ApiError::Infeasible {
-                input: scene_path.to_path_buf(),
-                reason: format!(
-                    "no plan that the flexible model accepts after {} rounds of plan and verify: {}",
-                    verifies,
-                    rounds.join("; ")
-                ),
-            });
-        }
-        settings.dynamic_scale = flex_check::next_scale(settings.dynamic_scale, &report);
-        previous = Some(report);
     }
 }
 

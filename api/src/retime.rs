@@ -30,7 +30,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::fallback::{fallback_warning, needs_fallback, take_fallback};
-use crate::{flex_check, ApiError, Observer};
+use crate::flex_check::{self, Decision, Rounds};
+use crate::{ApiError, Observer};
 
 /// What to retime and under which limits (the flags of `popup retime`).
 #[derive(Debug, Clone)]
@@ -535,13 +536,11 @@ fn retime_robot(
     };
     let mut sigma = 1.0;
     let mut shaper: Option<Shaper> = None;
-    let mut rounds: Vec<String> = Vec::new();
-    let mut verifies = 0usize;
-    let mut previous: Option<popup_verifier::report::Report> = None;
+    let mut rounds = Rounds::default();
     loop {
         obs.stage(&format!(
             "time scaling, round {} (dynamic scale {sigma:.3})",
-            verifies + 1
+            rounds.verifies + 1
         ));
         let input = RetimeInput {
             model: &model,
@@ -572,7 +571,7 @@ fn retime_robot(
                 r = alt;
                 used.solver = Solver::Ra;
                 if check {
-                    rounds.push(format!(
+                    rounds.lines.push(format!(
                         "scale {sigma:.3}: the convex solver did not solve cleanly, reachability (ra) used"
                     ));
                 }
@@ -615,12 +614,12 @@ fn retime_robot(
             let reason = format!(
                 "{}{advice}{}",
                 status_text(&r.checked.outcome.status),
-                if rounds.is_empty() {
+                if rounds.lines.is_empty() {
                     String::new()
                 } else {
                     format!(
                         " (after flexible-check rounds that scaled the dynamic limits to {sigma:.3}: {})",
-                        rounds.join("; ")
+                        rounds.lines.join("; ")
                     )
                 }
             );
@@ -650,55 +649,16 @@ fn retime_robot(
         if !check {
             return Ok(done(r, Some(plan), None, notes));
         }
-        let slot = obs.replay(&format!(
-            "flexible check, round {}: popup verify's default replay",
-            verifies + 1
-        ));
-        let report = flex_check::verify_default(plan_path, &plan, slot).map_err(|e| {
-            ApiError::verifier(format!("{}: verifying the plan", req.path.display()), e)
-        })?;
-        verifies += 1;
-        let mut m = flex_check::margin(&report, sigma, verifies);
-        m.shaper = flex_check::shaper_record(shaper.as_ref());
-        let pass = report.verdict == "pass";
-        rounds.push(flex_check::round_line(sigma, plan.duration, &m, &report));
-        obs.note(&format!(
-            "flexible check round {verifies}: {} ({:.1} s wall)",
-            rounds[rounds.len() - 1],
-            report.wall_time
-        ));
-        plan.margins.flexible = Some(m);
-        if pass {
-            match flex_check::next_shaper(&report, shaper.as_ref(), sampling.rate_hz) {
-                Some((next, why)) if verifies < flex_check::MAX_ROUNDS => {
-                    obs.note(&why);
-                    shaper = Some(next);
-                    continue;
-                }
-                _ => return Ok(done(r, Some(plan), None, notes)),
-            }
+        let subject = flex_check::Subject {
+            input: &req.path,
+            noun: "trajectory",
+            rounds_of: "retime and verify",
+        };
+        let scheme = (sigma, shaper.as_ref(), sampling.rate_hz);
+        match rounds.check(plan_path, &mut plan, scheme, obs, &subject)? {
+            Decision::Accept => return Ok(done(r, Some(plan), None, notes)),
+            Decision::Reshape(next) => shaper = Some(next),
+            Decision::Rescale(scale) => sigma = scale,
         }
-        if let Some(why) = flex_check::futile(previous.as_ref(), &report) {
-            return Err(ApiError::Infeasible {
-                input: req.path.clone(),
-                reason: format!(
-                    "no trajectory that the flexible model accepts, stopped after {} rounds of retime and verify: {why}; rounds: {}",
-                    verifies,
-                    rounds.join("; ")
-                ),
-            });
-        }
-        if verifies >= flex_check::MAX_ROUNDS {
-            return Err(ApiError::Infeasible {
-                input: req.path.clone(),
-                reason: format!(
-                    "no trajectory that the flexible model accepts after {} rounds of retime and verify: {}",
-                    verifies,
-                    rounds.join("; ")
-                ),
-            });
-        }
-        sigma = flex_check::next_scale(sigma, &report);
-        previous = Some(report);
     }
 }
