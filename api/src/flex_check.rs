@@ -283,27 +283,20 @@ impl Rounds {
                 _ => Decision::Accept,
             });
         }
-        let infeasible = |reason: String| ApiError::Infeasible {
-            input: subject.input.to_path_buf(),
-            reason,
-        };
-        if let Some(why) = futile(self.previous.as_ref(), &report) {
-            return Err(infeasible(format!(
-                "no {} that the flexible model accepts, stopped after {} rounds of {}: {why}; rounds: {}",
-                subject.noun,
-                verifies,
-                subject.rounds_of,
-                self.lines.join("; ")
-            )));
-        }
-        if verifies >= MAX_ROUNDS {
-            return Err(infeasible(format!(
-                "no {} that the flexible model accepts after {} rounds of {}: {}",
-                subject.noun,
-                verifies,
-                subject.rounds_of,
-                self.lines.join("; ")
-            )));
+        // Stopped where the rounds stop helping (saying why), or after the last.
+        let stopped = futile(self.previous.as_ref(), &report)
+            .map(|why| (", stopped", format!("{why}; rounds: ")));
+        if stopped.is_some() || verifies >= MAX_ROUNDS {
+            let (stopped, why) = stopped.unwrap_or_default();
+            return Err(ApiError::Infeasible {
+                input: subject.input.to_path_buf(),
+                reason: format!(
+                    "no {} that the flexible model accepts{stopped} after {verifies} rounds of {}: {why}{}",
+                    subject.noun,
+                    subject.rounds_of,
+                    self.lines.join("; ")
+                ),
+            });
         }
         let next = next_scale(sigma, &report);
         self.previous = Some(report);
