@@ -15,8 +15,8 @@ impl Model {
     /// carrier and its merged bodies move as one rigid body, with the sum of
     /// their inertias (Featherstone 2008, Sec. 2.13) in the carrier's frame.
     ///
-    /// Kept as they were, but for rounding (so a body, joint, section or
-    /// frame index, and `q`, mean the same in both models):
+    /// Kept as they were, but for rounding (so a joint, section or frame
+    /// index, and `q`, mean the same in both models; body indices do not):
     /// - `q`, the actuated joints, the inflatables and the sections in their
     ///   order; every frame (of a merged link too) at its index, re-expressed
     ///   on its carrier: the poses of frames and sections, the joint
@@ -29,8 +29,8 @@ impl Model {
     ///   also carries a moving branch outside that body's subtree (whose
     ///   wrench the carrier's counts, but which is not distal of the cut),
     ///   the body with the section stays a body of its own.
-    /// - A body that merges nothing is unchanged bit for bit (its
-    ///   inertia, joint and sections).
+    /// - A body that merges nothing, on a parent that merged into no
+    ///   other, keeps its inertia, joint and sections bit for bit.
     ///
     /// The payloads are those attached now (re-expressed on their
     /// carriers; the sections' proximal parts count them): attach or
