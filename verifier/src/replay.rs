@@ -176,7 +176,10 @@ pub fn run(job: Job) -> Result<Outcome, VerifyError> {
         let step = fine.report.modal.as_ref().map_or(0.0, |m| m.step);
         let check =
             convergence::estimate(&fine.report, &coarse.report, step, refinements, c.tolerance);
-        let done = check.converged || refinements >= c.max_refinements;
+        // A run that passes but for the estimate may halve its step further.
+        let passes = fine.report.verdict == "pass";
+        let cap = c.max_refinements + if passes { c.pass_refinements } else { 0 };
+        let done = check.converged || refinements >= cap;
         if done {
             if !check.converged {
                 let worst = check.max_moment_ratio_error.max(check.ee_error_fraction);

@@ -214,12 +214,15 @@ pub struct ConvergenceSettings {
     /// Admissible estimated error, as a fraction of each figure's limit
     /// (moment ratio: of 1; EE error: of the EE tolerance), -.
     pub tolerance: f64,
-    /// Halvings of the step while the estimate is above the tolerance
-    /// (default 3: a stiff joint servo on a light rigid arm, whose first
-    /// step ω·h = 1.5 only bounds, needs the third: the UR5 reads ±2.4 mm,
-    /// 6.9 % of its EE tolerance, at 2.98 / 5.97 ms and ±0.0 at 1.49 /
-    /// 2.98; a run that converges sooner stops sooner).
+    /// Halvings of the step while the estimate is above the tolerance.
     pub max_refinements: usize,
+    /// Further halvings for a run whose other checks all pass, so that
+    /// only the estimate stands between it and a PASS (default 1: a stiff
+    /// joint servo on a light rigid arm, whose first step ω·h = 1.5 only
+    /// bounds, needs it: the UR5 reads ±2.4 mm, 6.9 % of its EE tolerance,
+    /// at 2.98 / 5.97 ms and ±0.0 at 1.49 / 2.98). A run that fails on
+    /// another check is not refined further for its FAIL.
+    pub pass_refinements: usize,
 }
 
 impl Default for ConvergenceSettings {
@@ -227,7 +230,8 @@ impl Default for ConvergenceSettings {
         Self {
             check: true,
             tolerance: 0.01,
-            max_refinements: 3,
+            max_refinements: 2,
+            pass_refinements: 1,
         }
     }
 }
@@ -453,6 +457,13 @@ impl VerifySettings {
                 "convergence.max_refinements",
                 self.convergence.max_refinements as f64,
                 "at most 6 (each halves the step: 64x the steps)",
+            ));
+        }
+        if self.convergence.max_refinements + self.convergence.pass_refinements > 6 {
+            return Err(bad(
+                "convergence.pass_refinements",
+                self.convergence.pass_refinements as f64,
+                "at most 6 with max_refinements (each halves the step: 64x the steps)",
             ));
         }
         let c = &self.capture;
