@@ -241,7 +241,6 @@ impl Rounds {
     /// and what to do next; the plan planned at dynamic scale `sigma` with
     /// `shaper`, sampled at `rate_hz`. Infeasible where the rounds stop
     /// helping ([`futile`]) or after [`MAX_ROUNDS`].
-    #[allow(clippy::too_many_arguments)]
     pub fn check(
         &mut self,
         plan_path: &Path,

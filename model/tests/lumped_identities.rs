@@ -283,3 +283,31 @@ fn merged_models_place_every_frame_and_section_where_it_was() {
         }
     }
 }
+
+#[test]
+fn a_payload_on_a_merged_link_is_where_it_was() {
+    let mut m = space_arm();
+    let on_camera = Payload {
+        mass: 2.0,
+        com: Vector3::new(0.03, -0.02, 0.05),
+        inertia: nalgebra::Matrix3::new(0.01, 0.001, 0.0, 0.001, 0.02, 0.0, 0.0, 0.0, 0.015),
+    };
+    m.attach_payload("camera", &on_camera).expect("payload");
+    let l = m.with_fixed_bodies_merged();
+    let (pm, pl) = (m.payloads().last().unwrap(), l.payloads().last().unwrap());
+    assert_eq!(l.bodies()[pl.0].name, "gripper_link");
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let (mut dm, mut dl) = (Data::new(&m), Data::new(&l));
+    let q = random(m.nq(), &mut rng, 2.0);
+    forward_kinematics(&m, &mut dm, &q);
+    forward_kinematics(&l, &mut dl, &q);
+    let (wm, wl) = (dm.body_pose[pm.0], dl.body_pose[pl.0]);
+    let com = |w: &Isometry3<f64>, p: &Payload| (w * nalgebra::Point3::from(p.com)).coords;
+    assert!((com(&wm, &pm.1) - com(&wl, &pl.1)).norm() <= 1e-12);
+    let rot = |w: &Isometry3<f64>, p: &Payload| {
+        let r = w.rotation.to_rotation_matrix().into_inner();
+        r * p.inertia * r.transpose()
+    };
+    assert!((rot(&wm, &pm.1) - rot(&wl, &pl.1)).norm() <= 1e-12);
+    assert_eq!(pl.1.mass, 2.0);
+}

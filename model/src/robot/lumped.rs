@@ -121,25 +121,23 @@ impl Model {
         for j in &mut out.joints {
             j.body = new_index[carrier[j.body]];
         }
-        let point =
-            |b: usize, p: &nalgebra::Vector3<f64>| (in_carrier[b] * Point3::from(*p)).coords;
         for inf in out
             .inflatables
             .iter_mut()
             .filter(|i| carrier[i.body] != i.body)
         {
             inf.axis = in_carrier[inf.body] * inf.axis;
-            inf.root = point(inf.body, &inf.root);
+            inf.root = (in_carrier[inf.body] * Point3::from(inf.root)).coords;
         }
         for f in out.frames.iter_mut().filter(|f| carrier[f.body] != f.body) {
             f.placement = in_carrier[f.body] * f.placement;
         }
         for (b, p) in out.payloads.iter_mut().filter(|(b, _)| carrier[*b] != *b) {
-            let r = in_carrier[*b].rotation.to_rotation_matrix().into_inner();
+            let i = on_carrier(*b, &p.spatial_inertia());
             *p = Payload {
-                mass: p.mass,
-                com: point(*b, &p.com),
-                inertia: r * p.inertia * r.transpose(),
+                mass: i.mass,
+                com: i.com,
+                inertia: i.inertia_com,
             };
         }
         // Indices last (the poses above are looked up by the old ones).
