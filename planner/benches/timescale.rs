@@ -44,31 +44,31 @@ fn space_arm(c: &mut Criterion) {
     let _ = rayon::ThreadPoolBuilder::new()
         .use_current_thread()
         .build_global();
-    common::with_space_arm(|path, dynamics, _, full| {
-        let settings = TimeScalingSettings::default();
-        let grid = uniform_grid(0.0, 1.0, 1000);
-        let mut g = c.benchmark_group("timescale_space_arm_wrinkling");
-        g.sample_size(20);
-        g.measurement_time(std::time::Duration::from_secs(2));
-        g.warm_up_time(std::time::Duration::from_millis(500));
-        let prepare =
-            || PreparedProblem::new(path, Some(dynamics), full, &grid, &settings).expect("valid");
-        g.bench_function("prepare", |b| b.iter(prepare));
-        let prob = prepare();
-        for (name, solver) in [
-            ("ra", Solver::Ra),
-            ("socp", Solver::Socp),
-            ("auto", Solver::Auto),
-        ] {
-            g.bench_function(name, |b| b.iter(|| prob.solve_with(solver)));
-        }
-        // Freeing each problem in the loop lets the next reuse its memory
-        // (kept alive in a batch, fresh pages cost ~2 ms more a run).
-        g.bench_function("ra_prepare_and_solve", |b| {
-            b.iter(|| prepare().solve_with(Solver::Ra))
-        });
-        g.finish();
+    let case = common::space_arm();
+    let (path, dynamics, full) = (&case.path, &case.dynamics, &case.wrinkling);
+    let settings = TimeScalingSettings::default();
+    let grid = uniform_grid(0.0, 1.0, 1000);
+    let mut g = c.benchmark_group("timescale_space_arm_wrinkling");
+    g.sample_size(20);
+    g.measurement_time(std::time::Duration::from_secs(2));
+    g.warm_up_time(std::time::Duration::from_millis(500));
+    let prepare =
+        || PreparedProblem::new(path, Some(dynamics), full, &grid, &settings).expect("valid");
+    g.bench_function("prepare", |b| b.iter(prepare));
+    let prob = prepare();
+    for (name, solver) in [
+        ("ra", Solver::Ra),
+        ("socp", Solver::Socp),
+        ("auto", Solver::Auto),
+    ] {
+        g.bench_function(name, |b| b.iter(|| prob.solve_with(solver)));
+    }
+    // Freeing each problem in the loop lets the next reuse its memory
+    // (kept alive in a batch, fresh pages cost ~2 ms more a run).
+    g.bench_function("ra_prepare_and_solve", |b| {
+        b.iter(|| prepare().solve_with(Solver::Ra))
     });
+    g.finish();
 }
 
 criterion_group!(timescale, benches, space_arm);

@@ -6,7 +6,7 @@
 use nalgebra::DVector;
 use popup_planner::bench_cases;
 use popup_planner::spline::CubicSpline;
-use popup_planner::timescale::{Constraint, JointAcceleration, JointVelocity, PathDynamics};
+use popup_planner::timescale::{Constraint, JointAcceleration, JointVelocity};
 
 pub fn path7() -> CubicSpline {
     let w = [
@@ -31,13 +31,9 @@ pub fn limits7() -> Vec<Box<dyn Constraint>> {
 
 /// The space arm of `popup bench` ([`bench_cases::space_arm`]:
 /// urdf/popup_space7.urdf, 1000 kg at the gripper, in orbit) on its 7-DOF
-/// bench path: `f` gets the path, the
-/// dynamics, and the joint velocity, acceleration and torque limits without
-/// and with the nominal wrinkling cones (Wielgosz, safety factor 1).
-pub fn with_space_arm<R>(
-    f: impl FnOnce(&CubicSpline, &dyn PathDynamics, &[Box<dyn Constraint>], &[Box<dyn Constraint>]) -> R,
-) -> R {
+/// bench path, with the joint velocity, acceleration and torque limits
+/// without and with the nominal wrinkling cones (Wielgosz, safety factor 1).
+pub fn space_arm() -> bench_cases::SpaceArmCase {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../urdf/popup_space7.urdf");
-    let case = bench_cases::space_arm(std::path::Path::new(urdf)).expect("the space arm's case");
-    f(&case.path, &case.dynamics, &case.plain, &case.wrinkling)
+    bench_cases::space_arm(std::path::Path::new(urdf)).expect("the space arm's case")
 }

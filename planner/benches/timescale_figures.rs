@@ -140,27 +140,15 @@ fn main() {
 /// `profile-ra`, preparation and reachability with cones (with
 /// `profile-ra-solve`, reachability alone on a prepared problem); with
 /// `profile-auto`, the `auto` solver with cones on a prepared problem).
-/// A constraint of the bench problems.
-type Cons = Box<dyn popup_planner::timescale::Constraint>;
-
 fn space_arm(profile: bool, profile_ra: bool, profile_auto: bool) {
-    common::with_space_arm(|path, d, plain, full| {
-        space_arm_on(path, d, (plain, full), (profile, profile_ra, profile_auto))
-    })
-}
-
-fn space_arm_on(
-    path: &popup_planner::spline::CubicSpline,
-    d: &dyn popup_planner::timescale::PathDynamics,
-    (plain, full): (&[Cons], &[Cons]),
-    (profile, profile_ra, profile_auto): (bool, bool, bool),
-) {
-    let path = path.clone();
+    let case = common::space_arm();
+    let (path, plain, full) = (&case.path, &case.plain, &case.wrinkling);
+    let d: &dyn popup_planner::timescale::PathDynamics = &case.dynamics;
     let grid = uniform_grid(0.0, 1.0, 1000);
     let settings = TimeScalingSettings::default();
     if profile_ra {
         let (t, _) = best_of(200, || {
-            let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
+            let prob = PreparedProblem::new(path, Some(d), full, &grid, &settings).expect("valid");
             prob.solve_with(Solver::Ra)
         });
         println!(
@@ -172,7 +160,7 @@ fn space_arm_on(
             .map(|_| {
                 let t0 = Instant::now();
                 let prob =
-                    PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
+                    PreparedProblem::new(path, Some(d), full, &grid, &settings).expect("valid");
                 std::hint::black_box(prob.solve_with(Solver::Ra));
                 t0.elapsed().as_secs_f64() * 1e3
             })
@@ -193,7 +181,7 @@ fn space_arm_on(
                 std::thread::sleep(std::time::Duration::from_millis(10));
                 let t0 = Instant::now();
                 let prob =
-                    PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
+                    PreparedProblem::new(path, Some(d), full, &grid, &settings).expect("valid");
                 let t1 = Instant::now();
                 std::hint::black_box(prob.solve_with(Solver::Ra));
                 (t0.elapsed().as_secs_f64(), (t1 - t0).as_secs_f64())
@@ -210,7 +198,7 @@ fn space_arm_on(
         return;
     }
     if std::env::args().any(|a| a == "profile-ra-solve") {
-        let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
+        let prob = PreparedProblem::new(path, Some(d), full, &grid, &settings).expect("valid");
         let (t, _) = best_of(2000, || prob.solve_with(Solver::Ra));
         println!(
             "ra space arm + wrinkling N=1000 solve best of 2000: {:.3} ms",
@@ -219,7 +207,7 @@ fn space_arm_on(
         return;
     }
     if profile_auto {
-        let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
+        let prob = PreparedProblem::new(path, Some(d), full, &grid, &settings).expect("valid");
         let (t, out) = best_of(200, || prob.solve_with(Solver::Auto));
         let (tr, _) = best_of(200, || prob.solve_with(Solver::Ra));
         println!(
@@ -231,7 +219,7 @@ fn space_arm_on(
         return;
     }
     if profile {
-        let prob = PreparedProblem::new(&path, Some(d), full, &grid, &settings).expect("valid");
+        let prob = PreparedProblem::new(path, Some(d), full, &grid, &settings).expect("valid");
         let (t, _) = best_of(20, || prob.solve_with(Solver::Socp));
         println!(
             "socp space arm + wrinkling N=1000 best of 20: {:.2} ms",
@@ -242,7 +230,7 @@ fn space_arm_on(
     println!("label\tprepare_ms\tra_ms\tsocp_ms(asm+setup+solve)\titers\trows\tcones\tT_ra\tT_socp\tobjective\tprograms");
     for (label, cons) in [("plain", &plain), ("wrinkling", &full)] {
         let (tp, prob) = best_of(10, || {
-            PreparedProblem::new(&path, Some(d), cons, &grid, &settings).expect("valid")
+            PreparedProblem::new(path, Some(d), cons, &grid, &settings).expect("valid")
         });
         let (tr, ra) = best_of(10, || prob.solve_with(Solver::Ra));
         let (ts, (socp, st)) = best_of(5, || prob.solve_socp_with_stats());
