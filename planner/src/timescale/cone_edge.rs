@@ -471,6 +471,56 @@ mod tests {
     }
 
     #[test]
+    fn a_stage_of_rows_alone_ends_where_its_linear_programs_end() {
+        // Reachability searches every stage this way, with or without
+        // cones: on rows alone (TOPP-RA's acceleration pairs and the next
+        // stage's set) the ends agree with the 2-variable LPs' within 1e-9,
+        // and a stage the search finds empty is one the LP finds empty.
+        use super::super::lp2::{maximise, Lp};
+        let mut rng = ChaCha8Rng::seed_from_u64(18);
+        let (mut agreed, mut empty) = (0, 0);
+        for _ in 0..3000 {
+            let mut rows = Vec::new();
+            for j in 0..rng.gen_range(1..15u32) {
+                let (a, b) = (rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0));
+                let c = rng.gen_range(0.05..1.0);
+                rows.push(HalfPlane::new(a, b, c, 0, 2 * j));
+                rows.push(HalfPlane::new(-a, -b, c, 0, 2 * j + 1));
+            }
+            let (t, k_lo) = (rng.gen_range(1e-3..0.1), rng.gen_range(0.0..0.5));
+            let k_hi = k_lo + rng.gen_range(0.0..2.0);
+            let next = [
+                HalfPlane::new(t, 1.0, k_hi, 1, 1),
+                HalfPlane::new(-t, -1.0, -k_lo, 1, 0),
+            ];
+            let x_hi = rng.gen_range(0.5..3.0);
+            let guess = rng.gen_range(-0.5..4.0);
+            let mut all = next.to_vec();
+            all.extend_from_slice(&rows);
+            let lp = |cx| maximise(&all, 0.0, cx, 0.0, x_hi);
+            match (
+                stage_interval((&next, &rows), &[], (0.0, x_hi), guess, 1e-12),
+                lp(1.0),
+                lp(-1.0),
+            ) {
+                (Some(((lo, hi), _)), Lp::Optimal { x: xmax, .. }, Lp::Optimal { x: xmin, .. }) => {
+                    assert!(
+                        (hi - xmax).abs() <= 1e-9 * (1.0 + xmax) && (lo - xmin).abs() <= 1e-9,
+                        "[{lo}, {hi}] against the LPs' [{xmin}, {xmax}] (guess {guess})"
+                    );
+                    agreed += 1;
+                }
+                (None, Lp::Infeasible { .. }, _) => empty += 1,
+                (got, up, down) => panic!("search {got:?}, LPs {up:?} {down:?} (guess {guess})"),
+            }
+        }
+        assert!(
+            agreed > 1000 && empty > 300,
+            "agreed {agreed}, empty {empty}"
+        );
+    }
+
+    #[test]
     fn random_stages_end_where_bisection_on_the_exact_width_ends() {
         let mut rng = ChaCha8Rng::seed_from_u64(16);
         let (mut found, mut empty) = (0, 0);

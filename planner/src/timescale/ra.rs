@@ -1,14 +1,16 @@
 //! Reachability analysis (Pham & Pham 2018, TOPP-RA): backward controllable
-//! sets K_k = {x : ∃u, (u, x) ∈ Ω_k, x + 2Δ_k u ∈ K_{k+1}}, one pair of
-//! 2-variable LPs per stage, then the greedy forward pass u_k = max admissible.
+//! sets K_k = {x : ∃u, (u, x) ∈ Ω_k, x + 2Δ_k u ∈ K_{k+1}}, then the greedy
+//! forward pass u_k = max admissible.
 //!
-//! Cones are handled exactly, or by an inscribed polygon (conservative). A
-//! stage with cones is searched from the ends of its box
+//! Cones are handled exactly, or by an inscribed polygon (conservative).
+//! Each stage's set is searched from the ends of its box
 //! ([`super::cone_edge::stage_interval`]: the roots of the pairs of bounds
-//! that empty the u-interval at fixed x); where that finds no interval or
-//! stops on rounding, the LP over the linear rows brackets the x-interval
-//! and the same search, or a bracketing one, runs inside it (and names the
-//! constraint that empties the stage).
+//! that empty the u-interval at fixed x; ~1.2 scans of the rows per stage,
+//! where the pair of 2-variable LPs of TOPP-RA took 1.3× as long on the
+//! 7-DOF path). Where that finds no interval or stops on rounding, the LPs
+//! over the linear rows bracket the x-interval (and name the constraint
+//! that empties the stage), and with cones the same search, or a
+//! bracketing one, runs inside it.
 //! Pseudo-jerk couples stages and is ignored here (a warning is returned).
 use super::cone_edge::{edge_from, stage_interval, Edge};
 use super::inscribed::inscribed_polygon;
@@ -344,8 +346,8 @@ fn solve_ra_into(
     kset.clear();
     kset.resize(n + 1, (0.0, 0.0));
     kset[n] = (bn, bn);
-    // The u-interval at the upper end of a cone stage's set, where its
-    // search scanned it there: the forward pass, at that ṡ² and with the
+    // The u-interval at the upper end of a stage's set, where its search
+    // scanned it there: the forward pass, at that ṡ² and with the
     // same rows, reads it instead of scanning again (the same values).
     let mut at_top: Vec<Option<UInterval>> = vec![None; n + 1];
     for k in (0..n).rev() {
@@ -353,22 +355,20 @@ fn solve_ra_into(
         let (rows, cones) = stage_rows(p, stages, k, &mut poly);
         buf.clear();
         next_rows(st.delta, kset[k + 1], &mut buf);
-        if !cones.is_empty() {
-            // The rows and cones together, searched from the ends of the
-            // stage's box (the program below only where this does not
-            // decide: it names what empties the stage).
-            let (x_lo, x_hi) = (st.x_lo, st.x_hi.min(X_BIG));
-            if x_lo <= x_hi {
-                let h1 = kset[k + 1].1;
-                let h2 = kset.get(k + 2).map_or(h1, |v| v.1);
-                let guess = h1 + (h1 - h2).abs() + GUESS_REL * h1;
-                if let Some(((lo, hi), at_hi)) =
-                    stage_interval((&buf, rows), cones, (x_lo, x_hi), guess, FEAS_TOL)
-                {
-                    kset[k] = (lo.max(0.0), hi.max(0.0));
-                    at_top[k] = at_hi.filter(|_| kset[k].1 == hi);
-                    continue;
-                }
+        // The rows and cones together, searched from the ends of the
+        // stage's box; the program below only where this does not decide
+        // (it names what empties the stage).
+        let (x_lo, x_hi) = (st.x_lo, st.x_hi.min(X_BIG));
+        if x_lo <= x_hi {
+            let h1 = kset[k + 1].1;
+            let h2 = kset.get(k + 2).map_or(h1, |v| v.1);
+            let guess = h1 + (h1 - h2).abs() + GUESS_REL * h1;
+            if let Some(((lo, hi), at_hi)) =
+                stage_interval((&buf, rows), cones, (x_lo, x_hi), guess, FEAS_TOL)
+            {
+                kset[k] = (lo.max(0.0), hi.max(0.0));
+                at_top[k] = at_hi.filter(|_| kset[k].1 == hi);
+                continue;
             }
         }
         buf.extend_from_slice(rows);
