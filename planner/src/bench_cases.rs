@@ -11,7 +11,7 @@ use popup_model::robot::{load_robot, Payload, RobotError};
 use crate::assemble::{constraints, section_limits, RobotLimits};
 use crate::robot::RobotDynamics;
 use crate::spline::{CubicSpline, SplineError};
-use crate::timescale::Constraint;
+use crate::timescale::{Constraint, JointAcceleration, JointVelocity};
 
 /// What stops a bench case from being built.
 #[derive(Debug, thiserror::Error)]
@@ -34,18 +34,43 @@ pub enum BenchCaseError {
     },
 }
 
-/// The 7-DOF bench path: a not-a-knot spline through 5 fixed waypoints
-/// (degrees below).
+/// The waypoints of [`bench_path`], in degrees, at s = 0, 1/4, …, 1.
+pub const BENCH_WAYPOINTS_DEG: [[f64; 7]; 5] = [
+    [0.0, 30.0, 0.0, 60.0, 0.0, 30.0, 0.0],
+    [15.0, 40.0, -10.0, 50.0, 20.0, 20.0, 10.0],
+    [30.0, 35.0, 10.0, 70.0, -10.0, 35.0, 20.0],
+    [20.0, 50.0, 20.0, 40.0, 10.0, 25.0, -10.0],
+    [40.0, 45.0, 5.0, 55.0, 30.0, 30.0, 0.0],
+];
+
+/// The 7-DOF path's joint velocity limit (rad/s, every joint).
+pub const BENCH_VELOCITY: f64 = 0.5;
+
+/// The 7-DOF path's joint acceleration limit (rad/s², every joint).
+pub const BENCH_ACCELERATION: f64 = 1.0;
+
+/// [`BENCH_WAYPOINTS_DEG`] in radians.
+pub fn bench_waypoints() -> Vec<DVector<f64>> {
+    BENCH_WAYPOINTS_DEG
+        .iter()
+        .map(|w| DVector::from_iterator(7, w.iter().map(|d| d.to_radians())))
+        .collect()
+}
+
+/// The 7-DOF bench path: a not-a-knot spline through [`bench_waypoints`]
+/// (uniform in s on [0, 1]).
 pub fn bench_path() -> Result<CubicSpline, BenchCaseError> {
-    let deg = |v: [f64; 7]| DVector::from_iterator(7, v.iter().map(|d| d.to_radians()));
-    CubicSpline::not_a_knot_uniform(&[
-        deg([0.0, 30.0, 0.0, 60.0, 0.0, 30.0, 0.0]),
-        deg([15.0, 40.0, -10.0, 50.0, 20.0, 20.0, 10.0]),
-        deg([30.0, 35.0, 10.0, 70.0, -10.0, 35.0, 20.0]),
-        deg([20.0, 50.0, 20.0, 40.0, 10.0, 25.0, -10.0]),
-        deg([40.0, 45.0, 5.0, 55.0, 30.0, 30.0, 0.0]),
-    ])
-    .map_err(|source| BenchCaseError::Path { source })
+    CubicSpline::not_a_knot_uniform(&bench_waypoints())
+        .map_err(|source| BenchCaseError::Path { source })
+}
+
+/// The 7-DOF path's limits: [`BENCH_VELOCITY`] and [`BENCH_ACCELERATION`]
+/// on every joint.
+pub fn bench_kinematic_limits() -> Vec<Box<dyn Constraint>> {
+    vec![
+        Box::new(JointVelocity::new(vec![BENCH_VELOCITY; 7])),
+        Box::new(JointAcceleration::new(vec![BENCH_ACCELERATION; 7])),
+    ]
 }
 
 /// The space arm's bench case.

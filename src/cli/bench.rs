@@ -9,8 +9,7 @@ use clap::Args;
 use popup_planner::bench_cases::{self, SpaceArmCase};
 use popup_planner::spline::CubicSpline;
 use popup_planner::timescale::{
-    uniform_grid, Constraint, JointAcceleration, JointVelocity, PathDynamics, PreparedProblem,
-    Solver, TimeScalingSettings,
+    uniform_grid, Constraint, PathDynamics, PreparedProblem, Solver, TimeScalingSettings,
 };
 use std::path::Path;
 use std::process::ExitCode;
@@ -29,6 +28,11 @@ pub struct BenchArgs {
     /// defaults, seed 1) and print samples per minute (N = 100: about a minute).
     #[arg(long, value_name = "N")]
     pub campaign: Option<usize>,
+    /// Also time TOPP-RA (the `toppra` Python package) on the 7-DOF path,
+    /// run by run in turn with `ra`, with this interpreter (one that has
+    /// toppra: `python3 -m venv V && V/bin/pip install toppra==0.6.10`).
+    #[arg(long, value_name = "PYTHON")]
+    pub toppra: Option<std::path::PathBuf>,
     /// Scene for `--verify` and `--campaign`.
     #[arg(long, default_value = "scenes/debris_capture.toml")]
     pub scene: std::path::PathBuf,
@@ -132,6 +136,13 @@ fn row(first: &str, width: usize, ra: &Timing, socp: &Timing, auto: &Timing) {
 
 pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     let path = bench_cases::bench_path()?;
+    // Started first, so that an interpreter without toppra is an error
+    // before any figure.
+    let mut peer = args
+        .toppra
+        .as_deref()
+        .map(super::bench_toppra::Peer::start)
+        .transpose()?;
     outln!(
         "popup bench: median of {} runs (build: {})",
         args.repeat,
@@ -144,16 +155,16 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
     outln!();
     outln!("time scaling, 7-DOF path, joint velocity + acceleration limits");
     header("N", 6);
-    let kin: Vec<Box<dyn Constraint>> = vec![
-        Box::new(JointVelocity::new(vec![0.5; 7])),
-        Box::new(JointAcceleration::new(vec![1.0; 7])),
-    ];
+    let kin = bench_cases::bench_kinematic_limits();
     for n in [100, 500, 1000, 2000] {
         let grid = uniform_grid(0.0, 1.0, n);
         let ra = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Ra);
         let socp = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Socp);
         let auto = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Auto);
         row(&n.to_string(), 6, &ra, &socp, &auto);
+    }
+    if let Some(peer) = peer.as_mut() {
+        super::bench_toppra::toppra_figures(peer, args.repeat)?;
     }
 
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/popup_space7.urdf");

@@ -14,6 +14,7 @@
 //! | `popup view` | [`view`] — a self-contained 3-D replay of a plan and its verify runs (HTML) |
 //!
 //! Beside them: [`bench_verify`] (`popup bench --verify`),
+//! [`bench_toppra`] (`popup bench --toppra`),
 //! [`cpu_steal`] (the host's CPU steal during a measurement).
 
 use anyhow::Result;
@@ -22,6 +23,7 @@ use std::process::ExitCode;
 
 pub mod bench;
 pub mod bench_campaign;
+pub mod bench_toppra;
 pub mod bench_verify;
 pub mod campaign;
 pub mod cpu_steal;
