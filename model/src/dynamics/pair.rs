@@ -6,7 +6,8 @@
 //! quantity is the same expression, in the same order, as in
 //! [`super::rnea`]'s passes (`propagate_at_rest` + the backward pass at
 //! rest, `propagate_motion` + the moving backward pass): the same loads bit
-//! for bit.
+//! for bit. Without gravity (in orbit) the at-rest pass's accelerations and
+//! wrenches are the moving pass's velocities and momenta, read there.
 
 use nalgebra::{DVector, Vector3, Vector6};
 
@@ -61,35 +62,47 @@ pub(crate) fn rnea_pair_at_last_q(
     check_len("q̇", dq_ds, model.nq());
     check_len("q̈", ddq_ds, model.nq());
     let a0: Vector6<f64> = spatial(&Vector3::zeros(), &(-gravity));
+    // Without gravity the at-rest pass's accelerations are the moving
+    // pass's velocities (the same recurrence from zero: X·a_p + S·q′), and
+    // its wrenches I·a the momenta I·v that the moving pass computes: read
+    // there, not computed twice (the same values bit for bit).
+    let weightless = gravity.iter().all(|g| *g == 0.0);
     let rest = &mut data.rest;
     for (b, body) in model.bodies().iter().enumerate() {
-        let (mut v, mut a, mut ar) = match body.parent {
+        let (mut v, mut a) = match body.parent {
             Some(p) => {
                 let x = &data.x_parent[b];
-                (
-                    x.apply_motion(&data.v[p]),
-                    x.apply_motion(&data.a[p]),
-                    x.apply_motion(&rest.a[p]),
-                )
+                (x.apply_motion(&data.v[p]), x.apply_motion(&data.a[p]))
             }
-            None => (Vector6::zeros(), a0, a0),
+            None => (Vector6::zeros(), a0),
+        };
+        let mut ar = match (weightless, body.parent) {
+            (true, _) => Vector6::zeros(),
+            (false, Some(p)) => data.x_parent[b].apply_motion(&rest.a[p]),
+            (false, None) => a0,
         };
         if let (Some(s), Some(i)) = (motion_subspace(&body.joint), body.joint.q_index) {
             let s = s * body.joint.multiplier();
             let vj = s * dq_ds[i];
             v += vj;
             a += s * ddq_ds[i] + cross_motion(&v, &vj);
-            ar += s * dq_ds[i];
+            if !weightless {
+                ar += s * dq_ds[i];
+            }
         }
         data.v[b] = v;
         data.a[b] = a;
-        rest.a[b] = ar;
+        rest.a[b] = if weightless { v } else { ar };
     }
     for (b, body) in model.bodies().iter().enumerate() {
         let v = data.v[b];
         let h = body.inertia.apply(&v);
         data.f[b] = body.inertia.apply(&data.a[b]) + cross_force(&v, &h);
-        rest.f[b] = body.inertia.apply(&rest.a[b]);
+        rest.f[b] = if weightless {
+            h
+        } else {
+            body.inertia.apply(&rest.a[b])
+        };
     }
     data.loads.tau.fill(0.0);
     rest.loads.tau.fill(0.0);
