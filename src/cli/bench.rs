@@ -29,7 +29,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "N")]
     pub campaign: Option<usize>,
     /// Also time TOPP-RA (the `toppra` Python package) on the 7-DOF path,
-    /// run by run in turn with `ra`, with this interpreter (one that has
+    /// in blocks of runs taken in turn with `ra`'s, with this interpreter (one that has
     /// toppra: `python3 -m venv V && V/bin/pip install toppra==0.6.10`).
     #[arg(long, value_name = "PYTHON")]
     pub toppra: Option<std::path::PathBuf>,

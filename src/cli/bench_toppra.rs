@@ -1,7 +1,7 @@
 //! `popup bench --toppra PYTHON`: `ra` beside TOPP-RA (the `toppra` Python
-//! package) on the 7-DOF bench path, run by run in turn so that both see the
-//! machine in the same state (issue "Speed": `ra` ≤ 1/30 of toppra, in the
-//! same run).
+//! package) on the 7-DOF bench path, in blocks of runs taken in turn so
+//! that both see the machine in the same state (issue "Speed": `ra` ≤ 1/30
+//! of toppra, in the same run).
 //!
 //! The peer is `planner/benches/toppra_peer.py` (compiled into the binary),
 //! run by the given interpreter, which must have toppra; it times the same
@@ -35,9 +35,14 @@ impl Peer {
     /// Starts `python` with the peer script and reads its versions line
     /// (an error names the interpreter and what it lacks).
     pub fn start(python: &Path) -> Result<Self> {
+        // One thread for numpy's BLAS, as `ra` on this path runs on one: its
+        // idle threads would otherwise share the cores with `ra`'s runs.
         let mut child = Command::new(python)
             .arg("-c")
             .arg(PEER)
+            .env("OPENBLAS_NUM_THREADS", "1")
+            .env("OMP_NUM_THREADS", "1")
+            .env("MKL_NUM_THREADS", "1")
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
@@ -129,11 +134,17 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Runs before the timed ones, on each side.
-const WARMUP: usize = 3;
+/// Blocks of runs on each side, taken in turn.
+const ROUNDS: usize = 3;
 
-/// Prints, for N = 100…2000, the medians of `repeat` runs of `ra` (prep +
-/// solve) and of toppra taken in turn, their ratio and both durations.
+/// Prints, for N = 100…2000, the medians of [`ROUNDS`] blocks of `repeat`
+/// runs of `ra` (prep + solve) and of toppra taken in turn (each block
+/// after one run that is not timed), their ratio and both durations.
+///
+/// Blocks, not single runs in turn: both sides see the machine in the same
+/// minutes, and each runs warm. A Python run between two of `ra`'s leaves
+/// `ra` its caches cold: run by run in turn, `ra` read 0.69–1.02 ms at
+/// N = 1000 where its blocks read 0.45–0.48.
 pub fn toppra_figures(peer: &mut Peer, repeat: usize) -> Result<()> {
     let path = bench_cases::bench_path()?;
     let limits = bench_cases::bench_kinematic_limits();
@@ -148,7 +159,7 @@ pub fn toppra_figures(peer: &mut Peer, repeat: usize) -> Result<()> {
     outln!();
     outln!(
         "time scaling, the 7-DOF path beside TOPP-RA ({}, seidel), the same path, limits and grid; \
-         runs taken in turn, medians of {repeat}",
+         {ROUNDS} blocks of {repeat} runs each taken in turn, medians",
         peer.versions
     );
     outln!(
@@ -175,19 +186,21 @@ pub fn toppra_figures(peer: &mut Peer, repeat: usize) -> Result<()> {
             let out = PreparedProblem::new(&path, None, &limits, &grid, &settings)?.solve();
             Ok((t0.elapsed().as_secs_f64() * 1e3, out.duration))
         };
-        for _ in 0..WARMUP {
-            std::hint::black_box(ra_once()?);
-            peer.run(&request)?;
-        }
         let (mut ours, mut theirs) = (Vec::new(), Vec::new());
         let (mut d_ra, mut d_tp) = (f64::NAN, f64::NAN);
-        for _ in 0..repeat.max(1) {
-            let (ms, d) = ra_once()?;
-            ours.push(ms);
-            d_ra = d;
-            let (ms, d) = peer.run(&request)?;
-            theirs.push(ms);
-            d_tp = d;
+        for _ in 0..ROUNDS {
+            std::hint::black_box(ra_once()?);
+            for _ in 0..repeat.max(1) {
+                let (ms, d) = ra_once()?;
+                ours.push(ms);
+                d_ra = d;
+            }
+            peer.run(&request)?;
+            for _ in 0..repeat.max(1) {
+                let (ms, d) = peer.run(&request)?;
+                theirs.push(ms);
+                d_tp = d;
+            }
         }
         let (ra, tp) = (median(ours), median(theirs));
         outln!(
