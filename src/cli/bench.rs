@@ -55,8 +55,16 @@ struct Timing {
     used: Option<Solver>,
 }
 
-/// Time scalings run before the `repeat` timed ones of [`time_scaling`].
+/// Time scalings run before the `repeat` timed ones of [`time_scaling`]:
+/// at least this many, and for at least [`WARMUP_TIME`].
 const WARMUP: usize = 3;
+
+/// After seconds on one thread, the parallel sections of the next dozen
+/// runs ran at one thread's speed on this 2-vCPU VM (the other vCPU,
+/// halted, woke late): the space arm's preparation read 1.26 ms instead of
+/// 0.72 in the three warm-up runs and the nine timed ones right after the
+/// 7-DOF tables, in three runs of three; with 100 ms of warm-up, 0.69–0.70.
+const WARMUP_TIME: std::time::Duration = std::time::Duration::from_millis(100);
 
 /// [`Timing`] of `repeat` time scalings of `path` on `grid` with `solver`
 /// (after [`WARMUP`] that are not timed).
@@ -76,10 +84,13 @@ fn time_scaling(
     let (mut duration, mut used) = (f64::NAN, None);
     // Uncounted warm-up runs: the first runs after other work (or idle) are
     // slow on their own (caches, threads asleep), whatever the code.
-    for _ in 0..WARMUP {
+    let start = Instant::now();
+    let mut runs = 0;
+    while runs < WARMUP || start.elapsed() < WARMUP_TIME {
         if let Ok(p) = PreparedProblem::new(path, dynamics, constraints, grid, &settings) {
             std::hint::black_box(p.solve());
         }
+        runs += 1;
     }
     for _ in 0..repeat.max(1) {
         let t0 = Instant::now();
@@ -163,8 +174,9 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode> {
         let auto = time_scaling(args.repeat, &path, None, &kin, &grid, Solver::Auto);
         row(&n.to_string(), 6, &ra, &socp, &auto);
     }
-    if let Some(peer) = peer.as_mut() {
-        super::bench_toppra::toppra_figures(peer, args.repeat)?;
+    if let Some(mut peer) = peer.take() {
+        super::bench_toppra::toppra_figures(&mut peer, args.repeat)?;
+        // Ended here: nothing of it runs beside the figures below.
     }
 
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/popup_space7.urdf");
