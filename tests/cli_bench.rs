@@ -21,9 +21,14 @@ fn script(name: &str, body: &str) -> PathBuf {
     path
 }
 
+/// `popup bench --repeat 1 --toppra python`: exit code, stdout, stderr.
+fn bench_beside(python: &str) -> (i32, String, String) {
+    run(&["bench", "--repeat", "1", "--toppra", python])
+}
+
 #[test]
 fn an_interpreter_that_cannot_run_is_named_before_any_figure() {
-    let (code, out, err) = run(&["bench", "--repeat", "1", "--toppra", "/nonexistent/python"]);
+    let (code, out, err) = bench_beside("/nonexistent/python");
     assert_eq!(code, 2, "{out}\n{err}");
     assert!(err.contains("--toppra /nonexistent/python"), "{err}");
     assert!(err.contains("pip install toppra"), "{err}");
@@ -37,13 +42,7 @@ fn an_interpreter_without_toppra_is_named_with_what_it_lacks() {
         "no-toppra",
         "echo '{\"error\": \"cannot import toppra (ModuleNotFoundError: No module named toppra)\"}'\n",
     );
-    let (code, out, err) = run(&[
-        "bench",
-        "--repeat",
-        "1",
-        "--toppra",
-        python.to_str().unwrap(),
-    ]);
+    let (code, out, err) = bench_beside(python.to_str().unwrap());
     assert_eq!(code, 2, "{out}\n{err}");
     assert!(err.contains(python.to_str().unwrap()), "{err}");
     assert!(err.contains("No module named toppra"), "{err}");
@@ -59,13 +58,7 @@ fn the_peer_answers_are_tabled_beside_ra_with_the_durations_compared() {
         "echo '{\"toppra\": \"9.9\", \"numpy\": \"1\", \"scipy\": \"2\", \"python\": \"3\"}'\n\
          while read -r line; do echo '{\"ms\": 50.0, \"duration\": 6.0542}'; done\n",
     );
-    let (code, out, err) = run(&[
-        "bench",
-        "--repeat",
-        "1",
-        "--toppra",
-        python.to_str().unwrap(),
-    ]);
+    let (code, out, err) = bench_beside(python.to_str().unwrap());
     assert_eq!(code, 0, "{out}\n{err}");
     assert!(
         out.contains("TOPP-RA (toppra 9.9, numpy 1, scipy 2, Python 3"),
