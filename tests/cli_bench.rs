@@ -46,6 +46,7 @@ fn an_interpreter_without_toppra_is_named_with_what_it_lacks() {
     assert_eq!(code, 2, "{out}\n{err}");
     assert!(err.contains(python.to_str().unwrap()), "{err}");
     assert!(err.contains("No module named toppra"), "{err}");
+    assert!(err.contains("pip install toppra"), "{err}");
     assert!(!out.contains("time scaling"), "{out}");
 }
 

@@ -64,7 +64,9 @@ impl Peer {
             from: BufReader::new(from),
             versions: String::new(),
         };
-        let hello = peer.read()?;
+        let hello = peer.read().map_err(|e| {
+            anyhow!("{e:#} (expected an interpreter with toppra: pip install toppra==0.6.10)")
+        })?;
         let v = |k: &str| hello[k].as_str().unwrap_or("?").to_string();
         peer.versions = format!(
             "toppra {}, numpy {}, scipy {}, Python {}",
@@ -97,15 +99,13 @@ impl Peer {
             )
         })?;
         if let Some(e) = value["error"].as_str() {
-            bail!(
-                "--toppra {}: {e} (expected an interpreter with toppra: pip install toppra==0.6.10)",
-                self.python.display()
-            );
+            bail!("--toppra {}: {e}", self.python.display());
         }
         Ok(value)
     }
 
-    /// One timed toppra run at `intervals`: (wall time [ms], duration [s]).
+    /// One timed toppra run of `request` (a JSON line): (wall time [ms],
+    /// duration [s]).
     fn run(&mut self, request: &str) -> Result<(f64, f64)> {
         writeln!(self.to, "{request}")
             .and_then(|_| self.to.flush())
@@ -127,11 +127,6 @@ impl Drop for Peer {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 /// Blocks of runs on each side, taken in turn.
@@ -202,7 +197,7 @@ pub fn toppra_figures(peer: &mut Peer, repeat: usize) -> Result<()> {
                 d_tp = d;
             }
         }
-        let (ra, tp) = (median(ours), median(theirs));
+        let (ra, tp) = (super::bench::median(ours), super::bench::median(theirs));
         outln!(
             "  {n:<6}  {ra:>12.3}  {tp:>14.2}  {:>11.1}  {d_ra:>16.12}  {d_tp:>16.12}  {:>10.1e}",
             tp / ra,
