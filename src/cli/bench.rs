@@ -68,7 +68,8 @@ const WARMUP: usize = 3;
 const WARMUP_TIME: std::time::Duration = std::time::Duration::from_millis(100);
 
 /// [`Timing`] of `repeat` time scalings of `path` on `grid` with `solver`
-/// (after [`WARMUP`] that are not timed).
+/// (after at least [`WARMUP`] that are not timed, for at least
+/// [`WARMUP_TIME`]).
 fn time_scaling(
     repeat: usize,
     path: &CubicSpline,

@@ -104,8 +104,8 @@ impl Peer {
         Ok(value)
     }
 
-    /// One timed toppra run of `request` (a JSON line): (wall time [ms],
-    /// duration [s]).
+    /// One timed toppra run of `request` (a JSON line): (wall time in ms,
+    /// duration in s).
     fn run(&mut self, request: &str) -> Result<(f64, f64)> {
         writeln!(self.to, "{request}")
             .and_then(|_| self.to.flush())

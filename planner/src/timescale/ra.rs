@@ -6,7 +6,7 @@
 //! Each stage's set is searched from the ends of its box
 //! ([`super::cone_edge::stage_interval`]: the roots of the pairs of bounds
 //! that empty the u-interval at fixed x; ~1.2 scans of the rows per stage,
-//! where the pair of 2-variable LPs of TOPP-RA took 1.3× as long on the
+//! where the pair of 2-variable LPs of TOPP-RA took 1.2× as long on the
 //! 7-DOF path). Where that finds no interval or stops on rounding, the LPs
 //! over the linear rows bracket the x-interval (and name the constraint
 //! that empties the stage), and with cones the same search, or a
