@@ -12,7 +12,7 @@ fn benches(c: &mut Criterion) {
     // As the `popup` binary: freed memory is kept for the next problem.
     popup_model::allocator::retain_freed_memory();
     let path = common::path7();
-    let cons = common::limits7();
+    let cons = popup_planner::bench_cases::bench_kinematic_limits();
     let settings = TimeScalingSettings::default();
     let mut g = c.benchmark_group("timescale");
     g.sample_size(20);

@@ -5,17 +5,10 @@
 
 use popup_planner::bench_cases;
 use popup_planner::spline::CubicSpline;
-use popup_planner::timescale::Constraint;
 
 /// `popup bench`'s 7-DOF path ([`bench_cases::bench_path`]).
 pub fn path7() -> CubicSpline {
     bench_cases::bench_path().expect("fixed waypoints")
-}
-
-/// Its joint velocity and acceleration limits
-/// ([`bench_cases::bench_kinematic_limits`]).
-pub fn limits7() -> Vec<Box<dyn Constraint>> {
-    bench_cases::bench_kinematic_limits()
 }
 
 /// The space arm of `popup bench` ([`bench_cases::space_arm`]:

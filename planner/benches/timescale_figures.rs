@@ -39,7 +39,7 @@ fn main() {
             .expect("the first pool");
     }
     let path = common::path7();
-    let cons = common::limits7();
+    let cons = popup_planner::bench_cases::bench_kinematic_limits();
     let settings = TimeScalingSettings::default();
     // `profile-socp [max_speed]`: only repeat the N = 1000 convex solve (for perf).
     let args: Vec<String> = std::env::args().collect();
